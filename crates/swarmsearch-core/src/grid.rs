@@ -1,0 +1,109 @@
+//! A uniform grid over fixed points (targets, later obstacle points), so a sensor query costs
+//! O(points nearby) instead of O(all points). Compressed rows: the points of a cell are contiguous.
+
+#[derive(Debug, Clone)]
+pub struct Grid {
+    cell: f64,
+    nx: usize,
+    ny: usize,
+    /// Index into `ids`/`xs`/`ys` where each cell starts; one more entry at the end.
+    start: Vec<u32>,
+    ids: Vec<u32>,
+    xs: Vec<f64>,
+    ys: Vec<f64>,
+}
+
+impl Grid {
+    /// Grid over the rectangle [0, width] x [0, length] with square cells of side `cell`
+    /// (points outside the rectangle go to the nearest edge cell).
+    pub fn new(width: f64, length: f64, cell: f64, points: &[(f64, f64)]) -> Grid {
+        let cell = cell.max(1e-6).max(width.max(length) / 4096.0);
+        let nx = ((width / cell).ceil() as usize).max(1);
+        let ny = ((length / cell).ceil() as usize).max(1);
+        let mut g = Grid { cell, nx, ny, start: vec![0; nx * ny + 1], ids: Vec::new(), xs: Vec::new(), ys: Vec::new() };
+        let cells: Vec<usize> = points.iter().map(|&(x, y)| g.cell_of(x, y)).collect();
+        for &c in &cells {
+            g.start[c + 1] += 1;
+        }
+        for c in 0..nx * ny {
+            g.start[c + 1] += g.start[c];
+        }
+        let mut fill = g.start.clone();
+        let n = points.len();
+        g.ids = vec![0; n];
+        g.xs = vec![0.0; n];
+        g.ys = vec![0.0; n];
+        for (i, &c) in cells.iter().enumerate() {
+            let k = fill[c] as usize;
+            fill[c] += 1;
+            g.ids[k] = i as u32;
+            g.xs[k] = points[i].0;
+            g.ys[k] = points[i].1;
+        }
+        g
+    }
+
+    #[inline]
+    fn clamp(v: f64, n: usize) -> usize {
+        if v <= 0.0 { 0 } else { (v as usize).min(n - 1) }
+    }
+
+    #[inline]
+    fn cell_of(&self, x: f64, y: f64) -> usize {
+        Self::clamp(y / self.cell, self.ny) * self.nx + Self::clamp(x / self.cell, self.nx)
+    }
+
+    /// Call `f(id, squared distance)` for every point within `r` of (x, y) (and possibly a few farther).
+    #[inline]
+    pub fn for_near(&self, x: f64, y: f64, r: f64, mut f: impl FnMut(u32, f64)) {
+        let (cx0, cx1) = (Self::clamp((x - r) / self.cell, self.nx), Self::clamp((x + r) / self.cell, self.nx));
+        let (cy0, cy1) = (Self::clamp((y - r) / self.cell, self.ny), Self::clamp((y + r) / self.cell, self.ny));
+        for cy in cy0..=cy1 {
+            let row = cy * self.nx;
+            let (a, b) = (self.start[row + cx0] as usize, self.start[row + cx1 + 1] as usize);
+            for k in a..b {
+                let (dx, dy) = (self.xs[k] - x, self.ys[k] - y);
+                f(self.ids[k], dx * dx + dy * dy);
+            }
+        }
+    }
+
+    /// The nearest point strictly closer than `r` for which `eligible` holds; ties go to the lowest id.
+    #[inline]
+    pub fn nearest(&self, x: f64, y: f64, r: f64, mut eligible: impl FnMut(u32) -> bool) -> Option<(u32, f64)> {
+        let mut best: Option<(u32, f64)> = None;
+        let r2 = r * r;
+        self.for_near(x, y, r, |id, d2| {
+            if d2 < r2 && best.is_none_or(|(bid, bd2)| d2 < bd2 || (d2 == bd2 && id < bid)) && eligible(id) {
+                best = Some((id, d2));
+            }
+        });
+        best
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn nearest_matches_brute_force() {
+        let mut pts = Vec::new();
+        let mut s = crate::rng::Stream::new(3, 0);
+        for _ in 0..500 {
+            pts.push((s.range(0.0, 45.0), s.range(0.0, 380.0)));
+        }
+        let g = Grid::new(45.0, 380.0, 1.5, &pts);
+        for _ in 0..2000 {
+            let (x, y) = (s.range(-1.0, 46.0), s.range(-1.0, 381.0));
+            let r = s.range(0.1, 3.0);
+            let brute = pts
+                .iter()
+                .enumerate()
+                .map(|(i, p)| (i as u32, (p.0 - x).powi(2) + (p.1 - y).powi(2)))
+                .filter(|&(_, d2)| d2 < r * r)
+                .min_by(|a, b| a.1.partial_cmp(&b.1).unwrap().then(a.0.cmp(&b.0)));
+            assert_eq!(g.nearest(x, y, r, |_| true), brute);
+        }
+    }
+}

@@ -1,0 +1,373 @@
+//! A typed, validated scenario: everything one study cell needs, in SI units.
+//!
+//! Defaults are the thesis's surf-zone program (appendix, `set_env`) with the table runs'
+//! settings (Table 5.3 best row: 25 vehicles, +-90 deg, TBHC 9 s, p = 0.6, 2 ft sensor).
+//! Where the thesis's text and its code disagree the code's rule is the default and the
+//! text's rule an option (see docs/model.md).
+
+use crate::error::{Problem, ScenarioError};
+use crate::reader::{top_level, Reader, Section};
+use crate::targets::{self, Target};
+use serde::Serialize;
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+
+/// The approach lane (II.C, Fig. 2.3): seaward edge at y = 0, beach at y = length.
+#[derive(Debug, Clone, Serialize)]
+pub struct LaneSpec {
+    pub width_m: f64,
+    pub length_m: f64,
+    /// Equal zones parallel to the beach, each searched by its own share of the fleet.
+    pub zones: u32,
+}
+
+/// How a vehicle travels from its release corner to its zone.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Transit {
+    /// Straight up the lane edge (init_veh: psi = pi/2) — the program's rule.
+    Straight,
+    /// "A uniform random heading in the zone's general direction" (II.C text): aim at a
+    /// uniformly random point of the zone's seaward boundary.
+    RandomHeading,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct FleetSpec {
+    pub vehicles: u32,
+    /// A pair (one per release corner) every this many seconds (II.C; init_veh).
+    pub release_interval_s: u32,
+    pub transit_speed_mps: f64,
+    pub search_speed_mps: f64,
+    pub transit: Transit,
+}
+
+/// When the periodic heading change falls due.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum TbhcClock {
+    /// When the time since zone entry is a multiple of TBHC and the vehicle is moving freely
+    /// (main loop: clock % tr_head_ch == 0 && trafic == 0) — the program's rule.
+    ZoneEntry,
+    /// TBHC seconds of free motion after the last turn (II.C text: "forward ... for Tf").
+    SinceTurn,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct SearchSpec {
+    /// Random turns are uniform in [-turn_range_deg, +turn_range_deg] (ch_dir, rand_pi).
+    pub turn_range_deg: f64,
+    /// Time between heading changes, s.
+    pub tbhc_s: u32,
+    pub tbhc_clock: TbhcClock,
+    /// The stop for the position check before each turn (dir_hch).
+    pub position_check_s: u32,
+    /// Initial dispersal run after zone entry (II.C: 50 s or first contact).
+    pub dispersal_s: u32,
+    /// Dispersal heading range from the left corner, degrees from the x axis (rand_pi(3));
+    /// mirrored (180 - angle) for vehicles from the right corner.
+    pub dispersal_heading_deg: [f64; 2],
+}
+
+/// When a vehicle in the edge band of its zone stops for a second.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum EdgeBandStop {
+    /// Only when the boundary actually reflects it (heading outward) — corrected default.
+    OnReflect,
+    /// Whenever it ends a move inside the band, even heading inward (chk_bnd_area as printed).
+    Always,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct BoundarySpec {
+    /// "reflect": departure angle equals the angle of incidence (V.A; chk_bnd_area).
+    pub policy: String,
+    pub edge_band_stop: EdgeBandStop,
+}
+
+/// How far a vehicle drives through an object it classified NTO before it senses it again.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum NtoPass {
+    /// A fixed number of seconds (vh_pass_tm; the program's rule).
+    Timed,
+    /// Until the object is out of the sensor circle plus one more radius (II.C/III.C text).
+    Clear,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct SensorSpec {
+    /// Cookie-cutter target sensor radius (tg_sensor).
+    pub target_radius_m: f64,
+    /// Probability of detecting a target when it enters the sensor circle (1 in the program).
+    pub detection_p: f64,
+    /// Probability of correct classification (tg_pcc; the thesis's tables call it "p").
+    pub pcc: f64,
+    /// Classification time TC (10 s in the code, 3 s in the text).
+    pub classify_s: u32,
+    /// Report time TD after a TO classification (10 s in the code).
+    pub report_s: u32,
+    pub nto_pass: NtoPass,
+    /// Pass time for `nto_pass = "timed"` (vh_pass_tm = 4).
+    pub nto_pass_s: u32,
+}
+
+/// What vehicles remember of identified targets.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Memory {
+    /// Nothing: every re-encounter costs a full stop (the program).
+    None,
+    /// A vehicle ignores targets it has classified TO itself.
+    Vehicle,
+    /// A vehicle ignores targets any vehicle has identified (shared reports).
+    Fleet,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Layout {
+    /// The bundled layout: threats in bands parallel to the beach (see targets.rs).
+    Bands,
+    /// A CSV file with columns x_m, y_m, kind.
+    File,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct TargetsSpec {
+    pub layout: Layout,
+    pub bands: u32,
+    pub count: u32,
+    pub rows: u32,
+    pub row_spacing_m: f64,
+    /// CSV path (absolute once resolved); empty unless layout = "file".
+    pub file: String,
+    pub memory: Memory,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct AvoidanceSpec {
+    /// Vehicle-to-vehicle distance below which the lower-ranked vehicle waits (bug_avoid, bb_dist); 0 turns it off.
+    pub vehicle_distance_m: f64,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct MissionSpec {
+    pub duration_s: u32,
+    pub end_when_all_identified: bool,
+}
+
+/// A whole scenario, every field resolved.
+#[derive(Debug, Clone, Serialize)]
+pub struct Scenario {
+    pub name: String,
+    pub description: String,
+    pub lane: LaneSpec,
+    pub fleet: FleetSpec,
+    pub search: SearchSpec,
+    pub boundary: BoundarySpec,
+    pub sensor: SensorSpec,
+    pub targets: TargetsSpec,
+    pub avoidance: AvoidanceSpec,
+    pub mission: MissionSpec,
+    /// The target layout, computed from `targets` (not written to scenario files).
+    #[serde(skip)]
+    pub target_list: Vec<Target>,
+}
+
+impl Scenario {
+    /// Parse and validate a scenario document; relative file paths are resolved against `base_dir`.
+    pub fn from_value(doc: &Value, base_dir: &Path) -> Result<Scenario, ScenarioError> {
+        let root = match doc {
+            Value::Object(m) => m,
+            other => return Err(ScenarioError::single("(document)", other.to_string(), "a table of sections")),
+        };
+        let r = Reader::default();
+        let top = top_level(&r, root);
+        let name = top.string("name", "unnamed");
+        let description = top.string("description", "");
+        let lane = finished(top.table("lane"), |s| read_lane(s));
+        let fleet = finished(top.table("fleet"), |s| read_fleet(s));
+        let search = finished(top.table("search"), |s| read_search(s));
+        let boundary = finished(top.table("boundary"), |s| read_boundary(s));
+        let sensor = finished(top.table("sensor"), |s| read_sensor(s));
+        let targets = finished(top.table("targets"), |s| read_targets(s, base_dir));
+        let avoidance = finished(top.table("avoidance"), |s| read_avoidance(s, sensor.target_radius_m));
+        let mission = finished(top.table("mission"), |s| read_mission(s));
+        top.finish();
+        let mut sc = Scenario {
+            name,
+            description,
+            lane,
+            fleet,
+            search,
+            boundary,
+            sensor,
+            targets,
+            avoidance,
+            mission,
+            target_list: Vec::new(),
+        };
+        if !r.has_problems() {
+            sc.target_list = targets::layout(&sc, &r);
+        }
+        let problems = r.into_problems();
+        if problems.is_empty() { Ok(sc) } else { Err(ScenarioError { problems }) }
+    }
+
+    pub fn from_json_str(text: &str, base_dir: &Path) -> Result<Scenario, ScenarioError> {
+        let v: Value = serde_json::from_str(text)
+            .map_err(|e| ScenarioError::single("(document)", e.to_string(), "valid JSON"))?;
+        Scenario::from_value(&v, base_dir)
+    }
+
+    pub fn from_toml_str(text: &str, base_dir: &Path) -> Result<Scenario, ScenarioError> {
+        let v: Value = toml::from_str(text)
+            .map_err(|e| ScenarioError::single("(document)", e.to_string().trim().to_string(), "valid TOML"))?;
+        Scenario::from_value(&v, base_dir)
+    }
+
+    /// The thesis's Table 5.3 best row with every default.
+    pub fn thesis_default() -> Scenario {
+        let v = serde_json::json!({"name": "surf-zone-thesis"});
+        Scenario::from_value(&v, Path::new(".")).expect("defaults are valid")
+    }
+
+    /// Every problem of a document, or none.
+    pub fn check(doc: &Value, base_dir: &Path) -> Vec<Problem> {
+        match Scenario::from_value(doc, base_dir) {
+            Ok(_) => Vec::new(),
+            Err(e) => e.problems,
+        }
+    }
+
+    pub fn to_toml_string(&self) -> String {
+        toml::to_string(self).expect("a scenario serialises to TOML")
+    }
+
+    pub fn to_json_value(&self) -> Value {
+        serde_json::to_value(self).expect("a scenario serialises to JSON")
+    }
+
+    pub fn threat_count(&self) -> u32 {
+        self.target_list.iter().filter(|t| t.threat).count() as u32
+    }
+
+    /// Sub-steps per second: enough that no move exceeds the sensor radius (set_env: no_subst).
+    pub fn substeps(&self) -> u32 {
+        (self.fleet.search_speed_mps / self.sensor.target_radius_m).floor() as u32 + 1
+    }
+}
+
+/// Read one section with `read`, then report its unknown keys.
+fn finished<'a, T>(s: Section<'a>, read: impl FnOnce(&Section<'a>) -> T) -> T {
+    let out = read(&s);
+    s.finish();
+    out
+}
+
+fn read_lane(s: &Section) -> LaneSpec {
+    LaneSpec {
+        width_m: s.length("width", 45.72, 1e-3, 1e5),
+        length_m: s.length("length", 384.048, 1e-3, 1e5),
+        zones: s.uint("zones", 5, 1, 1000) as u32,
+    }
+}
+
+fn read_fleet(s: &Section) -> FleetSpec {
+    FleetSpec {
+        vehicles: s.uint("vehicles", 25, 1, 100_000) as u32,
+        release_interval_s: s.uint("release_interval_s", 3, 0, 86_400) as u32,
+        transit_speed_mps: s.f64("transit_speed_mps", 0.6096, 1e-6, 100.0),
+        search_speed_mps: s.f64("search_speed_mps", 0.3048, 1e-6, 100.0),
+        transit: match s.choice("transit", "straight", &["straight", "random-heading"]).as_str() {
+            "random-heading" => Transit::RandomHeading,
+            _ => Transit::Straight,
+        },
+    }
+}
+
+fn read_search(s: &Section) -> SearchSpec {
+    SearchSpec {
+        turn_range_deg: s.f64("turn_range_deg", 90.0, 0.0, 180.0),
+        tbhc_s: s.uint("tbhc_s", 9, 1, 86_400) as u32,
+        tbhc_clock: match s.choice("tbhc_clock", "zone-entry", &["zone-entry", "since-turn"]).as_str() {
+            "since-turn" => TbhcClock::SinceTurn,
+            _ => TbhcClock::ZoneEntry,
+        },
+        position_check_s: s.uint("position_check_s", 1, 0, 3600) as u32,
+        dispersal_s: s.uint("dispersal_s", 50, 0, 86_400) as u32,
+        dispersal_heading_deg: s.pair("dispersal_heading_deg", [10.0, 80.0], 0.0, 90.0),
+    }
+}
+
+fn read_boundary(s: &Section) -> BoundarySpec {
+    BoundarySpec {
+        policy: s.choice("policy", "reflect", &["reflect"]),
+        edge_band_stop: match s.choice("edge_band_stop", "on-reflect", &["on-reflect", "always"]).as_str() {
+            "always" => EdgeBandStop::Always,
+            _ => EdgeBandStop::OnReflect,
+        },
+    }
+}
+
+fn read_sensor(s: &Section) -> SensorSpec {
+    SensorSpec {
+        target_radius_m: s.length("target_radius", 0.6096, 1e-4, 1e3),
+        detection_p: s.f64("detection_p", 1.0, 0.0, 1.0),
+        pcc: s.f64("pcc", 0.6, 0.0, 1.0),
+        classify_s: s.uint("classify_s", 10, 1, 86_400) as u32,
+        report_s: s.uint("report_s", 10, 0, 86_400) as u32,
+        nto_pass: match s.choice("nto_pass", "timed", &["timed", "clear"]).as_str() {
+            "clear" => NtoPass::Clear,
+            _ => NtoPass::Timed,
+        },
+        nto_pass_s: s.uint("nto_pass_s", 4, 0, 86_400) as u32,
+    }
+}
+
+fn read_targets(s: &Section, base_dir: &Path) -> TargetsSpec {
+    let layout = match s.choice("layout", "bands", &["bands", "file"]).as_str() {
+        "file" => Layout::File,
+        _ => Layout::Bands,
+    };
+    let file = s.string("file", "");
+    let file = if layout == Layout::File {
+        if file.is_empty() {
+            s.reader().problem(&s.path("file"), "\"\"", "a CSV path when targets.layout = \"file\"");
+            file
+        } else {
+            let p = PathBuf::from(&file);
+            let p = if p.is_absolute() { p } else { base_dir.join(p) };
+            p.to_string_lossy().into_owned()
+        }
+    } else {
+        file
+    };
+    TargetsSpec {
+        layout,
+        bands: s.uint("bands", 3, 1, 10_000) as u32,
+        count: s.uint("count", 57, 0, 1_000_000) as u32,
+        rows: s.uint("rows", 3, 1, 1000) as u32,
+        row_spacing_m: s.length("row_spacing", 3.0 * crate::reader::YD, 0.0, 1e4),
+        file,
+        memory: match s.choice("memory", "none", &["none", "vehicle", "fleet"]).as_str() {
+            "vehicle" => Memory::Vehicle,
+            "fleet" => Memory::Fleet,
+            _ => Memory::None,
+        },
+    }
+}
+
+fn read_avoidance(s: &Section, sensor_radius_m: f64) -> AvoidanceSpec {
+    // bb_dist = ob_sensor, which the table runs set equal to the target sensor radius.
+    AvoidanceSpec { vehicle_distance_m: s.length("vehicle_distance", sensor_radius_m, 0.0, 1e3) }
+}
+
+fn read_mission(s: &Section) -> MissionSpec {
+    MissionSpec {
+        duration_s: s.uint("duration_s", 14_400, 1, 30 * 86_400) as u32,
+        end_when_all_identified: s.bool("end_when_all_identified", true),
+    }
+}

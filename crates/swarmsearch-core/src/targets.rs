@@ -1,0 +1,138 @@
+//! Targets: threat and non-threat objects on the lane, from the bundled band layout or a CSV file.
+//!
+//! The bundled layout is an assumption, since the thesis's Fig. 2.3 is not in the text: it gives
+//! only 57 targets "laid uniformly in bands", "layered in rows". We generalise the layout of
+//! `shared/baseline/make_targets.py`: `bands` bands, band b centred at y = (b + 0.5) L / bands,
+//! `count` targets split evenly (the remainder to the beachward bands: 11, 11, 11, 12, 12),
+//! each band `rows` rows `row_spacing_m` apart (3 yd), target c of a band of n at
+//! x = W (c + 0.5) / n in row c mod rows, so the rows are staggered. With 5 bands this is
+//! make_targets.py's default layout; the bundled scenario uses 3 bands of 19 (at 1/6, 1/2, 5/6
+//! of the lane), which fit the thesis's Tables 5.3, 5.7 and 5.8 better (docs/calibration.md).
+
+use crate::reader::Reader;
+use crate::scenario::{Layout, Scenario};
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Target {
+    pub x: f64,
+    pub y: f64,
+    /// A threat object (mine); false for a non-threat object (a classification as TO is a false alarm).
+    pub threat: bool,
+}
+
+/// The scenario's targets, or problems recorded in `r`.
+pub fn layout(sc: &Scenario, r: &Reader) -> Vec<Target> {
+    let t = &sc.targets;
+    let (list, lines) = match t.layout {
+        Layout::Bands => (bands(sc.lane.width_m, sc.lane.length_m, t.bands, t.count, t.rows, t.row_spacing_m), Vec::new()),
+        Layout::File => match std::fs::read_to_string(&t.file) {
+            Ok(text) => parse_csv(&text, r),
+            Err(e) => {
+                r.problem("targets.file", format!("{:?}", t.file), format!("a readable CSV file ({e})"));
+                (Vec::new(), Vec::new())
+            }
+        },
+    };
+    for (i, tg) in list.iter().enumerate() {
+        if !(0.0..=sc.lane.width_m).contains(&tg.x) || !(0.0..=sc.lane.length_m).contains(&tg.y) {
+            let path = match lines.get(i) {
+                Some(line) => format!("targets.file:{line}"),
+                None => format!("targets[{i}]"),
+            };
+            r.problem(
+                &path,
+                format!("({}, {})", tg.x, tg.y),
+                format!("a point inside the lane, 0 <= x_m <= {} and 0 <= y_m <= {}", sc.lane.width_m, sc.lane.length_m),
+            );
+        }
+    }
+    list
+}
+
+/// Threats in staggered rows, one band per `bands` equal strips of the lane.
+pub fn bands(width: f64, length: f64, bands: u32, count: u32, rows: u32, row_dy: f64) -> Vec<Target> {
+    let mut out = Vec::with_capacity(count as usize);
+    let base = count / bands;
+    let extra = count % bands;
+    for b in 0..bands {
+        let n = base + u32::from(b >= bands - extra);
+        let yc = (b as f64 + 0.5) * length / bands as f64;
+        for c in 0..n {
+            let row = (c % rows) as f64 - (rows as f64 - 1.0) / 2.0;
+            out.push(Target { x: width * (c as f64 + 0.5) / n as f64, y: yc + row * row_dy, threat: true });
+        }
+    }
+    out
+}
+
+/// Parse `x_m,y_m[,kind]` rows (a header line first); every bad row is reported.
+/// Returns the targets and the file line of each.
+pub fn parse_csv(text: &str, r: &Reader) -> (Vec<Target>, Vec<usize>) {
+    let mut out = Vec::new();
+    let mut at = Vec::new();
+    let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
+    let header: Vec<String> = match lines.next() {
+        Some((_, h)) => h.split(',').map(|c| c.trim().to_ascii_lowercase()).collect(),
+        None => {
+            r.problem("targets.file", "an empty file", "a header x_m,y_m[,kind] and one row per target");
+            return (out, at);
+        }
+    };
+    let col = |name: &str| header.iter().position(|h| h == name);
+    let (Some(ix), Some(iy)) = (col("x_m"), col("y_m")) else {
+        r.problem("targets.file:1", header.join(","), "a header with columns x_m and y_m (and optionally kind)");
+        return (out, at);
+    };
+    let ik = col("kind");
+    for (lineno, line) in lines {
+        let cells: Vec<&str> = line.split(',').map(str::trim).collect();
+        let path = format!("targets.file:{}", lineno + 1);
+        let num = |i: usize| cells.get(i).and_then(|c| c.parse::<f64>().ok()).filter(|v| v.is_finite());
+        let kind = ik.map(|i| cells.get(i).copied().unwrap_or(""));
+        let threat = match kind {
+            None | Some("threat") | Some("to") => Some(true),
+            Some("non-threat") | Some("nto") => Some(false),
+            Some(_) => None,
+        };
+        match (num(ix), num(iy), threat) {
+            (Some(x), Some(y), Some(threat)) => {
+                out.push(Target { x, y, threat });
+                at.push(lineno + 1);
+            }
+            _ => r.problem(&path, format!("{line:?}"), "x_m,y_m as numbers and kind \"threat\" or \"non-threat\""),
+        }
+    }
+    (out, at)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn thesis_bands_match_make_targets() {
+        let t = bands(45.72, 384.048, 5, 57, 3, 3.0 * 0.9144);
+        assert_eq!(t.len(), 57);
+        // 11, 11, 11, 12, 12 from sea to beach
+        let per_band: Vec<usize> = (0..5)
+            .map(|b| t.iter().filter(|p| (p.y / 76.8096).floor() as usize == b).count())
+            .collect();
+        assert_eq!(per_band, vec![11, 11, 11, 12, 12]);
+        // first target of the first band: x = W * 0.5 / 11, row 0 -> y = 38.4048 - 2.7432
+        assert!((t[0].x - 45.72 * 0.5 / 11.0).abs() < 1e-12);
+        assert!((t[0].y - (38.4048 - 2.7432)).abs() < 1e-9);
+    }
+
+    #[test]
+    fn csv_rows_are_checked() {
+        let r = Reader::default();
+        let (t, lines) = parse_csv("x_m,y_m,kind\n1,2,threat\n3,4,non-threat\nx,5,threat\n6,7,rock\n", &r);
+        assert_eq!(lines, vec![2, 3]);
+        assert_eq!(t.len(), 2);
+        assert!(!t[1].threat);
+        let p = r.into_problems();
+        assert_eq!(p.len(), 2);
+        assert_eq!(p[0].path, "targets.file:4");
+        assert_eq!(p[1].path, "targets.file:5");
+    }
+}

@@ -1,0 +1,238 @@
+//! Each behaviour rule of the surf-zone model, checked on a vehicle or a replication.
+
+use serde_json::json;
+use std::path::Path;
+use swarmsearch_core::behavior::Rules;
+use swarmsearch_core::field::{Corner, Heading, Lane};
+use swarmsearch_core::rng::Stream;
+use swarmsearch_core::targets::Target;
+use swarmsearch_core::vehicle::{Mode, Vehicle};
+use swarmsearch_core::world::{Board, Field};
+use swarmsearch_core::{Model, Scenario};
+
+fn scenario(v: serde_json::Value) -> Scenario {
+    Scenario::from_value(&v, Path::new(".")).expect("valid scenario")
+}
+
+/// A vehicle already searching at (x, y), heading along +x, in zone 0.
+fn searcher(x: f64, y: f64, rules: &Rules) -> Vehicle {
+    let mut v = Vehicle::new(0, 0, 3, (x, y), Corner::Left, 1, rules);
+    v.mode = Mode::Search;
+    v.speed = rules.search_speed;
+    v.clock = 1;
+    v.heading = Heading::from_angle(0.0);
+    v
+}
+
+/// Search with no random turns: TBHC far beyond the test, zero turn range.
+fn straight(extra: serde_json::Value) -> Scenario {
+    let mut base = json!({"search": {"tbhc_s": 86400, "turn_range_deg": 0.0}});
+    for (k, v) in extra.as_object().unwrap() {
+        base.as_object_mut().unwrap().entry(k.clone()).or_insert(json!({})).as_object_mut().unwrap().extend(v.as_object().unwrap().clone());
+    }
+    scenario(base)
+}
+
+#[test]
+fn release_two_at_a_time_every_three_seconds_from_the_corners() {
+    let sc = scenario(json!({"fleet": {"vehicles": 10}, "mission": {"duration_s": 30}}));
+    let model = Model::new(sc);
+    let mut first_move = vec![0u32; 10];
+    let mut start = vec![(0.0, 0.0); 10];
+    let fleet0 = model.fleet();
+    for (i, v) in fleet0.iter().enumerate() {
+        start[i] = (v.x, v.y);
+    }
+    model.replicate_with(1, 0, |t, fleet| {
+        for (i, v) in fleet.iter().enumerate() {
+            if first_move[i] == 0 && (v.x, v.y) != start[i] {
+                first_move[i] = t;
+            }
+        }
+    });
+    for i in 0..10 {
+        assert_eq!(first_move[i], 1 + 3 * (i as u32 / 2), "vehicle {i}");
+        let expect = if i % 2 == 0 { 0.0 } else { 45.72 };
+        assert_eq!(start[i], (expect, 0.0), "vehicle {i} corner");
+    }
+    // beachward zones first, two per zone
+    let zones: Vec<usize> = fleet0.iter().map(|v| v.zone).collect();
+    assert_eq!(zones, vec![4, 4, 3, 3, 2, 2, 1, 1, 0, 0]);
+}
+
+#[test]
+fn transit_is_straight_at_transit_speed_and_senses_nothing() {
+    // a threat right on the left edge, in zone 2: vehicles bound for zone 4 drive over it
+    let mut sc = scenario(json!({"fleet": {"vehicles": 5}, "mission": {"duration_s": 400}}));
+    sc.target_list = vec![Target { x: 0.0, y: 180.0, threat: true }];
+    let model = Model::new(sc);
+    let mut ys = Vec::new();
+    let rep = model.replicate_with(1, 0, |_, fleet| ys.push((fleet[0].x, fleet[0].y, fleet[0].mode)));
+    // vehicle 0 (zone 4, seaward bound 307.2 m) is still in transit at 400 s: 0.6096 m/s * 400 s = 243.8 m
+    for (t, &(x, y, mode)) in ys.iter().enumerate() {
+        assert_eq!(mode, Mode::Transit);
+        assert_eq!(x, 0.0);
+        assert!((y - 0.6096 * (t + 1) as f64).abs() < 1e-9);
+    }
+    assert_eq!(rep.encounters, 0);
+}
+
+#[test]
+fn nto_call_passes_through_the_object() {
+    // PCC 0: a threat is always called NTO. The vehicle stops TC = 10 s, then drives through,
+    // blind to that object for nto_pass_s + 1 moves (vh_pass_tm), and never meets it again.
+    let sc = straight(json!({"sensor": {"pcc": 0.0}}));
+    let rules = Rules::new(&sc);
+    let field = Field::new(Lane::new(&sc), vec![Target { x: 20.5, y: 40.0, threat: true }], rules.sensor_r);
+    let mut board = Board::new(1);
+    let mut rng = Stream::new(1, 0);
+    let mut v = searcher(20.0, 40.0, &rules);
+    let mut xs = Vec::new();
+    for _ in 0..40 {
+        v.second(&field, &mut board, &rules, &mut rng);
+        xs.push(v.x);
+    }
+    assert_eq!(board.encounters[0], 1);
+    assert_eq!(board.nto[0], 1);
+    // stopped for the detection second and 9 more, then moving every second
+    assert!(xs[..10].iter().all(|&x| x == 20.0), "{xs:?}");
+    assert!((xs[10] - (20.0 + 0.3048)).abs() < 1e-9);
+    assert!((xs[39] - (20.0 + 30.0 * 0.3048)).abs() < 1e-9);
+    // the first position at which it senses again (after nto_pass_s + 1 = 5 blind moves) is out of range
+    let resume = 20.0 + 5.0 * 0.3048;
+    assert!(resume - 20.5 > rules.sensor_r);
+}
+
+#[test]
+fn nto_clear_rule_passes_until_out_of_circle_plus_a_radius() {
+    // "clear" (the text): a 4 ft sensor with the program's 4 s pass would re-detect the object;
+    // passing until it is two radii away does not.
+    let sc = straight(json!({"sensor": {"pcc": 0.0, "target_radius_ft": 4.0, "nto_pass": "clear"}}));
+    let rules = Rules::new(&sc);
+    let field = Field::new(Lane::new(&sc), vec![Target { x: 21.0, y: 40.0, threat: true }], rules.sensor_r);
+    let mut board = Board::new(1);
+    let mut rng = Stream::new(1, 0);
+    let mut v = searcher(20.0, 40.0, &rules);
+    for _ in 0..60 {
+        v.second(&field, &mut board, &rules, &mut rng);
+    }
+    assert_eq!(board.encounters[0], 1);
+    // with the timed rule the same geometry re-classifies the object
+    let sc = straight(json!({"sensor": {"pcc": 0.0, "target_radius_ft": 4.0}}));
+    let rules = Rules::new(&sc);
+    let mut board = Board::new(1);
+    let mut v = searcher(20.0, 40.0, &rules);
+    for _ in 0..60 {
+        v.second(&field, &mut board, &rules, &mut rng);
+    }
+    assert!(board.encounters[0] >= 2);
+}
+
+#[test]
+fn to_call_reports_backs_up_and_turns_away() {
+    // PCC 1: stop TC + TD = 20 s, step back one move, turn 180 deg, 1 s position check, then leave.
+    let sc = straight(json!({"sensor": {"pcc": 1.0}}));
+    let rules = Rules::new(&sc);
+    let field = Field::new(Lane::new(&sc), vec![Target { x: 21.0, y: 40.0, threat: true }], rules.sensor_r);
+    let mut board = Board::new(1);
+    let mut rng = Stream::new(1, 0);
+    let mut v = searcher(20.0, 40.0, &rules);
+    let mut xs = Vec::new();
+    for _ in 0..40 {
+        v.second(&field, &mut board, &rules, &mut rng);
+        xs.push(v.x);
+    }
+    // moves 1 (20.30, 0.70 from the target: out of range), 2 (20.61: in range at second 3)
+    let x_detect = 20.0 + 2.0 * 0.3048;
+    assert!((xs[1] - x_detect).abs() < 1e-9);
+    // detection at second 3, standing through second 22, back up at second 23
+    assert!(xs[2..22].iter().all(|&x| (x - x_detect).abs() < 1e-9), "{xs:?}");
+    assert!((xs[22] - (20.0 + 0.3048)).abs() < 1e-9, "stepped back: {}", xs[22]);
+    assert_eq!(xs[23], xs[22], "position check");
+    assert!(xs[24] < xs[23], "drives away, heading reversed");
+    assert_eq!(board.identified_count, 1);
+    assert_eq!(board.encounters[0], 1);
+}
+
+#[test]
+fn heading_changes_every_tbhc_seconds_of_zone_clock() {
+    let sc = scenario(json!({"search": {"tbhc_s": 9}}));
+    let rules = Rules::new(&sc);
+    let field = Field::new(Lane::new(&sc), vec![], rules.sensor_r);
+    let mut board = Board::new(0);
+    let mut rng = Stream::new(3, 0);
+    let mut v = searcher(20.0, 40.0, &rules);
+    let mut stops = Vec::new();
+    for t in 0..60 {
+        let before = (v.x, v.y);
+        v.second(&field, &mut board, &rules, &mut rng);
+        if (v.x, v.y) == before {
+            stops.push(t + 2); // the vehicle's clock this second
+        }
+    }
+    // position check one second after each multiple of 9 of the zone clock
+    assert_eq!(stops, vec![10, 19, 28, 37, 46, 55]);
+}
+
+#[test]
+fn mission_ends_when_every_threat_is_identified() {
+    let mut sc = scenario(json!({"fleet": {"vehicles": 5}, "sensor": {"pcc": 1.0}}));
+    // one threat in zone 0 within sensor range of the point where vehicle 4 enters it
+    sc.target_list = vec![Target { x: 0.3, y: 0.9, threat: true }];
+    let model = Model::new(sc.clone());
+    let mut hit = 0;
+    let rep = model.replicate_with(2, 0, |t, _| hit = t);
+    assert!(rep.all_identified());
+    assert!(rep.end_s < 14_400);
+    assert_eq!(rep.end_s, hit, "the last second stepped is the end");
+    assert_eq!(rep.end_s, 8, "released at 7 s, enters zone 0 at once, detects the next second");
+    assert_eq!(rep.curve[0], 0);
+    assert!(rep.curve[1..].iter().all(|&c| c == 1), "carried forward to the mission end");
+    assert_eq!(rep.vehicle_steps, 5 * rep.end_s as u64);
+    // without the end rule it runs to the mission time
+    sc.mission.end_when_all_identified = false;
+    let rep = Model::new(sc).replicate(2, 0);
+    assert_eq!(rep.end_s, 14_400);
+}
+
+#[test]
+fn fleets_not_a_multiple_of_the_zones_run() {
+    for n in [1, 3, 7, 26] {
+        let sc = scenario(json!({"fleet": {"vehicles": n}, "mission": {"duration_s": 1200}}));
+        let rep = Model::new(sc).replicate(1, 0);
+        assert_eq!(rep.vehicle_steps, n as u64 * rep.end_s as u64);
+    }
+}
+
+#[test]
+fn lower_ranked_vehicle_waits_for_a_close_neighbour() {
+    let sc = scenario(json!({}));
+    let rules = Rules::new(&sc);
+    let lane = Lane::new(&sc);
+    let mut fleet = vec![searcher(20.0, 40.0, &rules), searcher(20.5, 40.0, &rules), searcher(30.0, 40.0, &rules)];
+    let mut crowd = swarmsearch_core::avoidance::Crowd::new(lane.width, lane.length, 0.6096, 3);
+    crowd.apply(&mut fleet);
+    assert!(!fleet[0].yield_next, "the higher rank never waits");
+    assert!(fleet[1].yield_next, "within 0.61 m of vehicle 0");
+    assert!(!fleet[2].yield_next);
+    // the effect on a mission: turning avoidance off changes the result
+    let a = Model::new(scenario(json!({"mission": {"duration_s": 3600}}))).replicate(4, 0);
+    let b = Model::new(scenario(json!({"mission": {"duration_s": 3600}, "avoidance": {"vehicle_distance_m": 0.0}}))).replicate(4, 0);
+    assert_ne!(a, b);
+}
+
+#[test]
+fn identical_results_for_any_thread_count_and_chunking() {
+    let sc = scenario(json!({"mission": {"duration_s": 3600}}));
+    let model = Model::new(sc);
+    let one = model.run_chunk(9, 0, 12, 1).unwrap();
+    let two = model.run_chunk(9, 0, 12, 2).unwrap();
+    let a = model.run_chunk(9, 0, 5, 2).unwrap();
+    let b = model.run_chunk(9, 5, 7, 1).unwrap();
+    assert_eq!(one.replications, two.replications);
+    assert_eq!(one.targets, two.targets);
+    let joined: Vec<_> = a.replications.iter().chain(b.replications.iter()).cloned().collect();
+    assert_eq!(one.replications, joined);
+    let other_seed = model.run_chunk(10, 0, 12, 2).unwrap();
+    assert_ne!(one.replications, other_seed.replications);
+}

@@ -1,0 +1,76 @@
+//! Bad scenarios: every problem is reported at once, with its path, value and what is allowed.
+
+use serde_json::json;
+use std::path::Path;
+use swarmsearch_core::Scenario;
+
+fn problems(v: serde_json::Value) -> Vec<(String, String)> {
+    match Scenario::from_value(&v, Path::new(".")) {
+        Ok(_) => Vec::new(),
+        Err(e) => e.problems.into_iter().map(|p| (p.path, p.allowed)).collect(),
+    }
+}
+
+#[test]
+fn every_problem_at_once() {
+    let p = problems(json!({
+        "fleet": {"vehicles": 0, "search_speed_mps": -1.0, "colour": "red"},
+        "sensor": {"pcc": 1.5, "target_radius_m": "two feet"},
+        "lane": {"zones": 0},
+        "mission": {"duration_s": 3.5, "end_when_all_identified": "yes"},
+        "search": {"tbhc_clock": "sometimes"},
+        "bogus": {}
+    }));
+    let paths: Vec<&str> = p.iter().map(|(a, _)| a.as_str()).collect();
+    for expect in [
+        "fleet.vehicles",
+        "fleet.search_speed_mps",
+        "fleet.colour",
+        "sensor.pcc",
+        "sensor.target_radius_m",
+        "lane.zones",
+        "mission.duration_s",
+        "mission.end_when_all_identified",
+        "search.tbhc_clock",
+        "bogus",
+    ] {
+        assert!(paths.contains(&expect), "{expect} missing from {paths:?}");
+    }
+    assert_eq!(paths.len(), 10, "{p:?}");
+    let pcc = p.iter().find(|(a, _)| a == "sensor.pcc").unwrap();
+    assert_eq!(pcc.1, "a number in [0, 1]");
+}
+
+#[test]
+fn units_by_field_name() {
+    let sc = Scenario::from_value(&json!({"sensor": {"target_radius_ft": 4.0}, "lane": {"width_yd": 50}}), Path::new(".")).unwrap();
+    assert!((sc.sensor.target_radius_m - 1.2192).abs() < 1e-12);
+    assert!((sc.lane.width_m - 45.72).abs() < 1e-12);
+    let p = problems(json!({"sensor": {"target_radius_ft": 4.0, "target_radius_m": 1.0}}));
+    assert_eq!(p.len(), 1);
+}
+
+#[test]
+fn targets_outside_the_lane_and_bad_csv_rows() {
+    let dir = std::env::temp_dir().join(format!("swarmsearch-validation-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("t.csv"), "x_m,y_m,kind\n10,10,threat\n50,10,threat\n10,abc,threat\n").unwrap();
+    let p = Scenario::from_value(&json!({"targets": {"layout": "file", "file": "t.csv"}}), &dir).unwrap_err().problems;
+    let paths: Vec<&str> = p.iter().map(|x| x.path.as_str()).collect();
+    assert_eq!(paths, vec!["targets.file:4", "targets.file:3"], "the bad row, then the target outside the lane");
+    std::fs::write(dir.join("t.csv"), "x_m,y_m,kind\n10,10,threat\n50,10,threat\n").unwrap();
+    let p = Scenario::from_value(&json!({"targets": {"layout": "file", "file": "t.csv"}}), &dir).unwrap_err().problems;
+    assert_eq!(p[0].path, "targets.file:3");
+    assert!(p[0].allowed.contains("inside the lane"));
+    let p = Scenario::from_value(&json!({"targets": {"layout": "file", "file": "missing.csv"}}), &dir).unwrap_err().problems;
+    assert_eq!(p[0].path, "targets.file");
+}
+
+#[test]
+fn resolved_scenario_round_trips() {
+    let sc = Scenario::thesis_default();
+    let text = sc.to_toml_string();
+    let again = Scenario::from_toml_str(&text, Path::new(".")).unwrap();
+    assert_eq!(again.to_json_value(), sc.to_json_value());
+    assert_eq!(again.target_list, sc.target_list);
+}

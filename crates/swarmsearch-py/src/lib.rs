@@ -1,0 +1,134 @@
+//! `swarmsearch._core`: the thin PyO3 binding of swarmsearch-core.
+//! Scenario JSON in, numpy arrays out. Validation problems come back as data (`check`), never as
+//! a panic; the engine runs with the GIL released.
+
+use numpy::{PyArray1, PyArrayMethods};
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+use std::path::Path;
+use swarmsearch_core::{Model, Problem, Scenario, ScenarioError};
+
+fn parse(scenario_json: &str, base_dir: &str) -> Result<Scenario, ScenarioError> {
+    Scenario::from_json_str(scenario_json, Path::new(base_dir))
+}
+
+fn invalid(e: ScenarioError) -> PyErr {
+    PyValueError::new_err(e.to_string())
+}
+
+fn problem_dict<'py>(py: Python<'py>, p: &Problem) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("path", &p.path)?;
+    d.set_item("value", &p.value)?;
+    d.set_item("allowed", &p.allowed)?;
+    d.set_item("message", p.to_string())?;
+    Ok(d)
+}
+
+/// The engine's version.
+#[pyfunction]
+fn version() -> &'static str {
+    env!("CARGO_PKG_VERSION")
+}
+
+/// Every problem of a scenario (JSON text) as a list of dicts; empty if it is valid.
+#[pyfunction]
+fn check<'py>(py: Python<'py>, scenario_json: &str, base_dir: &str) -> PyResult<Bound<'py, PyList>> {
+    let problems = match parse(scenario_json, base_dir) {
+        Ok(_) => Vec::new(),
+        Err(e) => e.problems,
+    };
+    let items: Vec<Bound<'py, PyDict>> = problems.iter().map(|p| problem_dict(py, p)).collect::<PyResult<_>>()?;
+    PyList::new(py, items)
+}
+
+/// The scenario with every default filled in, as JSON text.
+#[pyfunction]
+fn resolve(scenario_json: &str, base_dir: &str) -> PyResult<String> {
+    let sc = parse(scenario_json, base_dir).map_err(invalid)?;
+    Ok(sc.to_json_value().to_string())
+}
+
+/// The target layout of a scenario: x_m, y_m, kind.
+#[pyfunction]
+fn targets<'py>(py: Python<'py>, scenario_json: &str, base_dir: &str) -> PyResult<Bound<'py, PyDict>> {
+    let sc = parse(scenario_json, base_dir).map_err(invalid)?;
+    target_dict(py, &sc)
+}
+
+fn target_dict<'py>(py: Python<'py>, sc: &Scenario) -> PyResult<Bound<'py, PyDict>> {
+    let t = &sc.target_list;
+    let d = PyDict::new(py);
+    d.set_item("x_m", PyArray1::from_vec(py, t.iter().map(|t| t.x).collect()))?;
+    d.set_item("y_m", PyArray1::from_vec(py, t.iter().map(|t| t.y).collect()))?;
+    let kinds: Vec<&str> = t.iter().map(|t| if t.threat { "threat" } else { "non-threat" }).collect();
+    d.set_item("kind", kinds)?;
+    Ok(d)
+}
+
+/// Run replications first .. first + count (threads = 0: all cores) and return numpy arrays.
+#[pyfunction]
+#[pyo3(signature = (scenario_json, base_dir, seed, first, count, threads=0))]
+fn run_chunk<'py>(
+    py: Python<'py>,
+    scenario_json: &str,
+    base_dir: &str,
+    seed: u64,
+    first: u64,
+    count: u64,
+    threads: usize,
+) -> PyResult<Bound<'py, PyDict>> {
+    let sc = parse(scenario_json, base_dir).map_err(invalid)?;
+    if count == 0 {
+        return Err(PyValueError::new_err("count must be at least 1"));
+    }
+    let model = Model::new(sc);
+    let chunk = py
+        .detach(|| std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| model.run_chunk(seed, first, count, threads))))
+        .map_err(|_| PyRuntimeError::new_err("swarmsearch engine failed (internal error); please report it"))?
+        .map_err(PyRuntimeError::new_err)?;
+    let reps = &chunk.replications;
+    let col = |f: &dyn Fn(&swarmsearch_core::Replication) -> u32| -> Vec<u32> { reps.iter().map(f).collect() };
+
+    let summary = PyDict::new(py);
+    summary.set_item("replication", PyArray1::from_vec(py, reps.iter().map(|r| r.replication).collect()))?;
+    summary.set_item("end_s", PyArray1::from_vec(py, reps.iter().map(|r| r.end_s as f64).collect()))?;
+    summary.set_item("identified", PyArray1::from_vec(py, col(&|r| r.identified)))?;
+    summary.set_item("threats", PyArray1::from_vec(py, col(&|r| r.threats)))?;
+    summary.set_item("all_identified", PyArray1::from_vec(py, reps.iter().map(|r| r.all_identified()).collect()))?;
+    summary.set_item("false_alarms", PyArray1::from_vec(py, col(&|r| r.false_alarms)))?;
+    summary.set_item("encounters", PyArray1::from_vec(py, col(&|r| r.encounters)))?;
+    summary.set_item("to_classifications", PyArray1::from_vec(py, col(&|r| r.to_classifications)))?;
+    summary.set_item("nto_classifications", PyArray1::from_vec(py, col(&|r| r.nto_classifications)))?;
+    summary.set_item("vehicle_steps", PyArray1::from_vec(py, reps.iter().map(|r| r.vehicle_steps).collect()))?;
+
+    let minutes = model.minutes();
+    let flat: Vec<u32> = reps.iter().flat_map(|r| r.curve.iter().copied()).collect();
+    let curves = PyArray1::from_vec(py, flat).reshape([reps.len(), minutes + 1])?;
+
+    let targets = target_dict(py, &model.scenario)?;
+    let tt = &chunk.targets;
+    targets.set_item("encounters", PyArray1::from_vec(py, tt.encounters.clone()))?;
+    targets.set_item("to", PyArray1::from_vec(py, tt.to.clone()))?;
+    targets.set_item("nto", PyArray1::from_vec(py, tt.nto.clone()))?;
+    targets.set_item("identified", PyArray1::from_vec(py, tt.identified.clone()))?;
+
+    let out = PyDict::new(py);
+    out.set_item("summary", summary)?;
+    out.set_item("curves", curves)?;
+    out.set_item("targets", targets)?;
+    out.set_item("minutes", minutes)?;
+    out.set_item("threats", model.field.threats)?;
+    Ok(out)
+}
+
+#[pymodule]
+fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(version, m)?)?;
+    m.add_function(wrap_pyfunction!(check, m)?)?;
+    m.add_function(wrap_pyfunction!(resolve, m)?)?;
+    m.add_function(wrap_pyfunction!(targets, m)?)?;
+    m.add_function(wrap_pyfunction!(run_chunk, m)?)?;
+    Ok(())
+}

@@ -1,0 +1,27 @@
+"""swarmsearch: Monte Carlo simulation of fleets of small autonomous search vehicles.
+
+Example::
+
+    import swarmsearch as ss
+    scenario = ss.scenarios.load("surf-zone-thesis").set("fleet.vehicles", 50)
+    result = ss.run(scenario, replications=200, seed=7)
+    print(result.stats()["end_min"])   # mean and 95% CI half-width of the mission end time
+
+The engine is Rust (crates/swarmsearch-core), reached through the compiled module
+``swarmsearch._core``; this package reads scenarios, runs replications in chunks and
+turns the engine's arrays into tables, figures and files.
+"""
+
+from importlib.metadata import PackageNotFoundError, version as _dist_version
+
+from . import scenarios
+from .result import Result
+from .scenario import Scenario, ScenarioError
+from .simulate import run
+
+try:
+    __version__ = _dist_version("swarmsearch")
+except PackageNotFoundError:  # running from a source tree that was never installed
+    __version__ = "0+unknown"
+
+__all__ = ["run", "Scenario", "ScenarioError", "Result", "scenarios", "__version__"]

@@ -1,0 +1,223 @@
+"""The results of a Monte Carlo run: per-replication summary, clearance curves, per-target counts."""
+
+from __future__ import annotations
+
+import math
+from functools import cached_property
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+import pandas as pd
+
+from .scenario import Scenario
+
+if TYPE_CHECKING:  # pragma: no cover
+    from matplotlib.axes import Axes
+
+Z95 = 1.96
+
+# Per-replication measures reported with a mean and a 95% confidence half-width.
+MEASURES = (
+    "end_min",
+    "identified",
+    "encounters",
+    "classifications",
+    "to_classifications",
+    "nto_classifications",
+    "false_alarms",
+)
+
+SAVED_FILES = ("summary.parquet", "curves.parquet", "targets.csv", "scenario.toml", "clearance.png")
+
+
+def mean_ci95(values: np.ndarray) -> tuple[float, float]:
+    """Mean and 95% confidence half-width (1.96 sd / sqrt(n)); the width is 0 for n = 1."""
+    values = np.asarray(values, dtype=np.float64)
+    n = values.size
+    mean = float(values.mean())
+    sd = float(values.std(ddof=1)) if n > 1 else 0.0
+    return mean, Z95 * sd / math.sqrt(n)
+
+
+class Result:
+    """What ``swarmsearch.run`` returns.
+
+    Attributes: ``scenario`` (the resolved Scenario), ``seed``, ``replications``,
+    ``wall_s`` (seconds the engine ran), ``threats`` (threat targets in the lane) and
+    ``minutes`` (the last minute column of the clearance curves).
+    """
+
+    def __init__(
+        self,
+        scenario: Scenario,
+        seed: int,
+        replications: int,
+        wall_s: float,
+        summary: dict[str, np.ndarray],
+        curves: np.ndarray,
+        targets: dict[str, Any],
+        minutes: int,
+        threats: int,
+    ):
+        self.scenario = scenario
+        self.seed = seed
+        self.replications = replications
+        self.wall_s = float(wall_s)
+        self.minutes = int(minutes)
+        self.threats = int(threats)
+        self._summary = summary
+        self._curves = np.asarray(curves)
+        self._targets = targets
+
+    # -- tables ---------------------------------------------------------------------------
+    @cached_property
+    def summary(self) -> pd.DataFrame:
+        """One row per replication, in replication order, with ``end_min`` = ``end_s`` / 60."""
+        frame = pd.DataFrame({key: np.asarray(values) for key, values in self._summary.items()})
+        frame.insert(frame.columns.get_loc("end_s") + 1, "end_min", frame["end_s"] / 60.0)
+        return frame
+
+    @cached_property
+    def curves(self) -> pd.DataFrame:
+        """Long table (replication, minute, identified): threats identified by each minute."""
+        count, columns = self._curves.shape
+        return pd.DataFrame(
+            {
+                "replication": np.repeat(np.asarray(self._summary["replication"]), columns),
+                "minute": np.tile(np.arange(columns, dtype=np.uint32), count),
+                "identified": self._curves.reshape(-1),
+            }
+        )
+
+    @cached_property
+    def targets(self) -> pd.DataFrame:
+        """Per target: position, kind, mean encounters / TO / NTO per replication, P(identified)."""
+        t, n = self._targets, self.replications
+        return pd.DataFrame(
+            {
+                "target": np.arange(len(t["kind"]), dtype=np.uint32),
+                "x_m": np.asarray(t["x_m"], dtype=np.float64),
+                "y_m": np.asarray(t["y_m"], dtype=np.float64),
+                "kind": list(t["kind"]),
+                "encounters": np.asarray(t["encounters"], dtype=np.float64) / n,
+                "to": np.asarray(t["to"], dtype=np.float64) / n,
+                "nto": np.asarray(t["nto"], dtype=np.float64) / n,
+                "p_identified": np.asarray(t["identified"], dtype=np.float64) / n,
+            }
+        )
+
+    def clearance(self) -> pd.DataFrame:
+        """Per minute: mean threats identified, its sd, and the 95% confidence band of the mean."""
+        curves = self._curves.astype(np.float64)
+        n = curves.shape[0]
+        mean = curves.mean(axis=0)
+        sd = curves.std(axis=0, ddof=1) if n > 1 else np.zeros_like(mean)
+        half = Z95 * sd / math.sqrt(n)
+        return pd.DataFrame(
+            {
+                "minute": np.arange(curves.shape[1]),
+                "mean_identified": mean,
+                "sd_identified": sd,
+                "ci95_low": mean - half,
+                "ci95_high": mean + half,
+            }
+        )
+
+    # -- numbers --------------------------------------------------------------------------
+    def _measure(self, name: str) -> np.ndarray:
+        s = self._summary
+        if name == "end_min":
+            return np.asarray(s["end_s"], dtype=np.float64) / 60.0
+        if name == "classifications":
+            return np.asarray(s["to_classifications"], dtype=np.float64) + np.asarray(
+                s["nto_classifications"], dtype=np.float64
+            )
+        return np.asarray(s[name], dtype=np.float64)
+
+    def stats(self) -> dict[str, Any]:
+        """Mean and 95% CI half-width of each measure, P(all threats identified), total vehicle-steps."""
+        out: dict[str, Any] = {}
+        for name in MEASURES:
+            mean, ci95 = mean_ci95(self._measure(name))
+            out[name] = {"mean": mean, "ci95": ci95}
+        out["p_all_identified"] = float(np.mean(np.asarray(self._summary["all_identified"], dtype=bool)))
+        out["vehicle_steps"] = int(np.sum(np.asarray(self._summary["vehicle_steps"], dtype=np.uint64)))
+        return out
+
+    @property
+    def vehicle_steps_per_s(self) -> float:
+        steps = self.stats()["vehicle_steps"]
+        return steps / self.wall_s if self.wall_s > 0 else float("inf")
+
+    def to_json_dict(self) -> dict[str, Any]:
+        """The headline numbers as plain JSON-ready values."""
+        stats = self.stats()
+        out: dict[str, Any] = {
+            "scenario": self.scenario.name,
+            "replications": self.replications,
+            "seed": self.seed,
+            "threats": self.threats,
+            "minutes": self.minutes,
+        }
+        for name in MEASURES:
+            out[f"mean_{name}"] = stats[name]["mean"]
+            out[f"ci95_{name}"] = stats[name]["ci95"]
+        out["p_all_identified"] = stats["p_all_identified"]
+        out["identified_by_minute"] = [float(v) for v in self.clearance()["mean_identified"]]
+        out["vehicle_steps"] = stats["vehicle_steps"]
+        out["wall_s"] = self.wall_s
+        out["vehicle_steps_per_s"] = self.vehicle_steps_per_s if self.wall_s > 0 else None
+        return out
+
+    # -- pictures and files ---------------------------------------------------------------
+    def plot_clearance(self, ax: Axes | None = None, theory: bool = False) -> Axes:
+        """Mean threats identified against mission time, with its 95% band and the 95%-of-threats line."""
+        if theory:
+            raise NotImplementedError("theory overlay: see issue 5")
+        if ax is None:
+            import matplotlib.pyplot as plt
+
+            _, ax = plt.subplots(figsize=(7, 4.5))
+        curve = self.clearance()
+        ax.plot(curve["minute"], curve["mean_identified"], color="C0", label="mean identified")
+        ax.fill_between(
+            curve["minute"], curve["ci95_low"], curve["ci95_high"], color="C0", alpha=0.25,
+            label="95% CI of the mean",
+        )
+        goal = 0.95 * self.threats
+        ax.axhline(goal, color="0.3", linestyle="--", linewidth=1, label=f"95% of {self.threats} threats")
+        ax.set_xlim(0, max(self.minutes, 1))
+        ax.set_ylim(0, max(self.threats, 1) * 1.05)
+        ax.set_xlabel("mission time (min)")
+        ax.set_ylabel("threats identified")
+        ax.set_title(f"{self.scenario.name or 'scenario'}: clearance ({self.replications} replications)")
+        ax.legend(loc="lower right")
+        return ax
+
+    def save(self, out_dir: str | Path) -> Path:
+        """Write summary.parquet, curves.parquet, targets.csv, scenario.toml and clearance.png."""
+        from matplotlib.backends.backend_agg import FigureCanvasAgg
+        from matplotlib.figure import Figure
+
+        out = Path(out_dir)
+        out.mkdir(parents=True, exist_ok=True)
+        self.summary.to_parquet(out / "summary.parquet", index=False)
+        self.curves.to_parquet(out / "curves.parquet", index=False)
+        self.targets.to_csv(out / "targets.csv", index=False)
+        (out / "scenario.toml").write_text(self.scenario.to_toml(), encoding="utf-8")
+        figure = Figure(figsize=(7, 4.5), layout="constrained")
+        FigureCanvasAgg(figure)
+        self.plot_clearance(ax=figure.add_subplot())
+        figure.savefig(out / "clearance.png", dpi=120)
+        return out
+
+    def __repr__(self) -> str:
+        s = self.stats()
+        end, found = s["end_min"], s["identified"]
+        return (
+            f"<Result {self.scenario.name or 'scenario'!r}: {self.replications} replications, "
+            f"seed {self.seed}; end {end['mean']:.1f} ± {end['ci95']:.1f} min, "
+            f"identified {found['mean']:.2f} ± {found['ci95']:.2f} of {self.threats}, "
+            f"P(all) {s['p_all_identified']:.3f}; {self.wall_s:.2f} s>"
+        )

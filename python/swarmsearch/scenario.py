@@ -1,0 +1,236 @@
+"""Scenarios: the lane, the fleet, the sensor and the targets of one simulated mission.
+
+A :class:`Scenario` is a nested dictionary in the TOML schema (dotted paths such as
+``fleet.vehicles`` or ``sensor.pcc``) together with the directory that relative file
+paths in it (``targets.file``) are resolved against. The Rust core is the single
+authority on what is valid: :meth:`Scenario.check` asks it and returns every problem
+at once; :meth:`Scenario.validate` raises :class:`ScenarioError` listing them all.
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+import sys
+from collections.abc import Iterable, Mapping
+from pathlib import Path
+from typing import Any
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover - exercised on Python 3.10 only
+    import tomli as tomllib
+
+import tomli_w
+
+from ._native import core
+
+Problem = dict[str, str]
+
+_MISSING = object()
+
+
+def problem(path: str, value: Any, allowed: str, message: str | None = None) -> Problem:
+    """One problem in the binding's format: dotted path, value found, what is allowed."""
+    value = str(value)
+    if message is None:
+        message = f"{path} = {value}: expected {allowed}"
+    return {"path": path, "value": value, "allowed": allowed, "message": message}
+
+
+def _normalise(raw: Mapping[str, Any]) -> Problem:
+    """Fill in any key the engine left out of a problem dictionary."""
+    path = str(raw.get("path", ""))
+    value = str(raw.get("value", ""))
+    allowed = str(raw.get("allowed", ""))
+    return problem(path, value, allowed, raw.get("message") or None)
+
+
+class ScenarioError(ValueError):
+    """A scenario that cannot be run; ``.problems`` lists every problem found.
+
+    Each problem is a dict with the keys ``path`` (dotted, e.g. ``sensor.pcc``, or a
+    file name), ``value`` (what was found), ``allowed`` (what is accepted) and
+    ``message`` (one line saying all three).
+    """
+
+    def __init__(self, problems: Iterable[Mapping[str, Any]], source: str | None = None):
+        self.problems: list[Problem] = [_normalise(p) for p in problems]
+        self.source = source
+        super().__init__(self._text())
+
+    def _text(self) -> str:
+        where = f" {self.source}" if self.source else ""
+        count = len(self.problems)
+        head = f"invalid scenario{where} ({count} problem{'s' if count != 1 else ''}):"
+        return "\n".join([head] + [f"  - {p['message']}" for p in self.problems])
+
+    def paths(self) -> list[str]:
+        """The dotted paths of the problems, in the order reported."""
+        return [p["path"] for p in self.problems]
+
+
+def parse_override(text: str) -> tuple[str, Any]:
+    """Split ``KEY=VALUE`` and read VALUE as a TOML literal (else a bare string).
+
+    ``fleet.vehicles=50`` gives 50 (int), ``sensor.pcc=0.7`` a float, ``true`` a bool,
+    ``[10,80]`` a list, ``"text"`` a quoted string and ``straight`` the bare string.
+    """
+    key, sep, raw = text.partition("=")
+    key, raw = key.strip(), raw.strip()
+    if not sep or not key:
+        raise ScenarioError([problem("--set", text, "KEY=VALUE, e.g. fleet.vehicles=50")])
+    try:
+        value = tomllib.loads(f"v = {raw}")["v"]
+    except tomllib.TOMLDecodeError:
+        value = raw
+    return key, value
+
+
+def _split(dotted: str) -> list[str]:
+    parts = [part.strip() for part in dotted.split(".")]
+    if not dotted or any(not part for part in parts):
+        raise ScenarioError([problem(dotted or "(empty)", dotted, "a dotted path such as fleet.vehicles")])
+    return parts
+
+
+def _strip_none(value: Any) -> Any:
+    """Drop None values, which TOML cannot hold."""
+    if isinstance(value, dict):
+        return {k: _strip_none(v) for k, v in value.items() if v is not None}
+    if isinstance(value, list):
+        return [_strip_none(v) for v in value if v is not None]
+    return value
+
+
+class Scenario:
+    """A scenario: nested sections of settings plus the directory its file paths are relative to.
+
+    ``set`` and ``with_overrides`` return a new Scenario and leave this one unchanged, so
+    they chain: ``load("surf-zone-thesis").set("fleet.vehicles", 50).set("sensor.pcc", 0.7)``.
+    """
+
+    def __init__(self, data: Mapping[str, Any], base_dir: str | Path = ".", source: str | None = None):
+        if not isinstance(data, Mapping):
+            raise TypeError(f"scenario data must be a mapping, not {type(data).__name__}")
+        self._data: dict[str, Any] = copy.deepcopy(dict(data))
+        self.base_dir = Path(base_dir).resolve()
+        self.source = source
+
+    # -- construction -------------------------------------------------------------------
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any], base_dir: str | Path = ".") -> Scenario:
+        """A scenario from a nested dict; relative file paths are taken from ``base_dir``."""
+        return cls(data, base_dir)
+
+    @classmethod
+    def from_toml(cls, path: str | Path) -> Scenario:
+        """Read a scenario file; relative file paths in it are taken from its directory.
+
+        An unreadable file or a TOML syntax error is a :class:`ScenarioError` whose
+        problem path is the file.
+        """
+        path = Path(path)
+        try:
+            text = path.read_text(encoding="utf-8")
+        except (OSError, UnicodeDecodeError) as err:
+            reason = err.strerror if isinstance(err, OSError) and err.strerror else str(err)
+            raise ScenarioError(
+                [problem(str(path), "", "a readable TOML file", f"{path}: cannot read: {reason}")]
+            ) from err
+        return cls.from_toml_text(text, base_dir=path.parent, source=str(path))
+
+    @classmethod
+    def from_toml_text(cls, text: str, base_dir: str | Path = ".", source: str | None = None) -> Scenario:
+        """A scenario from TOML text (``source`` names it in error messages)."""
+        where = source or "<toml>"
+        try:
+            data = tomllib.loads(text)
+        except tomllib.TOMLDecodeError as err:
+            raise ScenarioError(
+                [problem(where, "", "valid TOML", f"{where}: TOML syntax error: {err}")]
+            ) from err
+        return cls(data, base_dir, source=source)
+
+    # -- reading and changing settings ----------------------------------------------------
+    @property
+    def name(self) -> str:
+        return str(self._data.get("name", ""))
+
+    def to_dict(self) -> dict[str, Any]:
+        """A deep copy of the settings as a nested dict."""
+        return copy.deepcopy(self._data)
+
+    def get(self, dotted: str, default: Any = _MISSING) -> Any:
+        """The value at a dotted path; KeyError (or ``default``) if it is not set."""
+        node: Any = self._data
+        for part in _split(dotted):
+            if not isinstance(node, dict) or part not in node:
+                if default is _MISSING:
+                    raise KeyError(dotted)
+                return default
+            node = node[part]
+        return copy.deepcopy(node)
+
+    def set(self, dotted: str, value: Any) -> Scenario:
+        """A copy with ``dotted`` set to ``value``, creating sections as needed.
+
+        Unknown keys are not refused here: :meth:`check` reports them.
+        """
+        parts = _split(dotted)
+        changed = Scenario(self._data, self.base_dir, self.source)
+        node = changed._data
+        for depth, part in enumerate(parts[:-1]):
+            child = node.setdefault(part, {})
+            if not isinstance(child, dict):
+                prefix = ".".join(parts[: depth + 1])
+                raise ScenarioError([problem(prefix, child, f"a section, to set {dotted}")])
+            node = child
+        node[parts[-1]] = copy.deepcopy(value)
+        return changed
+
+    def with_overrides(self, overrides: Iterable[str]) -> Scenario:
+        """A copy with each ``KEY=VALUE`` applied in order (see :func:`parse_override`)."""
+        if isinstance(overrides, str):
+            overrides = [overrides]
+        changed = self
+        for text in overrides:
+            key, value = parse_override(text)
+            changed = changed.set(key, value)
+        return changed
+
+    # -- validation (by the core) ---------------------------------------------------------
+    def check(self) -> list[Problem]:
+        """Every problem the core finds, ``[]`` if the scenario is valid."""
+        found = core().check(self.to_json(), str(self.base_dir))
+        return [_normalise(p) for p in found]
+
+    def validate(self) -> Scenario:
+        """Raise :class:`ScenarioError` listing every problem; return self if valid."""
+        problems = self.check()
+        if problems:
+            raise ScenarioError(problems, source=self.source or self.name or None)
+        return self
+
+    def resolved(self) -> Scenario:
+        """The scenario with every default filled in and all lengths in SI units."""
+        self.validate()
+        text = core().resolve(self.to_json(), str(self.base_dir))
+        return Scenario(json.loads(text), self.base_dir, self.source)
+
+    # -- output ---------------------------------------------------------------------------
+    def to_toml(self) -> str:
+        return tomli_w.dumps(_strip_none(self._data))
+
+    def to_json(self) -> str:
+        return json.dumps(self._data, default=str)
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, Scenario):
+            return NotImplemented
+        return self._data == other._data and self.base_dir == other.base_dir
+
+    def __repr__(self) -> str:
+        label = self.name or self.source or "unnamed"
+        sections = ", ".join(k for k, v in self._data.items() if isinstance(v, dict))
+        return f"Scenario({label!r}; sections: {sections or 'none'})"

@@ -1,0 +1,170 @@
+"""Running replications of a scenario on the Rust engine, in chunks, with optional progress.
+
+Each replication's random stream depends only on (seed, replication index), so how the
+replications are split into chunks, and how many threads run them, never changes results.
+Chunking keeps the progress bar moving and lets Ctrl-C stop a long run between chunks.
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+import os
+import time
+from collections.abc import Iterator, Mapping
+from contextlib import contextmanager
+from typing import Any, Callable, Union
+
+import numpy as np
+
+from . import scenarios
+from ._native import core
+from .result import Result
+from .scenario import Scenario
+
+ScenarioLike = Union[Scenario, str, os.PathLike, Mapping[str, Any]]
+
+TARGET_CHUNKS = 20
+MAX_CHUNK = 256
+MAX_SEED = 2**64 - 1
+
+
+class RunArgumentError(ValueError):
+    """A bad ``replications``, ``seed``, ``threads`` or ``chunk`` argument to :func:`run`."""
+
+
+def as_scenario(scenario: ScenarioLike) -> Scenario:
+    """A Scenario from a Scenario, a bundled name, a path to a TOML file, or a dict."""
+    if isinstance(scenario, Scenario):
+        return scenario
+    if isinstance(scenario, Mapping):
+        return Scenario.from_dict(scenario)
+    if isinstance(scenario, (str, os.PathLike)):
+        return scenarios.load(scenario)
+    raise TypeError(
+        f"scenario must be a Scenario, a bundled name, a path or a dict, not {type(scenario).__name__}"
+    )
+
+
+def _whole(name: str, value: Any, low: int, high: int | None = None) -> int:
+    """``value`` as an int in [low, high], else a RunArgumentError naming the argument."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+        raise RunArgumentError(f"{name} must be a whole number, not {value!r}")
+    value = int(value)
+    if value < low or (high is not None and value > high):
+        span = f">= {low}" if high is None else f"in [{low}, {high}]"
+        raise RunArgumentError(f"{name} must be {span}, not {value}")
+    return value
+
+
+def chunk_size(replications: int, threads: int) -> int:
+    """Replications per engine call: about TARGET_CHUNKS calls, whole rounds of threads.
+
+    At least one replication and at most MAX_CHUNK; rounded up to a multiple of the
+    number of worker threads so that no call ends with most threads idle.
+    """
+    workers = threads or os.cpu_count() or 1
+    size = max(1, math.ceil(replications / TARGET_CHUNKS))
+    if workers > 1 and size > 1:
+        size = math.ceil(size / workers) * workers
+    return max(1, min(size, MAX_CHUNK, replications))
+
+
+@contextmanager
+def _progress_bar(total: int, label: str, enabled: bool) -> Iterator[Callable[[int], None]]:
+    """Yield ``advance(n)``; draws a rich progress bar on stderr when enabled."""
+    if not enabled:
+        yield lambda n: None
+        return
+    from rich.console import Console
+    from rich.progress import (
+        BarColumn,
+        MofNCompleteColumn,
+        Progress,
+        TextColumn,
+        TimeElapsedColumn,
+        TimeRemainingColumn,
+    )
+
+    columns = (
+        TextColumn("[bold]{task.description}"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TextColumn("replications"),
+        TimeElapsedColumn(),
+        TimeRemainingColumn(),
+    )
+    with Progress(*columns, console=Console(stderr=True), transient=False) as bar:
+        task = bar.add_task(label, total=total)
+        yield lambda n: bar.advance(task, n)
+
+
+def _merge(chunks: list[dict[str, Any]], replications: int) -> dict[str, Any]:
+    """Join the engine's chunk results in replication order; sum the per-target counts."""
+    first = chunks[0]
+    summary = {key: np.concatenate([c["summary"][key] for c in chunks]) for key in first["summary"]}
+    curves = np.concatenate([np.asarray(c["curves"]) for c in chunks], axis=0)
+    targets: dict[str, Any] = {
+        "x_m": np.asarray(first["targets"]["x_m"]),
+        "y_m": np.asarray(first["targets"]["y_m"]),
+        "kind": list(first["targets"]["kind"]),
+    }
+    for key in ("encounters", "to", "nto", "identified"):
+        targets[key] = np.sum([np.asarray(c["targets"][key], dtype=np.uint64) for c in chunks], axis=0)
+    if len(summary["replication"]) != replications or curves.shape[0] != replications:
+        raise RuntimeError(
+            f"engine returned {len(summary['replication'])} replications, expected {replications}"
+        )
+    return {
+        "summary": summary,
+        "curves": curves,
+        "targets": targets,
+        "minutes": int(first["minutes"]),
+        "threats": int(first["threats"]),
+    }
+
+
+def run(
+    scenario: ScenarioLike,
+    replications: int = 1000,
+    seed: int = 1,
+    threads: int = 0,
+    progress: bool = False,
+    chunk: int | None = None,
+) -> Result:
+    """Run ``replications`` independent missions of ``scenario`` and collect the results.
+
+    ``scenario`` is a Scenario, a bundled scenario name, a path to a TOML file, or a dict.
+    ``threads=0`` uses every core. ``chunk`` sets the replications per engine call (by
+    default about 1/20 of the run, at most 256). Raises ScenarioError if the scenario
+    is invalid and ValueError for a bad ``replications``, ``seed``, ``threads`` or ``chunk``.
+    """
+    replications = _whole("replications", replications, 1)
+    seed = _whole("seed", seed, 0, MAX_SEED)
+    threads = _whole("threads", threads, 0)
+    size = chunk_size(replications, threads) if chunk is None else _whole("chunk", chunk, 1)
+
+    scenario = as_scenario(scenario)
+    resolved = scenario.resolved()  # validates: ScenarioError lists every problem
+    text, base_dir = scenario.to_json(), str(scenario.base_dir)
+    engine = core()
+
+    label = resolved.name or "swarmsearch"
+    started = time.perf_counter()
+    chunks = []
+    with _progress_bar(replications, label, progress) as advance:
+        for first in range(0, replications, size):
+            count = min(size, replications - first)
+            chunks.append(engine.run_chunk(text, base_dir, seed, first, count, threads))
+            advance(count)
+    wall_s = time.perf_counter() - started
+
+    merged = _merge(chunks, replications)
+    return Result(
+        scenario=resolved,
+        seed=seed,
+        replications=replications,
+        wall_s=wall_s,
+        **merged,
+    )
+
