@@ -209,9 +209,8 @@ impl Scenario {
             mission,
             target_list: Vec::new(),
         };
-        if !r.has_problems() {
-            sc.target_list = targets::layout(&sc, &r);
-        }
+        // invalid fields were read as their defaults, so the layout can be checked as well
+        sc.target_list = targets::layout(&sc, &r);
         let problems = r.into_problems();
         if problems.is_empty() { Ok(sc) } else { Err(ScenarioError { problems }) }
     }

@@ -88,6 +88,8 @@ fn run_chunk<'py>(
         .detach(|| std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| model.run_chunk(seed, first, count, threads))))
         .map_err(|_| PyRuntimeError::new_err("swarmsearch engine failed (internal error); please report it"))?
         .map_err(PyRuntimeError::new_err)?;
+    // a Ctrl-C pressed while the engine ran is raised here, as a KeyboardInterrupt
+    py.check_signals()?;
     let reps = &chunk.replications;
     let col = |f: &dyn Fn(&swarmsearch_core::Replication) -> u32| -> Vec<u32> { reps.iter().map(f).collect() };
 
@@ -125,6 +127,8 @@ fn run_chunk<'py>(
 
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    // load numpy's C API now, so a later signal cannot interrupt its first use
+    let _ = PyArray1::<u8>::from_vec(m.py(), Vec::new());
     m.add_function(wrap_pyfunction!(version, m)?)?;
     m.add_function(wrap_pyfunction!(check, m)?)?;
     m.add_function(wrap_pyfunction!(resolve, m)?)?;
