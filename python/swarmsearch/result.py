@@ -10,6 +10,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import pandas as pd
 
+from .mapping import mapping_curve, mapping_json, obstacle_table, plot_mapping, plot_trace
 from .scenario import Scenario
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -59,6 +60,8 @@ class Result:
         targets: dict[str, Any],
         minutes: int,
         threats: int,
+        mapped_curves: np.ndarray | None = None,
+        obstacles: dict[str, np.ndarray] | None = None,
     ):
         self.scenario = scenario
         self.seed = seed
@@ -69,6 +72,8 @@ class Result:
         self._summary = summary
         self._curves = np.asarray(curves)
         self._targets = targets
+        self._mapped_curves = None if mapped_curves is None else np.asarray(mapped_curves)
+        self._obstacles = obstacles or {}
 
     # -- tables ---------------------------------------------------------------------------
     @cached_property
@@ -165,6 +170,7 @@ class Result:
             out[f"ci95_{name}"] = stats[name]["ci95"]
         out["p_all_identified"] = stats["p_all_identified"]
         out["identified_by_minute"] = [float(v) for v in self.clearance()["mean_identified"]]
+        out.update(mapping_json(self))
         out["vehicle_steps"] = stats["vehicle_steps"]
         out["wall_s"] = self.wall_s
         out["vehicle_steps_per_s"] = self.vehicle_steps_per_s if self.wall_s > 0 else None
@@ -210,7 +216,28 @@ class Result:
         FigureCanvasAgg(figure)
         self.plot_clearance(ax=figure.add_subplot())
         figure.savefig(out / "clearance.png", dpi=120)
+        if len(self.obstacles):
+            self.obstacles.to_parquet(out / "obstacles.parquet", index=False)
         return out
+
+    # -- obstacles (see mapping.py) ---------------------------------------------------------
+    @cached_property
+    def obstacles(self) -> pd.DataFrame:
+        """One row per replication and obstacle: true and estimated centre and diameter, when
+        it was mapped (-1: never) and by which vehicle."""
+        return obstacle_table(self._obstacles)
+
+    def mapping(self) -> pd.DataFrame:
+        """Per minute: mean percent of obstacles mapped, with its 95% band."""
+        return mapping_curve(self)
+
+    def plot_mapping(self, ax: Axes | None = None) -> Axes:
+        """Mean percent of obstacles mapped against mission time."""
+        return plot_mapping(self, ax)
+
+    def plot_trace(self, replication: int = 0, ax: Axes | None = None, every_s: int = 5) -> Axes:
+        """The lane, its zones, targets, rock rings and every vehicle's path in one replication."""
+        return plot_trace(self.scenario, self.seed, replication, ax=ax, every_s=every_s)
 
     def __repr__(self) -> str:
         s = self.stats()

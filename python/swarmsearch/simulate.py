@@ -115,9 +115,13 @@ def _merge(chunks: list[dict[str, Any]], replications: int) -> dict[str, Any]:
         raise RuntimeError(
             f"engine returned {len(summary['replication'])} replications, expected {replications}"
         )
+    mapped_curves = np.concatenate([np.asarray(c["mapped_curves"]) for c in chunks], axis=0)
+    obstacles = {key: np.concatenate([np.asarray(c["obstacles"][key]) for c in chunks]) for key in first["obstacles"]}
     return {
         "summary": summary,
         "curves": curves,
+        "mapped_curves": mapped_curves,
+        "obstacles": obstacles,
         "targets": targets,
         "minutes": int(first["minutes"]),
         "threats": int(first["threats"]),

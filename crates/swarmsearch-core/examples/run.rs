@@ -29,7 +29,9 @@ fn main() {
     let sd = (r.iter().map(|x| (x.identified as f64 - idf).powi(2)).sum::<f64>() / (n - 1.0).max(1.0)).sqrt();
     let steps: u64 = r.iter().map(|x| x.vehicle_steps).sum();
     println!(
-        "reps {reps}  mean_end_min {end:.2}  mean_identified {idf:.3} (se {:.3})  encounters {:.1}  TO {:.1}  NTO {:.1}  vehicle-steps {steps}  wall {wall:.3} s  {:.3e} vehicle-steps/s",
+        "rocks {:.1} mapped {:.2}  reps {reps}  mean_end_min {end:.2}  mean_identified {idf:.3} (se {:.3})  encounters {:.1}  TO {:.1}  NTO {:.1}  vehicle-steps {steps}  wall {wall:.3} s  {:.3e} vehicle-steps/s",
+        mean(&|x| x.rocks.len() as f64),
+        mean(&|x| x.mapped as f64),
         sd / n.sqrt(),
         mean(&|x| x.encounters as f64),
         mean(&|x| x.to_classifications as f64),

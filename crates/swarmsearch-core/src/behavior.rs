@@ -31,6 +31,11 @@ pub struct Rules {
     pub edge_band_stop: EdgeBandStop,
     pub memory: Memory,
     pub vehicle_distance: f64,
+    /// Obstacle sensor radius with the program's tolerance (srh_ob: ob_sensor + 0.00005).
+    pub obstacle_r: f64,
+    pub shared_map: bool,
+    pub operational_d: f64,
+    pub max_mapping_s: u32,
 }
 
 impl Rules {
@@ -56,6 +61,10 @@ impl Rules {
             edge_band_stop: sc.boundary.edge_band_stop,
             memory: sc.targets.memory,
             vehicle_distance: sc.avoidance.vehicle_distance_m,
+            obstacle_r: sc.sensor.obstacle_radius_m + 5e-5,
+            shared_map: sc.obstacles.shared_map,
+            operational_d: sc.obstacles.operational_diameter_m,
+            max_mapping_s: sc.obstacles.max_mapping_s,
         }
     }
 

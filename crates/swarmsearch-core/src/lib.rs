@@ -10,14 +10,17 @@ pub mod behavior;
 pub mod error;
 pub mod field;
 pub mod grid;
+pub mod mapping;
 pub mod metrics;
 pub mod montecarlo;
+pub mod obstacles;
 pub mod reader;
 pub mod replication;
 pub mod rng;
 pub mod scenario;
 pub mod sensor;
 pub mod targets;
+pub mod trace;
 pub mod vehicle;
 pub mod world;
 

@@ -1,6 +1,7 @@
 //! What a replication reports, and sums over many replications that keep every figure exact
 //! (integers only), whatever the order they are merged in.
 
+use crate::obstacles::Rock;
 use crate::world::Board;
 
 /// One replication's summary, its clearance curve and its per-target counts.
@@ -19,6 +20,12 @@ pub struct Replication {
     pub vehicle_steps: u64,
     /// Threats identified at t = 0, 60, 120, ... s.
     pub curve: Vec<u32>,
+    /// Obstacles mapped at t = 0, 60, 120, ... s.
+    pub mapped_curve: Vec<u32>,
+    /// This replication's obstacles (their outcomes are in `board.rocks`).
+    pub rocks: Vec<Rock>,
+    pub mapped: u32,
+    pub circumnavigations: u32,
     pub board: Board,
 }
 
@@ -34,7 +41,11 @@ impl Replication {
             to_classifications: board.to.iter().sum(),
             nto_classifications: board.nto.iter().sum(),
             vehicle_steps,
+            mapped: board.mapped_count,
+            circumnavigations: board.circumnavigations,
             curve,
+            mapped_curve: Vec::new(),
+            rocks: Vec::new(),
             board,
         }
     }

@@ -27,9 +27,11 @@ impl Model {
         for r in &replications {
             targets.add(&r.board);
         }
-        // per-target detail is in the sums; keep the per-replication rows light
+        // per-target detail is in the sums; keep the per-replication rows light (rock outcomes stay)
         for r in &mut replications {
+            let rocks = std::mem::take(&mut r.board.rocks);
             r.board = crate::world::Board::new(0);
+            r.board.rocks = rocks;
         }
         Ok(Chunk { replications, targets })
     }

@@ -7,8 +7,14 @@ use crate::field::{zone_assignment, Corner};
 use crate::metrics::Replication;
 use crate::rng::Stream;
 use crate::scenario::Scenario;
+use crate::obstacles::Obstacles;
+use crate::scenario::ObstacleLayout;
 use crate::vehicle::Vehicle;
-use crate::world::{Board, Field};
+use crate::world::{Board, Field, World};
+
+/// Key of the obstacle-layout stream: rocks are drawn from their own stream, so the same
+/// (seed, replication) gives the same rocks whatever the vehicles do (common random numbers).
+const ROCKS: u64 = 0x5EED_0F_0B57_AC1E;
 
 /// A scenario compiled once and shared read-only by every replication.
 pub struct Model {
@@ -45,40 +51,68 @@ impl Model {
             .collect()
     }
 
+    /// The obstacles of replication `rep`: the scenario's own, or rocks drawn anew (init_ob).
+    pub fn obstacles(&self, seed: u64, rep: u64) -> Obstacles {
+        let o = &self.scenario.obstacles;
+        let lane = &self.field.lane;
+        match o.layout {
+            ObstacleLayout::File => Obstacles::from_rocks(lane.width, lane.length, o.fixed.clone()),
+            ObstacleLayout::Random if o.count == 0 => Obstacles::none(lane.width, lane.length),
+            ObstacleLayout::Random => {
+                let mut rng = Stream::new(seed ^ ROCKS, rep);
+                let corners = [lane.release_point(Corner::Left), lane.release_point(Corner::Right)];
+                Obstacles::random(lane.width, lane.length, o.count, o.diameter_range_m, &self.field.targets, &corners, &mut rng)
+            }
+        }
+    }
+
     /// Run replication `rep` of the stream `seed`; `watch` sees the fleet after every second.
-    pub fn replicate_with(&self, seed: u64, rep: u64, mut watch: impl FnMut(u32, &[Vehicle])) -> Replication {
+    pub fn replicate_with(&self, seed: u64, rep: u64, mut watch: impl FnMut(u32, &[Vehicle], &Board)) -> Replication {
         let mut rng = Stream::new(seed, rep);
+        let obstacles = self.obstacles(seed, rep);
+        self.replicate_in(&obstacles, &mut rng, rep, &mut watch)
+    }
+
+    /// Run one replication among the given obstacles.
+    pub fn replicate_in(&self, obstacles: &Obstacles, rng: &mut Stream, rep: u64, watch: &mut impl FnMut(u32, &[Vehicle], &Board)) -> Replication {
         let mut fleet = self.fleet();
-        let mut board = Board::new(self.field.targets.len());
+        let mut w = World::new(&self.field, obstacles);
         let lane = &self.field.lane;
         let mut crowd = Crowd::new(lane.width, lane.length, self.rules.vehicle_distance, fleet.len());
         let mission = &self.scenario.mission;
         let threats = self.field.threats;
         let mut curve = vec![0u32; self.minutes() + 1];
+        let mut mapped = vec![0u32; self.minutes() + 1];
         let mut end = mission.duration_s;
         for t in 1..=mission.duration_s {
+            w.board.now = t;
             for v in fleet.iter_mut() {
-                v.second(&self.field, &mut board, &self.rules, &mut rng);
+                v.second(&mut w, &self.rules, rng);
             }
             crowd.apply(&mut fleet);
-            watch(t, &fleet);
+            watch(t, &fleet, &w.board);
             if t % 60 == 0 {
-                curve[(t / 60) as usize] = board.identified_count;
+                curve[(t / 60) as usize] = w.board.identified_count;
+                mapped[(t / 60) as usize] = w.board.mapped_count;
             }
-            if mission.end_when_all_identified && threats > 0 && board.identified_count == threats {
+            if mission.end_when_all_identified && threats > 0 && w.board.identified_count == threats {
                 end = t;
                 break;
             }
         }
-        // carry the final count over the rest of the mission, the last partial minute included
+        // carry the final counts over the rest of the mission, the last partial minute included
         let first_open = (end as usize / 60) + 1;
-        for c in curve.iter_mut().skip(first_open) {
-            *c = board.identified_count;
+        for m in first_open..curve.len() {
+            curve[m] = w.board.identified_count;
+            mapped[m] = w.board.mapped_count;
         }
-        Replication::from_board(rep, end, fleet.len() as u64 * end as u64, threats, curve, board)
+        let mut r = Replication::from_board(rep, end, fleet.len() as u64 * end as u64, threats, curve, w.board);
+        r.mapped_curve = mapped;
+        r.rocks = obstacles.rocks.clone();
+        r
     }
 
     pub fn replicate(&self, seed: u64, rep: u64) -> Replication {
-        self.replicate_with(seed, rep, |_, _| {})
+        self.replicate_with(seed, rep, |_, _, _| {})
     }
 }

@@ -111,6 +111,8 @@ pub struct SensorSpec {
     pub nto_pass: NtoPass,
     /// Pass time for `nto_pass = "timed"` (vh_pass_tm = 4).
     pub nto_pass_s: u32,
+    /// Obstacle sensor radius over the +-45 deg sector ahead (ob_sensor: 4 ft in set_env).
+    pub obstacle_radius_m: f64,
 }
 
 /// What vehicles remember of identified targets.
@@ -146,6 +148,36 @@ pub struct TargetsSpec {
     pub memory: Memory,
 }
 
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ObstacleLayout {
+    /// `count` rocks drawn anew every replication (init_ob).
+    Random,
+    /// Circles (or points, diameter 0) from a CSV file: x_m, y_m, diameter_m.
+    File,
+}
+
+/// Obstacles on the lane (III.C, V.C.1): rocks as rings of point obstacles.
+#[derive(Debug, Clone, Serialize)]
+pub struct ObstaclesSpec {
+    /// "rocks" on the lane (the land field's point obstacles come with its scenario).
+    pub kind: String,
+    pub layout: ObstacleLayout,
+    pub count: u32,
+    /// Rock diameters are uniform in this range (1-10 ft).
+    pub diameter_range_m: [f64; 2],
+    pub file: String,
+    /// An obstacle mapped (or being mapped) by any vehicle is known to all (the thesis's last runs).
+    pub shared_map: bool,
+    /// Operational obstacle criterion: estimated diameter >= this (OO_crt, 3 ft).
+    pub operational_diameter_m: f64,
+    /// A circumnavigation still unfinished after this long is abandoned (the program has no bound).
+    pub max_mapping_s: u32,
+    /// The file's rocks, once read (not written to scenario files).
+    #[serde(skip)]
+    pub fixed: Vec<crate::obstacles::Rock>,
+}
+
 #[derive(Debug, Clone, Serialize)]
 pub struct AvoidanceSpec {
     /// Vehicle-to-vehicle distance below which the lower-ranked vehicle waits (bug_avoid, bb_dist); 0 turns it off.
@@ -169,6 +201,7 @@ pub struct Scenario {
     pub boundary: BoundarySpec,
     pub sensor: SensorSpec,
     pub targets: TargetsSpec,
+    pub obstacles: ObstaclesSpec,
     pub avoidance: AvoidanceSpec,
     pub mission: MissionSpec,
     /// The target layout, computed from `targets` (not written to scenario files).
@@ -193,6 +226,7 @@ impl Scenario {
         let boundary = finished(top.table("boundary"), |s| read_boundary(s));
         let sensor = finished(top.table("sensor"), |s| read_sensor(s));
         let targets = finished(top.table("targets"), |s| read_targets(s, base_dir));
+        let obstacles = finished(top.table("obstacles"), |s| read_obstacles(s, base_dir));
         let avoidance = finished(top.table("avoidance"), |s| read_avoidance(s, sensor.target_radius_m));
         let mission = finished(top.table("mission"), |s| read_mission(s));
         top.finish();
@@ -205,12 +239,14 @@ impl Scenario {
             boundary,
             sensor,
             targets,
+            obstacles,
             avoidance,
             mission,
             target_list: Vec::new(),
         };
         // invalid fields were read as their defaults, so the layout can be checked as well
         sc.target_list = targets::layout(&sc, &r);
+        sc.obstacles.fixed = crate::obstacles::load(&sc, &r);
         let problems = r.into_problems();
         if problems.is_empty() { Ok(sc) } else { Err(ScenarioError { problems }) }
     }
@@ -323,6 +359,7 @@ fn read_sensor(s: &Section) -> SensorSpec {
             _ => NtoPass::Timed,
         },
         nto_pass_s: s.uint("nto_pass_s", 4, 0, 86_400) as u32,
+        obstacle_radius_m: s.length("obstacle_radius", 1.2192, 1e-4, 1e3),
     }
 }
 
@@ -356,6 +393,42 @@ fn read_targets(s: &Section, base_dir: &Path) -> TargetsSpec {
             "fleet" => Memory::Fleet,
             _ => Memory::None,
         },
+    }
+}
+
+fn read_obstacles(s: &Section, base_dir: &Path) -> ObstaclesSpec {
+    let layout = match s.choice("layout", "random", &["random", "file"]).as_str() {
+        "file" => ObstacleLayout::File,
+        _ => ObstacleLayout::Random,
+    };
+    let file = s.string("file", "");
+    let file = if layout == ObstacleLayout::File {
+        if file.is_empty() {
+            s.reader().problem(&s.path("file"), "\"\"", "a CSV path when obstacles.layout = \"file\"");
+        }
+        let p = PathBuf::from(&file);
+        if p.is_absolute() || file.is_empty() { file } else { base_dir.join(p).to_string_lossy().into_owned() }
+    } else {
+        file
+    };
+    let ft = crate::reader::FT;
+    let range = if s.has("diameter_range_ft") {
+        let r = s.pair("diameter_range_ft", [1.0, 10.0], 0.0, 1e4);
+        [r[0] * ft, r[1] * ft]
+    } else {
+        s.raw("diameter_range_ft");
+        s.pair("diameter_range_m", [ft, 10.0 * ft], 0.0, 1e4)
+    };
+    ObstaclesSpec {
+        kind: s.choice("kind", "rocks", &["rocks"]),
+        layout,
+        count: s.uint("count", 0, 0, 100_000) as u32,
+        diameter_range_m: range,
+        file,
+        shared_map: s.bool("shared_map", true),
+        operational_diameter_m: s.length("operational_diameter", 3.0 * ft, 0.0, 1e4),
+        max_mapping_s: s.uint("max_mapping_s", 900, 1, 30 * 86_400) as u32,
+        fixed: Vec::new(),
     }
 }
 

@@ -7,12 +7,13 @@
 
 use crate::behavior::Rules;
 use crate::field::{Corner, Heading};
+use crate::mapping::Mapping;
 use crate::rng::Stream;
 use crate::scenario::{Memory, NtoPass, TbhcClock, Transit};
 use crate::sensor::{self, Call, Ignore};
-use crate::world::{Board, Field};
+use crate::world::World;
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Mode {
     /// At its release corner, waiting for its release time (init_veh: clock < 0).
     Queued,
@@ -30,10 +31,37 @@ pub enum Mode {
     Classify { target: u32, call: Call, waited: u32, wait: u32 },
     /// Driving through an object it classified NTO, not sensing it (trafic 5).
     Pass { target: u32, passed: u32 },
+    /// Backing off an obstacle it knows: stop, step back, turn 180 deg (trafic 2 with wait 1; III.C).
+    Avoid { waited: u32 },
+    /// Circumnavigating and mapping an obstacle (hm_fl 4; III.C, Fig. 3.8): see mapping.rs.
+    Circumnavigate(Mapping),
+}
+
+/// Names of the mode codes (`Mode::code`), for traces and viewers.
+pub const MODE_NAMES: [&str; 10] =
+    ["queued", "transit", "disperse", "search", "position-check", "edge-stop", "classify", "pass", "avoid", "circumnavigate"];
+
+impl Mode {
+    pub fn code(&self) -> u8 {
+        match self {
+            Mode::Queued => 0,
+            Mode::Transit => 1,
+            Mode::Disperse => 2,
+            Mode::Search => 3,
+            Mode::PositionCheck { .. } => 4,
+            Mode::EdgeStop { .. } => 5,
+            Mode::Classify { .. } => 6,
+            Mode::Pass { .. } => 7,
+            Mode::Avoid { .. } => 8,
+            Mode::Circumnavigate(_) => 9,
+        }
+    }
 }
 
 #[derive(Debug, Clone)]
 pub struct Vehicle {
+    /// Rank in the fleet (bug_avoid: a lower number has priority).
+    pub id: u32,
     pub x: f64,
     pub y: f64,
     /// Position before the last move, for the step back after a TO (swap).
@@ -54,17 +82,28 @@ pub struct Vehicle {
     pub missed: Option<u32>,
     /// Bit set of targets this vehicle called TO (memory = "vehicle").
     pub known: Vec<u64>,
+    /// The heading that takes it to its zone (transit).
+    pub transit_heading: Heading,
+    /// Its last TO and NTO calls (to_idx, nto_idx): passed by while circumnavigating.
+    pub last_to: Option<u32>,
+    pub last_nto: Option<u32>,
+    /// Bit set of the rocks it has mapped itself (its own map when obstacles.shared_map = false).
+    pub mapped: Vec<u64>,
+    /// In transit, steps left of backing out of a pocket between rocks.
+    pub backout: u8,
 }
 
 impl Vehicle {
     /// Vehicle `i` of the fleet: released from alternate corners, a pair every `interval` s (init_veh).
     pub fn new(i: usize, zone: usize, interval: u32, start: (f64, f64), corner: Corner, n_targets: usize, rules: &Rules) -> Vehicle {
+        let up = Heading { x: 0.0, y: 1.0 }; // straight up the lane (psi = pi/2)
         Vehicle {
+            id: i as u32,
             x: start.0,
             y: start.1,
             px: start.0,
             py: start.1,
-            heading: Heading { x: 0.0, y: 1.0 }, // straight up the lane (psi = pi/2)
+            heading: up,
             speed: rules.transit_speed,
             zone,
             corner,
@@ -74,6 +113,11 @@ impl Vehicle {
             free_s: 0,
             missed: None,
             known: if rules.memory == Memory::Vehicle { vec![0; n_targets.div_ceil(64)] } else { Vec::new() },
+            transit_heading: up,
+            last_to: None,
+            last_nto: None,
+            mapped: Vec::new(),
+            backout: 0,
         }
     }
 
@@ -83,15 +127,15 @@ impl Vehicle {
     }
 
     /// One simulated second (move_one_sec followed by the main loop's heading-change check).
-    pub fn second(&mut self, field: &Field, board: &mut Board, rules: &Rules, rng: &mut Stream) {
+    pub fn second(&mut self, w: &mut World, rules: &Rules, rng: &mut Stream) {
         self.clock += 1;
         if self.clock <= 0 {
             return;
         }
         if self.mode == Mode::Queued {
-            self.release(field, rules, rng);
+            self.release(w, rules, rng);
         }
-        let moved = self.serve(field, board, rules, rng);
+        let moved = self.serve(w, rules, rng);
         if moved && matches!(self.mode, Mode::Search | Mode::Pass { .. }) {
             self.free_s += 1;
         }
@@ -107,27 +151,41 @@ impl Vehicle {
         }
     }
 
-    fn release(&mut self, field: &Field, rules: &Rules, rng: &mut Stream) {
+    fn release(&mut self, w: &World, rules: &Rules, rng: &mut Stream) {
         self.mode = Mode::Transit;
         if rules.transit == Transit::RandomHeading {
             // aim at a uniform point of the zone's seaward boundary (II.C text)
-            let (lo, _) = field.lane.zone(self.zone);
-            let tx = rng.range(0.0, field.lane.width);
+            let (lo, _) = w.field.lane.zone(self.zone);
+            let tx = rng.range(0.0, w.field.lane.width);
             let (dx, dy) = (tx - self.x, lo - self.y);
             if dx != 0.0 || dy != 0.0 {
                 self.heading = Heading::from_angle(dy.atan2(dx));
             }
         }
+        self.transit_heading = self.heading;
+        if !rules.shared_map {
+            self.mapped = vec![0; w.obstacles.rocks.len().div_ceil(64)];
+        }
     }
 
     /// Serve the timed mode, then sense and move if free to; returns whether the vehicle moved.
-    fn serve(&mut self, field: &Field, board: &mut Board, rules: &Rules, rng: &mut Stream) -> bool {
+    fn serve(&mut self, w: &mut World, rules: &Rules, rng: &mut Stream) -> bool {
         if self.yield_next {
             self.yield_next = false;
             return false;
         }
         match &mut self.mode {
-            Mode::Queued | Mode::Transit | Mode::Disperse | Mode::Search => {}
+            Mode::Transit => return self.drive_transit(w, rules, rng),
+            Mode::Queued | Mode::Disperse | Mode::Search => {}
+            Mode::Circumnavigate(m) => {
+                let m = *m;
+                return self.serve_mapping(m, w, rules, rng);
+            }
+            Mode::Avoid { waited } => {
+                *waited += 1;
+                self.back_off();
+                return false;
+            }
             Mode::PositionCheck { waited } => {
                 *waited += 1;
                 if *waited <= rules.position_check_s {
@@ -152,10 +210,7 @@ impl Vehicle {
                 match *call {
                     // TO: one step back, turn 180 deg, position check, random turn (case 2: swap, psi += pi)
                     Call::To => {
-                        std::mem::swap(&mut self.x, &mut self.px);
-                        std::mem::swap(&mut self.y, &mut self.py);
-                        self.heading = self.heading.reversed();
-                        self.mode = Mode::PositionCheck { waited: 0 };
+                        self.back_off();
                         return false;
                     }
                     // NTO: drive on through the object (case 3 -> trafic 5)
@@ -166,54 +221,169 @@ impl Vehicle {
                 *passed += 1;
                 let done = match rules.nto_pass {
                     NtoPass::Timed => *passed > rules.nto_pass_s,
-                    NtoPass::Clear => !sensor::within(field, *target, self.x, self.y, 2.0 * rules.sensor_r),
+                    NtoPass::Clear => !sensor::within(w.field, *target, self.x, self.y, 2.0 * rules.sensor_r),
                 };
                 if done {
                     self.mode = Mode::Search;
                 }
             }
         }
-        self.drive(field, board, rules, rng)
+        self.drive(w, rules, rng)
     }
 
-    /// Sense and move in sub-steps until something stops the vehicle or the second is over.
-    fn drive(&mut self, field: &Field, board: &mut Board, rules: &Rules, rng: &mut Stream) -> bool {
+    /// One step back, turn 180 deg, then the position check (case 2: swap, psi += pi).
+    pub(crate) fn back_off(&mut self) {
+        std::mem::swap(&mut self.x, &mut self.px);
+        std::mem::swap(&mut self.y, &mut self.py);
+        self.heading = self.heading.reversed();
+        self.mode = Mode::PositionCheck { waited: 0 };
+    }
+
+    /// Move `len` along the heading unless that leaves the lane or enters a rock's circle
+    /// (the program lets vehicles do both); returns whether it moved.
+    pub(crate) fn try_move(&mut self, len: f64, w: &World) -> bool {
+        let (nx, ny) = (self.x + self.heading.x * len, self.y + self.heading.y * len);
+        let lane = &w.field.lane;
+        const EPS: f64 = 1e-9;
+        if nx < -EPS || ny < -EPS || nx > lane.width + EPS || ny > lane.length + EPS || w.obstacles.inside(nx, ny) {
+            return false;
+        }
+        self.px = self.x;
+        self.py = self.y;
+        self.x = nx;
+        self.y = ny;
+        true
+    }
+
+    /// Transit to the zone at transit speed. The program senses nothing in transit and drives
+    /// through rocks; here the obstacle sensor steers round them: the transit heading if its
+    /// sector is clear, else turned away from the lane edge in 30 deg steps (III.A, Fig. 3.3).
+    fn drive_transit(&mut self, w: &mut World, rules: &Rules, rng: &mut Stream) -> bool {
         let len = self.speed / rules.substeps as f64;
         let mut moved = false;
         for _ in 0..rules.substeps {
-            if self.mode != Mode::Transit && self.sense(field, board, rules, rng) {
+            if !w.obstacles.is_empty() {
+                self.heading = self.transit_detour(len, w);
+            }
+            if !self.try_move(len, w) {
                 return moved;
             }
-            self.px = self.x;
-            self.py = self.y;
-            self.x += self.heading.x * len;
-            self.y += self.heading.y * len;
             moved = true;
-            match self.mode {
-                Mode::Transit => {
-                    if self.y >= field.lane.zone(self.zone).0 {
-                        self.enter_zone(rules, rng);
-                        return moved;
-                    }
+            if self.y >= w.field.lane.zone(self.zone).0 {
+                self.enter_zone(rules, rng);
+                return moved;
+            }
+        }
+        moved
+    }
+
+    /// Sense and move in sub-steps until something stops the vehicle or the second is over:
+    /// the obstacle sensor first (srh_ob), then the target sensor (srh_tg), then the move.
+    fn drive(&mut self, w: &mut World, rules: &Rules, rng: &mut Stream) -> bool {
+        let len = self.speed / rules.substeps as f64;
+        let mut moved = false;
+        for _ in 0..rules.substeps {
+            if !w.obstacles.is_empty() {
+                if let Some(c) = w.obstacles.sense(self.x, self.y, (self.heading.x, self.heading.y), rules.obstacle_r) {
+                    self.meet_obstacle(c, w, rules);
+                    return moved;
                 }
-                Mode::Disperse => {
-                    // The program checks no boundary while dispersing; we reflect without stopping.
-                    field.lane.reflect(self.zone, self.x, self.y, &mut self.heading);
-                    if self.clock >= rules.dispersal_s as i64 {
-                        self.mode = Mode::PositionCheck { waited: 0 };
-                        return moved;
-                    }
-                }
-                _ => {
-                    let edge = field.lane.reflect(self.zone, self.x, self.y, &mut self.heading);
-                    if edge.stops(rules.edge_band_stop) {
+            }
+            if self.sense(w, rules, rng) {
+                return moved;
+            }
+            if !self.try_move(len, w) {
+                // a rock the sector did not see (a glancing approach), or the lane's edge
+                match w.obstacles.rock_at(self.x + self.heading.x * len, self.y + self.heading.y * len) {
+                    Some(rock) => self.meet_obstacle(w.obstacles.contact_with(rock, self.x, self.y), w, rules),
+                    None => {
+                        // the lane's edge (a corner can need both components mirrored)
+                        let (nx, ny) = (self.x + self.heading.x * len, self.y + self.heading.y * len);
+                        let lane = &w.field.lane;
+                        if nx < 0.0 || nx > lane.width {
+                            self.heading.x = -self.heading.x;
+                        }
+                        if ny < 0.0 || ny > lane.length {
+                            self.heading.y = -self.heading.y;
+                        }
                         self.mode = Mode::EdgeStop { waited: 0 };
-                        return moved;
                     }
+                }
+                return moved;
+            }
+            moved = true;
+            if self.mode == Mode::Disperse {
+                // The program checks no boundary while dispersing; we reflect without stopping.
+                w.field.lane.reflect(self.zone, self.x, self.y, &mut self.heading);
+                if self.clock >= rules.dispersal_s as i64 {
+                    self.mode = Mode::PositionCheck { waited: 0 };
+                    return moved;
+                }
+            } else {
+                let edge = w.field.lane.reflect(self.zone, self.x, self.y, &mut self.heading);
+                if edge.stops(rules.edge_band_stop) {
+                    self.mode = Mode::EdgeStop { waited: 0 };
+                    return moved;
                 }
             }
         }
         moved
+    }
+
+    /// An obstacle in the sector while searching: face it; circumnavigate and map it if it is
+    /// unknown, else back off (srh_ob; move_one_sec).
+    fn meet_obstacle(&mut self, c: crate::obstacles::Contact, w: &mut World, rules: &Rules) {
+        self.heading = Heading { x: c.dir.0, y: c.dir.1 };
+        if self.knows_rock(c.rock, w, rules) {
+            self.mode = Mode::Avoid { waited: 0 };
+        } else {
+            self.start_mapping(c, w, rules);
+        }
+    }
+
+    /// Whether the vehicle knows the rock: from the shared map, or from its own.
+    pub(crate) fn knows_rock(&self, rock: u32, w: &World, rules: &Rules) -> bool {
+        if rules.shared_map {
+            w.board.rock_claimed[rock as usize]
+        } else {
+            self.mapped.get((rock / 64) as usize).is_some_and(|b| b & (1 << (rock % 64)) != 0)
+        }
+    }
+
+    /// The transit heading if its step is free, else the nearest free heading turning away from
+    /// the lane's edge (then toward it) in 15 deg steps, up to 90 deg off: a vehicle slides round
+    /// rocks. In a pocket (nothing free within 90 deg) it backs out: the nearest free heading
+    /// beyond 90 deg, held for `BACKOUT` steps, so that it tries again from elsewhere.
+    fn transit_detour(&mut self, len: f64, w: &World) -> Heading {
+        const BACKOUT: u8 = 4;
+        let lane = &w.field.lane;
+        let free = |h: Heading| {
+            let (nx, ny) = (self.x + h.x * len, self.y + h.y * len);
+            (0.0..=lane.width).contains(&nx) && (0.0..=lane.length).contains(&ny) && !w.obstacles.inside(nx, ny)
+        };
+        if self.backout > 0 {
+            if free(self.heading) {
+                self.backout -= 1;
+                return self.heading;
+            }
+            self.backout = 0;
+        }
+        let away = match self.corner {
+            Corner::Left => -std::f64::consts::PI / 12.0,
+            Corner::Right => std::f64::consts::PI / 12.0,
+        };
+        for k in 0..=12 {
+            for dir in [away, -away] {
+                let h = self.transit_heading.rotated(dir * k as f64);
+                if free(h) {
+                    if k > 6 {
+                        self.backout = BACKOUT;
+                    }
+                    return h;
+                }
+            }
+        }
+        self.transit_heading
     }
 
     /// Zone entry: search speed, the dispersal heading, the clock restarted (chk_zone).
@@ -225,9 +395,9 @@ impl Vehicle {
     }
 
     /// Look for a target; on detection stop and classify it. Returns whether the vehicle stopped.
-    fn sense(&mut self, field: &Field, board: &mut Board, rules: &Rules, rng: &mut Stream) -> bool {
+    fn sense(&mut self, w: &mut World, rules: &Rules, rng: &mut Stream) -> bool {
         if let Some(m) = self.missed {
-            if !sensor::within(field, m, self.x, self.y, rules.sensor_r) {
+            if !sensor::within(w.field, m, self.x, self.y, rules.sensor_r) {
                 self.missed = None;
             }
         }
@@ -236,26 +406,37 @@ impl Vehicle {
             _ => None,
         };
         let ig = Ignore { passing, missed: self.missed, known: &self.known };
-        let Some(t) = sensor::nearest(field, board, rules, self.x, self.y, ig) else {
+        let Some(t) = sensor::nearest(w.field, &w.board, rules, self.x, self.y, ig) else {
             return false;
         };
         if rules.detection_p < 1.0 && !rng.chance(rules.detection_p) {
             self.missed = Some(t);
             return false;
         }
-        let call = sensor::classify(t, field, board, rules, rng);
-        if call == Call::To && rules.memory == Memory::Vehicle {
-            self.known[(t / 64) as usize] |= 1 << (t % 64);
-        }
-        let wait = match call {
-            Call::To => rules.classify_s + rules.report_s,
-            Call::Nto => rules.classify_s,
-        };
+        let (call, wait) = self.classify(t, w, rules, rng);
         // The boundary check still runs at the stopping point (chk_bnd_area after cl_pr): it may
         // reflect the heading, and an NTO call in the edge band waits one second more (TC + 1).
-        let edge = field.lane.reflect(self.zone, self.x, self.y, &mut self.heading);
+        let edge = w.field.lane.reflect(self.zone, self.x, self.y, &mut self.heading);
         let extra = u32::from(call == Call::Nto && edge.stops(rules.edge_band_stop));
         self.mode = Mode::Classify { target: t, call, waited: 0, wait: wait + extra };
         true
+    }
+
+    /// Classify target `t` (cl_pr), remember the call, and return it with the time it costs.
+    pub(crate) fn classify(&mut self, t: u32, w: &mut World, rules: &Rules, rng: &mut Stream) -> (Call, u32) {
+        let call = sensor::classify(t, w.field, &mut w.board, rules, rng);
+        match call {
+            Call::To => {
+                self.last_to = Some(t);
+                if rules.memory == Memory::Vehicle {
+                    self.known[(t / 64) as usize] |= 1 << (t % 64);
+                }
+                (call, rules.classify_s + rules.report_s)
+            }
+            Call::Nto => {
+                self.last_nto = Some(t);
+                (call, rules.classify_s)
+            }
+        }
     }
 }

@@ -3,7 +3,31 @@
 
 use crate::field::Lane;
 use crate::grid::Grid;
+use crate::obstacles::Obstacles;
 use crate::targets::Target;
+
+/// What became of one obstacle in a replication (a new output: the thesis had none).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RockOutcome {
+    /// Second its circumnavigation was completed; -1 if never mapped.
+    pub mapped_s: i64,
+    /// The vehicle that mapped it; -1 if none.
+    pub by: i64,
+    /// Estimated centre and diameter (from the points sensed while circumnavigating).
+    pub est_x: f64,
+    pub est_y: f64,
+    pub est_d: f64,
+    /// Classified an operational obstacle: estimated diameter >= OO_crt.
+    pub operational: bool,
+    /// Mapped from one side only: the rock lies against the lane's edge.
+    pub partial: bool,
+}
+
+impl Default for RockOutcome {
+    fn default() -> Self {
+        RockOutcome { mapped_s: -1, by: -1, est_x: f64::NAN, est_y: f64::NAN, est_d: f64::NAN, operational: false, partial: false }
+    }
+}
 
 /// Per-target state and counts for one replication (the thesis's struct target).
 #[derive(Debug, Clone, PartialEq)]
@@ -18,11 +42,28 @@ pub struct Board {
     pub nto: Vec<u32>,
     pub identified_count: u32,
     pub false_alarms: u32,
+    /// A vehicle is circumnavigating the rock, or has (what a shared map would tell others).
+    pub rock_claimed: Vec<bool>,
+    pub rocks: Vec<RockOutcome>,
+    pub mapped_count: u32,
+    /// Circumnavigations begun (a rock may be circumnavigated more than once without a shared map).
+    pub circumnavigations: u32,
+    /// The current second of the mission.
+    pub now: u32,
 }
 
 impl Board {
     pub fn new(n: usize) -> Board {
+        Board::with_rocks(n, 0)
+    }
+
+    pub fn with_rocks(n: usize, rocks: usize) -> Board {
         Board {
+            rock_claimed: vec![false; rocks],
+            rocks: vec![RockOutcome::default(); rocks],
+            mapped_count: 0,
+            circumnavigations: 0,
+            now: 0,
             identified: vec![false; n],
             reported: vec![false; n],
             encounters: vec![0; n],
@@ -49,5 +90,19 @@ impl Field {
         let target_grid = Grid::new(lane.width, lane.length, sensor_r.max(0.25), &pts);
         let threats = targets.iter().filter(|t| t.threat).count() as u32;
         Field { lane, targets, target_grid, threats }
+    }
+}
+
+/// One replication's world as a vehicle sees it: the fixed field, this replication's
+/// obstacles, and the board it writes to.
+pub struct World<'a> {
+    pub field: &'a Field,
+    pub obstacles: &'a Obstacles,
+    pub board: Board,
+}
+
+impl<'a> World<'a> {
+    pub fn new(field: &'a Field, obstacles: &'a Obstacles) -> World<'a> {
+        World { field, obstacles, board: Board::with_rocks(field.targets.len(), obstacles.rocks.len()) }
     }
 }

@@ -7,7 +7,8 @@ use swarmsearch_core::field::{Corner, Heading, Lane};
 use swarmsearch_core::rng::Stream;
 use swarmsearch_core::targets::Target;
 use swarmsearch_core::vehicle::{Mode, Vehicle};
-use swarmsearch_core::world::{Board, Field};
+use swarmsearch_core::obstacles::Obstacles;
+use swarmsearch_core::world::{Field, World};
 use swarmsearch_core::{Model, Scenario};
 
 fn scenario(v: serde_json::Value) -> Scenario {
@@ -43,7 +44,7 @@ fn release_two_at_a_time_every_three_seconds_from_the_corners() {
     for (i, v) in fleet0.iter().enumerate() {
         start[i] = (v.x, v.y);
     }
-    model.replicate_with(1, 0, |t, fleet| {
+    model.replicate_with(1, 0, |t, fleet, _| {
         for (i, v) in fleet.iter().enumerate() {
             if first_move[i] == 0 && (v.x, v.y) != start[i] {
                 first_move[i] = t;
@@ -67,7 +68,7 @@ fn transit_is_straight_at_transit_speed_and_senses_nothing() {
     sc.target_list = vec![Target { x: 0.0, y: 180.0, threat: true }];
     let model = Model::new(sc);
     let mut ys = Vec::new();
-    let rep = model.replicate_with(1, 0, |_, fleet| ys.push((fleet[0].x, fleet[0].y, fleet[0].mode)));
+    let rep = model.replicate_with(1, 0, |_, fleet, _| ys.push((fleet[0].x, fleet[0].y, fleet[0].mode)));
     // vehicle 0 (zone 4, seaward bound 307.2 m) is still in transit at 400 s: 0.6096 m/s * 400 s = 243.8 m
     for (t, &(x, y, mode)) in ys.iter().enumerate() {
         assert_eq!(mode, Mode::Transit);
@@ -84,16 +85,17 @@ fn nto_call_passes_through_the_object() {
     let sc = straight(json!({"sensor": {"pcc": 0.0}}));
     let rules = Rules::new(&sc);
     let field = Field::new(Lane::new(&sc), vec![Target { x: 20.5, y: 40.0, threat: true }], rules.sensor_r);
-    let mut board = Board::new(1);
+    let none = Obstacles::none(45.72, 384.048);
+    let mut w = World::new(&field, &none);
     let mut rng = Stream::new(1, 0);
     let mut v = searcher(20.0, 40.0, &rules);
     let mut xs = Vec::new();
     for _ in 0..40 {
-        v.second(&field, &mut board, &rules, &mut rng);
+        v.second(&mut w, &rules, &mut rng);
         xs.push(v.x);
     }
-    assert_eq!(board.encounters[0], 1);
-    assert_eq!(board.nto[0], 1);
+    assert_eq!(w.board.encounters[0], 1);
+    assert_eq!(w.board.nto[0], 1);
     // stopped for the detection second and 9 more, then moving every second
     assert!(xs[..10].iter().all(|&x| x == 20.0), "{xs:?}");
     assert!((xs[10] - (20.0 + 0.3048)).abs() < 1e-9);
@@ -110,22 +112,24 @@ fn nto_clear_rule_passes_until_out_of_circle_plus_a_radius() {
     let sc = straight(json!({"sensor": {"pcc": 0.0, "target_radius_ft": 4.0, "nto_pass": "clear"}}));
     let rules = Rules::new(&sc);
     let field = Field::new(Lane::new(&sc), vec![Target { x: 21.0, y: 40.0, threat: true }], rules.sensor_r);
-    let mut board = Board::new(1);
+    let none = Obstacles::none(45.72, 384.048);
+    let mut w = World::new(&field, &none);
     let mut rng = Stream::new(1, 0);
     let mut v = searcher(20.0, 40.0, &rules);
     for _ in 0..60 {
-        v.second(&field, &mut board, &rules, &mut rng);
+        v.second(&mut w, &rules, &mut rng);
     }
-    assert_eq!(board.encounters[0], 1);
+    assert_eq!(w.board.encounters[0], 1);
     // with the timed rule the same geometry re-classifies the object
     let sc = straight(json!({"sensor": {"pcc": 0.0, "target_radius_ft": 4.0}}));
     let rules = Rules::new(&sc);
-    let mut board = Board::new(1);
+    let none = Obstacles::none(45.72, 384.048);
+    let mut w = World::new(&field, &none);
     let mut v = searcher(20.0, 40.0, &rules);
     for _ in 0..60 {
-        v.second(&field, &mut board, &rules, &mut rng);
+        v.second(&mut w, &rules, &mut rng);
     }
-    assert!(board.encounters[0] >= 2);
+    assert!(w.board.encounters[0] >= 2);
 }
 
 #[test]
@@ -134,12 +138,13 @@ fn to_call_reports_backs_up_and_turns_away() {
     let sc = straight(json!({"sensor": {"pcc": 1.0}}));
     let rules = Rules::new(&sc);
     let field = Field::new(Lane::new(&sc), vec![Target { x: 21.0, y: 40.0, threat: true }], rules.sensor_r);
-    let mut board = Board::new(1);
+    let none = Obstacles::none(45.72, 384.048);
+    let mut w = World::new(&field, &none);
     let mut rng = Stream::new(1, 0);
     let mut v = searcher(20.0, 40.0, &rules);
     let mut xs = Vec::new();
     for _ in 0..40 {
-        v.second(&field, &mut board, &rules, &mut rng);
+        v.second(&mut w, &rules, &mut rng);
         xs.push(v.x);
     }
     // moves 1 (20.30, 0.70 from the target: out of range), 2 (20.61: in range at second 3)
@@ -150,8 +155,8 @@ fn to_call_reports_backs_up_and_turns_away() {
     assert!((xs[22] - (20.0 + 0.3048)).abs() < 1e-9, "stepped back: {}", xs[22]);
     assert_eq!(xs[23], xs[22], "position check");
     assert!(xs[24] < xs[23], "drives away, heading reversed");
-    assert_eq!(board.identified_count, 1);
-    assert_eq!(board.encounters[0], 1);
+    assert_eq!(w.board.identified_count, 1);
+    assert_eq!(w.board.encounters[0], 1);
 }
 
 #[test]
@@ -159,13 +164,14 @@ fn heading_changes_every_tbhc_seconds_of_zone_clock() {
     let sc = scenario(json!({"search": {"tbhc_s": 9}}));
     let rules = Rules::new(&sc);
     let field = Field::new(Lane::new(&sc), vec![], rules.sensor_r);
-    let mut board = Board::new(0);
+    let none = Obstacles::none(45.72, 384.048);
+    let mut w = World::new(&field, &none);
     let mut rng = Stream::new(3, 0);
     let mut v = searcher(20.0, 40.0, &rules);
     let mut stops = Vec::new();
     for t in 0..60 {
         let before = (v.x, v.y);
-        v.second(&field, &mut board, &rules, &mut rng);
+        v.second(&mut w, &rules, &mut rng);
         if (v.x, v.y) == before {
             stops.push(t + 2); // the vehicle's clock this second
         }
@@ -181,7 +187,7 @@ fn mission_ends_when_every_threat_is_identified() {
     sc.target_list = vec![Target { x: 0.3, y: 0.9, threat: true }];
     let model = Model::new(sc.clone());
     let mut hit = 0;
-    let rep = model.replicate_with(2, 0, |t, _| hit = t);
+    let rep = model.replicate_with(2, 0, |t, _, _| hit = t);
     assert!(rep.all_identified());
     assert!(rep.end_s < 14_400);
     assert_eq!(rep.end_s, hit, "the last second stepped is the end");

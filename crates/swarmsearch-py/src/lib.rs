@@ -104,10 +104,32 @@ fn run_chunk<'py>(
     summary.set_item("to_classifications", PyArray1::from_vec(py, col(&|r| r.to_classifications)))?;
     summary.set_item("nto_classifications", PyArray1::from_vec(py, col(&|r| r.nto_classifications)))?;
     summary.set_item("vehicle_steps", PyArray1::from_vec(py, reps.iter().map(|r| r.vehicle_steps).collect()))?;
+    summary.set_item("obstacles", PyArray1::from_vec(py, reps.iter().map(|r| r.rocks.len() as u32).collect()))?;
+    summary.set_item("mapped", PyArray1::from_vec(py, col(&|r| r.mapped)))?;
+    summary.set_item("circumnavigations", PyArray1::from_vec(py, col(&|r| r.circumnavigations)))?;
 
     let minutes = model.minutes();
     let flat: Vec<u32> = reps.iter().flat_map(|r| r.curve.iter().copied()).collect();
     let curves = PyArray1::from_vec(py, flat).reshape([reps.len(), minutes + 1])?;
+
+    let flat: Vec<u32> = reps.iter().flat_map(|r| r.mapped_curve.iter().copied()).collect();
+    let mapped_curves = PyArray1::from_vec(py, flat).reshape([reps.len(), minutes + 1])?;
+
+    // one row per replication and obstacle: truth, estimate, when and by whom it was mapped
+    let rows = || reps.iter().flat_map(|r| r.rocks.iter().zip(r.board.rocks.iter()).enumerate().map(move |(i, (k, o))| (r.replication, i, k, o)));
+    let obstacles = PyDict::new(py);
+    obstacles.set_item("replication", PyArray1::from_vec(py, rows().map(|(r, ..)| r).collect()))?;
+    obstacles.set_item("obstacle", PyArray1::from_vec(py, rows().map(|(_, i, ..)| i as u32).collect()))?;
+    obstacles.set_item("x_m", PyArray1::from_vec(py, rows().map(|(_, _, k, _)| k.x).collect()))?;
+    obstacles.set_item("y_m", PyArray1::from_vec(py, rows().map(|(_, _, k, _)| k.y).collect()))?;
+    obstacles.set_item("diameter_m", PyArray1::from_vec(py, rows().map(|(_, _, k, _)| k.diameter).collect()))?;
+    obstacles.set_item("mapped_s", PyArray1::from_vec(py, rows().map(|(.., o)| o.mapped_s).collect()))?;
+    obstacles.set_item("by_vehicle", PyArray1::from_vec(py, rows().map(|(.., o)| o.by).collect()))?;
+    obstacles.set_item("est_x_m", PyArray1::from_vec(py, rows().map(|(.., o)| o.est_x).collect()))?;
+    obstacles.set_item("est_y_m", PyArray1::from_vec(py, rows().map(|(.., o)| o.est_y).collect()))?;
+    obstacles.set_item("est_diameter_m", PyArray1::from_vec(py, rows().map(|(.., o)| o.est_d).collect()))?;
+    obstacles.set_item("operational", PyArray1::from_vec(py, rows().map(|(.., o)| o.operational).collect()))?;
+    obstacles.set_item("partial", PyArray1::from_vec(py, rows().map(|(.., o)| o.partial).collect()))?;
 
     let targets = target_dict(py, &model.scenario)?;
     let tt = &chunk.targets;
@@ -119,10 +141,58 @@ fn run_chunk<'py>(
     let out = PyDict::new(py);
     out.set_item("summary", summary)?;
     out.set_item("curves", curves)?;
+    out.set_item("mapped_curves", mapped_curves)?;
+    out.set_item("obstacles", obstacles)?;
     out.set_item("targets", targets)?;
     out.set_item("minutes", minutes)?;
     out.set_item("threats", model.field.threats)?;
     Ok(out)
+}
+
+/// The full trace of one replication: frames of every vehicle's pose and mode, target events,
+/// the lane's geometry.
+#[pyfunction]
+#[pyo3(signature = (scenario_json, base_dir, seed, replication, every_s=1))]
+fn trace<'py>(py: Python<'py>, scenario_json: &str, base_dir: &str, seed: u64, replication: u64, every_s: u32) -> PyResult<Bound<'py, PyDict>> {
+    let sc = parse(scenario_json, base_dir).map_err(invalid)?;
+    let model = Model::new(sc);
+    let tr = py
+        .detach(|| std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| model.trace(seed, replication, every_s))))
+        .map_err(|_| PyRuntimeError::new_err("swarmsearch engine failed (internal error); please report it"))?;
+    py.check_signals()?;
+    let frames = tr.t.len();
+    let shape = [frames, tr.vehicles];
+    let d = PyDict::new(py);
+    d.set_item("vehicles", tr.vehicles)?;
+    d.set_item("t", PyArray1::from_vec(py, tr.t))?;
+    d.set_item("x", PyArray1::from_vec(py, tr.x).reshape(shape)?)?;
+    d.set_item("y", PyArray1::from_vec(py, tr.y).reshape(shape)?)?;
+    d.set_item("heading", PyArray1::from_vec(py, tr.heading).reshape(shape)?)?;
+    d.set_item("mode", PyArray1::from_vec(py, tr.mode).reshape(shape)?)?;
+    d.set_item("mode_names", swarmsearch_core::vehicle::MODE_NAMES.to_vec())?;
+    d.set_item("identified", PyArray1::from_vec(py, tr.identified))?;
+    d.set_item("mapped", PyArray1::from_vec(py, tr.mapped))?;
+    let rocks = PyDict::new(py);
+    rocks.set_item("x_m", PyArray1::from_vec(py, tr.rocks.iter().map(|k| k.x).collect()))?;
+    rocks.set_item("y_m", PyArray1::from_vec(py, tr.rocks.iter().map(|k| k.y).collect()))?;
+    rocks.set_item("diameter_m", PyArray1::from_vec(py, tr.rocks.iter().map(|k| k.diameter).collect()))?;
+    rocks.set_item("mapped_s", PyArray1::from_vec(py, tr.rock_outcomes.iter().map(|o| o.mapped_s).collect()))?;
+    rocks.set_item("est_x_m", PyArray1::from_vec(py, tr.rock_outcomes.iter().map(|o| o.est_x).collect()))?;
+    rocks.set_item("est_y_m", PyArray1::from_vec(py, tr.rock_outcomes.iter().map(|o| o.est_y).collect()))?;
+    rocks.set_item("est_diameter_m", PyArray1::from_vec(py, tr.rock_outcomes.iter().map(|o| o.est_d).collect()))?;
+    d.set_item("rocks", rocks)?;
+    d.set_item("end_s", tr.end_s)?;
+    d.set_item("threats", model.field.threats)?;
+    let targets = target_dict(py, &model.scenario)?;
+    targets.set_item("first_encounter_s", PyArray1::from_vec(py, tr.first_encounter_s))?;
+    targets.set_item("identified_s", PyArray1::from_vec(py, tr.identified_s))?;
+    d.set_item("targets", targets)?;
+    let lane = PyDict::new(py);
+    lane.set_item("width_m", model.field.lane.width)?;
+    lane.set_item("length_m", model.field.lane.length)?;
+    lane.set_item("zone_bounds_m", model.field.lane.zone_bounds.clone())?;
+    d.set_item("lane", lane)?;
+    Ok(d)
 }
 
 #[pymodule]
@@ -134,5 +204,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(resolve, m)?)?;
     m.add_function(wrap_pyfunction!(targets, m)?)?;
     m.add_function(wrap_pyfunction!(run_chunk, m)?)?;
+    m.add_function(wrap_pyfunction!(trace, m)?)?;
     Ok(())
 }

@@ -1,0 +1,251 @@
+//! Circumnavigation and mapping of an obstacle (III.C pseudo-algorithm, Fig. 3.8; the program's
+//! hm_fl 4 with trafic 6-9, srh_ob, chk_tg_po, chk_stob).
+//!
+//! While the sector sees the obstacle: turn left 50 deg from the bearing of the closest point.
+//! Then stop, drive forward one step, turn right 90 deg, and sense again. Back near the start
+//! after more than five steps: estimate the diameter from the points sensed on the way, report
+//! position and size (TC), classify it operational (diameter >= OO_crt) or not, turn left 90 deg
+//! and resume the search.
+//!
+//! Corrections of the program, each marked below: a known target beside or behind the vehicle
+//! does not stop it (the program froze there for the rest of the mission); the left-turn loop is
+//! bounded; a move never leaves the lane or enters a rock; a rock against the lane's edge is
+//! mapped from the side seen (flagged partial); an unfinished circumnavigation is abandoned
+//! after `obstacles.max_mapping_s`.
+
+use crate::behavior::Rules;
+use crate::field::Heading;
+use crate::obstacles::Contact;
+use crate::rng::Stream;
+use crate::sensor::{self, Ignore};
+use crate::vehicle::{Mode, Vehicle};
+use crate::world::{RockOutcome, World};
+
+const LEFT_50: f64 = 0.8727; // the program's 50 deg turn, rad
+const RIGHT_90: f64 = -std::f64::consts::FRAC_PI_2;
+const LEFT_90: f64 = std::f64::consts::FRAC_PI_2;
+
+/// What a circumnavigating vehicle is doing.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Phase {
+    /// Stopped after clearing the obstacle to its left; next: one step forward (trafic 6).
+    Clear { waited: u32 },
+    /// Stepped forward: turn right 90 deg, sense, step (trafic 7).
+    Hug,
+    /// Classifying (and reporting) a target met on the way (trafic 8).
+    Classify { waited: u32, wait: u32 },
+    /// Back at the start: reporting position and size (trafic 9).
+    Report { waited: u32 },
+}
+
+/// One circumnavigation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Mapping {
+    pub rock: u32,
+    /// Where the circumnavigation began (obpo).
+    pub start: (f64, f64),
+    /// Forward steps so far (ob_turn).
+    pub steps: u32,
+    /// Second it began.
+    pub since: u32,
+    pub phase: Phase,
+    /// Bounding box of the points of this rock sensed so far: min x, max x, min y, max y.
+    pub bbox: [f64; 4],
+}
+
+impl Vehicle {
+    /// First contact with an unmapped obstacle: claim it, then clear it to the left (srh_ob).
+    pub(crate) fn start_mapping(&mut self, c: Contact, w: &mut World, rules: &Rules) {
+        w.board.rock_claimed[c.rock as usize] = true;
+        w.board.circumnavigations += 1;
+        let (px, py) = w.obstacles.points[c.point as usize];
+        let mut m = Mapping {
+            rock: c.rock,
+            start: (self.x, self.y),
+            steps: 0,
+            since: w.board.now,
+            phase: Phase::Clear { waited: 0 },
+            bbox: [px, px, py, py],
+        };
+        self.clear_left(c, &mut m, w, rules);
+        self.mode = Mode::Circumnavigate(m);
+    }
+
+    /// Turn left 50 deg from the closest point while the sector sees an obstacle; bounded at
+    /// eight turns (the program can loop for ever), after which the vehicle backs off.
+    fn clear_left(&mut self, first: Contact, m: &mut Mapping, w: &World, rules: &Rules) {
+        let mut c = first;
+        for _ in 0..8 {
+            m.note(c, w);
+            self.heading = Heading { x: c.dir.0, y: c.dir.1 }.rotated(LEFT_50);
+            match w.obstacles.sense(self.x, self.y, (self.heading.x, self.heading.y), rules.obstacle_r) {
+                None => return,
+                Some(next) => c = next,
+            }
+        }
+        std::mem::swap(&mut self.x, &mut self.px);
+        std::mem::swap(&mut self.y, &mut self.py);
+        self.heading = self.heading.reversed();
+    }
+
+    /// One second of circumnavigation.
+    pub(crate) fn serve_mapping(&mut self, mut m: Mapping, w: &mut World, rules: &Rules, rng: &mut Stream) -> bool {
+        if w.board.now.saturating_sub(m.since) > rules.max_mapping_s {
+            // corrected: give up, so that others may try (the program has no bound)
+            if w.board.rocks[m.rock as usize].mapped_s < 0 {
+                w.board.rock_claimed[m.rock as usize] = false;
+            }
+            self.mode = Mode::PositionCheck { waited: 0 };
+            return false;
+        }
+        match &mut m.phase {
+            Phase::Clear { waited } => {
+                *waited += 1;
+                if *waited <= rules.position_check_s {
+                    self.mode = Mode::Circumnavigate(m);
+                    return false;
+                }
+                m.steps += 1;
+                m.phase = Phase::Hug;
+            }
+            Phase::Hug => self.heading = self.heading.rotated(RIGHT_90),
+            Phase::Classify { waited, wait } => {
+                *waited += 1;
+                if *waited <= *wait {
+                    self.mode = Mode::Circumnavigate(m);
+                    return false;
+                }
+                m.phase = Phase::Clear { waited: 0 };
+            }
+            Phase::Report { waited } => {
+                *waited += 1;
+                if *waited < rules.classify_s {
+                    self.mode = Mode::Circumnavigate(m);
+                    return false;
+                }
+                // turn left 90 deg and resume the search (trafic 9 -> 1)
+                self.heading = self.heading.rotated(LEFT_90);
+                self.mode = Mode::PositionCheck { waited: 0 };
+                return self.step_off(w, rules, rng);
+            }
+        }
+        self.drive_mapping(m, w, rules, rng)
+    }
+
+    /// After the report: one move in search mode, then the position check.
+    fn step_off(&mut self, w: &mut World, rules: &Rules, _rng: &mut Stream) -> bool {
+        let len = self.speed / rules.substeps as f64;
+        if w.obstacles.sense(self.x, self.y, (self.heading.x, self.heading.y), rules.obstacle_r).is_some() {
+            return false;
+        }
+        let moved = self.try_move(len, w);
+        if moved {
+            w.field.lane.reflect(self.zone, self.x, self.y, &mut self.heading);
+        }
+        moved
+    }
+
+    /// Sense and step while circumnavigating.
+    fn drive_mapping(&mut self, mut m: Mapping, w: &mut World, rules: &Rules, rng: &mut Stream) -> bool {
+        let len = self.speed / rules.substeps as f64;
+        let mut moved = false;
+        for _ in 0..rules.substeps {
+            if let Some(c) = w.obstacles.sense(self.x, self.y, (self.heading.x, self.heading.y), rules.obstacle_r) {
+                self.clear_left(c, &mut m, w, rules);
+                m.phase = Phase::Clear { waited: 0 };
+                break;
+            }
+            if self.meet_target(&mut m, w, rules, rng) {
+                break;
+            }
+            if !self.try_move(len, w) {
+                let (nx, ny) = (self.x + self.heading.x * len, self.y + self.heading.y * len);
+                if w.obstacles.inside(nx, ny) {
+                    // corrected: a rock the sector missed is cleared like any obstacle
+                    self.heading = self.heading.rotated(LEFT_50);
+                    m.phase = Phase::Clear { waited: 0 };
+                } else {
+                    // corrected: a rock against the lane's edge cannot be gone round (the program
+                    // drove out of the lane): map it from the side seen, flagged partial
+                    self.finish_mapping(&mut m, w, rules, true);
+                }
+                break;
+            }
+            moved = true;
+            let (sx, sy) = m.start;
+            let r = rules.obstacle_r;
+            if m.steps > 5 && (self.x - sx).abs() < r && (self.y - sy).abs() < r {
+                self.finish_mapping(&mut m, w, rules, false);
+                break;
+            }
+        }
+        self.mode = Mode::Circumnavigate(m);
+        moved
+    }
+
+    /// A target in range while circumnavigating. Its last TO or NTO target: if it is ahead
+    /// (+-45 deg), turn left 50 deg from it (chk_tg_po) and stop; if not, drive on (corrected:
+    /// the program stopped every second, for ever). Any other target is classified as usual.
+    fn meet_target(&mut self, m: &mut Mapping, w: &mut World, rules: &Rules, rng: &mut Stream) -> bool {
+        let ig = Ignore { passing: None, missed: self.missed, known: &self.known };
+        let Some(t) = sensor::nearest(w.field, &w.board, rules, self.x, self.y, ig) else {
+            return false;
+        };
+        let tg = &w.field.targets[t as usize];
+        let (dx, dy) = (tg.x - self.x, tg.y - self.y);
+        let d = dx.hypot(dy).max(1e-12);
+        let ahead = dx * self.heading.x + dy * self.heading.y >= d * std::f64::consts::FRAC_1_SQRT_2;
+        let turn_away = |v: &mut Vehicle| v.heading = Heading { x: dx / d, y: dy / d }.rotated(LEFT_50);
+        if Some(t) == self.last_to || Some(t) == self.last_nto {
+            if !ahead {
+                return false;
+            }
+            turn_away(self);
+            m.phase = Phase::Clear { waited: 0 };
+            return true;
+        }
+        if rules.detection_p < 1.0 && !rng.chance(rules.detection_p) {
+            self.missed = Some(t);
+            return false;
+        }
+        let (_, wait) = self.classify(t, w, rules, rng);
+        if ahead {
+            turn_away(self);
+        }
+        m.phase = Phase::Classify { waited: 0, wait };
+        true
+    }
+
+    /// Back near the start: estimate the rock from the points sensed, record it (chk_stob).
+    fn finish_mapping(&mut self, m: &mut Mapping, w: &mut World, rules: &Rules, partial: bool) {
+        let [x0, x1, y0, y1] = m.bbox;
+        let est_d = (x1 - x0).max(y1 - y0);
+        let rock = m.rock as usize;
+        if w.board.rocks[rock].mapped_s < 0 {
+            w.board.rocks[rock] = RockOutcome {
+                mapped_s: w.board.now as i64,
+                by: self.id as i64,
+                est_x: (x0 + x1) / 2.0,
+                est_y: (y0 + y1) / 2.0,
+                est_d,
+                operational: est_d >= rules.operational_d,
+                partial,
+            };
+            w.board.mapped_count += 1;
+        }
+        if let Some(b) = self.mapped.get_mut(rock / 64) {
+            *b |= 1 << (rock % 64);
+        }
+        m.phase = Phase::Report { waited: 0 };
+    }
+}
+
+impl Mapping {
+    /// Add a sensed point of this mapping's rock to the estimate.
+    fn note(&mut self, c: Contact, w: &World) {
+        if c.rock == self.rock {
+            let (px, py) = w.obstacles.points[c.point as usize];
+            self.bbox = [self.bbox[0].min(px), self.bbox[1].max(px), self.bbox[2].min(py), self.bbox[3].max(py)];
+        }
+    }
+}

@@ -1,0 +1,263 @@
+//! Obstacles: rocks drawn as rings of point obstacles, as the thesis's init_ob does, so the
+//! obstacle sensor sees points (III.C, V.C.1). A grid over the points keeps a sensor query
+//! O(points nearby); a grid over the rock circles answers "would this move enter a rock".
+
+use crate::error::Problem;
+use crate::grid::Grid;
+use crate::reader::{Reader, FT};
+use crate::rng::Stream;
+use crate::targets::Target;
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Rock {
+    pub x: f64,
+    pub y: f64,
+    pub diameter: f64,
+}
+
+/// The obstacles of one replication.
+#[derive(Debug, Clone)]
+pub struct Obstacles {
+    pub rocks: Vec<Rock>,
+    /// Point obstacles (x, y), and the rock each belongs to.
+    pub points: Vec<(f64, f64)>,
+    pub point_rock: Vec<u32>,
+    point_grid: Grid,
+    centre_grid: Grid,
+    max_radius: f64,
+}
+
+/// Where an obstacle was sensed: the point, its rock, the unit direction to it and its distance.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Contact {
+    pub point: u32,
+    pub rock: u32,
+    pub dir: (f64, f64),
+    pub dist: f64,
+}
+
+const COS45: f64 = std::f64::consts::FRAC_1_SQRT_2;
+
+impl Obstacles {
+    pub fn none(width: f64, length: f64) -> Obstacles {
+        Obstacles::from_rocks(width, length, Vec::new())
+    }
+
+    /// Rings of point obstacles: floor(pi x diameter_ft) + 1 points on each circle (init_ob).
+    pub fn from_rocks(width: f64, length: f64, rocks: Vec<Rock>) -> Obstacles {
+        let mut points = Vec::new();
+        let mut point_rock = Vec::new();
+        for (i, r) in rocks.iter().enumerate() {
+            let n = (std::f64::consts::PI * r.diameter / FT).floor() as usize + 1;
+            let n = if r.diameter == 0.0 { 1 } else { n };
+            let th = std::f64::consts::TAU / n as f64;
+            for k in 0..n {
+                let a = k as f64 * th;
+                points.push((r.x + r.diameter / 2.0 * a.cos(), r.y + r.diameter / 2.0 * a.sin()));
+                point_rock.push(i as u32);
+            }
+        }
+        let max_radius = rocks.iter().map(|r| r.diameter / 2.0).fold(0.0, f64::max);
+        let point_grid = Grid::new(width, length, 1.25, &points);
+        let centres: Vec<(f64, f64)> = rocks.iter().map(|r| (r.x, r.y)).collect();
+        let centre_grid = Grid::new(width, length, (2.0 * max_radius).max(1.0), &centres);
+        Obstacles { rocks, points, point_rock, point_grid, centre_grid, max_radius }
+    }
+
+    /// `count` rocks of diameter uniform in [lo, hi], centres uniform in the lane, each redrawn
+    /// until no target lies in its box widened by one foot (init_ob) — nor, a correction, any of
+    /// the points in `keep_clear` (the release corners: the program could bury them).
+    pub fn random(width: f64, length: f64, count: u32, diameter: [f64; 2], targets: &[Target], keep_clear: &[(f64, f64)], rng: &mut Stream) -> Obstacles {
+        let mut rocks = Vec::with_capacity(count as usize);
+        for _ in 0..count {
+            let d = rng.range(diameter[0], diameter[1]);
+            let reach = d / 2.0 + FT;
+            let mut tries = 0;
+            loop {
+                let (x, y) = (rng.range(0.0, width), rng.range(0.0, length));
+                tries += 1;
+                let covers = targets.iter().any(|t| (t.x - x).abs() < reach && (t.y - y).abs() < reach)
+                    || keep_clear.iter().any(|p| (p.0 - x).abs() < reach && (p.1 - y).abs() < reach);
+                if !covers || tries > 10_000 {
+                    rocks.push(Rock { x, y, diameter: d });
+                    break;
+                }
+            }
+        }
+        Obstacles::from_rocks(width, length, rocks)
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.rocks.is_empty()
+    }
+
+    /// The nearest point obstacle within `r` in the +-45 deg sector ahead of `heading` (srh_ob).
+    #[inline]
+    pub fn sense(&self, x: f64, y: f64, heading: (f64, f64), r: f64) -> Option<Contact> {
+        if self.points.is_empty() {
+            return None;
+        }
+        let mut best: Option<(u32, f64)> = None;
+        let r2 = r * r;
+        self.point_grid.for_near(x, y, r, |id, d2| {
+            if d2 <= r2 && best.is_none_or(|(b, bd2)| d2 < bd2 || (d2 == bd2 && id < b)) {
+                let (px, py) = self.points[id as usize];
+                let (dx, dy) = (px - x, py - y);
+                if dx * heading.0 + dy * heading.1 >= d2.sqrt() * COS45 {
+                    best = Some((id, d2));
+                }
+            }
+        });
+        best.map(|(id, d2)| {
+            let (px, py) = self.points[id as usize];
+            let dist = d2.sqrt();
+            let dir = if dist > 0.0 { ((px - x) / dist, (py - y) / dist) } else { heading };
+            Contact { point: id, rock: self.point_rock[id as usize], dir, dist }
+        })
+    }
+
+    /// The rock whose circle holds (x, y), if any.
+    pub fn rock_at(&self, x: f64, y: f64) -> Option<u32> {
+        let mut found = None;
+        self.centre_grid.for_near(x, y, self.max_radius, |id, d2| {
+            let r = self.rocks[id as usize].diameter / 2.0;
+            if d2 < r * r && found.is_none_or(|f| id < f) {
+                found = Some(id);
+            }
+        });
+        found
+    }
+
+    /// A contact from (x, y) with the nearest point of `rock`.
+    pub fn contact_with(&self, rock: u32, x: f64, y: f64) -> Contact {
+        let dist = |i: usize| (self.points[i].0 - x).hypot(self.points[i].1 - y);
+        let point = self.points_of(rock).min_by(|&a, &b| dist(a).total_cmp(&dist(b))).expect("a rock has points");
+        let d = dist(point).max(1e-12);
+        let (px, py) = self.points[point];
+        Contact { point: point as u32, rock, dir: ((px - x) / d, (py - y) / d), dist: d }
+    }
+
+    /// Indices of a rock's points.
+    pub fn points_of(&self, rock: u32) -> impl Iterator<Item = usize> + '_ {
+        let start = self.point_rock.partition_point(|&r| r < rock);
+        let end = self.point_rock.partition_point(|&r| r <= rock);
+        start..end
+    }
+
+    /// Whether (x, y) lies inside a rock's circle.
+    #[inline]
+    pub fn inside(&self, x: f64, y: f64) -> bool {
+        if self.rocks.is_empty() {
+            return false;
+        }
+        let mut hit = false;
+        self.centre_grid.for_near(x, y, self.max_radius, |id, d2| {
+            let r = self.rocks[id as usize].diameter / 2.0;
+            hit |= d2 < r * r;
+        });
+        hit
+    }
+}
+
+/// Parse `x_m,y_m,diameter_m` rows (a header first) of scenario-given obstacles; diameter 0 is
+/// a single point obstacle. Every bad row is reported.
+pub fn parse_csv(text: &str, r: &Reader) -> Vec<Rock> {
+    let mut out = Vec::new();
+    let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
+    let Some((_, head)) = lines.next() else {
+        r.problem("obstacles.file", "an empty file", "a header x_m,y_m,diameter_m and one row per obstacle");
+        return out;
+    };
+    let header: Vec<String> = head.split(',').map(|c| c.trim().to_ascii_lowercase()).collect();
+    let col = |n: &str| header.iter().position(|h| h == n);
+    let (Some(ix), Some(iy)) = (col("x_m"), col("y_m")) else {
+        r.problem("obstacles.file:1", head.to_string(), "a header with columns x_m, y_m and diameter_m");
+        return out;
+    };
+    let id = col("diameter_m");
+    for (n, line) in lines {
+        let cells: Vec<&str> = line.split(',').map(str::trim).collect();
+        let num = |i: usize| cells.get(i).and_then(|c| c.parse::<f64>().ok()).filter(|v| v.is_finite());
+        let d = match id {
+            Some(i) => num(i).filter(|d| *d >= 0.0),
+            None => Some(0.0),
+        };
+        match (num(ix), num(iy), d) {
+            (Some(x), Some(y), Some(diameter)) => out.push(Rock { x, y, diameter }),
+            _ => r.problem(&format!("obstacles.file:{}", n + 1), format!("{line:?}"), "x_m,y_m as numbers and diameter_m >= 0"),
+        }
+    }
+    out
+}
+
+/// The scenario-given obstacles (layout = "file"), or problems recorded in `r`.
+pub fn load(sc: &crate::scenario::Scenario, r: &Reader) -> Vec<Rock> {
+    let o = &sc.obstacles;
+    if o.layout != crate::scenario::ObstacleLayout::File || o.file.is_empty() {
+        return Vec::new();
+    }
+    let rocks = match std::fs::read_to_string(&o.file) {
+        Ok(text) => parse_csv(&text, r),
+        Err(e) => {
+            r.problem("obstacles.file", format!("{:?}", o.file), format!("a readable CSV file ({e})"));
+            return Vec::new();
+        }
+    };
+    for p in check_inside(&rocks, sc.lane.width_m, sc.lane.length_m) {
+        r.problem(&p.path, p.value, p.allowed);
+    }
+    rocks
+}
+
+/// Problems of scenario-given rocks against the lane.
+pub fn check_inside(rocks: &[Rock], width: f64, length: f64) -> Vec<Problem> {
+    rocks
+        .iter()
+        .enumerate()
+        .filter(|(_, k)| !(0.0..=width).contains(&k.x) || !(0.0..=length).contains(&k.y))
+        .map(|(i, k)| Problem {
+            path: format!("obstacles[{i}]"),
+            value: format!("({}, {})", k.x, k.y),
+            allowed: format!("a centre inside the lane, 0 <= x_m <= {width} and 0 <= y_m <= {length}"),
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rings_have_the_programs_point_count() {
+        let o = Obstacles::from_rocks(45.72, 384.0, vec![Rock { x: 10.0, y: 10.0, diameter: 4.0 * FT }]);
+        assert_eq!(o.points.len(), (std::f64::consts::PI * 4.0).floor() as usize + 1);
+        for &(px, py) in &o.points {
+            assert!(((px - 10.0).hypot(py - 10.0) - 2.0 * FT).abs() < 1e-12);
+        }
+        assert!(o.inside(10.0, 10.0));
+        assert!(!o.inside(10.0 + 2.1 * FT, 10.0));
+    }
+
+    #[test]
+    fn sensor_sees_only_the_sector_ahead() {
+        let o = Obstacles::from_rocks(45.72, 384.0, vec![Rock { x: 10.0, y: 10.0, diameter: 0.0 }]);
+        // point 1 m ahead: seen; 1 m behind or at 60 deg off the heading: not seen
+        assert!(o.sense(9.0, 10.0, (1.0, 0.0), 1.2192).is_some());
+        assert!(o.sense(11.0, 10.0, (1.0, 0.0), 1.2192).is_none());
+        let a = 60f64.to_radians();
+        assert!(o.sense(10.0 - a.cos(), 10.0 - a.sin(), (1.0, 0.0), 1.2192).is_none());
+        assert!(o.sense(8.0, 10.0, (1.0, 0.0), 1.2192).is_none(), "out of range");
+    }
+
+    #[test]
+    fn random_rocks_never_cover_a_target() {
+        let targets = crate::targets::bands(45.72, 384.048, 3, 57, 3, 2.7432);
+        let mut rng = Stream::new(1, 0);
+        let o = Obstacles::random(45.72, 384.048, 500, [FT, 10.0 * FT], &targets, &[(0.0, 0.0)], &mut rng);
+        assert_eq!(o.rocks.len(), 500);
+        for k in &o.rocks {
+            assert!((FT..=10.0 * FT).contains(&k.diameter));
+            assert!(targets.iter().all(|t| (t.x - k.x).abs() >= k.diameter / 2.0 + FT || (t.y - k.y).abs() >= k.diameter / 2.0 + FT));
+        }
+    }
+}

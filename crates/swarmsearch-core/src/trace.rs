@@ -1,0 +1,71 @@
+//! The full trace of one replication: every vehicle's pose and mode, second by second (or every
+//! `every` seconds), and when each target was first met and identified — for plots and replays.
+
+use crate::replication::Model;
+
+#[derive(Debug, Clone, Default)]
+pub struct Trace {
+    pub vehicles: usize,
+    /// Time of each frame, s.
+    pub t: Vec<u32>,
+    /// Frame-major: frame f, vehicle v at index f * vehicles + v.
+    pub x: Vec<f32>,
+    pub y: Vec<f32>,
+    pub heading: Vec<f32>,
+    pub mode: Vec<u8>,
+    /// Threats identified at each frame.
+    pub identified: Vec<u32>,
+    /// Per target: second of the first classification and of identification; -1 if never.
+    pub first_encounter_s: Vec<i64>,
+    pub identified_s: Vec<i64>,
+    pub end_s: u32,
+    /// The replication's obstacles and what became of them.
+    pub rocks: Vec<crate::obstacles::Rock>,
+    pub rock_outcomes: Vec<crate::world::RockOutcome>,
+    /// Obstacles mapped at each frame.
+    pub mapped: Vec<u32>,
+}
+
+impl Model {
+    /// Trace replication `rep` of stream `seed`, keeping a frame every `every` seconds (and the last).
+    pub fn trace(&self, seed: u64, rep: u64, every: u32) -> Trace {
+        let every = every.max(1);
+        let n_t = self.field.targets.len();
+        let fleet = self.fleet();
+        let mut tr = Trace { vehicles: fleet.len(), first_encounter_s: vec![-1; n_t], identified_s: vec![-1; n_t], ..Default::default() };
+        let push = |tr: &mut Trace, t: u32, fleet: &[crate::vehicle::Vehicle], identified: u32, mapped: u32| {
+            tr.t.push(t);
+            for v in fleet {
+                tr.x.push(v.x as f32);
+                tr.y.push(v.y as f32);
+                tr.heading.push(v.heading.angle() as f32);
+                tr.mode.push(v.mode.code());
+            }
+            tr.identified.push(identified);
+            tr.mapped.push(mapped);
+        };
+        push(&mut tr, 0, &fleet, 0, 0);
+        let mission = &self.scenario.mission;
+        let threats = self.field.threats;
+        let rep_result = self.replicate_with(seed, rep, |t, fleet, board| {
+            for i in 0..n_t {
+                if tr.first_encounter_s[i] < 0 && board.encounters[i] > 0 {
+                    tr.first_encounter_s[i] = t as i64;
+                }
+                if tr.identified_s[i] < 0 && board.identified[i] {
+                    tr.identified_s[i] = t as i64;
+                }
+            }
+            // the same end rule as the main loop, so the last second is always a frame
+            let last = t == mission.duration_s
+                || (mission.end_when_all_identified && threats > 0 && board.identified_count == threats);
+            if t % every == 0 || last {
+                push(&mut tr, t, fleet, board.identified_count, board.mapped_count);
+            }
+        });
+        tr.end_s = rep_result.end_s;
+        tr.rocks = rep_result.rocks.clone();
+        tr.rock_outcomes = rep_result.board.rocks.clone();
+        tr
+    }
+}
