@@ -235,6 +235,12 @@ class Result:
         """Mean percent of obstacles mapped against mission time."""
         return plot_mapping(self, ax)
 
+    def replay(self, replication: int = 0, **kwargs: Any):
+        """Watch replication `replication` in the browser (inline in a notebook); see replay.py."""
+        from .replay import replay
+
+        return replay(self, replication, **kwargs)
+
     def plot_trace(self, replication: int = 0, ax: Axes | None = None, every_s: int = 5) -> Axes:
         """The lane, its zones, targets, rock rings and every vehicle's path in one replication."""
         return plot_trace(self.scenario, self.seed, replication, ax=ax, every_s=every_s)

@@ -1,0 +1,482 @@
+"""Replays: traces on disk, the page's encoding, `swarmsearch view`, and the page in a browser.
+
+The browser tests drive Debian's Chromium (/usr/bin/chromium) through Playwright; they skip,
+saying why, where either is missing (`.ci/setup-browser` installs both).
+
+``python tests/test_replay.py --screenshot`` rewrites docs/img/replay.png.
+"""
+
+from __future__ import annotations
+
+import base64
+import gzip
+import json
+import math
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import swarmsearch as ss
+from swarmsearch import replay
+from swarmsearch._native import core
+
+from conftest import cli
+
+CHROMIUM = Path("/usr/bin/chromium")
+CHROMIUM_ARGS = [
+    "--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
+    "--disable-component-update", "--disable-sync", "--no-first-run",
+]
+MISSION_S = 1800  # long enough for threats to be identified, still a few ms of engine time
+EVERY_S = 5
+SEED, REP = 3, 2
+LANE_RGB = (0xF4, 0xEC, 0xD9)
+
+
+def short_scenario(duration_s: int = MISSION_S) -> ss.Scenario:
+    return ss.scenarios.load("surf-zone-thesis").set("mission.duration_s", duration_s)
+
+
+@pytest.fixture(scope="module")
+def traced(tmp_path_factory) -> tuple[Path, dict]:
+    """A folder holding trace_<REP>.npz of the short mission, and the engine's own trace."""
+    folder = tmp_path_factory.mktemp("traced")
+    scenario = short_scenario()
+    path = replay.save_trace(scenario, SEED, REP, folder, every_s=EVERY_S)
+    raw = core().trace(scenario.to_json(), str(scenario.base_dir), SEED, REP, EVERY_S)
+    return path, raw
+
+
+# -- traces on disk ----------------------------------------------------------------------------
+def test_save_trace_writes_the_engine_trace_and_reads_back(traced):
+    path, raw = traced
+    assert path.name == f"trace_{REP}.npz"
+    data = replay.load_trace(path)
+    for key in ("t", "x", "y", "heading", "mode", "identified"):
+        np.testing.assert_array_equal(data[key], np.asarray(raw[key]))
+    for key in ("x_m", "y_m", "first_encounter_s", "identified_s"):
+        np.testing.assert_array_equal(data["targets"][key], np.asarray(raw["targets"][key]))
+    assert data["targets"]["kind"] == list(raw["targets"]["kind"])
+    assert data["mode_names"] == list(raw["mode_names"])
+    assert data["end_s"] == raw["end_s"] and data["threats"] == raw["threats"]
+    assert data["lane"]["zone_bounds_m"] == pytest.approx(raw["lane"]["zone_bounds_m"])
+    assert (data["seed"], data["replication"], data["every_s"]) == (SEED, REP, EVERY_S)
+    assert data["name"] == "surf-zone-thesis"
+    assert len(data.get("rocks", {}).get("x_m", [])) == 0  # no obstacles in the bundled scenario
+    page = replay.encode(data)
+    assert "rocks" not in page
+
+
+def obstacle_scenario() -> ss.Scenario:
+    return short_scenario().set("obstacles.count", 20).set("obstacles.shared_map", True)
+
+
+def test_trace_is_replication_k_of_the_run():
+    scenario = short_scenario()
+    result = ss.run(scenario, replications=REP + 1, seed=SEED)
+    data = replay.trace(scenario, SEED, REP, every_s=1)
+    row = result.summary.iloc[REP]
+    assert data["end_s"] == row["end_s"]
+    assert data["identified"][-1] == row["identified"]
+    # the per-minute clearance curve of the run is the trace's count at each minute
+    minutes = data["identified"][data["t"] % 60 == 0]
+    curve = result.curves.query("replication == @REP")["identified"].to_numpy()
+    np.testing.assert_array_equal(minutes, curve[: len(minutes)])
+
+
+def test_rocks_and_mapped_counts_are_kept(tmp_path):
+    scenario = obstacle_scenario()
+    path = replay.save_trace(scenario, SEED, 0, tmp_path)
+    raw = core().trace(scenario.to_json(), str(scenario.base_dir), SEED, 0, 1)
+    back = replay.load_trace(path)
+    for key, value in raw["rocks"].items():
+        np.testing.assert_array_equal(back["rocks"][key], value)
+    np.testing.assert_array_equal(back["mapped"], raw["mapped"])
+    assert len(back["rocks"]["x_m"]) == 20
+    page = replay.encode(back)
+    assert len(page["rocks"]["x_m"]) == 20 and page["rocks"]["mapped_s"] == list(raw["rocks"]["mapped_s"])
+    row = ss.run(scenario, replications=1, seed=SEED).summary.iloc[0]  # the same mission as the run's
+    assert (back["end_s"], back["identified"][-1], back["mapped"][-1]) == (row["end_s"], row["identified"], row["mapped"])
+
+
+def test_bad_trace_arguments_raise():
+    with pytest.raises(replay.TraceError, match="replication"):
+        replay.trace(short_scenario(), 1, -1)
+    with pytest.raises(replay.TraceError, match="every_s"):
+        replay.trace(short_scenario(), 1, 0, every_s=0)
+    with pytest.raises(ss.ScenarioError):
+        replay.save_trace(short_scenario().set("fleet.vehicles", -3), 1, 0, "unused")
+
+
+# -- the page's data -----------------------------------------------------------------------------
+def decode_page(page: dict) -> dict[str, np.ndarray]:
+    """What the page's script does, in numpy: the frames from the packed blob."""
+    blob = base64.b64decode(page["blob"])
+    if page["compression"] == "gzip":
+        blob = gzip.decompress(blob)
+    frames, vehicles = page["frames"], page["vehicles"]
+    sizes = {"u8": 1, "u16": 2, "u32": 4}
+    dtypes = {"u8": "u1", "u16": "<u2", "u32": "<u4"}
+    parts, offset = {}, 0
+    for s in page["layout"]:
+        n = sizes[s["type"]] * s["count"]
+        parts[s["name"]] = np.frombuffer(blob, dtype=dtypes[s["type"]], count=s["count"], offset=offset)
+        offset += n
+    assert offset == len(blob)
+    t = np.cumsum(parts["t"].astype(np.uint64)) % 2**32
+
+    def series(name, modulus):
+        d = parts[name].astype(np.int64).reshape(vehicles, frames)
+        return (np.cumsum(d, axis=1) % modulus).T
+
+    q = page["quantum_m"]
+    return {
+        "t": t,
+        "x": page["origin_x_m"] + series("x", 2**16) * q,
+        "y": page["origin_y_m"] + series("y", 2**16) * q,
+        "heading": series("heading", 2**8) * (2 * math.pi / 256),
+        "mode": parts["mode"].reshape(vehicles, frames).T,
+    }
+
+
+@pytest.mark.parametrize("compress", [True, False])
+@pytest.mark.parametrize("every", [1, 5, 12])
+def test_encoding_round_trips_to_a_centimetre(traced, every, compress):
+    data = replay.load_trace(traced[0])
+    page = replay.encode(data, every_s=every, compress=compress)
+    frames = decode_page(page)
+    keep = replay._decimate(data["t"], every)
+    t = data["t"][keep]
+    np.testing.assert_array_equal(frames["t"], t)
+    assert t[0] == 0 and t[-1] == data["end_s"]
+    assert np.all(np.diff(t[:-1]) >= max(every, EVERY_S))
+    assert np.abs(frames["x"] - data["x"][keep]).max() <= 0.005 + 1e-6
+    assert np.abs(frames["y"] - data["y"][keep]).max() <= 0.005 + 1e-6
+    turn = np.angle(np.exp(1j * (frames["heading"] - data["heading"][keep])))
+    assert np.abs(turn).max() <= math.pi / 256 + 1e-6
+    np.testing.assert_array_equal(frames["mode"], data["mode"][keep])
+    assert page["every_s"] == max(every, EVERY_S)
+
+
+def test_a_big_field_gets_a_coarser_quantum(traced):
+    data = replay.load_trace(traced[0])
+    data["y"] = data["y"] * 10.0  # a 3.8 km lane
+    page = replay.encode(data)
+    frames = decode_page(page)
+    assert page["quantum_m"] > 0.01
+    keep = replay._decimate(data["t"], replay.PAGE_EVERY_S)
+    assert np.abs(frames["y"] - data["y"][keep]).max() <= page["quantum_m"] / 2 + 1e-3
+
+
+def test_the_page_is_self_contained(traced):
+    text = replay.render(replay.load_trace(traced[0]))
+    assert "__REPLAY_DATA__" not in text and "__REPLAY_TITLE__" not in text
+    assert not re.search(r"<(script|link|img|iframe)[^>]*\s(src|href)=", text)
+    assert not re.search(r"https?://", text), "the page must fetch nothing"
+    payload = re.search(r'<script type="application/json" id="replay-data">(.*?)</script>', text, re.S)
+    page = json.loads(payload.group(1))
+    assert page["format"] == "swarmsearch-replay" and page["compression"] == "gzip"
+
+
+# -- replay() for notebooks ---------------------------------------------------------------------
+def test_replay_of_a_result_and_of_a_folder(traced):
+    scenario = short_scenario()
+    result = ss.run(scenario, replications=REP + 1, seed=SEED)
+    shown = replay.replay(result, REP)
+    html = shown._repr_html_()
+    assert html.startswith("<iframe srcdoc=") and "&lt;canvas" in html
+    assert shown.replication == REP and shown.end_s == result.summary["end_s"][REP]
+    with pytest.raises(replay.TraceError, match="replication"):
+        replay.replay(result, REP + 1)
+    from_dir = replay.replay(traced[0].parent, REP)
+    assert from_dir.end_s == shown.end_s
+    with pytest.raises(replay.TraceError, match="no trace of replication 0"):
+        replay.replay(traced[0].parent, 0)
+
+
+# -- swarmsearch view -----------------------------------------------------------------------------
+def test_view_writes_one_page(traced, tmp_path):
+    out = tmp_path / "sub" / "replay.html"
+    done = cli("view", str(traced[0].parent), "-o", str(out))
+    assert done.returncode == 0, done.stderr
+    assert out.is_file() and out.stat().st_size < 200_000
+    assert str(out) in done.stderr and done.stdout == ""
+    default = cli("view", str(traced[0]))  # a trace file; the page goes beside it
+    assert default.returncode == 0, default.stderr
+    assert (traced[0].parent / f"replay_{REP}.html").is_file()
+
+
+@pytest.mark.parametrize(
+    "make, args, words",
+    [
+        (None, ["{tmp}/missing"], "does not exist"),
+        ("empty", ["{tmp}/empty"], "no trace in"),
+        ("junk", ["{tmp}/trace_0.npz"], "not a swarmsearch trace"),
+        ("traced", ["{traced}", "-r", "7"], "no trace of replication 7"),
+        ("traced", ["{traced}", "-o", "{tmp}"], "is a folder"),
+        ("traced", ["{traced}", "--every", "0"], "--every"),
+    ],
+)
+def test_view_errors_exit_2_with_a_message(tmp_path, traced, make, args, words):
+    if make == "empty":
+        (tmp_path / "empty").mkdir()
+    elif make == "junk":
+        (tmp_path / "trace_0.npz").write_text("not a trace")
+    argv = [a.format(tmp=tmp_path, traced=traced[0].parent) for a in args]
+    done = cli("view", *argv)
+    assert done.returncode == 2
+    assert words in done.stderr and "Traceback" not in done.stderr
+
+
+def test_run_trace_flag_writes_a_trace(tmp_path):
+    helptext = cli("run", "--help").stdout
+    if "--trace" not in helptext:
+        pytest.skip("`swarmsearch run --trace K` is not wired into cli.py yet")
+    done = cli("run", "-n", "3", "--set", f"mission.duration_s={MISSION_S}", "--trace", "1",
+               "--out", str(tmp_path), "--no-progress")
+    assert done.returncode == 0, done.stderr
+    assert replay.load_trace(tmp_path / "trace_1.npz")["replication"] == 1
+    assert cli("view", str(tmp_path)).returncode == 0
+
+
+# -- the page in a browser ----------------------------------------------------------------------
+@pytest.fixture(scope="module")
+def browser():
+    try:
+        from playwright import sync_api
+    except ImportError as err:
+        pytest.skip(f"playwright is not installed ({err}); .ci/setup-browser installs it")
+    if not CHROMIUM.exists():
+        pytest.skip(f"{CHROMIUM} is missing (.ci/setup-browser installs Debian's chromium)")
+    with sync_api.sync_playwright() as p:
+        b = p.chromium.launch(executable_path=str(CHROMIUM), args=CHROMIUM_ARGS)
+        yield b
+        b.close()
+
+
+class Page:
+    """One replay page open in the browser, with its console errors and any network requests."""
+
+    def __init__(self, browser, url: str | None = None, content: str | None = None):
+        self.errors: list[str] = []
+        self.requests: list[str] = []
+        self.page = browser.new_page(viewport={"width": 1280, "height": 640}, device_scale_factor=1)
+        self.page.on("pageerror", lambda e: self.errors.append(str(e)))
+        self.page.on("console", lambda m: m.type == "error" and self.errors.append(m.text))
+        self.page.on("request", lambda r: r.url.startswith(("http:", "https:", "ws:")) and self.requests.append(r.url))
+        if url:
+            self.page.goto(url)
+        else:
+            self.page.set_content(content)
+
+    def ready(self, frame=None):
+        target = frame or self.page
+        target.wait_for_function("window.replay && window.replay.ready || document.body.dataset.error",
+                                 timeout=15_000)
+        assert target.evaluate("document.body.dataset.error || ''") == ""
+        return target
+
+    def rgb(self, x_m: float, y_m: float, spread: int = 1) -> list[tuple[int, int, int]]:
+        """Canvas pixels (device pixels) around the world point (x_m, y_m)."""
+        return [tuple(p) for p in self.page.evaluate(
+            """([x, y, k]) => {
+                const [px, py] = window.replay.canvasPixel(x, y);
+                const c = document.getElementById('map').getContext('2d');
+                const d = c.getImageData(Math.floor(px) - k, Math.floor(py) - k, 2 * k + 1, 2 * k + 1).data;
+                const out = []; for (let i = 0; i < d.length; i += 4) out.push([d[i], d[i + 1], d[i + 2]]);
+                return out; }""", [x_m, y_m, spread])]
+
+    def panel(self) -> dict[str, str]:
+        return self.page.evaluate("""() => ({
+            time: document.getElementById('p-time').textContent,
+            seconds: document.getElementById('p-seconds').textContent,
+            identified: document.getElementById('p-identified').textContent,
+            mapped: document.getElementById('p-mapped').textContent,
+            modes: Object.fromEntries([...document.querySelectorAll('#p-modes [data-mode]')]
+                                      .map((e) => [e.dataset.mode, Number(e.textContent)])),
+        })""")
+
+    def close(self):
+        assert self.errors == [], self.errors
+        assert self.requests == [], f"the page fetched {self.requests}"
+        self.page.close()
+
+
+def hex_rgb(text: str) -> tuple[int, int, int]:
+    return tuple(int(text[i: i + 2], 16) for i in (1, 3, 5))
+
+
+def near(a, b, tol: int = 12) -> bool:
+    return all(abs(int(p) - int(q)) <= tol for p, q in zip(a, b))
+
+
+def clock(s: int) -> str:
+    return f"{s // 3600}:{s % 3600 // 60:02d}:{s % 60:02d}"
+
+
+@pytest.fixture(scope="module")
+def page_file(traced, tmp_path_factory) -> Path:
+    out = tmp_path_factory.mktemp("page") / "replay.html"
+    done = cli("view", str(traced[0].parent), "-o", str(out))
+    assert done.returncode == 0, done.stderr
+    return out
+
+
+def isolated_vehicle(data: dict, f: int) -> int | None:
+    """A vehicle at frame f with no other vehicle or target within 2.5 m, not at a release point."""
+    x, y = data["x"][f], data["y"][f]
+    tx, ty = data["targets"]["x_m"], data["targets"]["y_m"]
+    for v in range(data["vehicles"]):
+        others = np.hypot(np.delete(x, v) - x[v], np.delete(y, v) - y[v])
+        targets = np.hypot(tx - x[v], ty - y[v])
+        if others.min() > 2.5 and targets.min() > 2.5 and y[v] > 3:
+            return v
+    return None
+
+
+def test_page_draws_vehicles_at_the_release_corners(browser, page_file, traced):
+    data = replay.load_trace(traced[0])
+    view = Page(browser, url=page_file.as_uri())
+    view.ready()
+    assert view.page.evaluate("window.replay.time()") == 0
+    colours = view.page.evaluate("window.replay.modeColours()")
+    queued = hex_rgb(colours[data["mode_names"].index("queued")])
+    assert (data["mode"][0] == data["mode_names"].index("queued")).all()
+    width = data["lane"]["width_m"]
+    for corner in ((0.0, 0.0), (width, 0.0)):
+        pixels = view.rgb(*corner)
+        assert any(near(p, queued) for p in pixels), (corner, pixels, queued)
+    # a point of the lane far from every target and vehicle is the lane's plain colour
+    tx, ty = data["targets"]["x_m"], data["targets"]["y_m"]
+    spot = next((x, y) for y in np.arange(20, 380, 7.0) for x in (width / 3, width / 2)
+                if np.hypot(tx - x, ty - y).min() > 4)
+    assert all(p == LANE_RGB for p in view.rgb(*spot, spread=2))
+    panel = view.panel()
+    assert panel["time"] == "0:00:00" and panel["identified"] == f"0 / {data['threats']}"
+    assert panel["modes"]["queued"] == data["vehicles"]
+    view.close()
+
+
+def test_slider_and_steps_show_the_trace(browser, page_file, traced):
+    data = replay.load_trace(traced[0])
+    t = data["t"]
+    view = Page(browser, url=page_file.as_uri())
+    view.ready()
+    frame_times = view.page.evaluate("window.replay.frameTimes()")
+    np.testing.assert_array_equal(frame_times, t)
+    slider = view.page.locator("#time")
+    assert slider.get_attribute("max") == str(data["end_s"])
+    # a user's click on the slider: the panel shows that second of the trace
+    box = slider.bounding_box()
+    slider.click(position={"x": box["width"] * 0.7, "y": box["height"] / 2})
+    s = int(slider.input_value())
+    assert 0.5 * data["end_s"] < s < 0.9 * data["end_s"]
+    ids = data["targets"]["identified_s"]
+    panel = view.panel()
+    assert panel["seconds"] == str(s) and panel["time"] == clock(s)
+    assert panel["identified"] == f"{int(((ids >= 0) & (ids <= s)).sum())} / {data['threats']}"
+    # the slider set to frame times: the identified count and the modes are the trace's
+    names = data["mode_names"]
+    for f in (len(t) // 3, 2 * len(t) // 3, len(t) - 1):
+        slider.fill(str(int(t[f])))
+        panel = view.panel()
+        assert panel["time"] == clock(int(t[f]))
+        assert panel["identified"] == f"{int(data['identified'][f])} / {data['threats']}"
+        counts = np.bincount(data["mode"][f], minlength=len(names))
+        assert panel["modes"] == {name: int(counts[i]) for i, name in enumerate(names)}
+        v = isolated_vehicle(data, f)
+        if v is not None:  # the vehicle is drawn where the trace has it, in its mode's colour
+            colour = hex_rgb(view.page.evaluate("window.replay.modeColours()")[int(data["mode"][f][v])])
+            assert any(near(p, colour) for p in view.rgb(float(data["x"][f][v]), float(data["y"][f][v])))
+    assert data["identified"][-1] > 0  # the checks above saw the count change
+    # step back and forward one frame
+    f = len(t) // 2
+    slider.fill(str(int(t[f])))
+    view.page.click("#fwd")
+    assert view.panel()["seconds"] == str(int(t[f + 1]))
+    view.page.click("#back")
+    view.page.click("#back")
+    assert view.panel()["seconds"] == str(int(t[f - 1]))
+    view.close()
+
+
+def test_play_advances_time_and_pause_stops_it(browser, page_file):
+    view = Page(browser, url=page_file.as_uri())
+    view.ready()
+    view.page.select_option("#speed", "100")
+    view.page.click("#play")
+    assert view.page.evaluate("window.replay.playing()")
+    view.page.wait_for_function("window.replay.time() > 20", timeout=5_000)
+    view.page.click("#play")
+    stopped = view.page.evaluate("window.replay.time()")
+    assert not view.page.evaluate("window.replay.playing()")
+    view.page.wait_for_timeout(300)
+    assert view.page.evaluate("window.replay.time()") == stopped
+    assert int(view.panel()["seconds"]) == math.floor(stopped) > 0
+    # space bar plays too
+    view.page.keyboard.press("Space")
+    view.page.wait_for_function(f"window.replay.time() > {stopped + 10}", timeout=5_000)
+    view.page.keyboard.press("Space")
+    view.close()
+
+
+def test_rocks_and_mapped_share(browser, tmp_path):
+    data = replay.load_trace(replay.save_trace(obstacle_scenario(), SEED, 0, tmp_path, every_s=EVERY_S))
+    out = replay.write_page(data, tmp_path / "rocks.html", compress=False)
+    view = Page(browser, url=out.as_uri())
+    view.ready()
+    n = len(data["rocks"]["x_m"])
+    assert data["mapped"][-1] > 0  # the check below sees the share change
+    for f in (0, len(data["t"]) // 2, len(data["t"]) - 1):
+        view.page.locator("#time").fill(str(int(data["t"][f])))
+        assert view.panel()["mapped"] == f"{100 * int(data['mapped'][f]) / n:.0f} %"
+    # a rock is drawn as a ring: its edge differs from the lane colour
+    i = int(np.argmax(data["rocks"]["diameter_m"]))
+    rx, ry, r = (float(data["rocks"][k][i]) for k in ("x_m", "y_m", "diameter_m"))
+    assert any(p != LANE_RGB for p in view.rgb(rx, ry + r / 2, spread=2))
+    view.close()
+
+
+def test_notebook_iframe_shows_the_page(browser, traced):
+    shown = replay.replay(traced[0].parent, REP)
+    view = Page(browser, content=f"<!DOCTYPE html><body>{shown._repr_html_()}</body>")
+    frame = view.page.wait_for_selector("iframe").content_frame()
+    view.ready(frame)
+    assert frame.evaluate("window.replay.endS") == shown.end_s
+    view.close()
+
+
+# -- the documentation's picture -----------------------------------------------------------------
+def screenshot(out: Path) -> None:
+    """Replication 0 of the bundled scenario with 50 rocks (shared map), an hour in, as docs/img/replay.png."""
+    import tempfile
+
+    from playwright.sync_api import sync_playwright
+
+    with tempfile.TemporaryDirectory() as tmp:
+        scenario = (ss.scenarios.load("surf-zone-thesis").set("obstacles.count", 50)
+                    .set("obstacles.shared_map", True).set("mission.end_when_all_identified", False))
+        path = replay.save_trace(scenario, 1, 0, tmp)
+        page = replay.write_page(replay.load_trace(path), Path(tmp) / "replay.html")
+        with sync_playwright() as p:
+            b = p.chromium.launch(executable_path=str(CHROMIUM), args=CHROMIUM_ARGS)
+            view = b.new_page(viewport={"width": 1280, "height": 560}, device_scale_factor=1)
+            view.goto(page.as_uri())
+            view.wait_for_function("window.replay && window.replay.ready")
+            view.evaluate("window.replay.setTime(3600)")
+            out.parent.mkdir(parents=True, exist_ok=True)
+            view.screenshot(path=str(out))
+            b.close()
+
+
+if __name__ == "__main__":
+    if sys.argv[1:] == ["--screenshot"]:
+        target = Path(__file__).resolve().parent.parent / "docs" / "img" / "replay.png"
+        screenshot(target)
+        print(target)
+    else:
+        sys.exit(subprocess.call([sys.executable, "-m", "pytest", "-q", __file__, *sys.argv[1:]]))
