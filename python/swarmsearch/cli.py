@@ -78,12 +78,21 @@ def build_parser() -> argparse.ArgumentParser:
     run_cmd.add_argument("--json", action="store_true",
                          help="print one JSON object with the results to stdout, nothing else")
     run_cmd.add_argument("--no-progress", action="store_true", help="never draw the progress bar")
+    run_cmd.add_argument("--trace", type=int, metavar="K",
+                         help="also write DIR/trace_K.npz, the full trace of replication K (needs --out; "
+                              "see `swarmsearch view`)")
 
     validate_cmd = commands.add_parser("validate", help="check a scenario and list every problem")
     validate_cmd.add_argument("scenario", metavar="SCENARIO", help="a bundled scenario name or a .toml path")
     _add_overrides(validate_cmd)
 
     commands.add_parser("scenarios", help="list the bundled scenarios")
+    # Further commands live in their own modules: each has register(commands), which adds its
+    # sub-parser with set_defaults(func=handler); handler(args) returns the exit code.
+    from . import replay
+    replay.register(commands)
+    from . import study
+    study.register(commands)
     return parser
 
 
@@ -125,11 +134,17 @@ def _print_table(result: Result) -> None:
 
 def _run(args: argparse.Namespace) -> int:
     scenario = _load(args.scenario, args.overrides)
+    if args.trace is not None and (args.out is None or not 0 <= args.trace < args.replications):
+        raise RunArgumentError(f"--trace K needs --out DIR and 0 <= K < {args.replications} (got {args.trace})")
     progress = not args.no_progress and sys.stderr.isatty()
     result = run(scenario, replications=args.replications, seed=args.seed, threads=args.threads,
                  progress=progress)
     if args.out:
         result.save(args.out)
+        if args.trace is not None:
+            from .replay import save_trace
+
+            save_trace(result.scenario, args.seed, args.trace, args.out)
     if args.json:
         json.dump(result.to_json_dict(), sys.stdout, allow_nan=False)
         sys.stdout.write("\n")
@@ -158,6 +173,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     try:
         args = parser.parse_args(argv)
+        if getattr(args, "func", None) is not None:
+            return args.func(args)
         if args.command == "run":
             return _run(args)
         if args.command == "validate":

@@ -1,0 +1,177 @@
+"""Reports of study folders: the HTML is self-contained with every table and figure; Markdown has the tables."""
+
+from __future__ import annotations
+
+import base64
+from html.parser import HTMLParser
+from pathlib import Path
+
+import pytest
+
+from conftest import TESTS, cli
+from swarmsearch.report import describe, format_value, write_report
+from swarmsearch.study import load_study, run_study
+from swarmsearch.study_store import open_study
+
+SMALL = TESTS / "studies" / "small.toml"
+
+
+class Page(HTMLParser):
+    """Collects the tables (caption, header cells, body rows), images and anything external."""
+
+    def __init__(self):
+        super().__init__()
+        self.tables: list[dict] = []
+        self.images: list[dict] = []
+        self.captions: list[str] = []
+        self.external: list[str] = []
+        self._stack: list[str] = []
+        self._row: list[str] | None = None
+        self._text = ""
+
+    def handle_starttag(self, tag, attrs):
+        attrs = dict(attrs)
+        self._stack.append(tag)
+        for key in ("src", "href"):
+            value = attrs.get(key) or ""
+            if value and not value.startswith(("data:", "#")):
+                self.external.append(value)
+        if tag in ("script", "link", "iframe", "object"):
+            self.external.append(tag)
+        if tag == "table":
+            self.tables.append({"caption": "", "header": [], "rows": []})
+        elif tag == "tr":
+            self._row = []
+        elif tag in ("td", "th", "caption", "figcaption"):
+            self._text = ""
+        elif tag == "img":
+            self.images.append(attrs)
+
+    def handle_data(self, data):
+        self._text += data
+
+    def handle_endtag(self, tag):
+        if self._stack and self._stack[-1] == tag:
+            self._stack.pop()
+        if tag in ("td", "th") and self._row is not None:
+            self._row.append(self._text.strip())
+        elif tag == "caption":
+            self.tables[-1]["caption"] = self._text.strip()
+        elif tag == "figcaption":
+            self.captions.append(self._text.strip())
+        elif tag == "tr" and self._row is not None:
+            table = self.tables[-1]
+            if "thead" in self._stack:
+                table["header"] = self._row
+            else:
+                table["rows"].append(self._row)
+            self._row = None
+
+
+@pytest.fixture(scope="module")
+def study_dir(tmp_path_factory) -> Path:
+    out = tmp_path_factory.mktemp("report") / "small"
+    run_study(load_study(SMALL), out)
+    return out
+
+
+def parse(text: str) -> Page:
+    page = Page()
+    page.feed(text)
+    page.close()
+    return page
+
+
+def test_html_has_every_table_and_figure_and_nothing_external(study_dir):
+    done = cli("report", str(study_dir), "-o", str(study_dir / "report.html"))
+    assert done.returncode == 0, done.stderr
+    text = (study_dir / "report.html").read_text(encoding="utf-8")
+    page = parse(text)
+    assert page.external == []
+    # one table per fleet size (the first axis), one row per cell, thesis-style columns
+    assert [t["caption"] for t in page.tables] == [
+        "Table 1.1. Summary of target identification results: 10 vehicles",
+        "Table 1.2. Summary of target identification results: 20 vehicles",
+    ]
+    stats = open_study(study_dir).cell_stats()
+    for k, table in enumerate(page.tables):
+        assert table["header"][0] == "TBHC"
+        assert any("mean end time (min)" in h for h in table["header"])
+        assert any("mean threats identified (of 57)" in h for h in table["header"])
+        assert [r[0] for r in table["rows"]] == ["5 s", "9 s"]
+        for row, (_, cell) in zip(table["rows"], stats[stats["fleet.vehicles"] == (10, 20)[k]].iterrows()):
+            assert row[1] == f"{cell['mean_end_min']:.2f} ± {cell['ci95_end_min']:.2f}"
+            assert row[2] == f"{cell['mean_identified']:.2f} ± {cell['ci95_identified']:.2f}"
+            assert row[-1] == "12"
+    # a clearance figure per group and a summary one, embedded PNGs
+    assert len(page.images) == 3 and len(page.captions) == 3
+    assert page.captions[0].startswith("Figure 1.1. 10 vehicles")
+    assert "Summary of identification rates" in page.captions[2]
+    for image in page.images:
+        assert image["src"].startswith("data:image/png;base64,")
+        assert base64.b64decode(image["src"].split(",", 1)[1])[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_markdown_has_the_tables(study_dir, tmp_path):
+    out = tmp_path / "r.md"
+    done = cli("report", str(study_dir), "-o", str(out))  # the format follows the suffix
+    assert done.returncode == 0, done.stderr
+    text = out.read_text(encoding="utf-8")
+    assert "data:image" not in text
+    assert "### Table 1.1. Summary of target identification results: 10 vehicles" in text
+    assert "### Table 1.2. Summary of target identification results: 20 vehicles" in text
+    table_lines = [line for line in text.splitlines() if line.startswith("|")]
+    assert len(table_lines) == 2 * (2 + 2)  # header + rule + 2 rows, twice
+    assert table_lines[0].startswith("| TBHC | mean end time (min) ± 95% CI |")
+    assert sum(line.startswith("| 5 s |") for line in table_lines) == 2
+    stdout = cli("report", str(study_dir), "--format", "md", "-o", "-")
+    assert stdout.returncode == 0 and stdout.stdout == text
+
+
+def test_default_output_and_several_studies(study_dir, tmp_path):
+    one = tmp_path / "one"
+    run_study(load_study(SMALL, replications=3), one)
+    done = cli("report", str(one), str(study_dir))
+    assert done.returncode == 0, done.stderr
+    page = parse((one / "report.html").read_text(encoding="utf-8"))
+    assert len(page.tables) == 4 and len(page.images) == 6
+    assert page.tables[2]["caption"].startswith("Table 2.1.")
+
+
+def test_incomplete_study_is_reported_as_such(tmp_path):
+    out = tmp_path / "part"
+
+    def stop(cell, first, count):
+        if cell == 1:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        run_study(load_study(SMALL), out, chunk=12, on_chunk=stop)
+    text = write_report([out], fmt="html")
+    assert "Incomplete study: 24 of 48 replications" in text
+    page = parse(text)
+    rows = [r for t in page.tables for r in t["rows"]]
+    assert [r[-1] for r in rows] == ["12", "12", "0", "0"]
+    assert "Incomplete study" in write_report([out], fmt="md")
+
+
+def test_one_axis_study_has_one_table_and_figure(tmp_path):
+    study = tmp_path / "one-axis.toml"
+    study.write_text('replications = 2\n[set]\n"mission.duration_s" = 300\n[axes]\n"sensor.pcc" = [0.7, 0.8]\n')
+    run_study(load_study(study), tmp_path / "o")
+    page = parse(write_report([tmp_path / "o"]))
+    assert len(page.tables) == 1 and len(page.images) == 1
+    assert page.tables[0]["header"][0] == "p" and [r[0] for r in page.tables[0]["rows"]] == ["0.7", "0.8"]
+
+
+def test_not_a_study_folder_exits_2(tmp_path):
+    done = cli("report", str(tmp_path))
+    assert done.returncode == 2 and "not a study folder" in done.stderr and "Traceback" not in done.stderr
+
+
+def test_value_formatting():
+    assert format_value("search.turn_range_deg", 90) == "±90°"
+    assert format_value("mission.duration_s", 21600) == "6 h"
+    assert describe("mission.duration_s", 14400) == "4-hour mission"
+    assert describe("fleet.vehicles", 25) == "25 vehicles"
+    assert describe("sensor.pcc", 0.8) == "p = 0.8"
