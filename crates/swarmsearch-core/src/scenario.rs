@@ -363,24 +363,26 @@ fn read_sensor(s: &Section) -> SensorSpec {
     }
 }
 
+/// The section's `file` key: required when its layout is "file", and resolved against `base_dir`.
+fn data_file(s: &Section, base_dir: &Path, required: bool) -> String {
+    let file = s.string("file", "");
+    if !required {
+        return file;
+    }
+    if file.is_empty() {
+        s.reader().problem(&s.path("file"), "\"\"", format!("a CSV path when {} = \"file\"", s.path("layout")));
+        return file;
+    }
+    let p = PathBuf::from(&file);
+    if p.is_absolute() { file } else { base_dir.join(p).to_string_lossy().into_owned() }
+}
+
 fn read_targets(s: &Section, base_dir: &Path) -> TargetsSpec {
     let layout = match s.choice("layout", "bands", &["bands", "file"]).as_str() {
         "file" => Layout::File,
         _ => Layout::Bands,
     };
-    let file = s.string("file", "");
-    let file = if layout == Layout::File {
-        if file.is_empty() {
-            s.reader().problem(&s.path("file"), "\"\"", "a CSV path when targets.layout = \"file\"");
-            file
-        } else {
-            let p = PathBuf::from(&file);
-            let p = if p.is_absolute() { p } else { base_dir.join(p) };
-            p.to_string_lossy().into_owned()
-        }
-    } else {
-        file
-    };
+    let file = data_file(s, base_dir, layout == Layout::File);
     TargetsSpec {
         layout,
         bands: s.uint("bands", 3, 1, 10_000) as u32,
@@ -401,16 +403,7 @@ fn read_obstacles(s: &Section, base_dir: &Path) -> ObstaclesSpec {
         "file" => ObstacleLayout::File,
         _ => ObstacleLayout::Random,
     };
-    let file = s.string("file", "");
-    let file = if layout == ObstacleLayout::File {
-        if file.is_empty() {
-            s.reader().problem(&s.path("file"), "\"\"", "a CSV path when obstacles.layout = \"file\"");
-        }
-        let p = PathBuf::from(&file);
-        if p.is_absolute() || file.is_empty() { file } else { base_dir.join(p).to_string_lossy().into_owned() }
-    } else {
-        file
-    };
+    let file = data_file(s, base_dir, layout == ObstacleLayout::File);
     let ft = crate::reader::FT;
     let range = if s.has("diameter_range_ft") {
         let r = s.pair("diameter_range_ft", [1.0, 10.0], 0.0, 1e4);

@@ -255,9 +255,8 @@ impl Vehicle {
         true
     }
 
-    /// Transit to the zone at transit speed. The program senses nothing in transit and drives
-    /// through rocks; here the obstacle sensor steers round them: the transit heading if its
-    /// sector is clear, else turned away from the lane edge in 30 deg steps (III.A, Fig. 3.3).
+    /// Transit to the zone at transit speed, sensing no target. The program drives through
+    /// rocks; here the vehicle slides round them (`transit_detour`).
     fn drive_transit(&mut self, w: &mut World, rules: &Rules, rng: &mut Stream) -> bool {
         let len = self.speed / rules.substeps as f64;
         let mut moved = false;
