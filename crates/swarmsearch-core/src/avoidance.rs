@@ -1,83 +1,86 @@
 //! Vehicle-to-vehicle avoidance by rank (bug_avoid): after every second, a vehicle within the
 //! avoidance distance of a higher-ranked (lower-numbered) vehicle waits the next second.
-//! A uniform grid of cells one distance wide makes this O(vehicles), not O(vehicles^2).
+//!
+//! The fleet is kept sorted along the lane (y), which changes little from one second to the next
+//! (an insertion sort is then O(vehicles)); a sweep over it finds the close pairs without testing
+//! all of them, and the closest pair bounds how many seconds must pass before any pair can be
+//! close (the quiet seconds of coast.rs).
 
 use crate::vehicle::Vehicle;
 
 pub struct Crowd {
     dist: f64,
-    cell: f64,
-    nx: usize,
-    ny: usize,
-    head: Vec<u32>,
-    next: Vec<u32>,
-    cells: Vec<usize>,
+    /// Vehicle indices sorted by y.
+    order: Vec<u32>,
 }
 
-const NONE: u32 = u32::MAX;
+/// How far the sweep looks for the closest pair, m.
+const LOOK: f64 = 10.0;
 
 impl Crowd {
-    pub fn new(width: f64, length: f64, dist: f64, vehicles: usize) -> Crowd {
-        let cell = dist.max(width.max(length) / 2048.0).max(1e-6);
-        let nx = ((width / cell).ceil() as usize + 1).max(1);
-        let ny = ((length / cell).ceil() as usize + 1).max(1);
-        Crowd { dist, cell, nx, ny, head: vec![NONE; nx * ny], next: vec![NONE; vehicles], cells: vec![0; vehicles] }
+    pub fn new(_width: f64, _length: f64, dist: f64, vehicles: usize) -> Crowd {
+        Crowd { dist, order: (0..vehicles as u32).collect() }
     }
 
-    #[inline]
-    fn index(v: f64, cell: f64, n: usize) -> usize {
-        if v <= 0.0 { 0 } else { ((v / cell) as usize).min(n - 1) }
+    fn sort(&mut self, vehicles: &[Vehicle]) {
+        let o = &mut self.order;
+        for i in 1..o.len() {
+            let mut k = i;
+            while k > 0 && vehicles[o[k - 1] as usize].y > vehicles[o[k] as usize].y {
+                o.swap(k - 1, k);
+                k -= 1;
+            }
+        }
     }
 
-    /// Mark every vehicle that must yield next second.
-    pub fn apply(&mut self, vehicles: &mut [Vehicle]) {
+    /// Mark every vehicle that must yield next second; returns the distance of the closest pair
+    /// of present vehicles (or LOOK if none is closer).
+    pub fn apply(&mut self, vehicles: &mut [Vehicle]) -> f64 {
         if self.dist <= 0.0 {
-            return;
+            return LOOK;
         }
+        self.sort(vehicles);
         let d2 = self.dist * self.dist;
-        // insert in rank order, so each cell's list runs from the lowest rank to the highest
-        for i in (0..vehicles.len()).rev() {
-            let v = &vehicles[i];
-            if !v.present() {
-                self.cells[i] = usize::MAX;
+        let mut closest = LOOK;
+        for a in 0..self.order.len() {
+            let i = self.order[a] as usize;
+            if !vehicles[i].present() {
                 continue;
             }
-            let c = Self::index(v.y, self.cell, self.ny) * self.nx + Self::index(v.x, self.cell, self.nx);
-            self.cells[i] = c;
-            self.next[i] = self.head[c];
-            self.head[c] = i as u32;
-        }
-        for k in 0..vehicles.len() {
-            let c = self.cells[k];
-            if c == usize::MAX {
-                continue;
-            }
-            let (cx, cy) = (c % self.nx, c / self.nx);
-            let (xk, yk) = (vehicles[k].x, vehicles[k].y);
-            let mut yield_k = false;
-            'cells: for y in cy.saturating_sub(1)..=(cy + 1).min(self.ny - 1) {
-                for x in cx.saturating_sub(1)..=(cx + 1).min(self.nx - 1) {
-                    let mut j = self.head[y * self.nx + x];
-                    while j != NONE && (j as usize) < k {
-                        let v = &vehicles[j as usize];
-                        let (dx, dy) = (v.x - xk, v.y - yk);
-                        if dx * dx + dy * dy <= d2 {
-                            yield_k = true;
-                            break 'cells;
-                        }
-                        j = self.next[j as usize];
-                    }
+            let (xi, yi) = (vehicles[i].x, vehicles[i].y);
+            for &j in &self.order[a + 1..] {
+                let j = j as usize;
+                let dy = vehicles[j].y - yi;
+                if dy >= closest && dy > self.dist {
+                    break;
                 }
-            }
-            if yield_k {
-                vehicles[k].yield_next = true;
+                if !vehicles[j].present() {
+                    continue;
+                }
+                let dx = vehicles[j].x - xi;
+                let r2 = dx * dx + dy * dy;
+                if r2 <= d2 {
+                    // the lower-ranked (higher-numbered) of the two waits
+                    vehicles[i.max(j)].yield_next = true;
+                }
+                closest = closest.min(r2.sqrt());
             }
         }
-        for (i, &c) in self.cells.iter().enumerate() {
-            if c != usize::MAX {
-                self.head[c] = NONE;
-                self.next[i] = NONE;
-            }
+        closest
+    }
+
+    /// After an `apply` at second `t` that found the closest pair at `closest`: the last second
+    /// up to which no two vehicles can come within the avoidance distance, so `apply` would mark
+    /// nobody (t itself while any vehicle is still queued at a release corner).
+    pub fn quiet_until(&self, t: u32, closest: f64, vehicles: &[Vehicle]) -> u32 {
+        if self.dist <= 0.0 {
+            return u32::MAX;
         }
+        if vehicles.iter().any(|v| !v.present()) {
+            return t;
+        }
+        let closing = 2.0 * vehicles.iter().map(|v| v.speed).fold(0.0, f64::max);
+        let k = ((closest - self.dist - 1e-7) / closing).floor();
+        if closing > 0.0 && k >= 1.0 { t + k as u32 } else { t }
     }
 }

@@ -107,3 +107,66 @@ mod tests {
         }
     }
 }
+
+/// A lower bound, cell by cell, on the distance to the nearest of a set of objects: the distance
+/// from the cell's centre, less half the cell's diagonal, capped at `cap`. O(1) per look-up.
+#[derive(Debug, Clone)]
+pub struct Clearance {
+    cell: f64,
+    nx: usize,
+    ny: usize,
+    bound: Vec<f32>,
+}
+
+impl Clearance {
+    /// `dist(x, y, cap)`: the distance from (x, y) to the nearest object, or `cap` if none is nearer.
+    pub fn new(width: f64, length: f64, cell: f64, cap: f64, dist: impl Fn(f64, f64, f64) -> f64) -> Clearance {
+        let nx = ((width / cell).ceil() as usize).max(1);
+        let ny = ((length / cell).ceil() as usize).max(1);
+        let half_diag = cell * std::f64::consts::FRAC_1_SQRT_2;
+        let mut bound = Vec::with_capacity(nx * ny);
+        for j in 0..ny {
+            for i in 0..nx {
+                let (cx, cy) = ((i as f64 + 0.5) * cell, (j as f64 + 0.5) * cell);
+                // round down in f32, so the stored bound never exceeds the true one
+                let b = (dist(cx, cy, cap + half_diag).min(cap + half_diag) - half_diag).max(0.0);
+                let mut f = b as f32;
+                if f as f64 > b {
+                    f = f.next_down();
+                }
+                bound.push(f);
+            }
+        }
+        Clearance { cell, nx, ny, bound }
+    }
+
+    /// A lower bound on the distance from (x, y) to the nearest object (0 outside the rectangle).
+    #[inline]
+    pub fn at(&self, x: f64, y: f64) -> f64 {
+        if x < 0.0 || y < 0.0 {
+            return 0.0;
+        }
+        let (i, j) = ((x / self.cell) as usize, (y / self.cell) as usize);
+        if i >= self.nx || j >= self.ny {
+            return 0.0;
+        }
+        self.bound[j * self.nx + i] as f64
+    }
+}
+
+#[cfg(test)]
+mod clearance_tests {
+    use super::*;
+
+    #[test]
+    fn clearance_never_exceeds_the_true_distance() {
+        let mut s = crate::rng::Stream::new(4, 0);
+        let pts: Vec<(f64, f64)> = (0..60).map(|_| (s.range(0.0, 45.0), s.range(0.0, 380.0))).collect();
+        let true_d = |x: f64, y: f64| pts.iter().map(|p| (p.0 - x).hypot(p.1 - y)).fold(f64::INFINITY, f64::min);
+        let c = Clearance::new(45.0, 380.0, 0.5, 6.0, |x, y, cap| true_d(x, y).min(cap));
+        for _ in 0..20_000 {
+            let (x, y) = (s.range(0.0, 45.0), s.range(0.0, 380.0));
+            assert!(c.at(x, y) <= true_d(x, y) + 1e-12);
+        }
+    }
+}

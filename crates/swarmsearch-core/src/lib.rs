@@ -7,6 +7,7 @@
 
 pub mod avoidance;
 pub mod behavior;
+pub mod coast;
 pub mod error;
 pub mod field;
 pub mod grid;

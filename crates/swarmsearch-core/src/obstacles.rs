@@ -3,7 +3,7 @@
 //! O(points nearby); a grid over the rock circles answers "would this move enter a rock".
 
 use crate::error::Problem;
-use crate::grid::Grid;
+use crate::grid::{Clearance, Grid};
 use crate::reader::{Reader, FT};
 use crate::rng::Stream;
 use crate::targets::Target;
@@ -25,6 +25,8 @@ pub struct Obstacles {
     point_grid: Grid,
     centre_grid: Grid,
     max_radius: f64,
+    /// Lower bounds on the distance to the nearest rock's circle (for quiet runs, coast.rs).
+    pub clearance: Clearance,
 }
 
 /// Where an obstacle was sensed: the point, its rock, the unit direction to it and its distance.
@@ -61,7 +63,11 @@ impl Obstacles {
         let point_grid = Grid::new(width, length, 1.25, &points);
         let centres: Vec<(f64, f64)> = rocks.iter().map(|r| (r.x, r.y)).collect();
         let centre_grid = Grid::new(width, length, (2.0 * max_radius).max(1.0), &centres);
-        Obstacles { rocks, points, point_rock, point_grid, centre_grid, max_radius }
+        let mut o = Obstacles { rocks, points, point_rock, point_grid, centre_grid, max_radius, clearance: Clearance::new(1.0, 1.0, 1.0, 0.0, |_, _, _| 0.0) };
+        if !o.rocks.is_empty() {
+            o.clearance = Clearance::new(width, length, 1.0, 6.0, |x, y, cap| o.gap(x, y, cap));
+        }
+        o
     }
 
     /// `count` rocks of diameter uniform in [lo, hi], centres uniform in the lane, each redrawn
@@ -142,6 +148,16 @@ impl Obstacles {
         let start = self.point_rock.partition_point(|&r| r < rock);
         let end = self.point_rock.partition_point(|&r| r <= rock);
         start..end
+    }
+
+    /// Distance from (x, y) to the nearest rock's circle, or `look` if none is nearer.
+    #[inline]
+    pub fn gap(&self, x: f64, y: f64, look: f64) -> f64 {
+        let mut gap = look;
+        self.centre_grid.for_near(x, y, look + self.max_radius, |id, d2| {
+            gap = gap.min(d2.sqrt() - self.rocks[id as usize].diameter / 2.0);
+        });
+        gap
     }
 
     /// Whether (x, y) lies inside a rock's circle.

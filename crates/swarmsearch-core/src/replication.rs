@@ -3,6 +3,7 @@
 
 use crate::avoidance::Crowd;
 use crate::behavior::Rules;
+use crate::coast::Stepping;
 use crate::field::{zone_assignment, Corner};
 use crate::metrics::Replication;
 use crate::rng::Stream;
@@ -21,6 +22,8 @@ pub struct Model {
     pub scenario: Scenario,
     pub rules: Rules,
     pub field: Field,
+    /// Quiet-second skipping (the default) or every check every second (the reference).
+    pub stepping: Stepping,
 }
 
 impl Model {
@@ -28,7 +31,7 @@ impl Model {
         let rules = Rules::new(&scenario);
         let lane = crate::field::Lane::new(&scenario);
         let field = Field::new(lane, scenario.target_list.clone(), rules.sensor_r);
-        Model { scenario, rules, field }
+        Model { scenario, rules, field, stepping: Stepping::Quiet }
     }
 
     /// Minute columns of the clearance curve: 0 ..= ceil(duration / 60).
@@ -84,12 +87,26 @@ impl Model {
         let mut curve = vec![0u32; self.minutes() + 1];
         let mut mapped = vec![0u32; self.minutes() + 1];
         let mut end = mission.duration_s;
+        let quiet = self.stepping == Stepping::Quiet;
+        let mut crowd_quiet_until = 0;
         for t in 1..=mission.duration_s {
             w.board.now = t;
             for v in fleet.iter_mut() {
-                v.second(&mut w, &self.rules, rng);
+                if quiet && v.quiet_at(t) {
+                    v.coast(&self.rules);
+                } else {
+                    v.second(&mut w, &self.rules, rng);
+                    if quiet {
+                        v.plan_quiet(t, &w, &self.rules);
+                    }
+                }
             }
-            crowd.apply(&mut fleet);
+            if !quiet || t > crowd_quiet_until {
+                let closest = crowd.apply(&mut fleet);
+                if quiet {
+                    crowd_quiet_until = crowd.quiet_until(t, closest, &fleet);
+                }
+            }
             watch(t, &fleet, &w.board);
             if t % 60 == 0 {
                 curve[(t / 60) as usize] = w.board.identified_count;

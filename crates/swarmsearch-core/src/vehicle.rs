@@ -91,6 +91,8 @@ pub struct Vehicle {
     pub mapped: Vec<u64>,
     /// In transit, steps left of backing out of a pocket between rocks.
     pub backout: u8,
+    /// The last second of its current quiet run (coast.rs).
+    pub quiet_until: u32,
 }
 
 impl Vehicle {
@@ -118,6 +120,7 @@ impl Vehicle {
             last_nto: None,
             mapped: Vec::new(),
             backout: 0,
+            quiet_until: 0,
         }
     }
 
@@ -132,7 +135,7 @@ impl Vehicle {
         if self.clock <= 0 {
             return;
         }
-        if self.mode == Mode::Queued {
+        if matches!(self.mode, Mode::Queued) {
             self.release(w, rules, rng);
         }
         let moved = self.serve(w, rules, rng);
@@ -140,7 +143,7 @@ impl Vehicle {
             self.free_s += 1;
         }
         // The periodic heading change falls due (II.C: forward for TBHC, stop, turn).
-        if self.mode == Mode::Search {
+        if matches!(self.mode, Mode::Search) {
             let due = match rules.tbhc_clock {
                 TbhcClock::ZoneEntry => self.clock % rules.tbhc_s as i64 == 0,
                 TbhcClock::SinceTurn => self.free_s >= rules.tbhc_s,
@@ -311,7 +314,7 @@ impl Vehicle {
                 return moved;
             }
             moved = true;
-            if self.mode == Mode::Disperse {
+            if matches!(self.mode, Mode::Disperse) {
                 // The program checks no boundary while dispersing; we reflect without stopping.
                 w.field.lane.reflect(self.zone, self.x, self.y, &mut self.heading);
                 if self.clock >= rules.dispersal_s as i64 {

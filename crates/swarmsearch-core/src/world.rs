@@ -2,7 +2,7 @@
 //! fleet has learnt of them so far.
 
 use crate::field::Lane;
-use crate::grid::Grid;
+use crate::grid::{Clearance, Grid};
 use crate::obstacles::Obstacles;
 use crate::targets::Target;
 
@@ -81,6 +81,8 @@ pub struct Field {
     pub lane: Lane,
     pub targets: Vec<Target>,
     pub target_grid: Grid,
+    /// Lower bounds on the distance to the nearest target (for quiet runs, coast.rs).
+    pub target_clearance: Clearance,
     pub threats: u32,
 }
 
@@ -89,7 +91,12 @@ impl Field {
         let pts: Vec<(f64, f64)> = targets.iter().map(|t| (t.x, t.y)).collect();
         let target_grid = Grid::new(lane.width, lane.length, sensor_r.max(0.25), &pts);
         let threats = targets.iter().filter(|t| t.threat).count() as u32;
-        Field { lane, targets, target_grid, threats }
+        let target_clearance = Clearance::new(lane.width, lane.length, 0.5, 6.0, |x, y, cap| {
+            let mut d = cap;
+            target_grid.for_near(x, y, cap, |_, d2| d = d.min(d2.sqrt()));
+            d
+        });
+        Field { lane, targets, target_grid, target_clearance, threats }
     }
 }
 

@@ -1,0 +1,51 @@
+//! Quiet-second skipping (the default) against the plain stepper (every check every second):
+//! identical per-replication results — summaries, curves, per-target and per-rock outcomes.
+
+use serde_json::json;
+use std::path::Path;
+use swarmsearch_core::coast::Stepping;
+use swarmsearch_core::{Model, Scenario};
+
+fn same(v: serde_json::Value, seeds: std::ops::Range<u64>, reps: u64) {
+    let sc = Scenario::from_value(&v, Path::new(".")).expect("valid scenario");
+    let mut quiet = Model::new(sc.clone());
+    quiet.stepping = Stepping::Quiet;
+    let mut plain = Model::new(sc);
+    plain.stepping = Stepping::Plain;
+    for seed in seeds {
+        for rep in 0..reps {
+            let a = quiet.replicate(seed, rep);
+            let b = plain.replicate(seed, rep);
+            // compared through Debug, which prints the NaN estimates of unmapped rocks alike
+            assert!(format!("{a:?}") == format!("{b:?}"), "differ: scenario {v}, seed {seed}, replication {rep}");
+        }
+    }
+}
+
+#[test]
+fn thesis_lane_no_obstacles() {
+    same(json!({"mission": {"duration_s": 7200}}), 1..4, 2);
+}
+
+#[test]
+fn wide_turns_short_tbhc_since_turn_and_big_sensor() {
+    same(json!({"search": {"turn_range_deg": 120, "tbhc_s": 5, "tbhc_clock": "since-turn"},
+                "sensor": {"target_radius_ft": 4, "pcc": 0.8}, "mission": {"duration_s": 5400}}), 1..3, 2);
+}
+
+#[test]
+fn with_rocks_memory_and_odd_fleet() {
+    same(json!({"obstacles": {"count": 50}, "fleet": {"vehicles": 13}, "targets": {"memory": "fleet"},
+                "mission": {"duration_s": 7200}}), 1..3, 2);
+}
+
+#[test]
+fn detection_probability_edge_stops_and_no_avoidance() {
+    same(json!({"sensor": {"detection_p": 0.7}, "boundary": {"edge_band_stop": "always"},
+                "avoidance": {"vehicle_distance_m": 0.0}, "fleet": {"vehicles": 50}, "mission": {"duration_s": 3600}}), 1..3, 1);
+}
+
+#[test]
+fn small_sensor_with_sub_steps() {
+    same(json!({"sensor": {"target_radius_ft": 0.5}, "mission": {"duration_s": 3600}}), 1..2, 2);
+}
