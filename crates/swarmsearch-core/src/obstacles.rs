@@ -65,7 +65,7 @@ impl Obstacles {
         let centre_grid = Grid::new(width, length, (2.0 * max_radius).max(1.0), &centres);
         let mut o = Obstacles { rocks, points, point_rock, point_grid, centre_grid, max_radius, clearance: Clearance::new(1.0, 1.0, 1.0, 0.0, |_, _, _| 0.0) };
         if !o.rocks.is_empty() {
-            o.clearance = Clearance::new(width, length, 1.0, 3.0, |x, y, cap| o.gap(x, y, cap));
+            o.clearance = Clearance::new(width, length, 1.0, 6.0, |x, y, cap| o.gap(x, y, cap));
         }
         o
     }
