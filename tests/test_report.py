@@ -175,3 +175,22 @@ def test_value_formatting():
     assert describe("mission.duration_s", 14400) == "4-hour mission"
     assert describe("fleet.vehicles", 25) == "25 vehicles"
     assert describe("sensor.pcc", 0.8) == "p = 0.8"
+
+
+def test_obstacle_study_reports_mapping(tmp_path):
+    study = tmp_path / "rocks.toml"
+    study.write_text('replications = 3\n[set]\n"mission.duration_s" = 600\n"obstacles.shared_map" = true\n'
+                     '[axes]\n"obstacles.count" = [10, 0]\n"search.tbhc_s" = [9, 17]\n')
+    run_study(load_study(study), tmp_path / "o")
+    data = open_study(tmp_path / "o")
+    assert data.has_obstacles and len(data.obstacle_rows) == 2 * 3 * 10  # 2 cells with 10 rocks, 3 runs
+    assert data.result(0).mapping()["mean_mapped_pct"].notna().all()
+    page = parse(write_report([tmp_path / "o"]))
+    assert [t["caption"].split(": ")[1] for t in page.tables] == ["10 obstacles", "no obstacles"]
+    header = page.tables[0]["header"]
+    assert "mean % obstacles mapped ± 95% CI" in header
+    column = header.index("mean % obstacles mapped ± 95% CI")
+    assert all("±" in r[column] for r in page.tables[0]["rows"])
+    assert all(r[column] == "–" for r in page.tables[1]["rows"])
+    assert any("obstacle mapping comparison" in c for c in page.captions)
+    assert len(page.images) == 2 + 1 + 1  # clearance per group, mapping for the group with rocks, summary

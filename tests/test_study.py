@@ -333,6 +333,7 @@ def test_changed_study_is_refused_unless_force(tmp_path):
     write(study, "# reformatted\n" + SMALL.read_text().replace('name = "small"', 'name = "small-renamed"'))
     same = cli("study", str(study), "--out", str(out), "-q")
     assert same.returncode == 0 and "0 chunks computed" in same.stderr
+    assert open_study(out).name == "small-renamed" and open_study(out).hash == first_hash
     # a changed axis is refused, with a clear message, and nothing is touched
     write(study, SMALL.read_text().replace("[10, 20]", "[10, 30]"))
     before = _chunk_files(out)
@@ -423,3 +424,11 @@ def test_optimize_commands():
     assert "smallest fleet" in done.stdout or "no fleet" in done.stdout
     bad = cli("optimize", "tbhc", "--range", "9", "5")
     assert bad.returncode == 2 and "lo <= hi" in bad.stderr and "Traceback" not in bad.stderr
+
+
+def test_bundled_obstacle_studies_validate():
+    rocks = load_study("thesis-obstacles").validate()
+    assert len(rocks.cells) == 12 and rocks.replications == 40 and rocks.group_by == ["search.tbhc_s"]
+    assert rocks.base.get("obstacles.shared_map") is True and rocks.base.get("fleet.vehicles") == 25
+    series = load_study("thesis-obstacles-tbhc").validate()
+    assert list(series.axes[0].values) == list(range(5, 22, 2))

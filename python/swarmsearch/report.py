@@ -24,7 +24,6 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 import pandas as pd
 
 from .study_store import StudyData, StudyStoreError, goal, open_study
@@ -92,6 +91,10 @@ def describe(path: str, value: Any) -> str:
     """An axis value as words for a heading: ``25 vehicles``, ``4-hour mission``, ``p = 0.7``."""
     if path == "fleet.vehicles":
         return f"{value} vehicles"
+    if path == "obstacles.count":
+        return "no obstacles" if value == 0 else f"{value} obstacles"
+    if path == "obstacles.shared_map" and isinstance(value, bool):
+        return "shared obstacle map" if value else "no shared obstacle map"
     if path == "mission.duration_s" and isinstance(value, (int, float)) and value % 3600 == 0:
         return f"{value / 3600:g}-hour mission"
     if path == "search.turn_range_deg":
@@ -144,9 +147,11 @@ def table_rows(data: StudyData, stats: pd.DataFrame, group: Group) -> tuple[list
     others = [p for p in data.axis_paths if p not in data.group_by]
     threats = stats["threats"].dropna()
     of = f" (of {int(threats.iloc[0])})" if len(threats) else ""
+    mapping = data.has_obstacles
     header = [axis_label(p) for p in others] + [
         "mean end time (min) ± 95% CI",
         f"mean threats identified{of} ± 95% CI",
+    ] + (["mean % obstacles mapped ± 95% CI"] if mapping else []) + [
         "P(all identified)",
         "P(≥95% identified)",
         "replications",
@@ -164,12 +169,12 @@ def table_rows(data: StudyData, stats: pd.DataFrame, group: Group) -> tuple[list
             cells += [
                 _pm(row["mean_end_min"], row["ci95_end_min"]),
                 _pm(row["mean_identified"], row["ci95_identified"]),
-                _num(row["p_all_identified"], 3),
-                _num(row["p_95_identified"], 3),
-                str(n),
             ]
+            if mapping:
+                cells.append(_pm(row.get("mean_mapped_pct"), row.get("ci95_mapped_pct"), 1))
+            cells += [_num(row["p_all_identified"], 3), _num(row["p_95_identified"], 3), str(n)]
         else:
-            cells += ["–", "–", "–", "–", "0"]
+            cells += ["–"] * (len(header) - len(cells) - 1) + ["0"]
         rows.append(cells)
     return header, rows
 
@@ -186,8 +191,11 @@ def _png(figure) -> str:
     return base64.b64encode(buffer.getvalue()).decode("ascii")
 
 
-def _figure(title: str, lines: list[tuple[str, pd.DataFrame]], threats: int | None) -> str:
-    """One clearance panel (mean and 95% band per line), as base64 PNG."""
+def _figure(title: str, lines: list[tuple[str, pd.DataFrame]], threats: int | None,
+            column: str = "mean_identified", ylabel: str = "threats identified (mean, 95% band)",
+            ymax: float | None = None) -> str:
+    """One panel of curves (mean and 95% band per line), as base64 PNG: clearance by default,
+    or percent of obstacles mapped (``column="mean_mapped_pct"``, ``threats=None``)."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
@@ -199,15 +207,17 @@ def _figure(title: str, lines: list[tuple[str, pd.DataFrame]], threats: int | No
     last = 1
     for index, (label, curve) in enumerate(lines):
         color, style = colors[index], styles[(index // 10) % len(styles)]
-        ax.plot(curve["minute"], curve["mean_identified"], color=color, linestyle=style, linewidth=1.4, label=label)
+        ax.plot(curve["minute"], curve[column], color=color, linestyle=style, linewidth=1.4, label=label)
         ax.fill_between(curve["minute"], curve["ci95_low"], curve["ci95_high"], color=color, alpha=0.2, linewidth=0)
         last = max(last, int(curve["minute"].max()))
     if threats:
         ax.axhline(goal(threats), color="0.3", linestyle="--", linewidth=0.8, label=f"95% of {threats} threats")
         ax.set_ylim(0, threats * 1.05)
+    elif ymax is not None:
+        ax.set_ylim(0, ymax)
     ax.set_xlim(0, last)
     ax.set_xlabel("mission time (min)")
-    ax.set_ylabel("threats identified (mean, 95% band)")
+    ax.set_ylabel(ylabel)
     ax.set_title(title, fontsize=11)
     ax.grid(True, linewidth=0.3, alpha=0.5)
     ax.legend(loc="lower right", fontsize=8)
@@ -268,6 +278,19 @@ def build_section(data: StudyData, number: int, figures: bool = True) -> Section
                 continue
             caption = f"Figure {number}.{k}. {group.title}: identification rate comparison (mean, 95% band)"
             pictures.append((caption, _figure(f"{data.name}: {group.title}", lines, threats_n)))
+        if data.has_obstacles:
+            mapping = data.mapping()
+            mapped = {int(c): frame for c, frame in mapping.groupby("cell")} if len(mapping) else {}
+            k = len(pictures)
+            for group in grouped:
+                lines = [(_line_label(data, c), mapped[c]) for c in group.cells if c in mapped]
+                if not lines:
+                    continue
+                k += 1
+                caption = f"Figure {number}.{k}. {group.title}: obstacle mapping comparison (mean %, 95% band)"
+                pictures.append((caption, _figure(f"{data.name}: {group.title}, obstacles mapped", lines, None,
+                                                  column="mean_mapped_pct",
+                                                  ylabel="obstacles mapped (%, mean, 95% band)", ymax=105)))
         if len(grouped) > 1:
             best = []
             for group in grouped:
@@ -280,7 +303,7 @@ def build_section(data: StudyData, number: int, figures: bool = True) -> Section
                     label = f"{group.title}: {_line_label(data, cell)}"
                     best.append((label, by_cell[cell]))
             if best:
-                k = len(grouped) + 1
+                k = len(pictures) + 1
                 caption = (f"Figure {number}.{k}. Summary of identification rates, all groups "
                            "(the best cell of each group: most threats identified)")
                 pictures.append((caption, _figure(f"{data.name}: summary, all groups", best, threats_n)))
@@ -293,6 +316,7 @@ body { font-family: system-ui, -apple-system, "Segoe UI", sans-serif; margin: 2e
        padding: 0 1em; color: #222; }
 h1 { font-size: 1.6em; } h2 { margin-top: 2em; border-bottom: 1px solid #ccc; } h3 { font-size: 1.05em; }
 table { border-collapse: collapse; margin: 0.5em 0 1.5em; font-size: 0.9em; }
+caption { caption-side: top; text-align: left; font-weight: 600; font-size: 1.05em; margin: 0.8em 0 0.4em; }
 th, td { border: 1px solid #bbb; padding: 0.25em 0.6em; text-align: right; }
 th { background: #f0f0f0; } td.axis, th.axis { text-align: left; }
 dl.facts { display: grid; grid-template-columns: max-content auto; gap: 0.1em 1em; font-size: 0.9em; }
@@ -337,7 +361,6 @@ def render_html(sections: Sequence[Section], title: str = "swarmsearch study rep
             parts.append(f'<p class="note">{e(note)}</p>')
         others = max(1, len([p for p in data.axis_paths if p not in data.group_by]))
         for title_, header, rows in section.tables:
-            parts.append(f"<h3>{e(title_)}</h3>")
             parts.append(_html_table(title_, header, rows, others))
         for caption, png in section.figures:
             parts.append(

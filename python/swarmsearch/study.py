@@ -578,6 +578,12 @@ def _prepare(store: StudyStore, study: Study, force: bool) -> tuple[dict[str, An
                 f"this is {core_version()}; resuming anyway",
                 file=sys.stderr,
             )
+        # what is not part of the hash (titles, report grouping) follows the study file
+        existing.update(name=study.name, description=study.description, source=study.source,
+                        group_by=study.group_by)
+        for entry, cell in zip(existing.get("cells", []), study.cells):
+            entry["label"] = cell.label
+        store.write_manifest(existing)
         return existing, True
     store.reset()
     manifest = _manifest(study, content, digest)
@@ -684,6 +690,11 @@ def run_study(
         raise StudyError([f"--chunk = {chunk!r}: expected a whole number >= 1"], head="")
     if isinstance(threads, bool) or not isinstance(threads, int) or threads < 0:
         raise StudyError([f"--threads = {threads!r}: expected a whole number >= 0"], head="")
+    if isinstance(dask, str):
+        _import_distributed()  # a missing dask is reported before the folder is touched
+        tail = dask.partition(":")[2]
+        if (dask == "local" or dask.startswith("local:")) and tail and (not tail.isdigit() or int(tail) < 1):
+            raise StudyError([f"--dask {dask}: expected local:N with N >= 1 workers"], head="")
     store = StudyStore(out)
     started = time.perf_counter()
     with store.lock():

@@ -8,9 +8,10 @@ Layout of a study folder::
     data/replications/*.parquet   one row per (cell, replication)
     data/curves/*.parquet         (cell, replication, minute, identified)
     data/targets/*.parquet        per chunk and target: summed encounters, TO / NTO, identified
+    data/obstacles/*.parquet      per (cell, replication, obstacle): truth, estimate, when mapped
 
-Every chunk (replications ``first .. first + count`` of one cell) is three files named
-``c{cell}_r{first}_n{count}.parquet``, one in each of the three tables. Each is written to a
+Every chunk (replications ``first .. first + count`` of one cell) is one file named
+``c{cell}_r{first}_n{count}.parquet`` in each of the tables. Each is written to a
 hidden temporary name and moved into place with ``os.replace``; the ``replications`` file is
 written last and is what marks a chunk as done. A run that is killed therefore leaves only
 whole chunks (plus, at worst, a hidden temporary file or an orphan curves / targets file, which
@@ -20,6 +21,7 @@ the next run removes), and the next run computes exactly the replications that a
 from __future__ import annotations
 
 import errno
+import inspect
 import json
 import math
 import os
@@ -41,7 +43,7 @@ from .scenario import Scenario
 
 MANIFEST = "manifest.json"
 FORMAT = 1
-TABLES = ("curves", "targets", "replications")  # write order: replications last marks the chunk done
+TABLES = ("curves", "targets", "obstacles", "replications")  # replications last: it marks the chunk done
 _CHUNK_NAME = re.compile(r"^c(\d+)_r(\d+)_n(\d+)\.parquet$")
 GOAL_FRACTION = 0.95  # "identify all threat objects ... to a 95-percent completion rate" (V.C)
 
@@ -111,14 +113,15 @@ def chunk_tables(cell: int, raw: Mapping[str, Any]) -> dict[str, pa.Table]:
     rep_cols["t95_min"] = t95
     replications = pa.table(rep_cols)
 
-    curve_table = pa.table(
-        {
-            "cell": np.full(n * columns, cell, dtype=np.uint32),
-            "replication": np.repeat(reps, columns),
-            "minute": np.tile(np.arange(columns, dtype=np.uint32), n),
-            "identified": curves.reshape(-1),
-        }
-    )
+    curve_cols = {
+        "cell": np.full(n * columns, cell, dtype=np.uint32),
+        "replication": np.repeat(reps, columns),
+        "minute": np.tile(np.arange(columns, dtype=np.uint32), n),
+        "identified": curves.reshape(-1),
+    }
+    if raw.get("mapped_curves") is not None:  # obstacles mapped by each minute
+        curve_cols["mapped"] = np.asarray(raw["mapped_curves"], dtype=np.uint32).reshape(-1)
+    curve_table = pa.table(curve_cols)
 
     t = raw["targets"]
     count = len(t["kind"])
@@ -138,7 +141,13 @@ def chunk_tables(cell: int, raw: Mapping[str, Any]) -> dict[str, pa.Table]:
             "identified": np.asarray(t["identified"], dtype=np.uint64),
         }
     )
-    return {"replications": replications, "curves": curve_table, "targets": targets}
+    out = {"replications": replications, "curves": curve_table, "targets": targets}
+    obstacles = raw.get("obstacles")
+    if obstacles is not None:
+        cols = {key: np.asarray(values) for key, values in obstacles.items()}
+        rows = len(next(iter(cols.values()))) if cols else 0
+        out["obstacles"] = pa.table({"cell": np.full(rows, cell, dtype=np.uint32), **cols})
+    return out
 
 
 class StudyStore:
@@ -265,6 +274,8 @@ class StudyStore:
         tables = chunk_tables(cell, raw)
         name = chunk_name(cell, first, count)
         for table in TABLES:
+            if table not in tables:  # an engine without obstacles
+                continue
             folder = self.table_dir(table)
             folder.mkdir(parents=True, exist_ok=True)
             _atomic_write_table(tables[table], folder / name)
@@ -273,7 +284,8 @@ class StudyStore:
     def files(self, table: str, chunks: list[tuple[int, int, int]] | None = None) -> list[Path]:
         chunks = self.committed() if chunks is None else chunks
         folder = self.table_dir(table)
-        return [folder / chunk_name(*c) for c in chunks]
+        paths = [folder / chunk_name(*c) for c in chunks]
+        return [p for p in paths if p.exists()] if table == "obstacles" else paths
 
 
 def missing_ranges(done: list[tuple[int, int]], replications: int) -> list[tuple[int, int]]:
@@ -436,6 +448,20 @@ class StudyData:
         return frame.drop_duplicates(["cell", "replication", "minute"]).reset_index(drop=True)
 
     @cached_property
+    def obstacle_rows(self) -> pd.DataFrame:
+        """Per (cell, replication, obstacle): true and estimated position and size, when mapped."""
+        frame = _read(self.store.files("obstacles", self.chunks))
+        if frame is None or frame.empty:
+            return pd.DataFrame(columns=["cell", "replication", "obstacle"])
+        frame = frame.sort_values(["cell", "replication", "obstacle"], kind="stable")
+        return frame.drop_duplicates(["cell", "replication", "obstacle"]).reset_index(drop=True)
+
+    @property
+    def has_obstacles(self) -> bool:
+        rows = self.replication_rows
+        return "obstacles" in rows.columns and bool((rows["obstacles"] > 0).any())
+
+    @cached_property
     def target_sums(self) -> pd.DataFrame:
         """Per (cell, target): position, kind and the summed counts over the cell's replications."""
         frame = _read(self.store.files("targets", self.chunks))
@@ -466,6 +492,12 @@ class StudyData:
             "kind": list(targets["kind"]),
             **{k: targets[k].to_numpy(dtype=np.uint64) for k in ("encounters", "to", "nto", "identified")},
         }
+        extra: dict[str, Any] = {}
+        if "mapped" in curves.columns and "mapped_curves" in inspect.signature(Result).parameters:
+            extra["mapped_curves"] = curves["mapped"].to_numpy(dtype=np.uint32).reshape(n, -1)
+            obstacles = self.obstacle_rows
+            obstacles = obstacles[obstacles["cell"] == cell] if len(obstacles) else obstacles
+            extra["obstacles"] = {k: obstacles[k].to_numpy() for k in obstacles.columns if k != "cell"}
         return Result(
             scenario=self.cell_scenario(cell),
             seed=self.seed,
@@ -476,6 +508,7 @@ class StudyData:
             targets=target_dict,
             minutes=matrix.shape[1] - 1,
             threats=int(rows["threats"].iloc[0]),
+            **extra,
         )
 
     # -- statistics -------------------------------------------------------------------------
@@ -512,6 +545,12 @@ class StudyData:
                 mean, ci = mean_ci95(np.where(np.isnan(t95), duration_min, t95))
                 record["mean_t95_min"] = mean
                 record["ci95_t95_min"] = ci
+                if "obstacles" in frame.columns and (frame["obstacles"] > 0).any():
+                    count = frame["obstacles"].to_numpy(np.float64)
+                    pct = 100.0 * frame["mapped"].to_numpy(np.float64) / np.where(count > 0, count, 1)
+                    mean, ci = mean_ci95(pct[count > 0])
+                    record["mean_mapped_pct"] = mean
+                    record["ci95_mapped_pct"] = ci
             records.append(record)
         stats = pd.DataFrame.from_records(records)
         return self.cells.merge(stats, on="cell", how="left")
@@ -535,6 +574,28 @@ class StudyData:
                 "ci95_high": out["mean"].to_numpy() + half,
             }
         )
+
+
+    def mapping(self) -> pd.DataFrame:
+        """Per (cell, minute): mean percent of the obstacles mapped and its 95% band (cells with obstacles)."""
+        curves = self.curves
+        rows = self.replication_rows
+        empty = pd.DataFrame(columns=["cell", "minute", "n", "mean_mapped_pct", "ci95_low", "ci95_high"])
+        if "mapped" not in curves.columns or "obstacles" not in rows.columns or curves.empty:
+            return empty
+        counts = rows[["cell", "replication", "obstacles"]]
+        merged = curves.merge(counts, on=["cell", "replication"], how="inner")
+        merged = merged[merged["obstacles"] > 0]
+        if merged.empty:
+            return empty
+        merged = merged.assign(pct=100.0 * merged["mapped"].to_numpy(np.float64) / merged["obstacles"].to_numpy(np.float64))
+        out = merged.groupby(["cell", "minute"], sort=True)["pct"].agg(["mean", "std", "count"]).reset_index()
+        half = 1.96 * out["std"].fillna(0.0).to_numpy() / np.sqrt(out["count"].to_numpy(np.float64))
+        return pd.DataFrame({
+            "cell": out["cell"].to_numpy(), "minute": out["minute"].to_numpy(), "n": out["count"].to_numpy(),
+            "mean_mapped_pct": out["mean"].to_numpy(), "ci95_low": out["mean"].to_numpy() - half,
+            "ci95_high": out["mean"].to_numpy() + half,
+        })
 
 
 def open_study(root: str | os.PathLike[str]) -> StudyData:
