@@ -86,8 +86,9 @@ def test_plot_clearance_labels_axes(result):
     ax = result.plot_clearance()
     assert ax.get_xlabel() and ax.get_ylabel()
     assert "surf-zone-thesis" in ax.get_title()
-    with pytest.raises(NotImplementedError, match="issue 5"):
-        result.plot_clearance(theory=True)
+    ax = result.plot_clearance(theory=True)
+    labels = [line.get_label() for line in ax.get_lines()]
+    assert "random-search theory" in labels and "exhaustive search" in labels
 
 
 def _same(a: ss.Result, b: ss.Result) -> None:

@@ -14,7 +14,7 @@ turns the engine's arrays into tables, figures and files.
 
 from importlib.metadata import PackageNotFoundError, version as _dist_version
 
-from . import scenarios
+from . import scenarios, theory
 from .result import Result
 from .scenario import Scenario, ScenarioError
 from .simulate import run
@@ -24,4 +24,4 @@ try:
 except PackageNotFoundError:  # running from a source tree that was never installed
     __version__ = "0+unknown"
 
-__all__ = ["run", "Scenario", "ScenarioError", "Result", "scenarios", "__version__"]
+__all__ = ["run", "Scenario", "ScenarioError", "Result", "scenarios", "theory", "__version__"]

@@ -179,8 +179,6 @@ class Result:
     # -- pictures and files ---------------------------------------------------------------
     def plot_clearance(self, ax: Axes | None = None, theory: bool = False) -> Axes:
         """Mean threats identified against mission time, with its 95% band and the 95%-of-threats line."""
-        if theory:
-            raise NotImplementedError("theory overlay: see issue 5")
         if ax is None:
             import matplotlib.pyplot as plt
 
@@ -191,6 +189,13 @@ class Result:
             curve["minute"], curve["ci95_low"], curve["ci95_high"], color="C0", alpha=0.25,
             label="95% CI of the mean",
         )
+        if theory:
+            # Washburn/Koopman random search and the exhaustive line, from the scenario's own U, r, p, N, A
+            from .theory import random_search_curve
+
+            th = random_search_curve(self.scenario, self.minutes)
+            ax.plot(th["minute"], th["random_search"], color="C3", linestyle=":", label="random-search theory")
+            ax.plot(th["minute"], th["exhaustive_search"], color="0.5", linestyle="-.", linewidth=1, label="exhaustive search")
         goal = 0.95 * self.threats
         ax.axhline(goal, color="0.3", linestyle="--", linewidth=1, label=f"95% of {self.threats} threats")
         ax.set_xlim(0, max(self.minutes, 1))
