@@ -10,7 +10,8 @@ import pytest
 
 from conftest import TESTS, cli
 from swarmsearch.report import describe, format_value, write_report
-from swarmsearch.study import load_study, run_study
+from swarmsearch.study import load_study
+from swarmsearch.study_run import run_study
 from swarmsearch.study_store import open_study
 
 SMALL = TESTS / "studies" / "small.toml"

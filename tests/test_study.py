@@ -17,16 +17,8 @@ import pytest
 
 import swarmsearch as ss
 from conftest import TESTS, cli
-from swarmsearch.study import (
-    DaskMissingError,
-    Study,
-    StudyError,
-    expand_axis,
-    load_study,
-    plan_chunks,
-    run_study,
-    study_names,
-)
+from swarmsearch.study import DaskMissingError, Study, StudyError, expand_axis, load_study, study_names
+from swarmsearch.study_run import plan_chunks, run_study
 from swarmsearch.study_store import StudyStore, StudyStoreError, missing_ranges, open_study, split_range
 
 STUDIES = TESTS / "studies"

@@ -91,8 +91,8 @@ def build_parser() -> argparse.ArgumentParser:
     # sub-parser with set_defaults(func=handler); handler(args) returns the exit code.
     from . import replay
     replay.register(commands)
-    from . import study
-    study.register(commands)
+    from . import study_run
+    study_run.register(commands)
     return parser
 
 

@@ -1,0 +1,426 @@
+"""Running a study: chunks of replications locally (rayon) or as Dask tasks, written atomically
+to the study folder, resumed after any interruption; and the `swarmsearch study` command.
+The study file itself (parsing, axes, cells, hash) is in study.py."""
+
+from __future__ import annotations
+
+import argparse
+import datetime as _dt
+import math
+import os
+import sys
+import time
+import uuid
+from collections.abc import Iterator
+from contextlib import contextmanager
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Callable
+
+from ._native import core, core_version
+from .scenario import Scenario
+from .study_store import StudyData, StudyStore, StudyStoreError, missing_ranges, open_study, split_range
+from .study import (
+    ChunkFailedError,
+    DaskMissingError,
+    EXIT_FAILED,
+    EXIT_OK,
+    EXIT_USAGE,
+    HASH_FORMAT,
+    MAX_CHUNK,
+    Study,
+    StudyError,
+    load_study,
+    study_names,
+)
+
+
+# -- running ----------------------------------------------------------------------------------
+@dataclass
+class RunSummary:
+    """What :func:`run_study` did."""
+
+    out: Path
+    name: str
+    cells: int
+    replications: int
+    chunks_total: int
+    chunks_before: int
+    chunks_computed: int
+    wall_s: float
+    mode: str
+    workers: int
+    complete: bool
+    hash: str
+    extra: dict[str, Any] = field(default_factory=dict)
+
+
+def default_chunk(replications: int, threads: int = 0) -> int:
+    """About ten chunks per cell, at most MAX_CHUNK replications, whole rounds of threads."""
+    workers = threads or os.cpu_count() or 1
+    size = max(1, math.ceil(replications / 10))
+    if workers > 1 and size > workers:
+        size = math.ceil(size / workers) * workers
+    return max(1, min(size, MAX_CHUNK, replications))
+
+
+def plan_chunks(study: Study, done: list[tuple[int, int, int]], chunk: int) -> list[tuple[int, int, int]]:
+    """The (cell, first, count) chunks still to run, given the chunks already done."""
+    per_cell: dict[int, list[tuple[int, int]]] = {}
+    for cell, first, count in done:
+        per_cell.setdefault(cell, []).append((first, count))
+    todo = []
+    assert study.replications is not None
+    for cell in range(len(study.cells)):
+        for start, stop in missing_ranges(per_cell.get(cell, []), study.replications):
+            todo += [(cell, first, count) for first, count in split_range(start, stop, chunk)]
+    return todo
+
+
+def _now() -> str:
+    return _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")
+
+
+def _manifest(study: Study, content: dict[str, Any], digest: str) -> dict[str, Any]:
+    assert study.base is not None
+    return {
+        "format": HASH_FORMAT,
+        "kind": "swarmsearch-study",
+        "name": study.name,
+        "description": study.description,
+        "source": study.source,
+        "hash": digest,
+        "content": content,
+        "base": study.base.to_dict(),
+        "base_dir": str(study.base.base_dir),
+        "group_by": study.group_by,
+        "cells": [{"cell": c.index, "params": c.params, "label": c.label} for c in study.cells],
+        "engine": core_version(),
+        "created": _now(),
+        "runs": [],
+    }
+
+
+def _prepare(store: StudyStore, study: Study, force: bool) -> tuple[dict[str, Any], bool]:
+    """The manifest to use: the folder's (same study), or a new one. Refuses a different study."""
+    content = study.content()
+    digest = study.hash
+    existing = store.read_manifest()
+    if existing is not None and existing.get("hash") != digest and not force:
+        was = existing.get("source") or existing.get("name") or "?"
+        raise StudyError(
+            [
+                f"{store.root} holds the results of a different study (from {was}, created "
+                f"{existing.get('created', '?')}, hash {str(existing.get('hash'))[:12]}); this study "
+                f"hashes {digest[:12]}: its scenario, axes, replications or seed changed.",
+                "Use --force to discard the old results and start again, or choose another --out.",
+            ],
+            head="",
+        )
+    if existing is None and store.has_data() and not force:
+        raise StudyError([f"{store.root} has study data but no manifest; use --force to start again"], head="")
+    if existing is not None and existing.get("hash") == digest:
+        if existing.get("engine") != core_version():
+            print(
+                f"swarmsearch: warning: {store.root} was started with engine {existing.get('engine')}, "
+                f"this is {core_version()}; resuming anyway",
+                file=sys.stderr,
+            )
+        # what is not part of the hash (titles, report grouping) follows the study file
+        existing.update(name=study.name, description=study.description, source=study.source,
+                        group_by=study.group_by)
+        for entry, cell in zip(existing.get("cells", []), study.cells):
+            entry["label"] = cell.label
+        store.write_manifest(existing)
+        return existing, True
+    store.reset()
+    manifest = _manifest(study, content, digest)
+    store.write_manifest(manifest)
+    assert study.base is not None
+    store.write_text("scenario.toml", Scenario(content["scenario"]).to_toml())
+    return manifest, False
+
+
+@contextmanager
+def _chunk_bar(total: int, label: str, enabled: bool) -> Iterator[Callable[[int], None]]:
+    if not enabled or total == 0:
+        yield lambda n: None
+        return
+    from rich.console import Console
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
+
+    columns = (
+        TextColumn("[bold]{task.description}"), BarColumn(), MofNCompleteColumn(), TextColumn("chunks"),
+        TimeElapsedColumn(), TimeRemainingColumn(),
+    )
+    with Progress(*columns, console=Console(stderr=True)) as bar:
+        task = bar.add_task(label, total=total)
+        yield lambda n: bar.advance(task, n)
+
+
+def _chunk_task(scenario_json: str, base_dir: str, seed: int, first: int, count: int) -> dict[str, Any]:
+    """One chunk on a Dask worker: the engine, single-threaded."""
+    from swarmsearch._native import core as _core
+
+    return _core().run_chunk(scenario_json, base_dir, seed, first, count, 1)
+
+
+def _import_distributed():
+    try:
+        import dask  # noqa: F401
+        import distributed
+    except ImportError as err:
+        raise DaskMissingError(
+            f"--dask needs dask and distributed ({err}); install them with "
+            "`pip install 'swarmsearch[dask]'` (or `pip install dask distributed`)"
+        ) from err
+    return distributed
+
+
+@contextmanager
+def dask_client(spec: Any) -> Iterator[Any]:
+    """A ``distributed.Client`` for ``spec``: an existing Client (left open), ``local`` /
+    ``local:N`` (a LocalCluster of N single-threaded worker processes) or a scheduler address."""
+    if not isinstance(spec, str):
+        yield spec
+        return
+    distributed = _import_distributed()
+    import logging
+
+    if spec == "local" or spec.startswith("local:"):
+        tail = spec.partition(":")[2]
+        if tail and (not tail.isdigit() or int(tail) < 1):
+            raise StudyError([f"--dask {spec}: expected local:N with N >= 1 workers"], head="")
+        workers = int(tail) if tail else (os.cpu_count() or 1)
+        cluster = distributed.LocalCluster(
+            n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
+            silence_logs=logging.ERROR,
+        )
+        try:
+            with distributed.Client(cluster) as client:
+                yield client
+        finally:
+            cluster.close()
+        return
+    try:
+        client = distributed.Client(spec, timeout="20s")
+    except (OSError, TimeoutError, ValueError) as err:
+        raise StudyError([f"--dask {spec}: cannot reach the Dask scheduler ({err})"], head="") from err
+    try:
+        yield client
+    finally:
+        client.close()
+
+
+def run_study(
+    study: Study | str | os.PathLike[str],
+    out: str | os.PathLike[str],
+    *,
+    dask: Any = None,
+    chunk: int | None = None,
+    threads: int = 0,
+    progress: bool = False,
+    force: bool = False,
+    on_chunk: Callable[[int, int, int], None] | None = None,
+) -> RunSummary:
+    """Run (or resume) ``study`` into the folder ``out``; return what was done.
+
+    ``dask`` is None (local: the engine on ``threads`` cores, 0 = all), a ``distributed.Client``,
+    ``"local:N"`` or a scheduler address. ``chunk`` sets the replications per engine call.
+    Only chunks that are not already in ``out`` are computed. A folder holding a different
+    study is refused unless ``force`` (which discards it).
+    """
+    if not isinstance(study, Study):
+        study = load_study(study)
+    study.validate()
+    assert study.replications is not None and study.seed is not None
+    if chunk is not None and (isinstance(chunk, bool) or not isinstance(chunk, int) or chunk < 1):
+        raise StudyError([f"--chunk = {chunk!r}: expected a whole number >= 1"], head="")
+    if isinstance(threads, bool) or not isinstance(threads, int) or threads < 0:
+        raise StudyError([f"--threads = {threads!r}: expected a whole number >= 0"], head="")
+    if isinstance(dask, str):
+        _import_distributed()  # a missing dask is reported before the folder is touched
+        tail = dask.partition(":")[2]
+        if (dask == "local" or dask.startswith("local:")) and tail and (not tail.isdigit() or int(tail) < 1):
+            raise StudyError([f"--dask {dask}: expected local:N with N >= 1 workers"], head="")
+    store = StudyStore(out)
+    started = time.perf_counter()
+    with store.lock():
+        manifest, resumed = _prepare(store, study, force)
+        store.clean()
+        done = store.committed()
+        size = chunk or default_chunk(study.replications, threads if dask is None else 1)
+        todo = plan_chunks(study, done, size)
+        cells = study.cells
+        texts = [c.scenario.to_json() for c in cells]
+        dirs = [str(c.scenario.base_dir) for c in cells]
+        seed = study.seed
+        run_log: dict[str, Any] = {
+            "started": _now(), "mode": "local" if dask is None else "dask", "chunk": size,
+            "chunks_before": len(done), "chunks_planned": len(todo), "chunks_computed": 0,
+        }
+        computed = 0
+        workers = 1
+        label = study.name
+
+        def write(cell: int, first: int, count: int, raw: dict[str, Any]) -> None:
+            nonlocal computed
+            store.write_chunk(cell, first, count, raw)
+            computed += 1
+            if on_chunk is not None:
+                on_chunk(cell, first, count)
+
+        try:
+            if dask is None:
+                engine = core()
+                workers = threads or os.cpu_count() or 1
+                with _chunk_bar(len(todo), label, progress) as advance:
+                    for cell, first, count in todo:
+                        write(cell, first, count, engine.run_chunk(texts[cell], dirs[cell], seed, first, count, threads))
+                        advance(1)
+            else:
+                with dask_client(dask) as client:
+                    distributed = _import_distributed()
+                    workers = len(client.scheduler_info().get("workers", {})) or 1
+                    run_log["workers"] = workers
+                    token = uuid.uuid4().hex[:8]
+                    futures = {}
+                    for cell, first, count in todo:
+                        key = f"swarmsearch-chunk-{token}-c{cell}-r{first}-n{count}"
+                        fut = client.submit(_chunk_task, texts[cell], dirs[cell], seed, first, count,
+                                            key=key, retries=2)
+                        futures[fut] = (cell, first, count)
+                    try:
+                        with _chunk_bar(len(todo), label, progress) as advance:
+                            for fut in distributed.as_completed(list(futures)):
+                                cell, first, count = futures.pop(fut)
+                                try:
+                                    raw = fut.result()
+                                except Exception as err:  # a task's own error, re-raised here by Dask
+                                    raise ChunkFailedError(
+                                        f"chunk {first}..{first + count - 1} of cell {cell} failed on Dask: "
+                                        f"{type(err).__name__}: {err}"
+                                    ) from err
+                                write(cell, first, count, raw)
+                                fut.release()
+                                advance(1)
+                    finally:
+                        if futures:
+                            client.cancel(list(futures))
+        finally:
+            wall = time.perf_counter() - started
+            run_log.update(chunks_computed=computed, wall_s=round(wall, 3), workers=workers, ended=_now())
+            committed = store.committed()
+            complete = not plan_chunks(study, committed, size)
+            run_log["complete"] = complete
+            manifest.setdefault("runs", []).append(run_log)
+            store.write_manifest(manifest)
+        if complete:
+            data = open_study(store.root)
+            store.write_cells(data.cell_stats())
+    return RunSummary(
+        out=store.root, name=study.name, cells=len(cells), replications=study.replications,
+        chunks_total=len(done) + len(todo), chunks_before=len(done), chunks_computed=computed,
+        wall_s=wall, mode=run_log["mode"], workers=workers, complete=complete, hash=manifest["hash"],
+        extra={"resumed": resumed, "chunk": size},
+    )
+
+
+# -- the command ------------------------------------------------------------------------------
+def _print_cells(data: StudyData) -> None:
+    from rich.console import Console
+    from rich.table import Table
+
+    from .report import axis_label, format_value
+
+    stats = data.cell_stats()
+    table = Table(title=f"{data.name}: {len(stats)} cells x {data.replications} replications, seed {data.seed}")
+    for path in data.axis_paths:
+        table.add_column(axis_label(path))
+    table.add_column("end time (min)", justify="right")
+    table.add_column("identified", justify="right")
+    table.add_column("P(all)", justify="right")
+    table.add_column("n", justify="right")
+    for _, row in stats.iterrows():
+        cells = [format_value(p, data.params[int(row["cell"])][p]) for p in data.axis_paths]
+        if row["n"] > 0:
+            cells += [
+                f"{row['mean_end_min']:.2f} ± {row['ci95_end_min']:.2f}",
+                f"{row['mean_identified']:.2f} ± {row['ci95_identified']:.2f}",
+                f"{row['p_all_identified']:.3f}",
+                f"{int(row['n'])}",
+            ]
+        else:
+            cells += ["-", "-", "-", "0"]
+        table.add_row(*cells)
+    Console().print(table)
+
+
+def _study_command(args: argparse.Namespace) -> int:
+    if args.list:
+        for name in study_names():
+            study = load_study(name)
+            line = f"{name}\t{study.description}" if study.description else name
+            print(line)
+        return EXIT_OK
+    if not args.study:
+        print("swarmsearch study: error: give a study file or a bundled study name (or --list)", file=sys.stderr)
+        return EXIT_USAGE
+    if not args.out:
+        print("swarmsearch study: error: --out DIR is required", file=sys.stderr)
+        return EXIT_USAGE
+    try:
+        study = load_study(args.study, replications=args.replications, seed=args.seed)
+        study.validate()
+        progress = not args.no_progress and sys.stderr.isatty()
+        summary = run_study(study, args.out, dask=args.dask, chunk=args.chunk, threads=args.threads,
+                            progress=progress, force=args.force)
+    except (StudyError, StudyStoreError) as err:
+        print(f"swarmsearch: {err}", file=sys.stderr)
+        return EXIT_USAGE
+    except (DaskMissingError, ChunkFailedError) as err:
+        print(f"swarmsearch: {err}", file=sys.stderr)
+        return EXIT_FAILED
+    where = "locally" if summary.mode == "local" else f"on Dask ({summary.workers} workers)"
+    print(
+        f"{summary.name}: {summary.cells} cells x {summary.replications} replications; "
+        f"{summary.chunks_computed} chunks computed {where}, {summary.chunks_before} already done, "
+        f"in {summary.wall_s:.1f} s; results in {summary.out}",
+        file=sys.stderr,
+    )
+    if not args.quiet:
+        _print_cells(open_study(summary.out))
+    return EXIT_OK if summary.complete else EXIT_FAILED
+
+
+def register(commands: argparse._SubParsersAction) -> None:
+    """Add ``swarmsearch study``, ``swarmsearch report`` (:mod:`swarmsearch.report`) and
+    ``swarmsearch optimize`` (:mod:`swarmsearch.optimize`) to the command's sub-parsers
+    (cli.build_parser calls this once for all three)."""
+    cmd = commands.add_parser(
+        "study",
+        help="run (or resume) a study: a parameter matrix over a scenario",
+        description="Run every cell of a study file into a study folder, locally or on Dask. "
+        "Running the same command again resumes: only missing replications are computed.",
+    )
+    cmd.add_argument("study", nargs="?", metavar="STUDY",
+                     help="a study .toml file or a bundled study name (see --list)")
+    cmd.add_argument("--out", "-o", metavar="DIR", help="the study folder to write (and resume)")
+    cmd.add_argument("--dask", metavar="ADDRESS",
+                     help="run chunks as Dask tasks: a scheduler address (tcp://host:8786) or local:N")
+    cmd.add_argument("-n", "--replications", type=int, metavar="N",
+                     help="replications per cell (overrides the file; part of the study's hash)")
+    cmd.add_argument("--seed", type=int, metavar="S", help="random seed (overrides the file; part of the hash)")
+    cmd.add_argument("--chunk", type=int, metavar="C", help="replications per engine call (default: about 1/10 of a cell, at most 100)")
+    cmd.add_argument("--threads", type=int, default=0, metavar="T",
+                     help="local engine threads, 0 = all cores (default: 0)")
+    cmd.add_argument("--force", action="store_true", help="discard the results of a different study in DIR")
+    cmd.add_argument("--no-progress", action="store_true", help="never draw the progress bar")
+    cmd.add_argument("--quiet", "-q", action="store_true", help="do not print the table of cells at the end")
+    cmd.add_argument("--list", action="store_true", help="list the bundled studies and exit")
+    cmd.set_defaults(func=_study_command)
+
+    from . import optimize, report
+
+    report.register(commands)
+    optimize.register(commands)
