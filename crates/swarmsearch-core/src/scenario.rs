@@ -5,7 +5,7 @@
 //! Where the thesis's text and its code disagree the code's rule is the default and the
 //! text's rule an option (see docs/model.md).
 
-use crate::error::{Problem, ScenarioError};
+use crate::error::ScenarioError;
 use crate::reader::{top_level, Reader, Section};
 use crate::targets::{self, Target};
 use serde::Serialize;
@@ -267,14 +267,6 @@ impl Scenario {
     pub fn thesis_default() -> Scenario {
         let v = serde_json::json!({"name": "surf-zone-thesis"});
         Scenario::from_value(&v, Path::new(".")).expect("defaults are valid")
-    }
-
-    /// Every problem of a document, or none.
-    pub fn check(doc: &Value, base_dir: &Path) -> Vec<Problem> {
-        match Scenario::from_value(doc, base_dir) {
-            Ok(_) => Vec::new(),
-            Err(e) => e.problems,
-        }
     }
 
     pub fn to_toml_string(&self) -> String {
