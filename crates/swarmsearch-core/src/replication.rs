@@ -15,7 +15,7 @@ use crate::world::{Board, Field, World};
 
 /// Key of the obstacle-layout stream: rocks are drawn from their own stream, so the same
 /// (seed, replication) gives the same rocks whatever the vehicles do (common random numbers).
-const ROCKS: u64 = 0x5EED_0F_0B57_AC1E;
+const ROCKS: u64 = 0x005E_ED0F_0B57_AC1E;
 
 /// A scenario compiled once and shared read-only by every replication.
 pub struct Model {
