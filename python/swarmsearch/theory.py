@@ -45,7 +45,10 @@ class SearchFigures:
 
 def figures(scenario: Scenario) -> SearchFigures:
     """The scenario's own U, r, p, N, A and n0 (its defaults filled in)."""
-    d = scenario.resolved().to_dict()
+    return _figures(scenario, scenario.resolved().to_dict())
+
+
+def _figures(scenario: Scenario, d: dict) -> SearchFigures:
     threats = int(d["targets"]["count"]) if d["targets"]["layout"] == "bands" else _threats(scenario)
     return SearchFigures(
         speed_mps=float(d["fleet"]["search_speed_mps"]),
@@ -66,9 +69,10 @@ def _threats(scenario: Scenario) -> int:
 
 def random_search_curve(scenario: Scenario, minutes: int | None = None) -> pd.DataFrame:
     """Per minute: the random-search expectation and the exhaustive-search line (capped at n0)."""
-    f = figures(scenario)
+    d = scenario.resolved().to_dict()  # resolved once: it is a call into the engine
+    f = _figures(scenario, d)
     if minutes is None:
-        minutes = math.ceil(int(scenario.resolved().get("mission.duration_s")) / 60)
+        minutes = math.ceil(int(d["mission"]["duration_s"]) / 60)
     t = np.arange(minutes + 1) * 60.0
     random = f.threats * (1.0 - np.exp(-f.alpha_per_s * t))
     exhaustive = np.minimum(f.threats, f.threats * t / f.exhaustive_s)

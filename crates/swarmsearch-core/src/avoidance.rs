@@ -18,7 +18,7 @@ pub struct Crowd {
 const LOOK: f64 = 10.0;
 
 impl Crowd {
-    pub fn new(_width: f64, _length: f64, dist: f64, vehicles: usize) -> Crowd {
+    pub fn new(dist: f64, vehicles: usize) -> Crowd {
         Crowd { dist, order: (0..vehicles as u32).collect() }
     }
 

@@ -7,7 +7,6 @@
 //! every second in full (`Stepping::Plain`, the reference, tested against this on many seeds).
 
 use crate::behavior::Rules;
-use crate::scenario::TbhcClock;
 use crate::vehicle::{Mode, Vehicle};
 use crate::world::World;
 
@@ -47,18 +46,13 @@ impl Vehicle {
     #[inline]
     pub fn coast(&mut self, rules: &Rules) {
         self.clock += 1;
-        let len = self.speed / rules.substeps as f64;
-        let (nx, ny) = (self.x + self.heading.x * len, self.y + self.heading.y * len);
+        let (nx, ny) = self.ahead(self.heading, self.speed / rules.substeps as f64);
         self.px = self.x;
         self.py = self.y;
         self.x = nx;
         self.y = ny;
         self.free_s += 1;
-        let due = match rules.tbhc_clock {
-            TbhcClock::ZoneEntry => self.clock % rules.tbhc_s as i64 == 0,
-            TbhcClock::SinceTurn => self.free_s >= rules.tbhc_s,
-        };
-        if due {
+        if self.heading_change_due(rules) {
             self.mode = Mode::PositionCheck { waited: 0 };
             self.quiet_until = 0;
         }

@@ -119,6 +119,11 @@ pub struct Clearance {
 }
 
 impl Clearance {
+    /// No objects: a bound of 0 everywhere (never used for a quiet run).
+    pub fn none() -> Clearance {
+        Clearance { cell: 1.0, nx: 1, ny: 1, bound: vec![0.0] }
+    }
+
     /// `dist(x, y, cap)`: the distance from (x, y) to the nearest object, or `cap` if none is nearer.
     pub fn new(width: f64, length: f64, cell: f64, cap: f64, dist: impl Fn(f64, f64, f64) -> f64) -> Clearance {
         let nx = ((width / cell).ceil() as usize).max(1);

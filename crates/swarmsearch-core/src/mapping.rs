@@ -19,7 +19,7 @@ use crate::obstacles::Contact;
 use crate::rng::Stream;
 use crate::sensor::{self, Ignore};
 use crate::vehicle::{Mode, Vehicle};
-use crate::world::{RockOutcome, World};
+use crate::world::{set_bit, RockOutcome, World};
 
 const LEFT_50: f64 = 0.8727; // the program's 50 deg turn, rad
 const RIGHT_90: f64 = -std::f64::consts::FRAC_PI_2;
@@ -126,14 +126,14 @@ impl Vehicle {
                 // turn left 90 deg and resume the search (trafic 9 -> 1)
                 self.heading = self.heading.rotated(LEFT_90);
                 self.mode = Mode::PositionCheck { waited: 0 };
-                return self.step_off(w, rules, rng);
+                return self.step_off(w, rules);
             }
         }
         self.drive_mapping(m, w, rules, rng)
     }
 
     /// After the report: one move in search mode, then the position check.
-    fn step_off(&mut self, w: &mut World, rules: &Rules, _rng: &mut Stream) -> bool {
+    fn step_off(&mut self, w: &mut World, rules: &Rules) -> bool {
         let len = self.speed / rules.substeps as f64;
         if w.obstacles.sense(self.x, self.y, (self.heading.x, self.heading.y), rules.obstacle_r).is_some() {
             return false;
@@ -159,7 +159,7 @@ impl Vehicle {
                 break;
             }
             if !self.try_move(len, w) {
-                let (nx, ny) = (self.x + self.heading.x * len, self.y + self.heading.y * len);
+                let (nx, ny) = self.ahead(self.heading, len);
                 if w.obstacles.inside(nx, ny) {
                     // corrected: a rock the sector missed is cleared like any obstacle
                     self.heading = self.heading.rotated(LEFT_50);
@@ -204,8 +204,7 @@ impl Vehicle {
             m.phase = Phase::Clear { waited: 0 };
             return true;
         }
-        if rules.detection_p < 1.0 && !rng.chance(rules.detection_p) {
-            self.missed = Some(t);
+        if !self.detects(t, rules, rng) {
             return false;
         }
         let (_, wait) = self.classify(t, w, rules, rng);
@@ -233,9 +232,7 @@ impl Vehicle {
             };
             w.board.mapped_count += 1;
         }
-        if let Some(b) = self.mapped.get_mut(rock / 64) {
-            *b |= 1 << (rock % 64);
-        }
+        set_bit(&mut self.mapped, m.rock);
         m.phase = Phase::Report { waited: 0 };
     }
 }

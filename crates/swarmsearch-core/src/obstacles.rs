@@ -63,7 +63,7 @@ impl Obstacles {
         let point_grid = Grid::new(width, length, 1.25, &points);
         let centres: Vec<(f64, f64)> = rocks.iter().map(|r| (r.x, r.y)).collect();
         let centre_grid = Grid::new(width, length, (2.0 * max_radius).max(1.0), &centres);
-        let mut o = Obstacles { rocks, points, point_rock, point_grid, centre_grid, max_radius, clearance: Clearance::new(1.0, 1.0, 1.0, 0.0, |_, _, _| 0.0) };
+        let mut o = Obstacles { rocks, points, point_rock, point_grid, centre_grid, max_radius, clearance: Clearance::none() };
         if !o.rocks.is_empty() {
             o.clearance = Clearance::new(width, length, 1.0, 6.0, |x, y, cap| o.gap(x, y, cap));
         }

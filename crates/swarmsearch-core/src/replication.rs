@@ -7,9 +7,8 @@ use crate::coast::Stepping;
 use crate::field::{zone_assignment, Corner};
 use crate::metrics::Replication;
 use crate::rng::Stream;
-use crate::scenario::Scenario;
 use crate::obstacles::Obstacles;
-use crate::scenario::ObstacleLayout;
+use crate::scenario::{ObstacleLayout, Scenario};
 use crate::vehicle::Vehicle;
 use crate::world::{Board, Field, World};
 
@@ -54,6 +53,13 @@ impl Model {
             .collect()
     }
 
+    /// Whether the mission ends with second `t`: the mission time, or every threat identified
+    /// (main loop: no_cleared == no_target).
+    pub fn mission_over(&self, t: u32, board: &Board) -> bool {
+        let (mission, threats) = (&self.scenario.mission, self.field.threats);
+        t >= mission.duration_s || (mission.end_when_all_identified && threats > 0 && board.identified_count == threats)
+    }
+
     /// The obstacles of replication `rep`: the scenario's own, or rocks drawn anew (init_ob).
     pub fn obstacles(&self, seed: u64, rep: u64) -> Obstacles {
         let o = &self.scenario.obstacles;
@@ -80,10 +86,8 @@ impl Model {
     pub fn replicate_in(&self, obstacles: &Obstacles, rng: &mut Stream, rep: u64, watch: &mut impl FnMut(u32, &[Vehicle], &Board)) -> Replication {
         let mut fleet = self.fleet();
         let mut w = World::new(&self.field, obstacles);
-        let lane = &self.field.lane;
-        let mut crowd = Crowd::new(lane.width, lane.length, self.rules.vehicle_distance, fleet.len());
+        let mut crowd = Crowd::new(self.rules.vehicle_distance, fleet.len());
         let mission = &self.scenario.mission;
-        let threats = self.field.threats;
         let mut curve = vec![0u32; self.minutes() + 1];
         let mut mapped = vec![0u32; self.minutes() + 1];
         let mut end = mission.duration_s;
@@ -112,7 +116,7 @@ impl Model {
                 curve[(t / 60) as usize] = w.board.identified_count;
                 mapped[(t / 60) as usize] = w.board.mapped_count;
             }
-            if mission.end_when_all_identified && threats > 0 && w.board.identified_count == threats {
+            if self.mission_over(t, &w.board) {
                 end = t;
                 break;
             }
@@ -123,7 +127,7 @@ impl Model {
             curve[m] = w.board.identified_count;
             mapped[m] = w.board.mapped_count;
         }
-        let mut r = Replication::from_board(rep, end, fleet.len() as u64 * end as u64, threats, curve, w.board);
+        let mut r = Replication::from_board(rep, end, fleet.len() as u64 * end as u64, self.field.threats, curve, w.board);
         r.mapped_curve = mapped;
         r.rocks = obstacles.rocks.clone();
         r

@@ -4,7 +4,7 @@
 use crate::behavior::Rules;
 use crate::rng::Stream;
 use crate::scenario::Memory;
-use crate::world::{Board, Field};
+use crate::world::{has_bit, Board, Field};
 
 /// A classification's outcome.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -34,7 +34,7 @@ pub fn nearest(field: &Field, board: &Board, rules: &Rules, x: f64, y: f64, ig: 
                 && Some(t) != ig.missed
                 && match memory {
                     Memory::None => true,
-                    Memory::Vehicle => ig.known[(t / 64) as usize] & (1 << (t % 64)) == 0,
+                    Memory::Vehicle => !has_bit(ig.known, t),
                     Memory::Fleet => !board.reported[t as usize],
                 }
         })

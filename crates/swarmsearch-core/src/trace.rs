@@ -45,8 +45,6 @@ impl Model {
             tr.mapped.push(mapped);
         };
         push(&mut tr, 0, &fleet, 0, 0);
-        let mission = &self.scenario.mission;
-        let threats = self.field.threats;
         let rep_result = self.replicate_with(seed, rep, |t, fleet, board| {
             for i in 0..n_t {
                 if tr.first_encounter_s[i] < 0 && board.encounters[i] > 0 {
@@ -56,10 +54,8 @@ impl Model {
                     tr.identified_s[i] = t as i64;
                 }
             }
-            // the same end rule as the main loop, so the last second is always a frame
-            let last = t == mission.duration_s
-                || (mission.end_when_all_identified && threats > 0 && board.identified_count == threats);
-            if t % every == 0 || last {
+            // the last second is always a frame
+            if t % every == 0 || self.mission_over(t, board) {
                 push(&mut tr, t, fleet, board.identified_count, board.mapped_count);
             }
         });

@@ -11,7 +11,7 @@ use crate::mapping::Mapping;
 use crate::rng::Stream;
 use crate::scenario::{Memory, NtoPass, TbhcClock, Transit};
 use crate::sensor::{self, Call, Ignore};
-use crate::world::World;
+use crate::world::{has_bit, set_bit, World};
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Mode {
@@ -31,8 +31,9 @@ pub enum Mode {
     Classify { target: u32, call: Call, waited: u32, wait: u32 },
     /// Driving through an object it classified NTO, not sensing it (trafic 5).
     Pass { target: u32, passed: u32 },
-    /// Backing off an obstacle it knows: stop, step back, turn 180 deg (trafic 2 with wait 1; III.C).
-    Avoid { waited: u32 },
+    /// Backing off an obstacle it knows: stopped this second; next, step back and turn 180 deg
+    /// (trafic 2 with a 1 s wait; III.C).
+    Avoid,
     /// Circumnavigating and mapping an obstacle (hm_fl 4; III.C, Fig. 3.8): see mapping.rs.
     Circumnavigate(Mapping),
 }
@@ -52,7 +53,7 @@ impl Mode {
             Mode::EdgeStop { .. } => 5,
             Mode::Classify { .. } => 6,
             Mode::Pass { .. } => 7,
-            Mode::Avoid { .. } => 8,
+            Mode::Avoid => 8,
             Mode::Circumnavigate(_) => 9,
         }
     }
@@ -143,14 +144,18 @@ impl Vehicle {
             self.free_s += 1;
         }
         // The periodic heading change falls due (II.C: forward for TBHC, stop, turn).
-        if matches!(self.mode, Mode::Search) {
-            let due = match rules.tbhc_clock {
-                TbhcClock::ZoneEntry => self.clock % rules.tbhc_s as i64 == 0,
-                TbhcClock::SinceTurn => self.free_s >= rules.tbhc_s,
-            };
-            if due {
-                self.mode = Mode::PositionCheck { waited: 0 };
-            }
+        if matches!(self.mode, Mode::Search) && self.heading_change_due(rules) {
+            self.mode = Mode::PositionCheck { waited: 0 };
+        }
+    }
+
+    /// Whether the periodic heading change falls due this second (main loop: clock % tr_head_ch
+    /// == 0; or, the text's rule, TBHC seconds of motion since the last turn).
+    #[inline]
+    pub(crate) fn heading_change_due(&self, rules: &Rules) -> bool {
+        match rules.tbhc_clock {
+            TbhcClock::ZoneEntry => self.clock % rules.tbhc_s as i64 == 0,
+            TbhcClock::SinceTurn => self.free_s >= rules.tbhc_s,
         }
     }
 
@@ -184,8 +189,7 @@ impl Vehicle {
                 let m = *m;
                 return self.serve_mapping(m, w, rules, rng);
             }
-            Mode::Avoid { waited } => {
-                *waited += 1;
+            Mode::Avoid => {
                 self.back_off();
                 return false;
             }
@@ -242,10 +246,16 @@ impl Vehicle {
         self.mode = Mode::PositionCheck { waited: 0 };
     }
 
+    /// Where a step of `len` along `h` would take the vehicle.
+    #[inline]
+    pub(crate) fn ahead(&self, h: Heading, len: f64) -> (f64, f64) {
+        (self.x + h.x * len, self.y + h.y * len)
+    }
+
     /// Move `len` along the heading unless that leaves the lane or enters a rock's circle
     /// (the program lets vehicles do both); returns whether it moved.
     pub(crate) fn try_move(&mut self, len: f64, w: &World) -> bool {
-        let (nx, ny) = (self.x + self.heading.x * len, self.y + self.heading.y * len);
+        let (nx, ny) = self.ahead(self.heading, len);
         let lane = &w.field.lane;
         const EPS: f64 = 1e-9;
         if nx < -EPS || ny < -EPS || nx > lane.width + EPS || ny > lane.length + EPS || w.obstacles.inside(nx, ny) {
@@ -296,11 +306,11 @@ impl Vehicle {
             }
             if !self.try_move(len, w) {
                 // a rock the sector did not see (a glancing approach), or the lane's edge
-                match w.obstacles.rock_at(self.x + self.heading.x * len, self.y + self.heading.y * len) {
+                let (nx, ny) = self.ahead(self.heading, len);
+                match w.obstacles.rock_at(nx, ny) {
                     Some(rock) => self.meet_obstacle(w.obstacles.contact_with(rock, self.x, self.y), w, rules),
                     None => {
                         // the lane's edge (a corner can need both components mirrored)
-                        let (nx, ny) = (self.x + self.heading.x * len, self.y + self.heading.y * len);
                         let lane = &w.field.lane;
                         if nx < 0.0 || nx > lane.width {
                             self.heading.x = -self.heading.x;
@@ -337,7 +347,7 @@ impl Vehicle {
     fn meet_obstacle(&mut self, c: crate::obstacles::Contact, w: &mut World, rules: &Rules) {
         self.heading = Heading { x: c.dir.0, y: c.dir.1 };
         if self.knows_rock(c.rock, w, rules) {
-            self.mode = Mode::Avoid { waited: 0 };
+            self.mode = Mode::Avoid;
         } else {
             self.start_mapping(c, w, rules);
         }
@@ -348,7 +358,7 @@ impl Vehicle {
         if rules.shared_map {
             w.board.rock_claimed[rock as usize]
         } else {
-            self.mapped.get((rock / 64) as usize).is_some_and(|b| b & (1 << (rock % 64)) != 0)
+            has_bit(&self.mapped, rock)
         }
     }
 
@@ -359,8 +369,9 @@ impl Vehicle {
     fn transit_detour(&mut self, len: f64, w: &World) -> Heading {
         const BACKOUT: u8 = 4;
         let lane = &w.field.lane;
+        let (x, y) = (self.x, self.y);
         let free = |h: Heading| {
-            let (nx, ny) = (self.x + h.x * len, self.y + h.y * len);
+            let (nx, ny) = (x + h.x * len, y + h.y * len);
             (0.0..=lane.width).contains(&nx) && (0.0..=lane.length).contains(&ny) && !w.obstacles.inside(nx, ny)
         };
         if self.backout > 0 {
@@ -411,8 +422,7 @@ impl Vehicle {
         let Some(t) = sensor::nearest(w.field, &w.board, rules, self.x, self.y, ig) else {
             return false;
         };
-        if rules.detection_p < 1.0 && !rng.chance(rules.detection_p) {
-            self.missed = Some(t);
+        if !self.detects(t, rules, rng) {
             return false;
         }
         let (call, wait) = self.classify(t, w, rules, rng);
@@ -424,6 +434,16 @@ impl Vehicle {
         true
     }
 
+    /// The detection roll for target `t` (detection p per encounter): a miss is remembered, and
+    /// the target ignored until it leaves the sensor circle.
+    pub(crate) fn detects(&mut self, t: u32, rules: &Rules, rng: &mut Stream) -> bool {
+        if rules.detection_p < 1.0 && !rng.chance(rules.detection_p) {
+            self.missed = Some(t);
+            return false;
+        }
+        true
+    }
+
     /// Classify target `t` (cl_pr), remember the call, and return it with the time it costs.
     pub(crate) fn classify(&mut self, t: u32, w: &mut World, rules: &Rules, rng: &mut Stream) -> (Call, u32) {
         let call = sensor::classify(t, w.field, &mut w.board, rules, rng);
@@ -431,7 +451,7 @@ impl Vehicle {
             Call::To => {
                 self.last_to = Some(t);
                 if rules.memory == Memory::Vehicle {
-                    self.known[(t / 64) as usize] |= 1 << (t % 64);
+                    set_bit(&mut self.known, t);
                 }
                 (call, rules.classify_s + rules.report_s)
             }

@@ -214,9 +214,8 @@ fn fleets_not_a_multiple_of_the_zones_run() {
 fn lower_ranked_vehicle_waits_for_a_close_neighbour() {
     let sc = scenario(json!({}));
     let rules = Rules::new(&sc);
-    let lane = Lane::new(&sc);
     let mut fleet = vec![searcher(20.0, 40.0, &rules), searcher(20.5, 40.0, &rules), searcher(30.0, 40.0, &rules)];
-    let mut crowd = swarmsearch_core::avoidance::Crowd::new(lane.width, lane.length, 0.6096, 3);
+    let mut crowd = swarmsearch_core::avoidance::Crowd::new(0.6096, 3);
     crowd.apply(&mut fleet);
     assert!(!fleet[0].yield_next, "the higher rank never waits");
     assert!(fleet[1].yield_next, "within 0.61 m of vehicle 0");
