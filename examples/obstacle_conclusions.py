@@ -17,7 +17,6 @@ import argparse
 import math
 import sys
 
-import numpy as np
 
 import swarmsearch as ss
 
@@ -31,9 +30,9 @@ def case(n: int, seed: int, **settings) -> dict[str, tuple[float, float]]:
     res = ss.run(sc, replications=n, seed=seed)
     ident = res.curves.pivot(index="replication", columns="minute", values="identified")[AT_MIN].to_numpy(float)
     out = {"identified": (ident.mean(), ident.std(ddof=1) / math.sqrt(n))}
-    pct = res.mapping()
-    if not np.isnan(pct["mean_mapped_pct"].iloc[AT_MIN]):
-        per_rep = 100.0 * res._mapped_curves[:, AT_MIN] / np.maximum(res.summary["obstacles"].to_numpy(), 1)
+    pct = res.mapped_pct()
+    if pct is not None:
+        per_rep = pct[:, AT_MIN]
         out["mapped %"] = (per_rep.mean(), per_rep.std(ddof=1) / math.sqrt(n))
     return out
 

@@ -34,7 +34,7 @@ def obstacle_table(rows: dict[str, np.ndarray]) -> pd.DataFrame:
     return df
 
 
-def _pct(result: Result) -> np.ndarray | None:
+def mapped_pct(result: Result) -> np.ndarray | None:
     """Percent of obstacles mapped, replication x minute; None when there are no obstacles."""
     counts = result._summary.get("obstacles")
     if result._mapped_curves is None or counts is None or np.all(np.asarray(counts) == 0):
@@ -45,7 +45,7 @@ def _pct(result: Result) -> np.ndarray | None:
 
 
 def mapping_curve(result: Result) -> pd.DataFrame:
-    pct = _pct(result)
+    pct = mapped_pct(result)
     minutes = np.arange(result.minutes + 1)
     if pct is None:
         return pd.DataFrame({"minute": minutes, "mean_mapped_pct": np.nan, "ci95_low": np.nan, "ci95_high": np.nan})
@@ -58,7 +58,7 @@ def mapping_curve(result: Result) -> pd.DataFrame:
 
 def mapping_json(result: Result) -> dict[str, Any]:
     """`mean_mapped_pct` (at the mission end), its CI, and `mapped_pct_by_minute`; null without obstacles."""
-    pct = _pct(result)
+    pct = mapped_pct(result)
     if pct is None:
         return {"mean_mapped_pct": None, "ci95_mapped_pct": None, "mapped_pct_by_minute": None}
     final = pct[:, -1]

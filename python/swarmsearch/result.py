@@ -10,7 +10,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import pandas as pd
 
-from .mapping import mapping_curve, mapping_json, obstacle_table, plot_mapping, plot_trace
+from .mapping import mapped_pct, mapping_curve, mapping_json, obstacle_table, plot_mapping, plot_trace
 from .scenario import Scenario
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -231,6 +231,10 @@ class Result:
         """One row per replication and obstacle: true and estimated centre and diameter, when
         it was mapped (-1: never) and by which vehicle."""
         return obstacle_table(self._obstacles)
+
+    def mapped_pct(self) -> np.ndarray | None:
+        """Percent of obstacles mapped, replication x minute (None without obstacles)."""
+        return mapped_pct(self)
 
     def mapping(self) -> pd.DataFrame:
         """Per minute: mean percent of obstacles mapped, with its 95% band."""
