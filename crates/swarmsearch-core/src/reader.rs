@@ -69,11 +69,6 @@ impl<'a> Section<'a> {
         Section { reader: self.reader, path: self.path_of(key), map, used: RefCell::new(Vec::new()) }
     }
 
-    /// The raw value of `key`, for fields the caller parses itself.
-    pub fn raw(&self, key: &str) -> Option<&'a Value> {
-        self.get(key)
-    }
-
     pub fn reader(&self) -> &'a Reader {
         self.reader
     }
@@ -148,10 +143,11 @@ impl<'a> Section<'a> {
         }
     }
 
-    /// A length in metres, read from `<base>_m`, or converted from `<base>_ft` / `<base>_yd`.
-    pub fn length(&self, base: &str, default: f64, lo: f64, hi: f64) -> f64 {
+    /// Which of `<base>_m`, `<base>_ft`, `<base>_yd` is given, with its factor to metres; none
+    /// if absent, or (a problem recorded) if more than one is given.
+    fn unit_key(&self, base: &str) -> Option<(String, f64)> {
         let units = [("m", 1.0), ("ft", FT), ("yd", YD)];
-        let given: Vec<(String, f64)> = units
+        let mut given: Vec<(String, f64)> = units
             .iter()
             .map(|(u, k)| (format!("{base}_{u}"), *k))
             .filter(|(key, _)| self.has(key))
@@ -159,18 +155,30 @@ impl<'a> Section<'a> {
         for (u, _) in units.iter() {
             self.used.borrow_mut().push(format!("{base}_{u}"));
         }
-        match given.len() {
-            0 => default,
-            1 => {
-                let (key, k) = &given[0];
-                let v = self.f64(key, f64::NAN, lo / k, hi / k);
+        if given.len() > 1 {
+            let keys: Vec<&str> = given.iter().map(|(k, _)| k.as_str()).collect();
+            self.reader.problem(&self.path_of(keys[0]), format!("also given as {}", keys[1..].join(", ")), format!("only one of {}", keys.join(", ")));
+            return None;
+        }
+        given.pop()
+    }
+
+    /// A length in metres, read from `<base>_m`, or converted from `<base>_ft` / `<base>_yd`.
+    pub fn length(&self, base: &str, default: f64, lo: f64, hi: f64) -> f64 {
+        match self.unit_key(base) {
+            None => default,
+            Some((key, k)) => {
+                let v = self.f64(&key, f64::NAN, lo / k, hi / k);
                 if v.is_nan() { default } else { v * k }
             }
-            _ => {
-                let keys: Vec<&str> = given.iter().map(|(k, _)| k.as_str()).collect();
-                self.reader.problem(&self.path_of(keys[0]), format!("also given as {}", keys[1..].join(", ")), format!("only one of {}", keys.join(", ")));
-                default
-            }
+        }
+    }
+
+    /// Two lengths [low, high] in metres, from `<base>_m` or converted from `_ft` / `_yd`.
+    pub fn length_pair(&self, base: &str, default: [f64; 2], lo: f64, hi: f64) -> [f64; 2] {
+        match self.unit_key(base) {
+            None => default,
+            Some((key, k)) => self.pair(&key, default.map(|d| d / k), lo / k, hi / k).map(|v| v * k),
         }
     }
 

@@ -397,13 +397,7 @@ fn read_obstacles(s: &Section, base_dir: &Path) -> ObstaclesSpec {
     };
     let file = data_file(s, base_dir, layout == ObstacleLayout::File);
     let ft = crate::reader::FT;
-    let range = if s.has("diameter_range_ft") {
-        let r = s.pair("diameter_range_ft", [1.0, 10.0], 0.0, 1e4);
-        [r[0] * ft, r[1] * ft]
-    } else {
-        s.raw("diameter_range_ft");
-        s.pair("diameter_range_m", [ft, 10.0 * ft], 0.0, 1e4)
-    };
+    let range = s.length_pair("diameter_range", [ft, 10.0 * ft], 0.0, 1e4);
     ObstaclesSpec {
         kind: s.choice("kind", "rocks", &["rocks"]),
         layout,

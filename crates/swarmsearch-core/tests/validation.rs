@@ -48,6 +48,12 @@ fn units_by_field_name() {
     assert!((sc.lane.width_m - 45.72).abs() < 1e-12);
     let p = problems(json!({"sensor": {"target_radius_ft": 4.0, "target_radius_m": 1.0}}));
     assert_eq!(p.len(), 1);
+    let sc = Scenario::from_value(&json!({"obstacles": {"diameter_range_ft": [2.0, 4.0]}}), Path::new(".")).unwrap();
+    assert!((sc.obstacles.diameter_range_m[0] - 0.6096).abs() < 1e-12 && (sc.obstacles.diameter_range_m[1] - 1.2192).abs() < 1e-12);
+    let p = problems(json!({"obstacles": {"diameter_range_ft": [2.0, 4.0], "diameter_range_m": [1.0, 2.0]}}));
+    assert_eq!(p.len(), 1, "{p:?}");
+    let p = problems(json!({"obstacles": {"diameter_range_ft": [4.0, 2.0]}}));
+    assert_eq!(p[0].0, "obstacles.diameter_range_ft");
 }
 
 #[test]
