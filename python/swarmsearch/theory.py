@@ -49,7 +49,7 @@ def figures(scenario: Scenario) -> SearchFigures:
 
 
 def _figures(scenario: Scenario, d: dict) -> SearchFigures:
-    threats = int(d["targets"]["count"]) if d["targets"]["layout"] == "bands" else _threats(scenario)
+    threats = int(d["targets"]["count"]) if d["targets"]["layout"] in ("bands", "uniform") else _threats(scenario)
     return SearchFigures(
         speed_mps=float(d["fleet"]["search_speed_mps"]),
         radius_m=float(d["sensor"]["target_radius_m"]),

@@ -2,7 +2,7 @@
 
 use crate::field::{Corner, Heading};
 use crate::rng::Stream;
-use crate::scenario::{EdgeBandStop, Memory, NtoPass, Scenario, TbhcClock, Transit};
+use crate::scenario::{EdgeBandStop, Memory, NtoPass, OnDetection, Scenario, TbhcClock, Transit};
 
 /// Everything a vehicle's step needs to know about the scenario, in SI units and radians.
 #[derive(Debug, Clone)]
@@ -20,6 +20,7 @@ pub struct Rules {
     pub report_s: u32,
     pub nto_pass: NtoPass,
     pub nto_pass_s: u32,
+    pub on_detection: OnDetection,
     pub position_check_s: u32,
     pub dispersal_s: u32,
     /// Dispersal heading range from the left corner, radians.
@@ -52,6 +53,7 @@ impl Rules {
             report_s: sc.sensor.report_s,
             nto_pass: sc.sensor.nto_pass,
             nto_pass_s: sc.sensor.nto_pass_s,
+            on_detection: sc.sensor.on_detection,
             position_check_s: sc.search.position_check_s,
             dispersal_s: sc.search.dispersal_s,
             dispersal: sc.search.dispersal_heading_deg.map(f64::to_radians),
@@ -59,7 +61,8 @@ impl Rules {
             tbhc_s: sc.search.tbhc_s,
             tbhc_clock: sc.search.tbhc_clock,
             edge_band_stop: sc.boundary.edge_band_stop,
-            memory: sc.targets.memory,
+            // counting in passing: a target called TO leaves everyone's search (detection removes it)
+            memory: if sc.sensor.on_detection == OnDetection::Count { Memory::Fleet } else { sc.targets.memory },
             vehicle_distance: sc.avoidance.vehicle_distance_m,
             obstacle_r: sc.sensor.obstacle_radius_m + 5e-5,
             shared_map: sc.obstacles.shared_map,

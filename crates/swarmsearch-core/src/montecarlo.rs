@@ -23,7 +23,7 @@ impl Model {
         } else {
             rayon::ThreadPoolBuilder::new().num_threads(threads).build().map_err(|e| e.to_string())?.install(work)
         };
-        let mut targets = TargetTotals::new(self.field.targets.len());
+        let mut targets = TargetTotals::new(self.target_slots());
         for r in &replications {
             targets.add(&r.board);
         }

@@ -4,17 +4,21 @@
 use crate::avoidance::Crowd;
 use crate::behavior::Rules;
 use crate::coast::Stepping;
-use crate::field::{zone_assignment, Corner};
+use crate::field::{zone_assignment, Corner, Heading};
 use crate::metrics::Replication;
 use crate::rng::Stream;
 use crate::obstacles::Obstacles;
-use crate::scenario::{ObstacleLayout, Scenario};
+use crate::scenario::{Layout, ObstacleLayout, Scenario, Start};
+use std::borrow::Cow;
 use crate::vehicle::Vehicle;
 use crate::world::{Board, Field, World};
 
 /// Key of the obstacle-layout stream: rocks are drawn from their own stream, so the same
 /// (seed, replication) gives the same rocks whatever the vehicles do (common random numbers).
 const ROCKS: u64 = 0x005E_ED0F_0B57_AC1E;
+/// Keys of the streams of uniform target placement and uniform starts (their own, likewise).
+const TARGETS: u64 = 0x7A26_E75E_ED00_0001;
+const STARTS: u64 = 0x57A2_75EE_D000_0002;
 
 /// A scenario compiled once and shared read-only by every replication.
 pub struct Model {
@@ -29,7 +33,9 @@ impl Model {
     pub fn new(scenario: Scenario) -> Model {
         let rules = Rules::new(&scenario);
         let lane = crate::field::Lane::new(&scenario);
-        let field = Field::new(lane, scenario.target_list.clone(), rules.sensor_r);
+        let mut field = Field::new(lane, scenario.target_list.clone(), rules.sensor_r);
+        // uniform targets are placed per replication (`field_of`); the count is known
+        field.threats = scenario.threat_count();
         Model { scenario, rules, field, stepping: Stepping::Quiet }
     }
 
@@ -38,19 +44,60 @@ impl Model {
         (self.scenario.mission.duration_s as usize).div_ceil(60)
     }
 
-    /// The fleet at its release corners (init_veh).
-    pub fn fleet(&self) -> Vec<Vehicle> {
+    /// The fleet of replication `rep` at t = 0: at its release corners (init_veh), or searching
+    /// from uniform points of its zones (`fleet.start = "uniform"`, from its own stream).
+    pub fn fleet(&self, seed: u64, rep: u64, n_rocks: usize) -> Vec<Vehicle> {
         let sc = &self.scenario;
         let zones = zone_assignment(sc.fleet.vehicles, sc.lane.zones);
+        let lane = &self.field.lane;
+        let n_targets = self.target_slots();
+        let mut rng = Stream::new(seed ^ STARTS, rep);
         zones
             .iter()
             .enumerate()
-            .map(|(i, &z)| {
-                let corner = if i % 2 == 0 { Corner::Left } else { Corner::Right };
-                let start = self.field.lane.release_point(corner);
-                Vehicle::new(i, z, sc.fleet.release_interval_s, start, corner, self.field.targets.len(), &self.rules)
+            .map(|(i, &z)| match sc.fleet.start {
+                Start::Corners => {
+                    let corner = if i % 2 == 0 { Corner::Left } else { Corner::Right };
+                    let start = lane.release_point(corner);
+                    Vehicle::new(i, z, sc.fleet.release_interval_s, start, corner, n_targets, &self.rules)
+                }
+                Start::Uniform => {
+                    let (lo, hi) = lane.zone(z);
+                    let at = (rng.range(0.0, lane.width), rng.range(lo, hi));
+                    let heading = Heading::from_angle(rng.range(-std::f64::consts::PI, std::f64::consts::PI));
+                    Vehicle::searching(i, z, at, heading, n_targets, n_rocks, &self.rules)
+                }
             })
             .collect()
+    }
+
+    /// Targets per replication (the per-target tables' rows).
+    pub fn target_slots(&self) -> usize {
+        match self.scenario.targets.layout {
+            Layout::Uniform => self.scenario.targets.count as usize,
+            _ => self.field.targets.len(),
+        }
+    }
+
+    /// The rows of the per-target tables: the scenario's targets, or for uniform placement one
+    /// row per target slot with no fixed position (NaN).
+    pub fn target_rows(&self) -> Vec<crate::targets::Target> {
+        match self.scenario.targets.layout {
+            Layout::Uniform => vec![crate::targets::Target { x: f64::NAN, y: f64::NAN, threat: true }; self.target_slots()],
+            _ => self.field.targets.clone(),
+        }
+    }
+
+    /// The field of replication `rep`: the scenario's, or one with targets placed anew
+    /// (`targets.layout = "uniform"`, from its own stream).
+    pub fn field_of(&self, seed: u64, rep: u64) -> Cow<'_, Field> {
+        if self.scenario.targets.layout != Layout::Uniform {
+            return Cow::Borrowed(&self.field);
+        }
+        let mut rng = Stream::new(seed ^ TARGETS, rep);
+        let lane = &self.field.lane;
+        let targets = crate::targets::uniform(lane.width, lane.length, self.scenario.targets.count, &mut rng);
+        Cow::Owned(Field::new(lane.clone(), targets, self.rules.sensor_r))
     }
 
     /// Whether the mission ends with second `t`: the mission time, or every threat identified
@@ -60,8 +107,8 @@ impl Model {
         t >= mission.duration_s || (mission.end_when_all_identified && threats > 0 && board.identified_count == threats)
     }
 
-    /// The obstacles of replication `rep`: the scenario's own, or rocks drawn anew (init_ob).
-    pub fn obstacles(&self, seed: u64, rep: u64) -> Obstacles {
+    /// The obstacles of replication `rep` on `field`: the scenario's own, or rocks drawn anew (init_ob).
+    pub fn obstacles(&self, field: &Field, seed: u64, rep: u64) -> Obstacles {
         let o = &self.scenario.obstacles;
         let lane = &self.field.lane;
         match o.layout {
@@ -70,7 +117,7 @@ impl Model {
             ObstacleLayout::Random => {
                 let mut rng = Stream::new(seed ^ ROCKS, rep);
                 let corners = [lane.release_point(Corner::Left), lane.release_point(Corner::Right)];
-                Obstacles::random(lane.width, lane.length, o.count, o.diameter_range_m, &self.field.targets, &corners, &mut rng)
+                Obstacles::random(lane.width, lane.length, o.count, o.diameter_range_m, &field.targets, &corners, &mut rng)
             }
         }
     }
@@ -78,14 +125,23 @@ impl Model {
     /// Run replication `rep` of the stream `seed`; `watch` sees the fleet after every second.
     pub fn replicate_with(&self, seed: u64, rep: u64, mut watch: impl FnMut(u32, &[Vehicle], &Board)) -> Replication {
         let mut rng = Stream::new(seed, rep);
-        let obstacles = self.obstacles(seed, rep);
-        self.replicate_in(&obstacles, &mut rng, rep, &mut watch)
+        let field = self.field_of(seed, rep);
+        let obstacles = self.obstacles(&field, seed, rep);
+        let fleet = self.fleet(seed, rep, obstacles.rocks.len());
+        self.replicate_in(&field, &obstacles, fleet, &mut rng, rep, &mut watch)
     }
 
-    /// Run one replication among the given obstacles.
-    pub fn replicate_in(&self, obstacles: &Obstacles, rng: &mut Stream, rep: u64, watch: &mut impl FnMut(u32, &[Vehicle], &Board)) -> Replication {
-        let mut fleet = self.fleet();
-        let mut w = World::new(&self.field, obstacles);
+    /// Run one replication of `fleet` on `field` among the given obstacles.
+    pub fn replicate_in(
+        &self,
+        field: &Field,
+        obstacles: &Obstacles,
+        mut fleet: Vec<Vehicle>,
+        rng: &mut Stream,
+        rep: u64,
+        watch: &mut impl FnMut(u32, &[Vehicle], &Board),
+    ) -> Replication {
+        let mut w = World::new(field, obstacles);
         let mut crowd = Crowd::new(self.rules.vehicle_distance, fleet.len());
         let mission = &self.scenario.mission;
         let mut curve = vec![0u32; self.minutes() + 1];
@@ -127,7 +183,7 @@ impl Model {
             curve[m] = w.board.identified_count;
             mapped[m] = w.board.mapped_count;
         }
-        let mut r = Replication::from_board(rep, end, fleet.len() as u64 * end as u64, self.field.threats, curve, w.board);
+        let mut r = Replication::from_board(rep, end, fleet.len() as u64 * end as u64, field.threats, curve, w.board);
         r.mapped_curve = mapped;
         r.rocks = obstacles.rocks.clone();
         r

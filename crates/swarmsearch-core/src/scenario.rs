@@ -32,6 +32,17 @@ pub enum Transit {
     RandomHeading,
 }
 
+/// Where the fleet starts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Start {
+    /// Released in pairs from the seaward corners, transit to the zones (init_veh) — the thesis.
+    Corners,
+    /// Already searching at t = 0: each vehicle at a uniform point of its zone, heading uniform
+    /// (an idealised start for checks against random-search theory; not in the thesis).
+    Uniform,
+}
+
 #[derive(Debug, Clone, Serialize)]
 pub struct FleetSpec {
     pub vehicles: u32,
@@ -40,6 +51,7 @@ pub struct FleetSpec {
     pub transit_speed_mps: f64,
     pub search_speed_mps: f64,
     pub transit: Transit,
+    pub start: Start,
 }
 
 /// When the periodic heading change falls due.
@@ -96,6 +108,17 @@ pub enum NtoPass {
     Clear,
 }
 
+/// What a vehicle does when it detects a target.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum OnDetection {
+    /// Stop and classify (TC), report a TO (TD) and turn away, or pass an NTO (II.C) — the thesis.
+    Stop,
+    /// Classify in passing and drive on; a target called TO drops out of everyone's search (an
+    /// idealised sensor for checks against random-search theory, where detection removes a target).
+    Count,
+}
+
 #[derive(Debug, Clone, Serialize)]
 pub struct SensorSpec {
     /// Cookie-cutter target sensor radius (tg_sensor).
@@ -113,6 +136,7 @@ pub struct SensorSpec {
     pub nto_pass_s: u32,
     /// Obstacle sensor radius over the +-45 deg sector ahead (ob_sensor: 4 ft in set_env).
     pub obstacle_radius_m: f64,
+    pub on_detection: OnDetection,
 }
 
 /// What vehicles remember of identified targets.
@@ -134,6 +158,9 @@ pub enum Layout {
     Bands,
     /// A CSV file with columns x_m, y_m, kind.
     File,
+    /// `count` threats at uniform random points of the lane, placed anew every replication
+    /// (from their own random stream; for checks against search theory).
+    Uniform,
 }
 
 #[derive(Debug, Clone, Serialize)]
@@ -278,7 +305,10 @@ impl Scenario {
     }
 
     pub fn threat_count(&self) -> u32 {
-        self.target_list.iter().filter(|t| t.threat).count() as u32
+        match self.targets.layout {
+            Layout::Uniform => self.targets.count,
+            _ => self.target_list.iter().filter(|t| t.threat).count() as u32,
+        }
     }
 
     /// Sub-steps per second: enough that no move exceeds the sensor radius (set_env: no_subst).
@@ -311,6 +341,10 @@ fn read_fleet(s: &Section) -> FleetSpec {
         transit: match s.choice("transit", "straight", &["straight", "random-heading"]).as_str() {
             "random-heading" => Transit::RandomHeading,
             _ => Transit::Straight,
+        },
+        start: match s.choice("start", "corners", &["corners", "uniform"]).as_str() {
+            "uniform" => Start::Uniform,
+            _ => Start::Corners,
         },
     }
 }
@@ -352,6 +386,10 @@ fn read_sensor(s: &Section) -> SensorSpec {
         },
         nto_pass_s: s.uint("nto_pass_s", 4, 0, 86_400) as u32,
         obstacle_radius_m: s.length("obstacle_radius", 1.2192, 1e-4, 1e3),
+        on_detection: match s.choice("on_detection", "stop", &["stop", "count"]).as_str() {
+            "count" => OnDetection::Count,
+            _ => OnDetection::Stop,
+        },
     }
 }
 
@@ -370,8 +408,9 @@ fn data_file(s: &Section, base_dir: &Path, required: bool) -> String {
 }
 
 fn read_targets(s: &Section, base_dir: &Path) -> TargetsSpec {
-    let layout = match s.choice("layout", "bands", &["bands", "file"]).as_str() {
+    let layout = match s.choice("layout", "bands", &["bands", "file", "uniform"]).as_str() {
         "file" => Layout::File,
+        "uniform" => Layout::Uniform,
         _ => Layout::Bands,
     };
     let file = data_file(s, base_dir, layout == Layout::File);

@@ -25,6 +25,8 @@ pub fn layout(sc: &Scenario, r: &Reader) -> Vec<Target> {
     let t = &sc.targets;
     let (list, lines) = match t.layout {
         Layout::Bands => (bands(sc.lane.width_m, sc.lane.length_m, t.bands, t.count, t.rows, t.row_spacing_m), Vec::new()),
+        // placed anew in every replication (`uniform`)
+        Layout::Uniform => (Vec::new(), Vec::new()),
         Layout::File => match std::fs::read_to_string(&t.file) {
             Ok(text) => parse_csv(&text, r),
             Err(e) => {
@@ -63,6 +65,11 @@ pub fn bands(width: f64, length: f64, bands: u32, count: u32, rows: u32, row_dy:
         }
     }
     out
+}
+
+/// `count` threats at independent uniform points of the `width` x `length` lane.
+pub fn uniform(width: f64, length: f64, count: u32, rng: &mut crate::rng::Stream) -> Vec<Target> {
+    (0..count).map(|_| Target { x: rng.range(0.0, width), y: rng.range(0.0, length), threat: true }).collect()
 }
 
 /// Parse `x_m,y_m[,kind]` rows (a header line first); every bad row is reported.

@@ -18,6 +18,8 @@ pub struct Trace {
     /// Per target: second of the first classification and of identification; -1 if never.
     pub first_encounter_s: Vec<i64>,
     pub identified_s: Vec<i64>,
+    /// The replication's targets (placed anew per replication with `targets.layout = "uniform"`).
+    pub targets: Vec<crate::targets::Target>,
     pub end_s: u32,
     /// The replication's obstacles and what became of them.
     pub rocks: Vec<crate::obstacles::Rock>,
@@ -30,9 +32,10 @@ impl Model {
     /// Trace replication `rep` of stream `seed`, keeping a frame every `every` seconds (and the last).
     pub fn trace(&self, seed: u64, rep: u64, every: u32) -> Trace {
         let every = every.max(1);
-        let n_t = self.field.targets.len();
-        let fleet = self.fleet();
-        let mut tr = Trace { vehicles: fleet.len(), first_encounter_s: vec![-1; n_t], identified_s: vec![-1; n_t], ..Default::default() };
+        let targets = self.field_of(seed, rep).targets.clone();
+        let n_t = targets.len();
+        let fleet = self.fleet(seed, rep, 0);
+        let mut tr = Trace { vehicles: fleet.len(), first_encounter_s: vec![-1; n_t], identified_s: vec![-1; n_t], targets, ..Default::default() };
         let push = |tr: &mut Trace, t: u32, fleet: &[crate::vehicle::Vehicle], identified: u32, mapped: u32| {
             tr.t.push(t);
             for v in fleet {

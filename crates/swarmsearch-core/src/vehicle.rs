@@ -9,7 +9,7 @@ use crate::behavior::Rules;
 use crate::field::{Corner, Heading};
 use crate::mapping::Mapping;
 use crate::rng::Stream;
-use crate::scenario::{Memory, NtoPass, TbhcClock, Transit};
+use crate::scenario::{Memory, NtoPass, OnDetection, TbhcClock, Transit};
 use crate::sensor::{self, Call, Ignore};
 use crate::world::{has_bit, set_bit, World};
 
@@ -123,6 +123,21 @@ impl Vehicle {
             backout: 0,
             quiet_until: 0,
         }
+    }
+
+    /// Vehicle `i` already searching in its zone at t = 0, at `(x, y)` heading `heading`
+    /// (`fleet.start = "uniform"`).
+    pub fn searching(i: usize, zone: usize, at: (f64, f64), heading: Heading, n_targets: usize, n_rocks: usize, rules: &Rules) -> Vehicle {
+        let mut v = Vehicle::new(i, zone, 0, at, Corner::Left, n_targets, rules);
+        v.mode = Mode::Search;
+        v.speed = rules.search_speed;
+        v.heading = heading;
+        v.transit_heading = heading;
+        v.clock = 0;
+        if !rules.shared_map {
+            v.mapped = vec![0; n_rocks.div_ceil(64)];
+        }
+        v
     }
 
     /// Whether the vehicle takes part in vehicle-to-vehicle avoidance (bug_avoid: clock >= 0).
@@ -423,6 +438,14 @@ impl Vehicle {
             return false;
         };
         if !self.detects(t, rules, rng) {
+            return false;
+        }
+        if rules.on_detection == OnDetection::Count {
+            // classify in passing and drive on (idealised sensor): a TO call takes the target out
+            // of everyone's search (memory = fleet), an NTO call is ignored until out of range
+            if self.classify(t, w, rules, rng).0 == Call::Nto {
+                self.missed = Some(t);
+            }
             return false;
         }
         let (call, wait) = self.classify(t, w, rules, rng);

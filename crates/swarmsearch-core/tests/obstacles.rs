@@ -63,7 +63,7 @@ fn invariants(seed: u64, reps: u64, rocks: u32) -> (u32, f64) {
     let mut longest_still = 0;
     let mut mapped = 0.0;
     for rep in 0..reps {
-        let obs = model.obstacles(seed, rep);
+        let obs = model.obstacles(&model.field, seed, rep);
         let mut last_pos: Vec<(f64, f64)> = Vec::new();
         let mut still_since: Vec<u32> = Vec::new();
         let r = model.replicate_with(seed, rep, |t, fleet, _| {

@@ -40,7 +40,7 @@ fn release_two_at_a_time_every_three_seconds_from_the_corners() {
     let model = Model::new(sc);
     let mut first_move = vec![0u32; 10];
     let mut start = vec![(0.0, 0.0); 10];
-    let fleet0 = model.fleet();
+    let fleet0 = model.fleet(1, 0, 0);
     for (i, v) in fleet0.iter().enumerate() {
         start[i] = (v.x, v.y);
     }

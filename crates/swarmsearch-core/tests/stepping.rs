@@ -49,3 +49,10 @@ fn detection_probability_edge_stops_and_no_avoidance() {
 fn small_sensor_with_sub_steps() {
     same(json!({"sensor": {"target_radius_ft": 0.5}, "mission": {"duration_s": 3600}}), 1..2, 2);
 }
+
+#[test]
+fn idealised_uniform_start_counting_and_uniform_targets() {
+    same(json!({"lane": {"zones": 1}, "fleet": {"start": "uniform", "vehicles": 10},
+                "sensor": {"on_detection": "count", "pcc": 0.7}, "targets": {"layout": "uniform", "count": 100},
+                "obstacles": {"count": 10}, "mission": {"duration_s": 3600}}), 1..3, 2);
+}

@@ -54,11 +54,10 @@ fn resolve(scenario_json: &str, base_dir: &str) -> PyResult<String> {
 #[pyfunction]
 fn targets<'py>(py: Python<'py>, scenario_json: &str, base_dir: &str) -> PyResult<Bound<'py, PyDict>> {
     let sc = parse(scenario_json, base_dir).map_err(invalid)?;
-    target_dict(py, &sc)
+    target_dict(py, &sc.target_list)
 }
 
-fn target_dict<'py>(py: Python<'py>, sc: &Scenario) -> PyResult<Bound<'py, PyDict>> {
-    let t = &sc.target_list;
+fn target_dict<'py>(py: Python<'py>, t: &[swarmsearch_core::targets::Target]) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("x_m", PyArray1::from_vec(py, t.iter().map(|t| t.x).collect()))?;
     d.set_item("y_m", PyArray1::from_vec(py, t.iter().map(|t| t.y).collect()))?;
@@ -131,7 +130,7 @@ fn run_chunk<'py>(
     obstacles.set_item("operational", PyArray1::from_vec(py, rows().map(|(.., o)| o.operational).collect()))?;
     obstacles.set_item("partial", PyArray1::from_vec(py, rows().map(|(.., o)| o.partial).collect()))?;
 
-    let targets = target_dict(py, &model.scenario)?;
+    let targets = target_dict(py, &model.target_rows())?;
     let tt = &chunk.targets;
     targets.set_item("encounters", PyArray1::from_vec(py, tt.encounters.clone()))?;
     targets.set_item("to", PyArray1::from_vec(py, tt.to.clone()))?;
@@ -183,7 +182,7 @@ fn trace<'py>(py: Python<'py>, scenario_json: &str, base_dir: &str, seed: u64, r
     d.set_item("rocks", rocks)?;
     d.set_item("end_s", tr.end_s)?;
     d.set_item("threats", model.field.threats)?;
-    let targets = target_dict(py, &model.scenario)?;
+    let targets = target_dict(py, &tr.targets)?;
     targets.set_item("first_encounter_s", PyArray1::from_vec(py, tr.first_encounter_s))?;
     targets.set_item("identified_s", PyArray1::from_vec(py, tr.identified_s))?;
     d.set_item("targets", targets)?;
