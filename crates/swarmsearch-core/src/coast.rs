@@ -2,11 +2,13 @@
 //! boundary, an object coming within sensor range). After each full step, a searching vehicle
 //! works out how many following seconds are *certainly* uneventful — no target or obstacle can
 //! be within sensor range at their start, no move can reach the edge band or a rock — and in
-//! those seconds it only moves ("coasts"). The arithmetic of a coasting second is exactly that of
+//! those seconds it only moves ("coasts"); a stopped vehicle (position check, edge stop,
+//! classification) coasts through the seconds in which it only waits. The arithmetic of a coasting second is exactly that of
 //! a full one (the same additions in the same order), so results are bit-identical to stepping
 //! every second in full (`Stepping::Plain`, the reference, tested against this on many seeds).
 
 use crate::behavior::Rules;
+use crate::scenario::TbhcClock;
 use crate::vehicle::{Mode, Vehicle};
 use crate::world::World;
 
@@ -22,13 +24,21 @@ pub enum Stepping {
 /// Safety margin against rounding in the bounds, m.
 const EPS: f64 = 1e-7;
 
+/// floor(x) inline (no libm call): exact for |x| < 2^63; beyond, it saturates, which only
+/// changes bounds that are capped anyway.
+#[inline]
+fn floor(x: f64) -> f64 {
+    let t = x as i64 as f64;
+    if t > x { t - 1.0 } else { t }
+}
+
 /// Moves j = 1, 2, ... along `d` (per move) from `x` that stay strictly inside (lo, hi).
 #[inline]
 fn moves_inside(x: f64, d: f64, lo: f64, hi: f64) -> f64 {
     if d > 0.0 {
-        ((hi - EPS - x) / d).floor()
+        floor((hi - EPS - x) / d)
     } else if d < 0.0 {
-        ((x - lo - EPS) / -d).floor()
+        floor((x - lo - EPS) / -d)
     } else {
         f64::INFINITY
     }
@@ -41,26 +51,66 @@ impl Vehicle {
         t <= self.quiet_until && !self.yield_next
     }
 
-    /// A quiet second: the clock, one straight move and the heading-change check — all that a full
-    /// second does when nothing is met (drive with one sub-step, then the TBHC check).
+    /// A quiet second: for a stopped vehicle, the clock and its wait counter (all that a full
+    /// second of a position check, edge stop or classification does before its last second);
+    /// for a searching one, the clock, one straight move and the heading-change check (all that
+    /// a full second does when nothing is met: drive with one sub-step, then the TBHC check).
     #[inline]
-    pub fn coast(&mut self, rules: &Rules) {
+    pub fn coast(&mut self, t: u32, rules: &Rules) {
         self.clock += 1;
+        match &mut self.mode {
+            Mode::PositionCheck { waited } | Mode::EdgeStop { waited } | Mode::Classify { waited, .. } => {
+                *waited += 1;
+                return;
+            }
+            _ => {}
+        }
         let (nx, ny) = self.ahead(self.heading, self.speed / rules.substeps as f64);
         self.px = self.x;
         self.py = self.y;
         self.x = nx;
         self.y = ny;
         self.free_s += 1;
-        if self.heading_change_due(rules) {
+        // the heading change falls due (worked out by plan_quiet, which ends the run there);
+        // the position check's waiting seconds follow as quiet seconds
+        if t == self.turn_at {
             self.mode = Mode::PositionCheck { waited: 0 };
-            self.quiet_until = 0;
+            self.quiet_until = t + rules.position_check_s;
+        }
+    }
+
+    /// Seconds of a stop that are only waiting: the full second that ends it (turn, back-up,
+    /// pass, or driving on) comes after them.
+    #[inline]
+    fn waits_left(&self, rules: &Rules) -> u32 {
+        match self.mode {
+            // serve: waited += 1; stopped while waited <= position_check_s
+            Mode::PositionCheck { waited } | Mode::EdgeStop { waited } => rules.position_check_s.saturating_sub(waited),
+            // serve: waited += 1; stopped while waited < wait
+            Mode::Classify { waited, wait, .. } => wait.saturating_sub(waited + 1),
+            _ => 0,
+        }
+    }
+
+    /// Coasting seconds until the periodic heading change falls due (the k-th coast second
+    /// brings clock + k, free_s + k; heading_change_due's rule).
+    #[inline]
+    fn seconds_to_turn(&self, rules: &Rules) -> u32 {
+        let tbhc = rules.tbhc_s;
+        match rules.tbhc_clock {
+            TbhcClock::ZoneEntry => tbhc - self.clock.rem_euclid(tbhc as i64) as u32,
+            TbhcClock::SinceTurn => tbhc.saturating_sub(self.free_s).max(1),
         }
     }
 
     /// After a full second `t`: the last second of the quiet run that follows (t if none).
     pub fn plan_quiet(&mut self, t: u32, w: &World, rules: &Rules) {
         self.quiet_until = t;
+        let waits = self.waits_left(rules);
+        if waits > 0 {
+            self.quiet_until = t + waits;
+            return;
+        }
         if !matches!(self.mode, Mode::Search) || rules.substeps != 1 || self.missed.is_some() {
             return;
         }
@@ -73,14 +123,18 @@ impl Vehicle {
         let mut j = moves_inside(self.x, dx, b, lane.width - b).min(moves_inside(self.y, dy, lo + b, hi - b));
         // the sensing position of second t + j (after j - 1 moves) is out of range of every target
         let nearest = w.field.target_clearance.at(self.x, self.y);
-        j = j.min(1.0 + ((nearest - rules.sensor_r - EPS) / v).floor());
+        j = j.min(1.0 + floor((nearest - rules.sensor_r - EPS) / v));
         // ... and of every obstacle point (the sector ignored), and no move reaches a rock's circle
         if !w.obstacles.is_empty() {
             let gap = w.obstacles.clearance.at(self.x, self.y);
-            j = j.min(1.0 + ((gap - rules.obstacle_r - EPS) / v).floor()).min(((gap - EPS) / v).floor());
+            j = j.min(1.0 + floor((gap - rules.obstacle_r - EPS) / v)).min(floor((gap - EPS) / v));
         }
+        // ... and ends with the second the heading change falls due, if that comes first
+        let turn = self.seconds_to_turn(rules);
+        j = j.min(turn as f64);
         if j >= 1.0 {
             self.quiet_until = t + j.min(1e6) as u32;
+            self.turn_at = t + turn;
         }
     }
 }

@@ -3,7 +3,8 @@
 
 #[derive(Debug, Clone)]
 pub struct Grid {
-    cell: f64,
+    /// 1 / cell: cell indices by multiplication (monotonic, so queries and cells agree).
+    inv: f64,
     nx: usize,
     ny: usize,
     /// Index into `ids`/`xs`/`ys` where each cell starts; one more entry at the end.
@@ -20,7 +21,7 @@ impl Grid {
         let cell = cell.max(1e-6).max(width.max(length) / 4096.0);
         let nx = ((width / cell).ceil() as usize).max(1);
         let ny = ((length / cell).ceil() as usize).max(1);
-        let mut g = Grid { cell, nx, ny, start: vec![0; nx * ny + 1], ids: Vec::new(), xs: Vec::new(), ys: Vec::new() };
+        let mut g = Grid { inv: 1.0 / cell, nx, ny, start: vec![0; nx * ny + 1], ids: Vec::new(), xs: Vec::new(), ys: Vec::new() };
         let cells: Vec<usize> = points.iter().map(|&(x, y)| g.cell_of(x, y)).collect();
         for &c in &cells {
             g.start[c + 1] += 1;
@@ -45,19 +46,20 @@ impl Grid {
 
     #[inline]
     fn clamp(v: f64, n: usize) -> usize {
-        if v <= 0.0 { 0 } else { (v as usize).min(n - 1) }
+        // through i64: cheaper than a saturating f64 -> usize conversion
+        (v as i64).clamp(0, n as i64 - 1) as usize
     }
 
     #[inline]
     fn cell_of(&self, x: f64, y: f64) -> usize {
-        Self::clamp(y / self.cell, self.ny) * self.nx + Self::clamp(x / self.cell, self.nx)
+        Self::clamp(y * self.inv, self.ny) * self.nx + Self::clamp(x * self.inv, self.nx)
     }
 
     /// Call `f(id, squared distance)` for every point within `r` of (x, y) (and possibly a few farther).
     #[inline]
     pub fn for_near(&self, x: f64, y: f64, r: f64, mut f: impl FnMut(u32, f64)) {
-        let (cx0, cx1) = (Self::clamp((x - r) / self.cell, self.nx), Self::clamp((x + r) / self.cell, self.nx));
-        let (cy0, cy1) = (Self::clamp((y - r) / self.cell, self.ny), Self::clamp((y + r) / self.cell, self.ny));
+        let (cx0, cx1) = (Self::clamp((x - r) * self.inv, self.nx), Self::clamp((x + r) * self.inv, self.nx));
+        let (cy0, cy1) = (Self::clamp((y - r) * self.inv, self.ny), Self::clamp((y + r) * self.inv, self.ny));
         for cy in cy0..=cy1 {
             let row = cy * self.nx;
             let (a, b) = (self.start[row + cx0] as usize, self.start[row + cx1 + 1] as usize);
@@ -112,7 +114,8 @@ mod tests {
 /// from the cell's centre, less half the cell's diagonal, capped at `cap`. O(1) per look-up.
 #[derive(Debug, Clone)]
 pub struct Clearance {
-    cell: f64,
+    /// 1 / cell side (a point on a cell's edge may get either cell: both bounds hold there).
+    inv: f64,
     nx: usize,
     ny: usize,
     bound: Vec<f32>,
@@ -121,41 +124,56 @@ pub struct Clearance {
 impl Clearance {
     /// No objects: a bound of 0 everywhere (never used for a quiet run).
     pub fn none() -> Clearance {
-        Clearance { cell: 1.0, nx: 1, ny: 1, bound: vec![0.0] }
+        Clearance { inv: 1.0, nx: 1, ny: 1, bound: vec![0.0] }
     }
 
-    /// `dist(x, y, cap)`: the distance from (x, y) to the nearest object, or `cap` if none is nearer.
-    pub fn new(width: f64, length: f64, cell: f64, cap: f64, dist: impl Fn(f64, f64, f64) -> f64) -> Clearance {
+    /// Bounds for circles `(x, y, radius)` (radius 0: points): per cell, the distance from its
+    /// centre to the nearest circle, less half the cell's diagonal, capped at `cap`, rounded down
+    /// to f32. Each circle updates only the cells it can bound (O(circles x cells nearby)).
+    pub fn around(width: f64, length: f64, cell: f64, cap: f64, circles: &[(f64, f64, f64)]) -> Clearance {
         let nx = ((width / cell).ceil() as usize).max(1);
         let ny = ((length / cell).ceil() as usize).max(1);
         let half_diag = cell * std::f64::consts::FRAC_1_SQRT_2;
-        let mut bound = Vec::with_capacity(nx * ny);
-        for j in 0..ny {
-            for i in 0..nx {
-                let (cx, cy) = ((i as f64 + 0.5) * cell, (j as f64 + 0.5) * cell);
-                // round down in f32, so the stored bound never exceeds the true one
-                let b = (dist(cx, cy, cap + half_diag).min(cap + half_diag) - half_diag).max(0.0);
-                let mut f = b as f32;
-                if f as f64 > b {
-                    f = f.next_down();
+        let top = cap + half_diag;
+        let mut near = vec![top; nx * ny];
+        let span = |c: f64, reach: f64, n: usize| {
+            let lo = ((c - reach) / cell - 1.0).floor().max(0.0) as usize;
+            let hi = (((c + reach) / cell + 1.0).ceil().max(0.0) as usize).min(n - 1);
+            lo..=hi
+        };
+        for &(ox, oy, r) in circles {
+            // a cell centre farther than top + r from the centre cannot get below top
+            let reach = top + r;
+            for j in span(oy, reach, ny) {
+                for i in span(ox, reach, nx) {
+                    let (cx, cy) = ((i as f64 + 0.5) * cell, (j as f64 + 0.5) * cell);
+                    let (dx, dy) = (ox - cx, oy - cy);
+                    let d = &mut near[j * nx + i];
+                    *d = d.min((dx * dx + dy * dy).sqrt() - r);
                 }
-                bound.push(f);
             }
         }
-        Clearance { cell, nx, ny, bound }
+        let bound = near
+            .into_iter()
+            .map(|d| {
+                let b = (d.min(top) - half_diag).max(0.0);
+                // round down in f32, so the stored bound never exceeds the true one
+                let f = b as f32;
+                if f as f64 > b { f.next_down() } else { f }
+            })
+            .collect();
+        Clearance { inv: 1.0 / cell, nx, ny, bound }
     }
 
     /// A lower bound on the distance from (x, y) to the nearest object (0 outside the rectangle).
     #[inline]
     pub fn at(&self, x: f64, y: f64) -> f64 {
-        if x < 0.0 || y < 0.0 {
+        let (i, j) = ((x * self.inv) as i64, (y * self.inv) as i64);
+        // outside the rectangle (x < 0 truncates to 0: caught by the sign test)
+        if x < 0.0 || y < 0.0 || i >= self.nx as i64 || j >= self.ny as i64 {
             return 0.0;
         }
-        let (i, j) = ((x / self.cell) as usize, (y / self.cell) as usize);
-        if i >= self.nx || j >= self.ny {
-            return 0.0;
-        }
-        self.bound[j * self.nx + i] as f64
+        self.bound[j as usize * self.nx + i as usize] as f64
     }
 }
 
@@ -166,12 +184,22 @@ mod clearance_tests {
     #[test]
     fn clearance_never_exceeds_the_true_distance() {
         let mut s = crate::rng::Stream::new(4, 0);
-        let pts: Vec<(f64, f64)> = (0..60).map(|_| (s.range(0.0, 45.0), s.range(0.0, 380.0))).collect();
-        let true_d = |x: f64, y: f64| pts.iter().map(|p| (p.0 - x).hypot(p.1 - y)).fold(f64::INFINITY, f64::min);
-        let c = Clearance::new(45.0, 380.0, 0.5, 6.0, |x, y, cap| true_d(x, y).min(cap));
+        let pts: Vec<(f64, f64, f64)> = (0..60).map(|_| (s.range(0.0, 45.0), s.range(0.0, 380.0), s.range(0.0, 1.5))).collect();
+        let true_d = |x: f64, y: f64| pts.iter().map(|p| (p.0 - x).hypot(p.1 - y) - p.2).fold(f64::INFINITY, f64::min);
+        let c = Clearance::around(45.0, 380.0, 0.5, 6.0, &pts);
         for _ in 0..20_000 {
             let (x, y) = (s.range(0.0, 45.0), s.range(0.0, 380.0));
-            assert!(c.at(x, y) <= true_d(x, y) + 1e-12);
+            assert!(c.at(x, y) <= true_d(x, y).max(0.0) + 1e-12);
+        }
+        // and it is the cell-centre bound exactly: checked against all circles, cell by cell
+        let hd = 0.5 * std::f64::consts::FRAC_1_SQRT_2;
+        for j in 0..c.ny {
+            for i in 0..c.nx {
+                let (cx, cy) = ((i as f64 + 0.5) * 0.5, (j as f64 + 0.5) * 0.5);
+                let d = pts.iter().map(|p| ((p.0 - cx) * (p.0 - cx) + (p.1 - cy) * (p.1 - cy)).sqrt() - p.2).fold(6.0 + hd, f64::min);
+                let b = (d - hd).max(0.0);
+                assert!(c.bound[j * c.nx + i] as f64 <= b && b - c.bound[j * c.nx + i] as f64 <= 1e-6 * b.max(1.0), "cell {i} {j}");
+            }
         }
     }
 }

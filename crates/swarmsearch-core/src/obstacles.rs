@@ -40,6 +40,10 @@ pub struct Contact {
 
 const COS45: f64 = std::f64::consts::FRAC_1_SQRT_2;
 
+/// Margin on the clearance bound's fast paths against rounding, m (the bound is already a
+/// lower bound; this keeps a point at exactly the limit on the slow, exact path).
+const MARGIN: f64 = 1e-7;
+
 impl Obstacles {
     pub fn none(width: f64, length: f64) -> Obstacles {
         Obstacles::from_rocks(width, length, Vec::new())
@@ -65,7 +69,8 @@ impl Obstacles {
         let centre_grid = Grid::new(width, length, (2.0 * max_radius).max(1.0), &centres);
         let mut o = Obstacles { rocks, points, point_rock, point_grid, centre_grid, max_radius, clearance: Clearance::none() };
         if !o.rocks.is_empty() {
-            o.clearance = Clearance::new(width, length, 1.0, 6.0, |x, y, cap| o.gap(x, y, cap));
+            let circles: Vec<(f64, f64, f64)> = o.rocks.iter().map(|r| (r.x, r.y, r.diameter / 2.0)).collect();
+            o.clearance = Clearance::around(width, length, 1.0, 6.0, &circles);
         }
         o
     }
@@ -100,7 +105,8 @@ impl Obstacles {
     /// The nearest point obstacle within `r` in the +-45 deg sector ahead of `heading` (srh_ob).
     #[inline]
     pub fn sense(&self, x: f64, y: f64, heading: (f64, f64), r: f64) -> Option<Contact> {
-        if self.points.is_empty() {
+        // nothing within r where the clearance bound says so (O(1); most calls)
+        if self.points.is_empty() || self.clearance.at(x, y) > r + MARGIN {
             return None;
         }
         let mut best: Option<(u32, f64)> = None;
@@ -150,20 +156,10 @@ impl Obstacles {
         start..end
     }
 
-    /// Distance from (x, y) to the nearest rock's circle, or `look` if none is nearer.
-    #[inline]
-    pub fn gap(&self, x: f64, y: f64, look: f64) -> f64 {
-        let mut gap = look;
-        self.centre_grid.for_near(x, y, look + self.max_radius, |id, d2| {
-            gap = gap.min(d2.sqrt() - self.rocks[id as usize].diameter / 2.0);
-        });
-        gap
-    }
-
     /// Whether (x, y) lies inside a rock's circle.
     #[inline]
     pub fn inside(&self, x: f64, y: f64) -> bool {
-        if self.rocks.is_empty() {
+        if self.rocks.is_empty() || self.clearance.at(x, y) > MARGIN {
             return false;
         }
         let mut hit = false;

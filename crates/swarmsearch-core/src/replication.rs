@@ -153,7 +153,7 @@ impl Model {
             w.board.now = t;
             for v in fleet.iter_mut() {
                 if quiet && v.quiet_at(t) {
-                    v.coast(&self.rules);
+                    v.coast(t, &self.rules);
                 } else {
                     v.second(&mut w, &self.rules, rng);
                     if quiet {

@@ -94,6 +94,8 @@ pub struct Vehicle {
     pub backout: u8,
     /// The last second of its current quiet run (coast.rs).
     pub quiet_until: u32,
+    /// The second in which the heading change falls due, if within the quiet run (coast.rs).
+    pub turn_at: u32,
 }
 
 impl Vehicle {
@@ -122,6 +124,7 @@ impl Vehicle {
             mapped: Vec::new(),
             backout: 0,
             quiet_until: 0,
+            turn_at: 0,
         }
     }
 
@@ -424,6 +427,11 @@ impl Vehicle {
 
     /// Look for a target; on detection stop and classify it. Returns whether the vehicle stopped.
     fn sense(&mut self, w: &mut World, rules: &Rules, rng: &mut Stream) -> bool {
+        // no target within range where the clearance bound says so (O(1); most calls)
+        if w.field.target_clearance.at(self.x, self.y) > rules.sensor_r + 1e-7 {
+            self.missed = None;
+            return false;
+        }
         if let Some(m) = self.missed {
             if !sensor::within(w.field, m, self.x, self.y, rules.sensor_r) {
                 self.missed = None;

@@ -105,11 +105,8 @@ impl Field {
         let pts: Vec<(f64, f64)> = targets.iter().map(|t| (t.x, t.y)).collect();
         let target_grid = Grid::new(lane.width, lane.length, sensor_r.max(0.25), &pts);
         let threats = targets.iter().filter(|t| t.threat).count() as u32;
-        let target_clearance = Clearance::new(lane.width, lane.length, 0.5, 3.0, |x, y, cap| {
-            let mut d = cap;
-            target_grid.for_near(x, y, cap, |_, d2| d = d.min(d2.sqrt()));
-            d
-        });
+        let points: Vec<(f64, f64, f64)> = targets.iter().map(|t| (t.x, t.y, 0.0)).collect();
+        let target_clearance = Clearance::around(lane.width, lane.length, 0.5, 3.0, &points);
         Field { lane, targets, target_grid, target_clearance, threats }
     }
 }

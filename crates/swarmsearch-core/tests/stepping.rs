@@ -56,3 +56,10 @@ fn idealised_uniform_start_counting_and_uniform_targets() {
                 "sensor": {"on_detection": "count", "pcc": 0.7}, "targets": {"layout": "uniform", "count": 100},
                 "obstacles": {"count": 10}, "mission": {"duration_s": 3600}}), 1..3, 2);
 }
+
+#[test]
+fn long_position_checks_short_classification_no_report() {
+    // stopped seconds coast too: position checks and edge stops of 3 s, TC 3 s with no TD
+    same(json!({"search": {"position_check_s": 3}, "sensor": {"classify_s": 3, "report_s": 0},
+                "boundary": {"edge_band_stop": "always"}, "obstacles": {"count": 20}, "mission": {"duration_s": 5400}}), 1..4, 2);
+}
