@@ -15,6 +15,7 @@ turns the engine's arrays into tables, figures and files.
 from importlib.metadata import PackageNotFoundError, version as _dist_version
 
 from . import scenarios, theory
+from .land import LandResult
 from .result import Result
 from .scenario import Scenario, ScenarioError
 from .simulate import run
@@ -24,4 +25,4 @@ try:
 except PackageNotFoundError:  # running from a source tree that was never installed
     __version__ = "0+unknown"
 
-__all__ = ["run", "Scenario", "ScenarioError", "Result", "scenarios", "theory", "__version__"]
+__all__ = ["run", "Scenario", "ScenarioError", "Result", "LandResult", "scenarios", "theory", "__version__"]

@@ -137,6 +137,10 @@ def _run(args: argparse.Namespace) -> int:
     if args.trace is not None and (args.out is None or not 0 <= args.trace < args.replications):
         raise RunArgumentError(f"--trace K needs --out DIR and 0 <= K < {args.replications} (got {args.trace})")
     progress = not args.no_progress and sys.stderr.isatty()
+    from .land import is_land, print_table as print_land_table
+
+    if is_land(scenario) and args.trace is not None:
+        raise RunArgumentError("--trace is for the lane; for a land scenario use Result.plot_trace(K)")
     result = run(scenario, replications=args.replications, seed=args.seed, threads=args.threads,
                  progress=progress)
     if args.out:
@@ -148,6 +152,8 @@ def _run(args: argparse.Namespace) -> int:
     if args.json:
         json.dump(result.to_json_dict(), sys.stdout, allow_nan=False)
         sys.stdout.write("\n")
+    elif is_land(scenario):
+        print_land_table(result)
     else:
         _print_table(result)
     if args.out:

@@ -110,7 +110,12 @@ class Scenario:
     they chain: ``load("surf-zone-thesis").set("fleet.vehicles", 50).set("sensor.pcc", 0.7)``.
     """
 
-    def __init__(self, data: Mapping[str, Any], base_dir: str | Path = ".", source: str | None = None):
+    def __init__(self, data: Mapping[str, Any] | str | Path, base_dir: str | Path = ".", source: str | None = None):
+        if isinstance(data, (str, Path)):  # Scenario("land-puca-thesis"): a bundled name or a file
+            from . import scenarios
+
+            loaded = scenarios.load(data)
+            data, base_dir, source = loaded._data, loaded.base_dir, loaded.source
         if not isinstance(data, Mapping):
             raise TypeError(f"scenario data must be a mapping, not {type(data).__name__}")
         self._data: dict[str, Any] = copy.deepcopy(dict(data))

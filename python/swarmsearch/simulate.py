@@ -150,6 +150,11 @@ def run(
 
     scenario = as_scenario(scenario)
     resolved = scenario.resolved()  # validates: ScenarioError lists every problem
+    from .land import is_land, run_land
+
+    if is_land(resolved):  # kind = "land-puca": the land UXO field (land.py)
+        with _progress_bar(replications, resolved.name or "land", progress) as advance:
+            return run_land(scenario, resolved, replications, seed, threads, size, advance)
     text, base_dir = scenario.to_json(), str(scenario.base_dir)
     engine = core()
 

@@ -11,6 +11,7 @@ pub mod coast;
 pub mod error;
 pub mod field;
 pub mod grid;
+pub mod land;
 pub mod mapping;
 pub mod metrics;
 pub mod montecarlo;

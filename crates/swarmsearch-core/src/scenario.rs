@@ -218,6 +218,7 @@ impl Scenario {
         };
         let r = Reader::default();
         let top = top_level(&r, root);
+        read_kind(&top);
         let name = top.string("name", "unnamed");
         let description = top.string("description", "");
         let lane = finished(top.table("lane"), |s| read_lane(s));
@@ -284,6 +285,16 @@ impl Scenario {
     /// Sub-steps per second: enough that no move exceeds the sensor radius (set_env: no_subst).
     pub fn substeps(&self) -> u32 {
         (self.fleet.search_speed_mps / self.sensor.target_radius_m).floor() as u32 + 1
+    }
+}
+
+/// The scenario kinds: the top-level `kind` key (absent: "lane"); `land::AnyScenario` dispatches on it.
+pub const KINDS: [&str; 2] = ["lane", "land-puca"];
+
+/// This reader reads the lane; a land document belongs to `land::LandScenario`.
+fn read_kind(top: &Section) {
+    if top.choice("kind", "lane", &KINDS) == "land-puca" {
+        top.reader().problem("kind", "\"land-puca\"", "\"lane\" for this reader (read land-puca documents with land::AnyScenario)");
     }
 }
 

@@ -7,6 +7,7 @@ use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use std::path::Path;
+use swarmsearch_core::land::{AnyScenario, LandModel, LandScenario};
 use swarmsearch_core::{Model, Problem, Scenario, ScenarioError};
 
 fn parse(scenario_json: &str, base_dir: &str) -> Result<Scenario, ScenarioError> {
@@ -35,7 +36,7 @@ fn version() -> &'static str {
 /// Every problem of a scenario (JSON text) as a list of dicts; empty if it is valid.
 #[pyfunction]
 fn check<'py>(py: Python<'py>, scenario_json: &str, base_dir: &str) -> PyResult<Bound<'py, PyList>> {
-    let problems = match parse(scenario_json, base_dir) {
+    let problems = match AnyScenario::from_json_str(scenario_json, Path::new(base_dir)) {
         Ok(_) => Vec::new(),
         Err(e) => e.problems,
     };
@@ -46,7 +47,7 @@ fn check<'py>(py: Python<'py>, scenario_json: &str, base_dir: &str) -> PyResult<
 /// The scenario with every default filled in, as JSON text.
 #[pyfunction]
 fn resolve(scenario_json: &str, base_dir: &str) -> PyResult<String> {
-    let sc = parse(scenario_json, base_dir).map_err(invalid)?;
+    let sc = AnyScenario::from_json_str(scenario_json, Path::new(base_dir)).map_err(invalid)?;
     Ok(sc.to_json_value().to_string())
 }
 
@@ -195,6 +196,96 @@ fn trace<'py>(py: Python<'py>, scenario_json: &str, base_dir: &str, seed: u64, r
     Ok(d)
 }
 
+fn parse_land(scenario_json: &str) -> PyResult<LandScenario> {
+    LandScenario::from_json_str(scenario_json).map_err(invalid)
+}
+
+fn engine<T>(py: Python<'_>, f: impl FnOnce() -> T + Send) -> PyResult<T>
+where
+    T: Send,
+{
+    let out = py
+        .detach(|| std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)))
+        .map_err(|_| PyRuntimeError::new_err("swarmsearch engine failed (internal error); please report it"))?;
+    py.check_signals()?;
+    Ok(out)
+}
+
+/// Land PUCA: run replications first .. first + count and return numpy arrays
+/// (summary per replication, cleared-by-minute curves, one row per replication and target).
+#[pyfunction]
+#[pyo3(signature = (scenario_json, seed, first, count, threads=0))]
+fn land_run_chunk<'py>(py: Python<'py>, scenario_json: &str, seed: u64, first: u64, count: u64, threads: usize) -> PyResult<Bound<'py, PyDict>> {
+    let sc = parse_land(scenario_json)?;
+    if count == 0 {
+        return Err(PyValueError::new_err("count must be at least 1"));
+    }
+    let model = LandModel::new(sc);
+    let reps = engine(py, || model.run_chunk(seed, first, count, threads))?.map_err(PyRuntimeError::new_err)?;
+    let summary = PyDict::new(py);
+    summary.set_item("replication", PyArray1::from_vec(py, reps.iter().map(|r| r.replication).collect()))?;
+    summary.set_item("end_s", PyArray1::from_vec(py, reps.iter().map(|r| r.end_s as f64).collect()))?;
+    summary.set_item("cleared", PyArray1::from_vec(py, reps.iter().map(|r| r.cleared).collect()))?;
+    summary.set_item("targets", PyArray1::from_vec(py, reps.iter().map(|r| r.targets).collect()))?;
+    summary.set_item("all_cleared", PyArray1::from_vec(py, reps.iter().map(|r| r.all_cleared()).collect()))?;
+    summary.set_item("picked", PyArray1::from_vec(py, reps.iter().map(|r| r.picked).collect()))?;
+    summary.set_item("contacts", PyArray1::from_vec(py, reps.iter().map(|r| r.contacts).collect()))?;
+    summary.set_item("vehicle_steps", PyArray1::from_vec(py, reps.iter().map(|r| r.vehicle_steps).collect()))?;
+    let minutes = model.minutes();
+    let flat: Vec<u32> = reps.iter().flat_map(|r| r.curve.iter().copied()).collect();
+    let curves = PyArray1::from_vec(py, flat).reshape([reps.len(), minutes + 1])?;
+    let rows = || reps.iter().flat_map(|r| r.outcomes.iter().enumerate().map(move |(i, o)| (r.replication, i as u32, o)));
+    let targets = PyDict::new(py);
+    targets.set_item("replication", PyArray1::from_vec(py, rows().map(|(r, ..)| r).collect()))?;
+    targets.set_item("target", PyArray1::from_vec(py, rows().map(|(_, i, _)| i).collect()))?;
+    targets.set_item("x_m", PyArray1::from_vec(py, rows().map(|(.., o)| o.x).collect()))?;
+    targets.set_item("y_m", PyArray1::from_vec(py, rows().map(|(.., o)| o.y).collect()))?;
+    targets.set_item("picked_s", PyArray1::from_vec(py, rows().map(|(.., o)| o.picked_s).collect()))?;
+    targets.set_item("cleared_s", PyArray1::from_vec(py, rows().map(|(.., o)| o.cleared_s).collect()))?;
+    targets.set_item("by_vehicle", PyArray1::from_vec(py, rows().map(|(.., o)| o.by).collect()))?;
+    let out = PyDict::new(py);
+    out.set_item("summary", summary)?;
+    out.set_item("curves", curves)?;
+    out.set_item("targets", targets)?;
+    out.set_item("minutes", minutes)?;
+    Ok(out)
+}
+
+/// Land PUCA: the trace of one replication (frames of poses, modes and loads; obstacles, targets, field).
+#[pyfunction]
+#[pyo3(signature = (scenario_json, seed, replication, every_s=1))]
+fn land_trace<'py>(py: Python<'py>, scenario_json: &str, seed: u64, replication: u64, every_s: u32) -> PyResult<Bound<'py, PyDict>> {
+    let model = LandModel::new(parse_land(scenario_json)?);
+    let tr = engine(py, || model.trace(seed, replication, every_s))?;
+    let shape = [tr.t.len(), tr.vehicles];
+    let d = PyDict::new(py);
+    d.set_item("vehicles", tr.vehicles)?;
+    d.set_item("t", PyArray1::from_vec(py, tr.t))?;
+    d.set_item("x", PyArray1::from_vec(py, tr.x).reshape(shape)?)?;
+    d.set_item("y", PyArray1::from_vec(py, tr.y).reshape(shape)?)?;
+    d.set_item("mode", PyArray1::from_vec(py, tr.mode).reshape(shape)?)?;
+    d.set_item("loaded", PyArray1::from_vec(py, tr.loaded).reshape(shape)?)?;
+    d.set_item("mode_names", swarmsearch_core::land::vehicle::MODE_NAMES.to_vec())?;
+    d.set_item("cleared", PyArray1::from_vec(py, tr.cleared))?;
+    let pts = |v: &[(f64, f64)], py: Python<'py>| -> PyResult<Bound<'py, PyDict>> {
+        let p = PyDict::new(py);
+        p.set_item("x_m", PyArray1::from_vec(py, v.iter().map(|q| q.0).collect()))?;
+        p.set_item("y_m", PyArray1::from_vec(py, v.iter().map(|q| q.1).collect()))?;
+        Ok(p)
+    };
+    d.set_item("obstacles", pts(&tr.layout.obstacles, py)?)?;
+    let targets = pts(&tr.layout.targets, py)?;
+    let res = tr.result.expect("a trace has its result");
+    targets.set_item("picked_s", PyArray1::from_vec(py, res.outcomes.iter().map(|o| o.picked_s).collect()))?;
+    targets.set_item("cleared_s", PyArray1::from_vec(py, res.outcomes.iter().map(|o| o.cleared_s).collect()))?;
+    d.set_item("targets", targets)?;
+    d.set_item("end_s", res.end_s)?;
+    d.set_item("side_m", model.square.side)?;
+    d.set_item("fence_range_m", model.square.fence_range)?;
+    d.set_item("pile", (model.pile.x, model.pile.y, model.pile.radius))?;
+    Ok(d)
+}
+
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     // load numpy's C API now, so a later signal cannot interrupt its first use
@@ -205,5 +296,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(targets, m)?)?;
     m.add_function(wrap_pyfunction!(run_chunk, m)?)?;
     m.add_function(wrap_pyfunction!(trace, m)?)?;
+    m.add_function(wrap_pyfunction!(land_run_chunk, m)?)?;
+    m.add_function(wrap_pyfunction!(land_trace, m)?)?;
     Ok(())
 }
