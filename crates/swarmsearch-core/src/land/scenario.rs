@@ -11,7 +11,7 @@ use serde::Serialize;
 use serde_json::Value;
 
 /// The bundled default speed, m/s: fitted on Table 5.2 and the 72 % at 50 min (docs/land.md).
-pub const DEFAULT_SPEED_MPS: f64 = 0.10;
+pub const DEFAULT_SPEED_MPS: f64 = 0.15;
 
 /// What a vehicle does at a fence (V.B).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
