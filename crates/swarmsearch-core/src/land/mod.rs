@@ -19,13 +19,13 @@ use std::path::Path;
 #[derive(Debug, Clone)]
 pub enum AnyScenario {
     Lane(Box<Scenario>),
-    Land(LandScenario),
+    Land(Box<LandScenario>),
 }
 
 impl AnyScenario {
     pub fn from_value(doc: &Value, base_dir: &Path) -> Result<AnyScenario, ScenarioError> {
         if doc.get("kind").and_then(Value::as_str) == Some("land-puca") {
-            LandScenario::from_value(doc).map(AnyScenario::Land)
+            LandScenario::from_value(doc).map(|s| AnyScenario::Land(Box::new(s)))
         } else {
             // the lane's reader accepts kind = "lane" and reports any other kind
             Scenario::from_value(doc, base_dir).map(|s| AnyScenario::Lane(Box::new(s)))

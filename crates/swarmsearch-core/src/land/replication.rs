@@ -107,7 +107,7 @@ impl LandModel {
                 v.second(&mut w, r, t, &mut rng);
             }
             steps += fleet.len() as u64;
-            if t % 60 == 0 && ((t / 60) as usize) <= minutes {
+            if t.is_multiple_of(60) && ((t / 60) as usize) <= minutes {
                 curve[(t / 60) as usize] = w.cleared;
             }
             watch(t, &fleet, &w);

@@ -473,10 +473,6 @@ impl Vehicle {
         self.mode = Mode::Carry;
     }
 
-    pub fn searching(&self) -> bool {
-        self.load.is_none()
-    }
-
     /// Whether the heading points into the field along the nearest fence's normal (a test helper).
     pub fn heads_in_from(&self, square: &Square) -> bool {
         dot(self.bias, square.nearest_fence(self.x, self.y).inward()) > 0.999
