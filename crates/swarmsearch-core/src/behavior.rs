@@ -36,6 +36,11 @@ pub struct Rules {
     pub shared_map: bool,
     pub operational_d: f64,
     pub max_mapping_s: u32,
+    /// Kinematic model constants (kinematics.rs).
+    pub kinematics: crate::kinematics::Kinematics,
+    pub policy: crate::lawnmower::Policy,
+    /// Non-ideal kinematics or any navigation error: vehicles carry `Dynamics`.
+    pub dynamic: bool,
 }
 
 impl Rules {
@@ -65,6 +70,9 @@ impl Rules {
             shared_map: sc.obstacles.shared_map,
             operational_d: sc.obstacles.operational_diameter_m,
             max_mapping_s: sc.obstacles.max_mapping_s,
+            kinematics: crate::kinematics::Kinematics::new(&sc.kinematics),
+            policy: sc.search.policy,
+            dynamic: sc.kinematics.model != crate::kinematics::KinModel::Ideal || sc.navigation.any_error(),
         }
     }
 

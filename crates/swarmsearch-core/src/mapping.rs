@@ -59,6 +59,9 @@ impl Vehicle {
         w.board.rock_claimed[c.rock as usize] = true;
         w.board.circumnavigations += 1;
         let (px, py) = w.obstacles.points[c.point as usize];
+        // the point as placed on the vehicle's map: off by its position-fix error (navigation.rs)
+        let (ex, ey) = self.nav_error();
+        let (px, py) = (px + ex, py + ey);
         let mut m = Mapping {
             rock: c.rock,
             start: (self.x, self.y),
@@ -76,7 +79,7 @@ impl Vehicle {
     fn clear_left(&mut self, first: Contact, m: &mut Mapping, w: &World, rules: &Rules) {
         let mut c = first;
         for _ in 0..8 {
-            m.note(c, w);
+            m.note(c, w, self.nav_error());
             self.heading = Heading { x: c.dir.0, y: c.dir.1 }.rotated(LEFT_50);
             match w.obstacles.sense(self.x, self.y, (self.heading.x, self.heading.y), rules.obstacle_r) {
                 None => return,
@@ -239,9 +242,11 @@ impl Vehicle {
 
 impl Mapping {
     /// Add a sensed point of this mapping's rock to the estimate.
-    fn note(&mut self, c: Contact, w: &World) {
+    /// `err`: the vehicle's position-fix error, which the mapped point carries.
+    fn note(&mut self, c: Contact, w: &World, err: (f64, f64)) {
         if c.rock == self.rock {
             let (px, py) = w.obstacles.points[c.point as usize];
+            let (px, py) = (px + err.0, py + err.1);
             self.bbox = [self.bbox[0].min(px), self.bbox[1].max(px), self.bbox[2].min(py), self.bbox[3].max(py)];
         }
     }

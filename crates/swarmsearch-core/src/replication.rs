@@ -16,6 +16,10 @@ use crate::world::{Board, Field, World};
 /// (seed, replication) gives the same rocks whatever the vehicles do (common random numbers).
 const ROCKS: u64 = 0x005E_ED0F_0B57_AC1E;
 
+/// Key of the navigation-error streams (one per vehicle, forked from the replication's stream
+/// without advancing it), so that error-free scenarios draw exactly what they always drew.
+const NAV: u64 = 0x0000_4E41_5645_5252;
+
 /// A scenario compiled once and shared read-only by every replication.
 pub struct Model {
     pub scenario: Scenario,
@@ -85,13 +89,14 @@ impl Model {
     /// Run one replication among the given obstacles.
     pub fn replicate_in(&self, obstacles: &Obstacles, rng: &mut Stream, rep: u64, watch: &mut impl FnMut(u32, &[Vehicle], &Board)) -> Replication {
         let mut fleet = self.fleet();
+        self.equip(&mut fleet, rng);
         let mut w = World::new(&self.field, obstacles);
         let mut crowd = Crowd::new(self.rules.vehicle_distance, fleet.len());
         let mission = &self.scenario.mission;
         let mut curve = vec![0u32; self.minutes() + 1];
         let mut mapped = vec![0u32; self.minutes() + 1];
         let mut end = mission.duration_s;
-        let quiet = self.stepping == Stepping::Quiet;
+        let quiet = self.stepping == Stepping::Quiet && !self.needs_plain();
         let mut crowd_quiet_until = 0;
         for t in 1..=mission.duration_s {
             w.board.now = t;
@@ -131,6 +136,30 @@ impl Model {
         r.mapped_curve = mapped;
         r.rocks = obstacles.rocks.clone();
         r
+    }
+
+    /// Whether quiet-second skipping would be inexact: coasting assumes straight motion along the
+    /// commanded heading at constant speed, random-search turns and exact navigation.
+    pub fn needs_plain(&self) -> bool {
+        self.rules.dynamic || self.rules.policy == crate::lawnmower::Policy::Lawnmower
+    }
+
+    /// Fit the fleet with what the scenario's kinematics, navigation and policy need.
+    pub fn equip(&self, fleet: &mut [Vehicle], rng: &Stream) {
+        if self.rules.dynamic {
+            for v in fleet.iter_mut() {
+                let nav = crate::navigation::Nav::new(&self.scenario.navigation, rng.fork(NAV ^ v.id as u64));
+                v.dynamics = Some(Box::new(crate::kinematics::Dynamics { psi: v.heading.angle(), nav }));
+            }
+        }
+        if self.rules.policy == crate::lawnmower::Policy::Lawnmower {
+            let zones: Vec<usize> = fleet.iter().map(|v| v.zone).collect();
+            let left: Vec<bool> = fleet.iter().map(|v| v.corner == Corner::Left).collect();
+            let plans = crate::lawnmower::assign(&self.field.lane, &zones, &left, self.scenario.search.track_spacing_m);
+            for (v, p) in fleet.iter_mut().zip(plans) {
+                v.lawn = Some(p);
+            }
+        }
     }
 
     pub fn replicate(&self, seed: u64, rep: u64) -> Replication {

@@ -13,11 +13,19 @@ fn mix(mut z: u64) -> u64 {
 }
 
 /// The random stream of one replication.
+#[derive(Debug, Clone)]
 pub struct Stream(Xoshiro256PlusPlus);
 
 impl Stream {
     pub fn new(seed: u64, replication: u64) -> Stream {
         Stream(Xoshiro256PlusPlus::seed_from_u64(mix(seed) ^ mix(replication ^ 0xD1B5_4A32_D192_ED03)))
+    }
+
+    /// A new independent stream keyed by `key`, derived from this one's state without
+    /// advancing it (so that drawing forks leaves this stream's sequence untouched).
+    pub fn fork(&self, key: u64) -> Stream {
+        let mut c = self.0.clone();
+        Stream(Xoshiro256PlusPlus::seed_from_u64(mix(c.next_u64()) ^ mix(key ^ 0x6A09_E667_F3BC_C908)))
     }
 
     /// Uniform in [0, 1).

@@ -67,6 +67,10 @@ pub struct SearchSpec {
     /// Dispersal heading range from the left corner, degrees from the x axis (rand_pi(3));
     /// mirrored (180 - angle) for vehicles from the right corner.
     pub dispersal_heading_deg: [f64; 2],
+    /// "random" (the thesis) or "lawnmower" (lawnmower.rs).
+    pub policy: crate::lawnmower::Policy,
+    /// Lawnmower track spacing (2 x the target sensor radius unless given).
+    pub track_spacing_m: f64,
 }
 
 /// When a vehicle in the edge band of its zone stops for a second.
@@ -204,6 +208,8 @@ pub struct Scenario {
     pub obstacles: ObstaclesSpec,
     pub avoidance: AvoidanceSpec,
     pub mission: MissionSpec,
+    pub kinematics: crate::kinematics::KinematicsSpec,
+    pub navigation: crate::navigation::NavigationSpec,
     /// The target layout, computed from `targets` (not written to scenario files).
     #[serde(skip)]
     pub target_list: Vec<Target>,
@@ -229,6 +235,15 @@ impl Scenario {
         let obstacles = finished(top.table("obstacles"), |s| read_obstacles(s, base_dir));
         let avoidance = finished(top.table("avoidance"), |s| read_avoidance(s, sensor.target_radius_m));
         let mission = finished(top.table("mission"), |s| read_mission(s));
+        let kinematics = finished(top.table("kinematics"), |s| crate::kinematics::read_kinematics(s));
+        let navigation = finished(top.table("navigation"), |s| crate::navigation::read_navigation(s));
+        let mut search = search;
+        if search.track_spacing_m.is_nan() {
+            search.track_spacing_m = 2.0 * sensor.target_radius_m;
+        }
+        if search.policy == crate::lawnmower::Policy::Lawnmower && fleet.transit != Transit::Straight {
+            r.problem("fleet.transit", "\"random-heading\"", "\"straight\" when search.policy = \"lawnmower\" (vehicles transit up the lane's side to their first track)");
+        }
         top.finish();
         let mut sc = Scenario {
             name,
@@ -242,6 +257,8 @@ impl Scenario {
             obstacles,
             avoidance,
             mission,
+            kinematics,
+            navigation,
             target_list: Vec::new(),
         };
         // invalid fields were read as their defaults, so the layout can be checked as well
@@ -316,6 +333,7 @@ fn read_fleet(s: &Section) -> FleetSpec {
 }
 
 fn read_search(s: &Section) -> SearchSpec {
+    let (policy, track_spacing_m) = crate::lawnmower::read_policy(s);
     SearchSpec {
         turn_range_deg: s.f64("turn_range_deg", 90.0, 0.0, 180.0),
         tbhc_s: s.uint("tbhc_s", 9, 1, 86_400) as u32,
@@ -326,6 +344,8 @@ fn read_search(s: &Section) -> SearchSpec {
         position_check_s: s.uint("position_check_s", 1, 0, 3600) as u32,
         dispersal_s: s.uint("dispersal_s", 50, 0, 86_400) as u32,
         dispersal_heading_deg: s.pair("dispersal_heading_deg", [10.0, 80.0], 0.0, 90.0),
+        policy,
+        track_spacing_m,
     }
 }
 

@@ -94,6 +94,10 @@ pub struct Vehicle {
     pub backout: u8,
     /// The last second of its current quiet run (coast.rs).
     pub quiet_until: u32,
+    /// True heading and navigation errors (kinematics.rs, navigation.rs); None: ideal and exact.
+    pub dynamics: Option<Box<crate::kinematics::Dynamics>>,
+    /// Its lawnmower plan (lawnmower.rs); None: random search.
+    pub lawn: Option<crate::lawnmower::Lawn>,
 }
 
 impl Vehicle {
@@ -122,6 +126,8 @@ impl Vehicle {
             mapped: Vec::new(),
             backout: 0,
             quiet_until: 0,
+            dynamics: None,
+            lawn: None,
         }
     }
 
@@ -136,6 +142,7 @@ impl Vehicle {
         if self.clock <= 0 {
             return;
         }
+        self.tick_navigation();
         if matches!(self.mode, Mode::Queued) {
             self.release(w, rules, rng);
         }
@@ -144,7 +151,7 @@ impl Vehicle {
             self.free_s += 1;
         }
         // The periodic heading change falls due (II.C: forward for TBHC, stop, turn).
-        if matches!(self.mode, Mode::Search) && self.heading_change_due(rules) {
+        if matches!(self.mode, Mode::Search) && self.lawn.is_none() && self.heading_change_due(rules) {
             self.mode = Mode::PositionCheck { waited: 0 };
         }
     }
@@ -191,6 +198,7 @@ impl Vehicle {
             }
             Mode::Avoid => {
                 self.back_off();
+                self.lawn_blocked();
                 return false;
             }
             Mode::PositionCheck { waited } => {
@@ -198,7 +206,10 @@ impl Vehicle {
                 if *waited <= rules.position_check_s {
                     return false;
                 }
-                self.heading = rules.random_turn(self.heading, rng);
+                self.heading = match &self.lawn {
+                    Some(l) => l.heading(),
+                    None => rules.random_turn(self.heading, rng),
+                };
                 self.free_s = 0;
                 self.mode = Mode::Search;
             }
@@ -215,6 +226,11 @@ impl Vehicle {
                     return false;
                 }
                 match *call {
+                    // lawnmower: hold the track past the object, whatever the call
+                    _ if self.lawn.is_some() => {
+                        self.mode = Mode::Pass { target: *target, passed: 0 };
+                        self.heading = self.lawn.as_ref().map_or(self.heading, |l| l.heading());
+                    }
                     // TO: one step back, turn 180 deg, position check, random turn (case 2: swap, psi += pi)
                     Call::To => {
                         self.back_off();
@@ -243,6 +259,7 @@ impl Vehicle {
         std::mem::swap(&mut self.x, &mut self.px);
         std::mem::swap(&mut self.y, &mut self.py);
         self.heading = self.heading.reversed();
+        self.sync_heading();
         self.mode = Mode::PositionCheck { waited: 0 };
     }
 
@@ -265,6 +282,7 @@ impl Vehicle {
         self.py = self.y;
         self.x = nx;
         self.y = ny;
+        self.sync_heading();
         true
     }
 
@@ -281,7 +299,7 @@ impl Vehicle {
                 return moved;
             }
             moved = true;
-            if self.y >= w.field.lane.zone(self.zone).0 {
+            if self.arrived(w) {
                 self.enter_zone(rules, rng);
                 return moved;
             }
@@ -296,7 +314,8 @@ impl Vehicle {
         let mut moved = false;
         for _ in 0..rules.substeps {
             if !w.obstacles.is_empty() {
-                if let Some(c) = w.obstacles.sense(self.x, self.y, (self.heading.x, self.heading.y), rules.obstacle_r) {
+                let f = self.facing();
+                if let Some(c) = w.obstacles.sense(self.x, self.y, (f.x, f.y), rules.obstacle_r) {
                     self.meet_obstacle(c, w, rules);
                     return moved;
                 }
@@ -304,11 +323,11 @@ impl Vehicle {
             if self.sense(w, rules, rng) {
                 return moved;
             }
-            if !self.try_move(len, w) {
+            if let Err((nx, ny)) = self.try_drive(len, w, rules) {
                 // a rock the sector did not see (a glancing approach), or the lane's edge
-                let (nx, ny) = self.ahead(self.heading, len);
                 match w.obstacles.rock_at(nx, ny) {
                     Some(rock) => self.meet_obstacle(w.obstacles.contact_with(rock, self.x, self.y), w, rules),
+                    None if self.lawn.is_some() => self.lawn_blocked(),
                     None => {
                         // the lane's edge (a corner can need both components mirrored)
                         let lane = &w.field.lane;
@@ -324,6 +343,12 @@ impl Vehicle {
                 return moved;
             }
             moved = true;
+            if self.lawn.is_some() {
+                if self.lawn_moved() {
+                    return moved;
+                }
+                continue;
+            }
             if matches!(self.mode, Mode::Disperse) {
                 // The program checks no boundary while dispersing; we reflect without stopping.
                 w.field.lane.reflect(self.zone, self.x, self.y, &mut self.heading);
@@ -404,6 +429,12 @@ impl Vehicle {
         self.mode = Mode::Disperse;
         self.speed = rules.search_speed;
         self.clock = 1;
+        if let Some(l) = &self.lawn {
+            // lawnmower: straight on to the first leg, no dispersal
+            self.heading = l.heading();
+            self.mode = Mode::Search;
+            return;
+        }
         self.heading = rules.dispersal_heading(self.corner, rng);
     }
 
