@@ -36,6 +36,9 @@ pub fn read_policy(s: &Section) -> (Policy, f64) {
     (policy, s.length("track_spacing", f64::NAN, 1e-3, 1e4))
 }
 
+/// A step-over (or the transit to the first track) ends within this of the track's y, m.
+pub const ON_TRACK: f64 = 1e-3;
+
 /// What a move or a block brought.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Turn {
@@ -128,7 +131,7 @@ impl Lawn {
     /// After a move to the believed position (bx, by).
     pub fn after_move(&mut self, bx: f64, by: f64) -> Turn {
         if self.stepping {
-            if by >= self.tracks[self.i + 1] { self.end_step() } else { Turn::Hold }
+            if by >= self.tracks[self.i + 1] - ON_TRACK { self.end_step() } else { Turn::Hold }
         } else if (self.dir > 0.0 && bx >= self.x_hi) || (self.dir < 0.0 && bx <= self.x_lo) {
             self.end_leg()
         } else {
@@ -149,8 +152,22 @@ impl Vehicle {
     pub(crate) fn arrived(&self, w: &World) -> bool {
         match &self.lawn {
             None => self.y >= w.field.lane.zone(self.zone).0,
-            Some(l) => self.belief().1 >= l.first_y(),
+            Some(l) => self.belief().1 >= l.first_y() - ON_TRACK,
         }
+    }
+
+    /// The length of the next move: `len`, but on the lawnmower the move that reaches the next
+    /// track (in transit or stepping over) is cut short so as to end on it, not up to a move
+    /// beyond it (which would open gaps of up to s + U between tracks).
+    #[inline]
+    pub(crate) fn lawn_len(&self, len: f64) -> f64 {
+        let Some(l) = &self.lawn else { return len };
+        let goal = match self.mode {
+            Mode::Transit => l.first_y(),
+            _ if l.stepping => l.tracks[l.i + 1],
+            _ => return len,
+        };
+        len.min((goal - self.belief().1).max(ON_TRACK))
     }
 
     fn apply_turn(&mut self, t: Turn) -> bool {

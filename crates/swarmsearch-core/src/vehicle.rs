@@ -295,7 +295,7 @@ impl Vehicle {
             if !w.obstacles.is_empty() {
                 self.heading = self.transit_detour(len, w);
             }
-            if !self.try_move(len, w) {
+            if !self.try_move(self.lawn_len(len), w) {
                 return moved;
             }
             moved = true;
@@ -323,7 +323,7 @@ impl Vehicle {
             if self.sense(w, rules, rng) {
                 return moved;
             }
-            if let Err((nx, ny)) = self.try_drive(len, w, rules) {
+            if let Err((nx, ny)) = self.try_drive(self.lawn_len(len), w, rules) {
                 // a rock the sector did not see (a glancing approach), or the lane's edge
                 match w.obstacles.rock_at(nx, ny) {
                     Some(rock) => self.meet_obstacle(w.obstacles.contact_with(rock, self.x, self.y), w, rules),
