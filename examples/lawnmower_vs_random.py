@@ -32,6 +32,9 @@ import numpy as np
 import swarmsearch as ss
 
 GOAL = 0.95
+# Coverage is also compared at this minute: the perfect-navigation lawnmower's 95 % time (39 min:
+# eq. 2.1's A / (U 2 r N) = 31.5 min plus the transit to the strips and the classification stops).
+AT_MIN = 40
 POLICIES = ("lawnmower", "random")
 
 
@@ -58,24 +61,34 @@ def time_to_goal(res: ss.Result) -> tuple[np.ndarray, int]:
     return minutes, int((~reached.any(axis=1)).sum())
 
 
-def sweep(errors, replications: int, seed: int = 1, threads: int = 0, pcc: float = 1.0) -> list[dict]:
-    """One row per (policy, error): mean and SE of the minutes to 95 % identification."""
+def identified_at(res: ss.Result, minute: int) -> np.ndarray:
+    """Per replication: the fraction of the threats identified by `minute`."""
+    table = res.curves.pivot(index="replication", columns="minute", values="identified").to_numpy()
+    return table[:, min(minute, table.shape[1] - 1)] / res.threats
+
+
+def sweep(errors, replications: int, seed: int = 1, threads: int = 0, pcc: float = 1.0, at_min: int = AT_MIN) -> list[dict]:
+    """One row per (policy, error): mean and SE of the minutes to 95 % identification, and of
+    the fraction identified at `at_min`."""
     rows = []
     for e in errors:
         for policy in POLICIES:
             res = ss.run(scenario(policy, e, pcc), replications=replications, seed=seed, threads=threads)
             t, never = time_to_goal(res)
             se = t.std(ddof=1) / math.sqrt(len(t)) if len(t) > 1 else float("nan")
+            f = identified_at(res, at_min)
+            f_se = f.std(ddof=1) / math.sqrt(len(f)) if len(f) > 1 else float("nan")
             rows.append({"policy": policy, "error_deg": float(e), "mean_min": float(t.mean()), "se_min": float(se),
-                         "never": never, "wall_s": res.wall_s})
+                         "never": never, "frac_at": float(f.mean()), "frac_se": float(f_se), "wall_s": res.wall_s})
     return rows
 
 
-def crossing(rows: list[dict]) -> float | None:
-    """The compass error at which the lawnmower's mean time first exceeds the random search's
-    (linear interpolation of the difference between swept errors); None if it never does."""
-    lawn = {r["error_deg"]: r["mean_min"] for r in rows if r["policy"] == "lawnmower"}
-    rand = {r["error_deg"]: r["mean_min"] for r in rows if r["policy"] == "random"}
+def crossing(rows: list[dict], key: str = "mean_min", sign: float = 1.0) -> float | None:
+    """The compass error at which the lawnmower first does no better than the random search on
+    `key` (time: lower is better, sign +1; coverage: higher is better, sign -1), interpolating
+    the difference linearly between swept errors; None if it never does."""
+    lawn = {r["error_deg"]: sign * r[key] for r in rows if r["policy"] == "lawnmower"}
+    rand = {r["error_deg"]: sign * r[key] for r in rows if r["policy"] == "random"}
     es = sorted(set(lawn) & set(rand))
     diff = [lawn[e] - rand[e] for e in es]
     if diff and diff[0] >= 0:
@@ -93,9 +106,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--threads", type=int, default=0)
     ap.add_argument("--pcc", type=float, default=1.0, help="probability of correct classification (default 1)")
+    ap.add_argument("--at-min", type=int, default=AT_MIN, help="minute at which coverage is compared")
     args = ap.parse_args(argv)
     started = time.perf_counter()
-    rows = sweep(args.errors, args.replications, args.seed, args.threads, args.pcc)
+    rows = sweep(args.errors, args.replications, args.seed, args.threads, args.pcc, args.at_min)
     print(f"Minutes to {GOAL:.0%} identification, mean +- SE over {args.replications} replications "
           f"(pcc {args.pcc}; compass bias and Gauss-Markov noise, each E/sqrt2; seed {args.seed})")
     print(f"{'error deg':>9}  {'lawnmower':>16}  {'random':>16}  {'lawn - random':>14}")
@@ -107,9 +121,20 @@ def main(argv: list[str] | None = None) -> int:
               f"  {a['mean_min'] - b['mean_min']:+14.1f}")
     x = crossing(rows)
     if x is None:
-        print("No crossing in the swept range: the lawnmower stays faster.")
+        print("Time to 95 %: no crossing in the swept range, the lawnmower (then random search) stays faster.")
     else:
-        print(f"Crossing (lawnmower no faster than random search) at about {x:.1f} deg of compass error (the thesis cites ~7).")
+        print(f"Time to 95 %: crossing (lawnmower no faster than random search) at about {x:.1f} deg of compass error.")
+    print()
+    print(f"Fraction of threats identified at {args.at_min} min, mean +- SE")
+    print(f"{'error deg':>9}  {'lawnmower':>15}  {'random':>15}")
+    for e in args.errors:
+        a, b = by[("lawnmower", float(e))], by[("random", float(e))]
+        print(f"{e:9.1f}  {a['frac_at']:6.3f} +- {a['frac_se']:5.3f}  {b['frac_at']:6.3f} +- {b['frac_se']:5.3f}")
+    y = crossing(rows, "frac_at", -1.0)
+    if y is None:
+        print(f"Coverage at {args.at_min} min: no crossing in the swept range.")
+    else:
+        print(f"Coverage at {args.at_min} min: crossing at about {y:.1f} deg of compass error (the thesis, after Healey and Kim, cites ~7).")
     print(f"({time.perf_counter() - started:.0f} s)")
     return 0
 

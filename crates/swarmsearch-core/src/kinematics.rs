@@ -202,6 +202,18 @@ impl Vehicle {
         }
     }
 
+    /// At the lane's edge with dynamics: mirror the commanded heading's components that point
+    /// out of the lane (one that already points inward is kept: the compass error took the
+    /// vehicle out, not the command).
+    pub(crate) fn mirror_outward(&mut self, nx: f64, ny: f64, lane: &crate::field::Lane) {
+        if (nx < 0.0 && self.heading.x < 0.0) || (nx > lane.width && self.heading.x > 0.0) {
+            self.heading.x = -self.heading.x;
+        }
+        if (ny < 0.0 && self.heading.y < 0.0) || (ny > lane.length && self.heading.y > 0.0) {
+            self.heading.y = -self.heading.y;
+        }
+    }
+
     /// Once a second: the navigation errors move on.
     #[inline]
     pub(crate) fn tick_navigation(&mut self) {

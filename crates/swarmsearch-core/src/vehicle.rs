@@ -331,11 +331,16 @@ impl Vehicle {
                     None => {
                         // the lane's edge (a corner can need both components mirrored)
                         let lane = &w.field.lane;
-                        if nx < 0.0 || nx > lane.width {
-                            self.heading.x = -self.heading.x;
-                        }
-                        if ny < 0.0 || ny > lane.length {
-                            self.heading.y = -self.heading.y;
+                        if self.dynamics.is_some() {
+                            // with compass error the command may already point inward
+                            self.mirror_outward(nx, ny, lane);
+                        } else {
+                            if nx < 0.0 || nx > lane.width {
+                                self.heading.x = -self.heading.x;
+                            }
+                            if ny < 0.0 || ny > lane.length {
+                                self.heading.y = -self.heading.y;
+                            }
                         }
                         self.mode = Mode::EdgeStop { waited: 0 };
                     }

@@ -176,3 +176,24 @@ fn compass_error_loses_coverage_by_that_time() {
     eprintln!("identified by T = {t_clear} s: perfect 1.000, compass error {mean:.3} +- {se:.3} (SE)");
     assert!(mean + 4.0 * se < 1.0, "{mean} +- {se}");
 }
+
+#[test]
+fn lawnmower_among_rocks_and_with_tracked_kinematics_finishes_its_strips() {
+    // no vehicle stalls: among 50 rocks (known rocks end a leg), and with tracked vehicles that
+    // turn in arcs at the leg ends, every vehicle finishes its strip and searches at random after
+    for extra in [json!({"obstacles": {"count": 50}}), json!({"kinematics": {"model": "tracked", "heading_gain_per_s": 1.0}})] {
+        let mut v = json!({"search": {"policy": "lawnmower"}, "sensor": {"pcc": 1.0},
+                           "mission": {"duration_s": 7200, "end_when_all_identified": false}});
+        for (k, val) in extra.as_object().unwrap() {
+            v[k] = val.clone();
+        }
+        let m = Model::new(scenario(v.clone()));
+        let s = sweep(&m, 4, 0, false);
+        let unfinished = s.done.iter().filter(|&&d| d == 0).count();
+        assert_eq!(unfinished, 0, "{v}: {unfinished} vehicles never finished their strips");
+        // (tracked vehicles overshoot each track as their heading loop settles, ~u psi / K = 0.5 m
+        // after a 90 deg turn at K = 1: the pass leaves gaps, found later by the random search)
+        assert!(s.identified as f64 >= 0.8 * s.threats as f64, "{v}: {} of {}", s.identified, s.threats);
+        eprintln!("{extra}: last strip done at {} s, {} of {} identified by 7200 s", s.done.iter().max().unwrap(), s.identified, s.threats);
+    }
+}
