@@ -122,6 +122,7 @@ def main(argv=None) -> int:
     ap.add_argument("--plot", type=Path, help="write the scaling plot here")
     a = ap.parse_args(argv)
     reps = 20 if a.quick else 100
+    ours(25, 4, 1)  # warm up (imports, first model, caches) before anything is timed
     print("| case (1 thread) | replications | swarmsearch steps/s | baseline steps/s | ratio |\n|---|---|---|---|---|")
     headline(reps, max(4, reps // 5), not a.no_baseline)
     print("\n| case | ns per vehicle-step |\n|---|---|")

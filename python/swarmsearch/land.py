@@ -154,25 +154,12 @@ class LandResult(Result):
         out["p_all_cleared"] = stats["p_all_cleared"]
         out["cleared_by_minute"] = [float(v) for v in self.clearance()["mean_cleared"]]
         out.update({k: (None if isinstance(v, float) and math.isnan(v) else v) for k, v in self.target_stats().items()})
-        out["vehicle_steps"] = stats["vehicle_steps"]
-        out["wall_s"] = self.wall_s
-        out["vehicle_steps_per_s"] = self.vehicle_steps_per_s if self.wall_s > 0 else None
+        out.update(self._throughput(stats))
         return out
 
     def plot_clearance(self, ax: Axes | None = None, theory: bool = False) -> Axes:
         """Mean targets cleared against mission time with its 95% band (like Figs 5.1, 5.3–5.10)."""
-        if ax is None:
-            import matplotlib.pyplot as plt
-
-            _, ax = plt.subplots(figsize=(7, 4.5))
-        c = self.clearance()
-        ax.plot(c["minute"], c["mean_cleared"], color="C0", label="mean cleared")
-        ax.fill_between(c["minute"], c["ci95_low"], c["ci95_high"], color="C0", alpha=0.25, label="95% CI of the mean")
-        ax.set_xlim(0, max(self.minutes, 1))
-        ax.set_ylim(0, max(self.target_count, 1) * 1.05)
-        ax.set_xlabel("mission time (min)")
-        ax.set_ylabel("targets cleared")
-        ax.set_title(f"{self.scenario.name or 'land'}: clearance ({self.replications} replications)")
+        ax = self._clearance_axes(ax, "mean_cleared", "cleared", self.target_count, "targets")
         ax.legend(loc="lower right")
         return ax
 

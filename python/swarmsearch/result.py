@@ -171,24 +171,13 @@ class Result:
         out["p_all_identified"] = stats["p_all_identified"]
         out["identified_by_minute"] = [float(v) for v in self.clearance()["mean_identified"]]
         out.update(mapping_json(self))
-        out["vehicle_steps"] = stats["vehicle_steps"]
-        out["wall_s"] = self.wall_s
-        out["vehicle_steps_per_s"] = self.vehicle_steps_per_s if self.wall_s > 0 else None
+        out.update(self._throughput(stats))
         return out
 
     # -- pictures and files ---------------------------------------------------------------
     def plot_clearance(self, ax: Axes | None = None, theory: bool = False) -> Axes:
         """Mean threats identified against mission time, with its 95% band and the 95%-of-threats line."""
-        if ax is None:
-            import matplotlib.pyplot as plt
-
-            _, ax = plt.subplots(figsize=(7, 4.5))
-        curve = self.clearance()
-        ax.plot(curve["minute"], curve["mean_identified"], color="C0", label="mean identified")
-        ax.fill_between(
-            curve["minute"], curve["ci95_low"], curve["ci95_high"], color="C0", alpha=0.25,
-            label="95% CI of the mean",
-        )
+        ax = self._clearance_axes(ax, "mean_identified", "identified", self.threats, "threats")
         if theory:
             # Washburn/Koopman random search and the exhaustive line, from the scenario's own U, r, p, N, A
             from .theory import random_search_curve
@@ -198,13 +187,35 @@ class Result:
             ax.plot(th["minute"], th["exhaustive_search"], color="0.5", linestyle="-.", linewidth=1, label="exhaustive search")
         goal = 0.95 * self.threats
         ax.axhline(goal, color="0.3", linestyle="--", linewidth=1, label=f"95% of {self.threats} threats")
-        ax.set_xlim(0, max(self.minutes, 1))
-        ax.set_ylim(0, max(self.threats, 1) * 1.05)
-        ax.set_xlabel("mission time (min)")
-        ax.set_ylabel("threats identified")
-        ax.set_title(f"{self.scenario.name or 'scenario'}: clearance ({self.replications} replications)")
         ax.legend(loc="lower right")
         return ax
+
+    def _clearance_axes(self, ax: Axes | None, column: str, verb: str, total: int, noun: str) -> Axes:
+        """The mean clearance curve `column` of :meth:`clearance` with its 95% band, on `ax` (or a new one)."""
+        if ax is None:
+            import matplotlib.pyplot as plt
+
+            _, ax = plt.subplots(figsize=(7, 4.5))
+        curve = self.clearance()
+        ax.plot(curve["minute"], curve[column], color="C0", label=f"mean {verb}")
+        ax.fill_between(
+            curve["minute"], curve["ci95_low"], curve["ci95_high"], color="C0", alpha=0.25,
+            label="95% CI of the mean",
+        )
+        ax.set_xlim(0, max(self.minutes, 1))
+        ax.set_ylim(0, max(total, 1) * 1.05)
+        ax.set_xlabel("mission time (min)")
+        ax.set_ylabel(f"{noun} {verb}")
+        ax.set_title(f"{self.scenario.name or 'scenario'}: clearance ({self.replications} replications)")
+        return ax
+
+    def _throughput(self, stats: dict) -> dict:
+        """The engine's work and speed, for the JSON summary."""
+        return {
+            "vehicle_steps": stats["vehicle_steps"],
+            "wall_s": self.wall_s,
+            "vehicle_steps_per_s": self.vehicle_steps_per_s if self.wall_s > 0 else None,
+        }
 
     def save(self, out_dir: str | Path) -> Path:
         """Write summary.parquet, curves.parquet, targets.csv, scenario.toml and clearance.png."""
