@@ -98,7 +98,8 @@ impl Vehicle {
     fn seconds_to_turn(&self, rules: &Rules) -> u32 {
         let tbhc = rules.tbhc_s;
         match rules.tbhc_clock {
-            TbhcClock::ZoneEntry => tbhc - self.clock.rem_euclid(tbhc as i64) as u32,
+            // a searching vehicle's clock is positive (heading_change_due's 32-bit remainder)
+            TbhcClock::ZoneEntry => tbhc - (self.clock as u32) % tbhc,
             TbhcClock::SinceTurn => tbhc.saturating_sub(self.free_s).max(1),
         }
     }

@@ -179,7 +179,8 @@ impl Vehicle {
     #[inline]
     pub(crate) fn heading_change_due(&self, rules: &Rules) -> bool {
         match rules.tbhc_clock {
-            TbhcClock::ZoneEntry => self.clock % rules.tbhc_s as i64 == 0,
+            // (a 32-bit remainder: cheaper, and the clock is positive and small whenever searching)
+            TbhcClock::ZoneEntry => self.clock > 0 && (self.clock as u32) % rules.tbhc_s == 0,
             TbhcClock::SinceTurn => self.free_s >= rules.tbhc_s,
         }
     }
