@@ -26,6 +26,7 @@ pub mod scenario;
 pub mod sensor;
 pub mod targets;
 pub mod trace;
+pub mod transit;
 pub mod vehicle;
 pub mod world;
 

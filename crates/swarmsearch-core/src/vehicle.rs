@@ -9,7 +9,7 @@ use crate::behavior::Rules;
 use crate::field::{Corner, Heading};
 use crate::mapping::Mapping;
 use crate::rng::Stream;
-use crate::scenario::{Memory, NtoPass, OnDetection, TbhcClock, Transit};
+use crate::scenario::{Memory, NtoPass, OnDetection, TbhcClock};
 use crate::sensor::{self, Call, Ignore};
 use crate::world::{has_bit, set_bit, World};
 
@@ -180,25 +180,8 @@ impl Vehicle {
     pub(crate) fn heading_change_due(&self, rules: &Rules) -> bool {
         match rules.tbhc_clock {
             // (a 32-bit remainder: cheaper, and the clock is positive and small whenever searching)
-            TbhcClock::ZoneEntry => self.clock > 0 && (self.clock as u32) % rules.tbhc_s == 0,
+            TbhcClock::ZoneEntry => self.clock > 0 && (self.clock as u32).is_multiple_of(rules.tbhc_s),
             TbhcClock::SinceTurn => self.free_s >= rules.tbhc_s,
-        }
-    }
-
-    fn release(&mut self, w: &World, rules: &Rules, rng: &mut Stream) {
-        self.mode = Mode::Transit;
-        if rules.transit == Transit::RandomHeading {
-            // aim at a uniform point of the zone's seaward boundary (II.C text)
-            let (lo, _) = w.field.lane.zone(self.zone);
-            let tx = rng.range(0.0, w.field.lane.width);
-            let (dx, dy) = (tx - self.x, lo - self.y);
-            if dx != 0.0 || dy != 0.0 {
-                self.heading = Heading::from_angle(dy.atan2(dx));
-            }
-        }
-        self.transit_heading = self.heading;
-        if !rules.shared_map {
-            self.mapped = vec![0; w.obstacles.rocks.len().div_ceil(64)];
         }
     }
 
@@ -305,27 +288,6 @@ impl Vehicle {
         true
     }
 
-    /// Transit to the zone at transit speed, sensing no target. The program drives through
-    /// rocks; here the vehicle slides round them (`transit_detour`).
-    fn drive_transit(&mut self, w: &mut World, rules: &Rules, rng: &mut Stream) -> bool {
-        let len = self.speed / rules.substeps as f64;
-        let mut moved = false;
-        for _ in 0..rules.substeps {
-            if !w.obstacles.is_empty() {
-                self.heading = self.transit_detour(len, w);
-            }
-            if !self.try_move(self.lawn_len(len), w) {
-                return moved;
-            }
-            moved = true;
-            if self.arrived(w) {
-                self.enter_zone(rules, rng);
-                return moved;
-            }
-        }
-        moved
-    }
-
     /// Sense and move in sub-steps until something stops the vehicle or the second is over:
     /// the obstacle sensor first (srh_ob), then the target sensor (srh_tg), then the move.
     fn drive(&mut self, w: &mut World, rules: &Rules, rng: &mut Stream) -> bool {
@@ -409,57 +371,6 @@ impl Vehicle {
         } else {
             has_bit(&self.mapped, rock)
         }
-    }
-
-    /// The transit heading if its step is free, else the nearest free heading turning away from
-    /// the lane's edge (then toward it) in 15 deg steps, up to 90 deg off: a vehicle slides round
-    /// rocks. In a pocket (nothing free within 90 deg) it backs out: the nearest free heading
-    /// beyond 90 deg, held for `BACKOUT` steps, so that it tries again from elsewhere.
-    fn transit_detour(&mut self, len: f64, w: &World) -> Heading {
-        const BACKOUT: u8 = 4;
-        let lane = &w.field.lane;
-        let (x, y) = (self.x, self.y);
-        let free = |h: Heading| {
-            let (nx, ny) = (x + h.x * len, y + h.y * len);
-            (0.0..=lane.width).contains(&nx) && (0.0..=lane.length).contains(&ny) && !w.obstacles.inside(nx, ny)
-        };
-        if self.backout > 0 {
-            if free(self.heading) {
-                self.backout -= 1;
-                return self.heading;
-            }
-            self.backout = 0;
-        }
-        let away = match self.corner {
-            Corner::Left => -std::f64::consts::PI / 12.0,
-            Corner::Right => std::f64::consts::PI / 12.0,
-        };
-        for k in 0..=12 {
-            for dir in [away, -away] {
-                let h = self.transit_heading.rotated(dir * k as f64);
-                if free(h) {
-                    if k > 6 {
-                        self.backout = BACKOUT;
-                    }
-                    return h;
-                }
-            }
-        }
-        self.transit_heading
-    }
-
-    /// Zone entry: search speed, the dispersal heading, the clock restarted (chk_zone).
-    fn enter_zone(&mut self, rules: &Rules, rng: &mut Stream) {
-        self.mode = Mode::Disperse;
-        self.speed = rules.search_speed;
-        self.clock = 1;
-        if let Some(l) = &self.lawn {
-            // lawnmower: straight on to the first leg, no dispersal
-            self.heading = l.heading();
-            self.mode = Mode::Search;
-            return;
-        }
-        self.heading = rules.dispersal_heading(self.corner, rng);
     }
 
     /// Look for a target; on detection stop and classify it. Returns whether the vehicle stopped.

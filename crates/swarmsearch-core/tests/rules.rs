@@ -38,8 +38,8 @@ fn straight(extra: serde_json::Value) -> Scenario {
 fn release_two_at_a_time_every_three_seconds_from_the_corners() {
     let sc = scenario(json!({"fleet": {"vehicles": 10}, "mission": {"duration_s": 30}}));
     let model = Model::new(sc);
-    let mut first_move = vec![0u32; 10];
-    let mut start = vec![(0.0, 0.0); 10];
+    let mut first_move = [0u32; 10];
+    let mut start = [(0.0, 0.0); 10];
     let fleet0 = model.fleet(1, 0, 0);
     for (i, v) in fleet0.iter().enumerate() {
         start[i] = (v.x, v.y);

@@ -1,0 +1,102 @@
+//! Release and transit (II.C; init_veh, chk_zone): a vehicle leaves its seaward corner at its
+//! release time, drives to its zone at transit speed sensing nothing, and enters it.
+
+use crate::behavior::Rules;
+use crate::field::{Corner, Heading};
+use crate::rng::Stream;
+use crate::scenario::Transit;
+use crate::vehicle::{Mode, Vehicle};
+use crate::world::World;
+
+impl Vehicle {
+    /// Leave the release corner: aim for the zone (the program: straight up the lane's edge).
+    pub(crate) fn release(&mut self, w: &World, rules: &Rules, rng: &mut Stream) {
+        self.mode = Mode::Transit;
+        if rules.transit == Transit::RandomHeading {
+            // aim at a uniform point of the zone's seaward boundary (II.C text)
+            let (lo, _) = w.field.lane.zone(self.zone);
+            let tx = rng.range(0.0, w.field.lane.width);
+            let (dx, dy) = (tx - self.x, lo - self.y);
+            if dx != 0.0 || dy != 0.0 {
+                self.heading = Heading::from_angle(dy.atan2(dx));
+            }
+        }
+        self.transit_heading = self.heading;
+        if !rules.shared_map {
+            self.mapped = vec![0; w.obstacles.rocks.len().div_ceil(64)];
+        }
+    }
+
+    /// Transit to the zone at transit speed, sensing no target. The program drives through
+    /// rocks; here the vehicle slides round them (`transit_detour`).
+    pub(crate) fn drive_transit(&mut self, w: &mut World, rules: &Rules, rng: &mut Stream) -> bool {
+        let len = self.speed / rules.substeps as f64;
+        let mut moved = false;
+        for _ in 0..rules.substeps {
+            if !w.obstacles.is_empty() {
+                self.heading = self.transit_detour(len, w);
+            }
+            if !self.try_move(self.lawn_len(len), w) {
+                return moved;
+            }
+            moved = true;
+            if self.arrived(w) {
+                self.enter_zone(rules, rng);
+                return moved;
+            }
+        }
+        moved
+    }
+
+    /// The transit heading if its step is free, else the nearest free heading turning away from
+    /// the lane's edge (then toward it) in 15 deg steps, up to 90 deg off: a vehicle slides round
+    /// rocks. In a pocket (nothing free within 90 deg) it backs out: the nearest free heading
+    /// beyond 90 deg, held for `BACKOUT` steps, so that it tries again from elsewhere.
+    fn transit_detour(&mut self, len: f64, w: &World) -> Heading {
+        const BACKOUT: u8 = 4;
+        let lane = &w.field.lane;
+        let (x, y) = (self.x, self.y);
+        let free = |h: Heading| {
+            let (nx, ny) = (x + h.x * len, y + h.y * len);
+            (0.0..=lane.width).contains(&nx) && (0.0..=lane.length).contains(&ny) && !w.obstacles.inside(nx, ny)
+        };
+        if self.backout > 0 {
+            if free(self.heading) {
+                self.backout -= 1;
+                return self.heading;
+            }
+            self.backout = 0;
+        }
+        let away = match self.corner {
+            Corner::Left => -std::f64::consts::PI / 12.0,
+            Corner::Right => std::f64::consts::PI / 12.0,
+        };
+        for k in 0..=12 {
+            for dir in [away, -away] {
+                let h = self.transit_heading.rotated(dir * k as f64);
+                if free(h) {
+                    if k > 6 {
+                        self.backout = BACKOUT;
+                    }
+                    return h;
+                }
+            }
+        }
+        self.transit_heading
+    }
+
+    /// Zone entry: search speed, the dispersal heading, the clock restarted (chk_zone).
+    fn enter_zone(&mut self, rules: &Rules, rng: &mut Stream) {
+        self.mode = Mode::Disperse;
+        self.speed = rules.search_speed;
+        self.clock = 1;
+        if let Some(l) = &self.lawn {
+            // lawnmower: straight on to the first leg, no dispersal
+            self.heading = l.heading();
+            self.mode = Mode::Search;
+            return;
+        }
+        self.heading = rules.dispersal_heading(self.corner, rng);
+    }
+
+}
