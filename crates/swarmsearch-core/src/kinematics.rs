@@ -225,9 +225,12 @@ impl Vehicle {
     /// The true heading follows a move made without the controller (transit, mapping, back-off).
     #[inline]
     pub(crate) fn sync_heading(&mut self) {
-        let a = self.heading.angle();
-        if let Some(d) = self.dynamics.as_mut() {
-            d.psi = a;
+        // (the angle only when there are dynamics: atan2 on every back-off costs the ideal path)
+        if self.dynamics.is_some() {
+            let a = self.heading.angle();
+            if let Some(d) = self.dynamics.as_mut() {
+                d.psi = a;
+            }
         }
     }
 
