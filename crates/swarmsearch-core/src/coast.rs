@@ -57,6 +57,7 @@ impl Vehicle {
     /// a full second does when nothing is met: drive with one sub-step, then the TBHC check).
     #[inline]
     pub fn coast(&mut self, t: u32, rules: &Rules) {
+        debug_assert_eq!(rules.substeps, 1);
         self.clock += 1;
         match &mut self.mode {
             Mode::PositionCheck { waited } | Mode::EdgeStop { waited } | Mode::Classify { waited, .. } => {
@@ -65,11 +66,12 @@ impl Vehicle {
             }
             _ => {}
         }
-        let (nx, ny) = self.ahead(self.heading, self.speed / rules.substeps as f64);
+        // the move planned with the run: ahead(heading, speed / 1) (a quiet run has one sub-step)
+        let (dx, dy) = self.coast_step;
         self.px = self.x;
         self.py = self.y;
-        self.x = nx;
-        self.y = ny;
+        self.x += dx;
+        self.y += dy;
         self.free_s += 1;
         // the heading change falls due (worked out by plan_quiet, which ends the run there);
         // the position check's waiting seconds follow as quiet seconds
@@ -117,6 +119,7 @@ impl Vehicle {
         }
         let v = self.speed;
         let (dx, dy) = (self.heading.x * v, self.heading.y * v);
+        self.coast_step = (dx, dy);
         // the post-move position after j moves stays clear of the edge band (chk_bnd_area)
         let lane = &w.field.lane;
         let (lo, hi) = lane.zone(self.zone);

@@ -96,6 +96,8 @@ pub struct Vehicle {
     pub quiet_until: u32,
     /// The second in which the heading change falls due, if within the quiet run (coast.rs).
     pub turn_at: u32,
+    /// The move of each quiet second of the run (coast.rs).
+    pub coast_step: (f64, f64),
     /// True heading and navigation errors (kinematics.rs, navigation.rs); None: ideal and exact.
     pub dynamics: Option<Box<crate::kinematics::Dynamics>>,
     /// Its lawnmower plan (lawnmower.rs); None: random search.
@@ -129,6 +131,7 @@ impl Vehicle {
             backout: 0,
             quiet_until: 0,
             turn_at: 0,
+            coast_step: (0.0, 0.0),
             dynamics: None,
             lawn: None,
         }
