@@ -195,3 +195,56 @@ def test_obstacle_study_reports_mapping(tmp_path):
     assert all(r[column] == "–" for r in page.tables[1]["rows"])
     assert any("obstacle mapping comparison" in c for c in page.captions)
     assert len(page.images) == 2 + 1 + 1  # clearance per group, mapping for the group with rocks, summary
+
+
+# -- folders that cannot be reported: a clear error, exit 2, never a traceback ------------------
+def _report_fails(folder: Path, words: str) -> None:
+    done = cli("report", str(folder), "-o", str(folder / "r.html"))
+    assert done.returncode == 2, done.stderr
+    assert words in done.stderr and "Traceback" not in done.stderr
+    assert not (folder / "r.html").exists()
+
+
+def test_started_study_with_nothing_done_exits_2(tmp_path):
+    out = tmp_path / "started"
+
+    def stop(cell, first, count):
+        raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        run_study(load_study(SMALL), out, on_chunk=stop)
+    import shutil
+
+    shutil.rmtree(out / "data")  # as a run killed before its first chunk leaves it
+    _report_fails(out, "no replication of the study is done yet")
+
+
+def test_broken_study_folders_exit_2(tmp_path, study_dir):
+    import json
+    import shutil
+
+    (tmp_path / "empty").mkdir()
+    _report_fails(tmp_path / "empty", "not a study folder")
+
+    bad_json = tmp_path / "bad-json"
+    bad_json.mkdir()
+    (bad_json / "manifest.json").write_text("{not json")
+    _report_fails(bad_json, "not a readable study manifest")
+
+    no_content = tmp_path / "no-content"
+    no_content.mkdir()
+    (no_content / "manifest.json").write_text(json.dumps({"hash": "abc", "cells": []}))
+    _report_fails(no_content, "not a usable study manifest (missing or malformed: content)")
+
+    foreign = tmp_path / "foreign"
+    shutil.copytree(study_dir, foreign)
+    manifest = json.loads((foreign / "manifest.json").read_text())
+    manifest["scenario_kind"] = "sea-mines"
+    (foreign / "manifest.json").write_text(json.dumps(manifest))
+    _report_fails(foreign, "unknown scenario kind 'sea-mines'")
+
+    damaged = tmp_path / "damaged"
+    shutil.copytree(study_dir, damaged)
+    victim = sorted((damaged / "data" / "replications").glob("c*.parquet"))[0]
+    victim.write_bytes(victim.read_bytes()[:40])  # a truncated chunk file
+    _report_fails(damaged, "cannot read the study's chunk files")

@@ -33,6 +33,15 @@ from .study_store import GOAL_FRACTION, goal
 __all__ = ["optimize_tbhc", "smallest_fleet", "TbhcOptimum", "FleetSize", "wilson_ci95"]
 
 
+def _lane_only(scenario: Scenario) -> None:
+    """Refuse a land scenario: both searches measure the lane's threats identified."""
+    if scenario.get("kind", "lane") != "lane":
+        raise ValueError(
+            f"swarmsearch optimize works on the surf-zone lane only; {scenario.name or 'this scenario'} is "
+            f"kind = {scenario.get('kind')!r} (the land field). Compare land settings with a study instead: "
+            "`swarmsearch study thesis-land --out DIR` (a parameter matrix, docs/studies.md)")
+
+
 class _Runs:
     """Replications of variants of one scenario, extended on demand (same seed: common random numbers)."""
 
@@ -107,6 +116,7 @@ def optimize_tbhc(
     """
     if isinstance(scenario, str):
         scenario = scenarios.load(scenario)
+    _lane_only(scenario)
     scenario.validate()
     if not (isinstance(lo, int) and isinstance(hi, int) and 1 <= lo <= hi):
         raise ValueError(f"need whole seconds 1 <= lo <= hi, not lo={lo!r}, hi={hi!r}")
@@ -187,6 +197,7 @@ def smallest_fleet(
     """
     if isinstance(scenario, str):
         scenario = scenarios.load(scenario)
+    _lane_only(scenario)
     if not (isinstance(lo, int) and isinstance(hi, int) and 1 <= lo <= hi):
         raise ValueError(f"need 1 <= lo <= hi vehicles, not lo={lo!r}, hi={hi!r}")
     if not 0 < probability <= 1:
@@ -234,7 +245,9 @@ def _scenario(args: argparse.Namespace) -> Scenario:
 def _optimize_command(args: argparse.Namespace) -> int:
     log = (lambda line: print(line, file=sys.stderr)) if not args.quiet else None
     try:
-        scenario = _scenario(args).validate()
+        scenario = _scenario(args)
+        _lane_only(scenario)
+        scenario.validate()
         if args.what == "tbhc":
             lo, hi = args.range or (1, 20)
             opt = optimize_tbhc(scenario, lo, hi, first_round=args.first_round,

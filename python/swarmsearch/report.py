@@ -44,7 +44,18 @@ _LABELS = {
     "obstacles.shared_map": "shared obstacle map",
     "targets.memory": "target memory",
     "lane.zones": "zones",
+    # land (kind = "land-puca")
+    "targets.count": "targets",
+    "avoidance.policy": "avoidance",
+    "boundary.policy": "boundary",
+    "boundary.reset_bias": "fence resets bias",
+    "fleet.speed_mps": "speed",
+    "field.side_m": "field side",
 }
+
+
+# V.B's names of the land field's fence handling (with its state-based avoidance: BRSB, SBSB)
+_BOUNDARY = {"reflect": "boundary reflection (BR)", "state-based": "state-based boundary (SB)"}
 
 
 def axis_label(path: str) -> str:
@@ -91,6 +102,12 @@ def describe(path: str, value: Any) -> str:
     """An axis value as words for a heading: ``25 vehicles``, ``4-hour mission``, ``p = 0.7``."""
     if path == "fleet.vehicles":
         return f"{value} vehicles"
+    if path == "targets.count":
+        return f"{value} targets"
+    if path == "boundary.policy" and value in _BOUNDARY:
+        return _BOUNDARY[value]
+    if path == "avoidance.policy" and isinstance(value, str):
+        return f"{value} avoidance"
     if path == "obstacles.count":
         return "no obstacles" if value == 0 else f"{value} obstacles"
     if path == "obstacles.shared_map" and isinstance(value, bool):
@@ -142,8 +159,57 @@ def _pm(mean: Any, ci: Any, digits: int = 2) -> str:
     return f"{mean:.{digits}f} ± {ci:.{digits}f}"
 
 
+def _of(stats: pd.DataFrame, cells: list[int], column: str) -> int | None:
+    """The one value of ``column`` (a target count) over ``cells`` that have replications, else None."""
+    if column not in stats.columns:
+        return None
+    values = stats[stats["cell"].isin(cells)][column].dropna().unique()
+    return int(values[0]) if len(values) == 1 else None
+
+
+def land_table_rows(data: StudyData, stats: pd.DataFrame, group: Group) -> tuple[list[str], list[list[str]]]:
+    """Header and rows of one land table (Table 5.2's columns and more)."""
+    others = [p for p in data.axis_paths if p not in data.group_by]
+    count = _of(stats, group.cells, "targets")
+    of = f" (of {count})" if count is not None else ""
+    minutes = _of(stats, group.cells, "pct_minute")
+    at = f"{minutes} min" if minutes is not None else "50 min"
+    header = [axis_label(p) for p in others] + [
+        "mean time to clear all (min) ± 95% CI",
+        f"mean targets cleared{of} ± 95% CI",
+        f"% cleared at {at} ± 95% CI",
+        "mean time to 95% cleared (min) ± 95% CI",
+        "P(all cleared)",
+        "replications",
+    ]
+    if not others:
+        header.insert(0, "cell")
+    rows = []
+    by_cell = stats.set_index("cell")
+    for cell in group.cells:
+        row = by_cell.loc[cell]
+        params = data.params[cell]
+        cells = [format_value(p, params[p]) for p in others] if others else [str(cell)]
+        n = int(row["n"]) if not pd.isna(row["n"]) else 0
+        if n:
+            cells += [
+                _pm(row["mean_end_min"], row["ci95_end_min"]),
+                _pm(row["mean_cleared"], row["ci95_cleared"]),
+                _pm(row["mean_pct_50"], row["ci95_pct_50"], 1),
+                _pm(row["mean_t95_min"], row["ci95_t95_min"]),
+                _num(row["p_all_cleared"], 3),
+                str(n),
+            ]
+        else:
+            cells += ["–"] * (len(header) - len(cells) - 1) + ["0"]
+        rows.append(cells)
+    return header, rows
+
+
 def table_rows(data: StudyData, stats: pd.DataFrame, group: Group) -> tuple[list[str], list[list[str]]]:
     """Header and rows (strings) of one thesis-style table."""
+    if data.is_land:
+        return land_table_rows(data, stats, group)
     others = [p for p in data.axis_paths if p not in data.group_by]
     threats = stats["threats"].dropna()
     of = f" (of {int(threats.iloc[0])})" if len(threats) else ""
@@ -193,7 +259,7 @@ def _png(figure) -> str:
 
 def _figure(title: str, lines: list[tuple[str, pd.DataFrame]], threats: int | None,
             column: str = "mean_identified", ylabel: str = "threats identified (mean, 95% band)",
-            ymax: float | None = None) -> str:
+            ymax: float | None = None, noun: str = "threats") -> str:
     """One panel of curves (mean and 95% band per line), as base64 PNG: clearance by default,
     or percent of obstacles mapped (``column="mean_mapped_pct"``, ``threats=None``)."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
@@ -211,7 +277,7 @@ def _figure(title: str, lines: list[tuple[str, pd.DataFrame]], threats: int | No
         ax.fill_between(curve["minute"], curve["ci95_low"], curve["ci95_high"], color=color, alpha=0.2, linewidth=0)
         last = max(last, int(curve["minute"].max()))
     if threats:
-        ax.axhline(goal(threats), color="0.3", linestyle="--", linewidth=0.8, label=f"95% of {threats} threats")
+        ax.axhline(goal(threats), color="0.3", linestyle="--", linewidth=0.8, label=f"95% of {threats} {noun}")
         ax.set_ylim(0, threats * 1.05)
     elif ymax is not None:
         ax.set_ylim(0, ymax)
@@ -242,6 +308,7 @@ def build_section(data: StudyData, number: int, figures: bool = True) -> Section
     runs = data.manifest.get("runs", [])
     facts = [
         ("base scenario", str(data.manifest["content"]["scenario"].get("name", "")) or "–"),
+        ("model", "land UXO field (land-puca)" if data.is_land else "surf-zone lane"),
         ("axes", " × ".join(f"{axis_label(p)} [{', '.join(format_value(p, v) for v in vs)}]" for p, vs in data.axes)
          or "none"),
         ("cells", str(len(data.params))),
@@ -262,12 +329,15 @@ def build_section(data: StudyData, number: int, figures: bool = True) -> Section
         )
     tables = []
     grouped = groups(data)
+    what = "target clearance" if data.is_land else "target identification"
     for k, group in enumerate(grouped, start=1):
         header, rows = table_rows(data, stats, group)
-        title = f"Table {number}.{k}. Summary of target identification results: {group.title}"
+        title = f"Table {number}.{k}. Summary of {what} results: {group.title}"
         tables.append((title, header, rows))
     pictures: list[tuple[str, str]] = []
-    if figures:
+    if figures and data.is_land:
+        pictures = _land_figures(data, stats, grouped, number)
+    elif figures:
         curves = data.clearance()
         by_cell = {int(c): frame for c, frame in curves.groupby("cell")} if len(curves) else {}
         threats = stats["threats"].dropna()
@@ -310,6 +380,53 @@ def build_section(data: StudyData, number: int, figures: bool = True) -> Section
     return Section(data, facts, notes, tables, pictures)
 
 
+def _land_figures(data: StudyData, stats: pd.DataFrame, grouped: list[Group], number: int) -> list[tuple[str, str]]:
+    """Clearance figures of a land study (like Figs 5.1-5.10): targets at the pile by each minute,
+    one panel per group, one line per cell; and, with several groups, the best cell of each."""
+    curves = data.clearance()
+    by_cell = {int(c): frame for c, frame in curves.groupby("cell")} if len(curves) else {}
+    label = "targets cleared (mean, 95% band)"
+    pictures = []
+
+    def panel(title: str, lines: list[tuple[str, pd.DataFrame]], cells: list[int]) -> str:
+        count = _of(stats, cells, "targets")
+        top = stats[stats["cell"].isin(cells)]["targets"].max() if "targets" in stats.columns else None
+        return _figure(title, lines, count, column="mean_cleared", ylabel=label, noun="targets",
+                       ymax=None if top is None or pd.isna(top) else float(top) * 1.05)
+
+    for k, group in enumerate(grouped, start=1):
+        lines = [(_line_label(data, c), by_cell[c]) for c in group.cells if c in by_cell]
+        if not lines:
+            continue
+        caption = f"Figure {number}.{k}. {group.title}: clearance rate comparison (targets at the pile, mean, 95% band)"
+        pictures.append((caption, panel(f"{data.name}: {group.title}", lines, group.cells)))
+    if len(grouped) > 1:
+        best, cells = [], []
+        for group in grouped:
+            sub = stats[stats["cell"].isin(group.cells) & (stats["n"] > 0)]
+            if sub.empty:
+                continue
+            pick = sub.sort_values(["mean_cleared", "mean_end_min"], ascending=[False, True]).iloc[0]
+            cell = int(pick["cell"])
+            if cell in by_cell:
+                best.append((f"{group.title}: {_line_label(data, cell)}", by_cell[cell]))
+                cells.append(cell)
+        if best:
+            k = len(pictures) + 1
+            caption = (f"Figure {number}.{k}. Summary of clearance rates, all groups "
+                       "(the best cell of each group: most targets cleared)")
+            pictures.append((caption, panel(f"{data.name}: summary, all groups", best, cells)))
+    return pictures
+
+
+_LAND_INTRO = (
+    "Land (PUCA) studies: per cell, the mean time to clear all targets (the minute the last target "
+    "reached the pile, or the mission end if some remain), the mean targets cleared, the percent cleared at "
+    "50 minutes and the time to 95% cleared (a replication that never gets there counts as the mission's "
+    "length), each with its 95% confidence half-width (1.96 s / √n), and P(all cleared); clearance curves "
+    "show the mean targets at the pile by each minute with the 95% band of the mean (like Figs 5.1-5.10).")
+
+
 # -- HTML -------------------------------------------------------------------------------------
 _CSS = """
 body { font-family: system-ui, -apple-system, "Segoe UI", sans-serif; margin: 2em auto; max-width: 70em;
@@ -345,10 +462,14 @@ def render_html(sections: Sequence[Section], title: str = "swarmsearch study rep
         f'<head><meta charset="utf-8"><title>{e(title)}</title><style>{_CSS}</style></head>',
         "<body>",
         f"<h1>{e(title)}</h1>",
-        "<p>Mean mission end time (minutes) and mean threats identified per cell, each with its 95% "
-        "confidence half-width (1.96 s / √n); clearance curves show the mean threats identified by each "
-        "minute with the 95% confidence band of the mean.</p>",
     ]
+    if any(not sec.data.is_land for sec in sections):
+        parts.append(
+            "<p>Mean mission end time (minutes) and mean threats identified per cell, each with its 95% "
+            "confidence half-width (1.96 s / √n); clearance curves show the mean threats identified by each "
+            "minute with the 95% confidence band of the mean.</p>")
+    if any(sec.data.is_land for sec in sections):
+        parts.append(f"<p>{e(_LAND_INTRO)}</p>")
     for number, section in enumerate(sections, start=1):
         data = section.data
         parts.append(f'<section class="study" id="study-{number}">')
@@ -378,9 +499,12 @@ def _md_cell(text: str) -> str:
 
 
 def render_markdown(sections: Sequence[Section], title: str = "swarmsearch study report") -> str:
-    lines = [f"# {title}", "",
-             "Mean mission end time (minutes) and mean threats identified per cell, each with its 95% "
-             "confidence half-width (1.96 s / √n).", ""]
+    lines = [f"# {title}", ""]
+    if any(not sec.data.is_land for sec in sections):
+        lines += ["Mean mission end time (minutes) and mean threats identified per cell, each with its 95% "
+                  "confidence half-width (1.96 s / √n).", ""]
+    if any(sec.data.is_land for sec in sections):
+        lines += [_LAND_INTRO, ""]
     for number, section in enumerate(sections, start=1):
         data = section.data
         lines += [f"## {number}. {data.name}", ""]
@@ -405,6 +529,11 @@ def write_report(dirs: Sequence[str | os.PathLike[str]], out: str | os.PathLike[
     if fmt not in ("html", "md"):
         raise ValueError(f"format must be html or md, not {fmt!r}")
     studies = [open_study(d) for d in dirs]
+    for data in studies:
+        if int(data.done.sum()) == 0:
+            raise StudyStoreError(
+                f"{data.root}: no replication of the study is done yet (nothing to report); run "
+                "`swarmsearch study STUDY --out DIR` first (running it again resumes)")
     sections = [build_section(data, n, figures=(fmt == "html")) for n, data in enumerate(studies, start=1)]
     title = "swarmsearch study report" + (f": {studies[0].name}" if len(studies) == 1 else "")
     text = render_html(sections, title) if fmt == "html" else render_markdown(sections, title)
@@ -426,6 +555,9 @@ def _report_command(args: argparse.Namespace) -> int:
         text = write_report(args.dirs, None if out == "-" else out, fmt)
     except StudyStoreError as err:
         print(f"swarmsearch: {err}", file=sys.stderr)
+        return 2
+    except OSError as err:  # an unreadable folder, or a report that cannot be written
+        print(f"swarmsearch: cannot write the report: {err}", file=sys.stderr)
         return 2
     if out == "-":
         sys.stdout.write(text)

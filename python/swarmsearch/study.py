@@ -19,6 +19,11 @@ The cells are the Cartesian product of the axes (the first axis varies slowest).
 runs with the same seed, so replication ``i`` of every cell reads the same random stream
 (common random numbers: differences between cells are not blurred by sampling noise).
 
+The base scenario's ``kind`` decides the model of the whole study: the surf-zone lane (no
+``kind``) or the land UXO field (``kind = "land-puca"``, e.g. ``scenario = "land-puca-thesis"``;
+docs/land.md). Land studies run ``_core.land_run_chunk`` and store the land engine's tables
+(study_store.py); ``kind`` cannot be an axis.
+
 This module reads and checks the study file (axes, cells, hash); :mod:`swarmsearch.study_run`
 runs it. Each cell's replications are split into chunks; a chunk is one call of the engine, run on the
 local cores (rayon) or as a Dask task on a single-threaded engine. Results go to a study
@@ -301,6 +306,10 @@ class Study:
             if any(a.path == norm for a in self.axes):
                 problems.append(f"axis {norm}: given twice")
                 continue
+            if norm == "kind":
+                problems.append("axis kind: a study's cells all share the base scenario's kind (lane or "
+                                "land-puca); make one study per kind")
+                continue
             if norm in self.fixed:
                 problems.append(f"axis {norm}: also fixed in [set]; give it in one place")
             values, found = expand_axis(norm, spec)
@@ -335,6 +344,17 @@ class Study:
         elif len(self.axes) >= 2:
             self.group_by = [self.axes[0].path]
 
+    @property
+    def kind(self) -> str:
+        """The base scenario's kind: ``"lane"`` (the surf-zone lane) or ``"land-puca"`` (the land field)."""
+        if self.base is None:
+            return "lane"
+        return str(self.base.get("kind", "lane"))
+
+    @property
+    def is_land(self) -> bool:
+        return self.kind == "land-puca"
+
     # -- cells ----------------------------------------------------------------------------
     @property
     def cells(self) -> list[Cell]:
@@ -366,7 +386,9 @@ class Study:
 
         def axis_of(path: str) -> str | None:
             for a in axis_paths:
-                if path == a or path.startswith(a + "."):
+                # a problem at the axis, below it, or at an unknown section above it (the land reader
+                # reports `lane = {...}` for an axis lane.zones)
+                if path == a or path.startswith(a + ".") or (path and a.startswith(path + ".")):
                     return a
             return None
 
@@ -391,7 +413,8 @@ class Study:
                 axis = axis_of(p["path"])
                 if axis is not None and "unknown key" in p["allowed"]:
                     key: Any = ("unknown", axis)
-                    text = f"axis {axis}: {p['path']} is not a scenario setting (unknown key)"
+                    shown = p["path"] if len(p["path"]) >= len(axis) else axis
+                    text = f"axis {axis}: {shown} is not a scenario setting (unknown key)"
                 elif axis is not None:
                     key = ("value", p["path"], p["value"], p["allowed"])
                     text = f"axis {p['message']}"

@@ -93,6 +93,7 @@ def _manifest(study: Study, content: dict[str, Any], digest: str) -> dict[str, A
         "content": content,
         "base": study.base.to_dict(),
         "base_dir": str(study.base.base_dir),
+        "scenario_kind": study.kind,
         "group_by": study.group_by,
         "cells": [{"cell": c.index, "params": c.params, "label": c.label} for c in study.cells],
         "engine": core_version(),
@@ -163,6 +164,13 @@ def _chunk_task(scenario_json: str, base_dir: str, seed: int, first: int, count:
     from swarmsearch._native import core as _core
 
     return _core().run_chunk(scenario_json, base_dir, seed, first, count, 1)
+
+
+def _land_chunk_task(scenario_json: str, seed: int, first: int, count: int) -> dict[str, Any]:
+    """One land chunk on a Dask worker: the land engine (``scenario_json`` resolved), single-threaded."""
+    from swarmsearch._native import core as _core
+
+    return _core().land_run_chunk(scenario_json, seed, first, count, 1)
 
 
 def _import_distributed():
@@ -252,9 +260,22 @@ def run_study(
         size = chunk or default_chunk(study.replications, threads if dask is None else 1)
         todo = plan_chunks(study, done, size)
         cells = study.cells
-        texts = [c.scenario.to_json() for c in cells]
+        land = study.is_land
+        # land: the resolved scenario, as run_land (ss.run) gives the land engine
+        texts = [(c.scenario.resolved() if land else c.scenario).to_json() for c in cells]
         dirs = [str(c.scenario.base_dir) for c in cells]
         seed = study.seed
+        kind = study.kind
+
+        def local_chunk(engine: Any, cell: int, first: int, count: int) -> dict[str, Any]:
+            if land:
+                return engine.land_run_chunk(texts[cell], seed, first, count, threads)
+            return engine.run_chunk(texts[cell], dirs[cell], seed, first, count, threads)
+
+        def submit(client: Any, cell: int, first: int, count: int, key: str) -> Any:
+            if land:
+                return client.submit(_land_chunk_task, texts[cell], seed, first, count, key=key, retries=2)
+            return client.submit(_chunk_task, texts[cell], dirs[cell], seed, first, count, key=key, retries=2)
         run_log: dict[str, Any] = {
             "started": _now(), "mode": "local" if dask is None else "dask", "chunk": size,
             "chunks_before": len(done), "chunks_planned": len(todo), "chunks_computed": 0,
@@ -265,7 +286,7 @@ def run_study(
 
         def write(cell: int, first: int, count: int, raw: dict[str, Any]) -> None:
             nonlocal computed
-            store.write_chunk(cell, first, count, raw)
+            store.write_chunk(cell, first, count, raw, kind)
             computed += 1
             if on_chunk is not None:
                 on_chunk(cell, first, count)
@@ -276,7 +297,7 @@ def run_study(
                 workers = threads or os.cpu_count() or 1
                 with _chunk_bar(len(todo), label, progress) as advance:
                     for cell, first, count in todo:
-                        write(cell, first, count, engine.run_chunk(texts[cell], dirs[cell], seed, first, count, threads))
+                        write(cell, first, count, local_chunk(engine, cell, first, count))
                         advance(1)
             else:
                 with dask_client(dask) as client:
@@ -287,8 +308,7 @@ def run_study(
                     futures = {}
                     for cell, first, count in todo:
                         key = f"swarmsearch-chunk-{token}-c{cell}-r{first}-n{count}"
-                        fut = client.submit(_chunk_task, texts[cell], dirs[cell], seed, first, count,
-                                            key=key, retries=2)
+                        fut = submit(client, cell, first, count, key)
                         futures[fut] = (cell, first, count)
                     try:
                         with _chunk_bar(len(todo), label, progress) as advance:
@@ -334,16 +354,27 @@ def _print_cells(data: StudyData) -> None:
     from .report import axis_label, format_value
 
     stats = data.cell_stats()
+    land = data.is_land
     table = Table(title=f"{data.name}: {len(stats)} cells x {data.replications} replications, seed {data.seed}")
     for path in data.axis_paths:
         table.add_column(axis_label(path))
-    table.add_column("end time (min)", justify="right")
-    table.add_column("identified", justify="right")
+    table.add_column("time to clear (min)" if land else "end time (min)", justify="right")
+    table.add_column("cleared" if land else "identified", justify="right")
+    if land:
+        table.add_column("% at 50 min", justify="right")
     table.add_column("P(all)", justify="right")
     table.add_column("n", justify="right")
     for _, row in stats.iterrows():
         cells = [format_value(p, data.params[int(row["cell"])][p]) for p in data.axis_paths]
-        if row["n"] > 0:
+        if row["n"] > 0 and land:
+            cells += [
+                f"{row['mean_end_min']:.2f} ± {row['ci95_end_min']:.2f}",
+                f"{row['mean_cleared']:.2f} ± {row['ci95_cleared']:.2f}",
+                f"{row['mean_pct_50']:.1f} ± {row['ci95_pct_50']:.1f}",
+                f"{row['p_all_cleared']:.3f}",
+                f"{int(row['n'])}",
+            ]
+        elif row["n"] > 0:
             cells += [
                 f"{row['mean_end_min']:.2f} ± {row['ci95_end_min']:.2f}",
                 f"{row['mean_identified']:.2f} ± {row['ci95_identified']:.2f}",
@@ -351,7 +382,7 @@ def _print_cells(data: StudyData) -> None:
                 f"{int(row['n'])}",
             ]
         else:
-            cells += ["-", "-", "-", "0"]
+            cells += ["-"] * (4 if land else 3) + ["0"]
         table.add_row(*cells)
     Console().print(table)
 

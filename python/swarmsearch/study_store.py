@@ -10,6 +10,17 @@ Layout of a study folder::
     data/targets/*.parquet        per chunk and target: summed encounters, TO / NTO, identified
     data/obstacles/*.parquet      per (cell, replication, obstacle): truth, estimate, when mapped
 
+A land study (``kind = "land-puca"`` base scenario; the manifest's ``scenario_kind``) has the
+same layout and chunk files with the land engine's columns (see :func:`land_chunk_tables`)::
+
+    data/replications/*.parquet   (cell, replication, end_s, end_min, cleared, targets, all_cleared,
+                                  picked, contacts, vehicle_steps, t95_min)
+    data/curves/*.parquet         (cell, replication, minute, cleared)
+    data/targets/*.parquet        per (cell, replication, target): x_m, y_m, picked_s, cleared_s, by_vehicle
+
+and no obstacles table (land obstacles are points drawn anew per replication). A manifest
+without ``scenario_kind`` (every study folder written before land studies) is a lane study.
+
 Every chunk (replications ``first .. first + count`` of one cell) is one file named
 ``c{cell}_r{first}_n{count}.parquet`` in each of the tables. Each is written to a
 hidden temporary name and moved into place with ``os.replace``; the ``replications`` file is
@@ -46,6 +57,10 @@ FORMAT = 1
 TABLES = ("curves", "targets", "obstacles", "replications")  # replications last: it marks the chunk done
 _CHUNK_NAME = re.compile(r"^c(\d+)_r(\d+)_n(\d+)\.parquet$")
 GOAL_FRACTION = 0.95  # "identify all threat objects ... to a 95-percent completion rate" (V.C)
+LANE = "lane"
+LAND = "land-puca"
+KINDS = (LANE, LAND)
+LAND_PCT_MINUTE = 50  # V.B: "72 percent of the targets cleared within 50 minutes"
 
 
 class StudyStoreError(ValueError):
@@ -148,6 +163,41 @@ def chunk_tables(cell: int, raw: Mapping[str, Any]) -> dict[str, pa.Table]:
         rows = len(next(iter(cols.values()))) if cols else 0
         out["obstacles"] = pa.table({"cell": np.full(rows, cell, dtype=np.uint32), **cols})
     return out
+
+
+def land_chunk_tables(cell: int, raw: Mapping[str, Any]) -> dict[str, pa.Table]:
+    """The land engine's output (``_core.land_run_chunk``) for one chunk of one cell as the
+    replications, curves and targets tables. ``t95_min`` is the first minute with at least 95%
+    of the targets at the pile (NaN if never)."""
+    summary = raw["summary"]
+    reps = np.asarray(summary["replication"], dtype=np.uint64)
+    n = reps.size
+    curves = np.asarray(raw["curves"], dtype=np.uint32).reshape(n, -1)
+    columns = curves.shape[1]
+    counts = np.asarray(summary["targets"], dtype=np.int64)
+    need = np.array([goal(int(c)) for c in counts], dtype=np.int64).reshape(n, 1)
+    reached = curves >= need
+    t95 = np.where(reached.any(axis=1), reached.argmax(axis=1).astype(np.float64), np.nan)
+
+    rep_cols: dict[str, Any] = {"cell": np.full(n, cell, dtype=np.uint32), "replication": reps}
+    for key, values in summary.items():
+        if key == "replication":
+            continue
+        rep_cols[key] = np.asarray(values)
+        if key == "end_s":
+            rep_cols["end_min"] = np.asarray(values, dtype=np.float64) / 60.0
+    rep_cols["t95_min"] = t95
+    curve_table = pa.table({
+        "cell": np.full(n * columns, cell, dtype=np.uint32),
+        "replication": np.repeat(reps, columns),
+        "minute": np.tile(np.arange(columns, dtype=np.uint32), n),
+        "cleared": curves.reshape(-1),
+    })
+    t = raw["targets"]
+    cols = {key: np.asarray(values) for key, values in t.items()}
+    rows = len(next(iter(cols.values()))) if cols else 0
+    targets = pa.table({"cell": np.full(rows, cell, dtype=np.uint32), **cols})
+    return {"replications": pa.table(rep_cols), "curves": curve_table, "targets": targets}
 
 
 class StudyStore:
@@ -264,14 +314,15 @@ class StudyStore:
                     removed += 1
         return removed
 
-    def write_chunk(self, cell: int, first: int, count: int, raw: Mapping[str, Any]) -> None:
-        """Write one chunk's three files; the replications file last (it marks the chunk done)."""
+    def write_chunk(self, cell: int, first: int, count: int, raw: Mapping[str, Any], kind: str = LANE) -> None:
+        """Write one chunk's three files; the replications file last (it marks the chunk done).
+        ``kind`` is the study's scenario kind (the land engine's output has its own tables)."""
         reps = np.asarray(raw["summary"]["replication"])
         if reps.size != count or (count and (int(reps[0]) != first or int(reps[-1]) != first + count - 1)):
             raise RuntimeError(
                 f"engine returned replications {reps[:1]}..{reps[-1:]} for chunk {first}+{count} of cell {cell}"
             )
-        tables = chunk_tables(cell, raw)
+        tables = land_chunk_tables(cell, raw) if kind == LAND else chunk_tables(cell, raw)
         name = chunk_name(cell, first, count)
         for table in TABLES:
             if table not in tables:  # an engine without obstacles
@@ -322,7 +373,14 @@ def _read(files: list[Path]) -> pd.DataFrame | None:
         return None
     import pyarrow.dataset as ds
 
-    return ds.dataset([str(f) for f in files], format="parquet").to_table().to_pandas()
+    try:
+        return ds.dataset([str(f) for f in files], format="parquet").to_table().to_pandas()
+    except (OSError, pa.ArrowException) as err:  # a truncated or foreign file in data/
+        folder = files[0].parent
+        raise StudyStoreError(
+            f"{folder}: cannot read the study's chunk files ({type(err).__name__}: {err}); the folder is "
+            "damaged: remove the broken chunk files (they are recomputed) or rerun with --force"
+        ) from err
 
 
 def _column_values(values: list[Any]) -> list[Any]:
@@ -331,6 +389,37 @@ def _column_values(values: list[Any]) -> list[Any]:
     if kinds <= {int} or kinds <= {float} or kinds <= {int, float} or kinds <= {str} or kinds <= {bool}:
         return list(values)
     return [json.dumps(v) for v in values]
+
+
+def study_kind(manifest: Mapping[str, Any]) -> str:
+    """A manifest's scenario kind; folders from before land studies have none (lane)."""
+    kind = manifest.get("scenario_kind")
+    if kind is None:
+        scenario = manifest.get("content", {}).get("scenario", {})
+        kind = scenario.get("kind", LANE) if isinstance(scenario, Mapping) else LANE
+    return str(kind)
+
+
+def _check_manifest(root: Path, manifest: Mapping[str, Any]) -> None:
+    """Refuse a manifest that lacks what reading the folder needs (a clear error, not a KeyError)."""
+    where = root / MANIFEST
+    content = manifest.get("content")
+    problems = []
+    if not isinstance(content, Mapping):
+        problems.append("content")
+    else:
+        for key, kind in (("scenario", Mapping), ("axes", list), ("replications", int), ("seed", int)):
+            if not isinstance(content.get(key), kind) or isinstance(content.get(key), bool):
+                problems.append(f"content.{key}")
+    cells = manifest.get("cells")
+    if not isinstance(cells, list) or not all(isinstance(c, Mapping) and isinstance(c.get("params"), Mapping)
+                                              for c in cells):
+        problems.append("cells")
+    if problems:
+        raise StudyStoreError(f"{where}: not a usable study manifest (missing or malformed: {', '.join(problems)})")
+    kind = study_kind(manifest)
+    if kind not in KINDS:
+        raise StudyStoreError(f"{where}: unknown scenario kind {kind!r} (this swarmsearch reads {', '.join(KINDS)})")
 
 
 class StudyData:
@@ -346,9 +435,19 @@ class StudyData:
         manifest = self.store.read_manifest()
         if manifest is None:
             raise StudyStoreError(f"{self.root}: not a study folder (no {MANIFEST}; run `swarmsearch study` first)")
+        _check_manifest(self.root, manifest)
         self.manifest = manifest
         self.chunks = self.store.committed()
         self._cell_scenarios: dict[int, Scenario] = {}
+
+    @property
+    def kind(self) -> str:
+        """The scenario kind of the study: ``"lane"`` or ``"land-puca"`` (land)."""
+        return study_kind(self.manifest)
+
+    @property
+    def is_land(self) -> bool:
+        return self.kind == LAND
 
     # -- what the study is ------------------------------------------------------------------
     @property
@@ -433,7 +532,9 @@ class StudyData:
         """One row per (cell, replication), sorted, with the engine's per-replication results."""
         frame = _read(self.store.files("replications", self.chunks))
         if frame is None:
-            return pd.DataFrame(columns=["cell", "replication", "end_s", "end_min", "identified", "threats"])
+            done = "cleared" if self.is_land else "identified"
+            total = "targets" if self.is_land else "threats"
+            return pd.DataFrame(columns=["cell", "replication", "end_s", "end_min", done, total])
         frame = frame.sort_values(["cell", "replication"], kind="stable")
         frame = frame.drop_duplicates(["cell", "replication"]).reset_index(drop=True)
         return frame
@@ -443,7 +544,7 @@ class StudyData:
         """Long table (cell, replication, minute, identified), sorted."""
         frame = _read(self.store.files("curves", self.chunks))
         if frame is None:
-            return pd.DataFrame(columns=["cell", "replication", "minute", "identified"])
+            return pd.DataFrame(columns=["cell", "replication", "minute", self.done_column])
         frame = frame.sort_values(["cell", "replication", "minute"], kind="stable")
         return frame.drop_duplicates(["cell", "replication", "minute"]).reset_index(drop=True)
 
@@ -461,6 +562,24 @@ class StudyData:
         rows = self.replication_rows
         return "obstacles" in rows.columns and bool((rows["obstacles"] > 0).any())
 
+    @property
+    def done_column(self) -> str:
+        """The curves' count column: ``cleared`` (land) or ``identified`` (lane)."""
+        return "cleared" if self.is_land else "identified"
+
+    @cached_property
+    def target_rows(self) -> pd.DataFrame:
+        """Land: one row per (cell, replication, target): where it lay, when it was picked up and
+        cleared (-1 = never), by which vehicle. Sorted."""
+        if not self.is_land:
+            raise StudyStoreError(f"{self.root}: target_rows is for land studies; a lane study has target_sums")
+        frame = _read(self.store.files("targets", self.chunks))
+        if frame is None:
+            return pd.DataFrame(columns=["cell", "replication", "target", "x_m", "y_m", "picked_s", "cleared_s",
+                                         "by_vehicle"])
+        frame = frame.sort_values(["cell", "replication", "target"], kind="stable")
+        return frame.drop_duplicates(["cell", "replication", "target"]).reset_index(drop=True)
+
     @cached_property
     def target_sums(self) -> pd.DataFrame:
         """Per (cell, target): position, kind and the summed counts over the cell's replications."""
@@ -477,6 +596,8 @@ class StudyData:
         rows = self.replication_rows[self.replication_rows["cell"] == cell]
         if rows.empty:
             raise StudyStoreError(f"{self.root}: cell {cell} has no replications yet")
+        if self.is_land:
+            return self._land_result(cell, rows)
         summary = {
             key: rows[key].to_numpy()
             for key in rows.columns
@@ -511,12 +632,27 @@ class StudyData:
             **extra,
         )
 
+    def _land_result(self, cell: int, rows: pd.DataFrame):
+        """One land cell as a :class:`~swarmsearch.land.LandResult` (as ``ss.run`` gives)."""
+        from .land import LandResult
+
+        summary = {key: rows[key].to_numpy() for key in rows.columns if key not in ("cell", "end_min", "t95_min")}
+        curves = self.curves[self.curves["cell"] == cell]
+        n = len(rows)
+        matrix = curves["cleared"].to_numpy(dtype=np.uint32).reshape(n, -1)
+        targets = self.target_rows[self.target_rows["cell"] == cell]
+        target_dict = {k: targets[k].to_numpy() for k in targets.columns if k != "cell"}
+        return LandResult(self.cell_scenario(cell), self.seed, n, 0.0, summary, matrix, target_dict,
+                          matrix.shape[1] - 1)
+
     # -- statistics -------------------------------------------------------------------------
     def cell_stats(self) -> pd.DataFrame:
         """Per cell: axis values, replications done, mean and 95% CI half-width of each measure,
         P(all threats identified), P(95% of threats identified within the mission) and the mean
         time to 95% identified (minutes; a replication that never gets there counts as the
-        mission's length)."""
+        mission's length). A land study has its own measures (:meth:`land_cell_stats`)."""
+        if self.is_land:
+            return self.land_cell_stats()
         rows = self.replication_rows
         groups = {int(cell): frame for cell, frame in rows.groupby("cell")} if len(rows) else {}
         records = []
@@ -555,12 +691,54 @@ class StudyData:
         stats = pd.DataFrame.from_records(records)
         return self.cells.merge(stats, on="cell", how="left")
 
-    def clearance(self) -> pd.DataFrame:
-        """Per (cell, minute): replications, mean threats identified and its 95% confidence band."""
+    def land_cell_stats(self) -> pd.DataFrame:
+        """Land, per cell: axis values, replications done, ``targets``; mean and 95% CI half-width
+        of ``end_min`` (time to clear all, or the mission end), ``cleared``, ``picked``,
+        ``contacts``, of ``pct_50`` (percent of the targets at the pile at minute 50, or the
+        mission's last minute if shorter; ``pct_minute`` says which) and of ``t95_min`` (time to
+        95% cleared; a replication that never gets there counts as the mission's length);
+        ``p_all_cleared`` and ``p_95_cleared`` (95% cleared within the mission)."""
+        rows = self.replication_rows
+        groups = {int(cell): frame for cell, frame in rows.groupby("cell")} if len(rows) else {}
         curves = self.curves
+        records = []
+        for cell in range(len(self.params)):
+            record: dict[str, Any] = {"cell": cell, "n": 0}
+            frame = groups.get(cell)
+            if frame is not None and len(frame):
+                record["n"] = len(frame)
+                targets = int(frame["targets"].iloc[0])
+                record["targets"] = targets
+                for name in ("end_min", "cleared", "picked", "contacts"):
+                    mean, ci = mean_ci95(frame[name].to_numpy(np.float64))
+                    record[f"mean_{name}"] = mean
+                    record[f"ci95_{name}"] = ci
+                record["p_all_cleared"] = float(frame["all_cleared"].astype(bool).mean())
+                record["p_95_cleared"] = float((frame["cleared"].to_numpy() >= goal(targets)).mean())
+                mine = curves[curves["cell"] == cell]
+                minute = min(LAND_PCT_MINUTE, int(mine["minute"].max()))
+                at = mine[mine["minute"] == minute]["cleared"].to_numpy(np.float64)
+                mean, ci = mean_ci95(100.0 * at / max(targets, 1))
+                record["pct_minute"] = minute
+                record["mean_pct_50"] = mean
+                record["ci95_pct_50"] = ci
+                duration_min = float(self.cell_scenario(cell).get("mission.duration_s")) / 60.0
+                t95 = frame["t95_min"].to_numpy(np.float64)
+                mean, ci = mean_ci95(np.where(np.isnan(t95), duration_min, t95))
+                record["mean_t95_min"] = mean
+                record["ci95_t95_min"] = ci
+            records.append(record)
+        stats = pd.DataFrame.from_records(records)
+        return self.cells.merge(stats, on="cell", how="left")
+
+    def clearance(self) -> pd.DataFrame:
+        """Per (cell, minute): replications, mean threats identified (land: ``mean_cleared``,
+        targets at the pile) and its 95% confidence band."""
+        curves = self.curves
+        column = self.done_column
         if curves.empty:
-            return pd.DataFrame(columns=["cell", "minute", "n", "mean_identified", "ci95_low", "ci95_high"])
-        grouped = curves.groupby(["cell", "minute"], sort=True)["identified"]
+            return pd.DataFrame(columns=["cell", "minute", "n", f"mean_{column}", "ci95_low", "ci95_high"])
+        grouped = curves.groupby(["cell", "minute"], sort=True)[column]
         out = grouped.agg(["mean", "std", "count"]).reset_index()
         sd = out["std"].fillna(0.0).to_numpy()
         half = 1.96 * sd / np.sqrt(out["count"].to_numpy(np.float64))
@@ -569,7 +747,7 @@ class StudyData:
                 "cell": out["cell"].to_numpy(),
                 "minute": out["minute"].to_numpy(),
                 "n": out["count"].to_numpy(),
-                "mean_identified": out["mean"].to_numpy(),
+                f"mean_{column}": out["mean"].to_numpy(),
                 "ci95_low": out["mean"].to_numpy() - half,
                 "ci95_high": out["mean"].to_numpy() + half,
             }
