@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import json
 import os
-import shutil
 from pathlib import Path
 
 import numpy as np
@@ -160,6 +159,7 @@ def test_lane_folders_without_a_recorded_kind_read_as_lane(tmp_path):
     data = open_study(out)
     assert data.kind == "lane" and data.complete and "mean_identified" in data.cell_stats().columns
     assert run_study(load_study(SMALL, replications=2), out).chunks_computed == 0  # resumable as before
+    assert json.loads((out / "manifest.json").read_text())["scenario_kind"] == "lane"  # recorded on resume
 
 
 def test_kind_cannot_be_an_axis(tmp_path):
@@ -219,3 +219,38 @@ def test_incomplete_land_study_is_reported_as_such(tmp_path):
     assert [r[-1] for r in rows] == [str(REPS)] * 3 + ["0"] * 5
     assert all(c == "–" for c in rows[3][2:-1])
     assert open_study(out).result(0).replications == REPS
+
+
+def test_land_resume_after_kill_9_and_on_dask_processes(tmp_path):
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    slow = TESTS / "studies" / "land-slow.toml"
+    out = tmp_path / "killed"
+    command = [sys.executable, "-m", "swarmsearch", "study", str(slow), "--out", str(out), "--chunk", "2",
+               "--threads", "1", "--no-progress", "-q"]
+    proc = subprocess.Popen(command, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    folder = out / "data" / "replications"
+    deadline = time.monotonic() + 120
+    try:
+        while time.monotonic() < deadline and proc.poll() is None:
+            if folder.is_dir() and sum(1 for n in os.listdir(folder) if n.startswith("c")) >= 3:
+                break
+            time.sleep(0.002)
+    finally:
+        proc.send_signal(signal.SIGKILL)
+        proc.wait()
+    assert proc.returncode == -signal.SIGKILL, "the study ended before it could be killed"
+    before = sorted(n for n in os.listdir(folder) if n.startswith("c"))
+    assert 3 <= len(before) < 100
+    # resumed on a Dask LocalCluster of worker processes, with another chunk size
+    pytest.importorskip("distributed")
+    done = cli("study", str(slow), "--out", str(out), "--dask", "local:2", "--chunk", "7", "--no-progress", "-q")
+    assert done.returncode == 0, done.stderr
+    assert f"{len(before)} already done" in done.stderr and "on Dask (2 workers)" in done.stderr
+    rows = pd.concat([pq.read_table(folder / n).to_pandas() for n in sorted(os.listdir(folder)) if n.startswith("c")])
+    assert (rows.groupby(["cell", "replication"]).size() == 1).all() and len(rows) == 2 * 100
+    run_study(load_study(slow), tmp_path / "whole", chunk=50)
+    land_frames_equal(open_study(out), open_study(tmp_path / "whole"))

@@ -130,6 +130,7 @@ def _prepare(store: StudyStore, study: Study, force: bool) -> tuple[dict[str, An
         # what is not part of the hash (titles, report grouping) follows the study file
         existing.update(name=study.name, description=study.description, source=study.source,
                         group_by=study.group_by)
+        existing.setdefault("scenario_kind", study.kind)  # folders from before land studies
         for entry, cell in zip(existing.get("cells", []), study.cells):
             entry["label"] = cell.label
         store.write_manifest(existing)
