@@ -64,9 +64,11 @@ impl Obstacles {
             }
         }
         let max_radius = rocks.iter().map(|r| r.diameter / 2.0).fold(0.0, f64::max);
-        let point_grid = Grid::new(width, length, 1.25, &points);
+        // no rocks: one-cell grids (nothing to look up; a replication need not clear big ones)
+        let (point_cell, centre_cell) = if rocks.is_empty() { (width.max(length), width.max(length)) } else { (1.25, (2.0 * max_radius).max(1.0)) };
+        let point_grid = Grid::new(width, length, point_cell, &points);
         let centres: Vec<(f64, f64)> = rocks.iter().map(|r| (r.x, r.y)).collect();
-        let centre_grid = Grid::new(width, length, (2.0 * max_radius).max(1.0), &centres);
+        let centre_grid = Grid::new(width, length, centre_cell, &centres);
         let mut o = Obstacles { rocks, points, point_rock, point_grid, centre_grid, max_radius, clearance: Clearance::none() };
         if !o.rocks.is_empty() {
             let circles: Vec<(f64, f64, f64)> = o.rocks.iter().map(|r| (r.x, r.y, r.diameter / 2.0)).collect();
