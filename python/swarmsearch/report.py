@@ -182,6 +182,24 @@ def land_table_rows(data: StudyData, stats: pd.DataFrame, group: Group) -> tuple
         "P(all cleared)",
         "replications",
     ]
+
+    def measures(row: pd.Series) -> list[str]:
+        return [
+            _pm(row["mean_end_min"], row["ci95_end_min"]),
+            _pm(row["mean_cleared"], row["ci95_cleared"]),
+            _pm(row["mean_pct_50"], row["ci95_pct_50"], 1),
+            _pm(row["mean_t95_min"], row["ci95_t95_min"]),
+            _num(row["p_all_cleared"], 3),
+        ]
+
+    return _rows(data, stats, group, others, header, measures)
+
+
+def _rows(data: StudyData, stats: pd.DataFrame, group: Group, others: list[str], header: list[str],
+          measures) -> tuple[list[str], list[list[str]]]:
+    """A table's rows: each cell's axis values, `measures(row)` and its replication count
+    ("–" and 0 for a cell with no replication done yet); the header gains a "cell" column
+    when no axis is left to name the rows."""
     if not others:
         header.insert(0, "cell")
     rows = []
@@ -192,14 +210,7 @@ def land_table_rows(data: StudyData, stats: pd.DataFrame, group: Group) -> tuple
         cells = [format_value(p, params[p]) for p in others] if others else [str(cell)]
         n = int(row["n"]) if not pd.isna(row["n"]) else 0
         if n:
-            cells += [
-                _pm(row["mean_end_min"], row["ci95_end_min"]),
-                _pm(row["mean_cleared"], row["ci95_cleared"]),
-                _pm(row["mean_pct_50"], row["ci95_pct_50"], 1),
-                _pm(row["mean_t95_min"], row["ci95_t95_min"]),
-                _num(row["p_all_cleared"], 3),
-                str(n),
-            ]
+            cells += measures(row) + [str(n)]
         else:
             cells += ["–"] * (len(header) - len(cells) - 1) + ["0"]
         rows.append(cells)
@@ -222,27 +233,17 @@ def table_rows(data: StudyData, stats: pd.DataFrame, group: Group) -> tuple[list
         "P(≥95% identified)",
         "replications",
     ]
-    if not others:
-        header.insert(0, "cell")
-    rows = []
-    by_cell = stats.set_index("cell")
-    for cell in group.cells:
-        row = by_cell.loc[cell]
-        params = data.params[cell]
-        cells = [format_value(p, params[p]) for p in others] if others else [str(cell)]
-        n = int(row["n"]) if not pd.isna(row["n"]) else 0
-        if n:
-            cells += [
-                _pm(row["mean_end_min"], row["ci95_end_min"]),
-                _pm(row["mean_identified"], row["ci95_identified"]),
-            ]
-            if mapping:
-                cells.append(_pm(row.get("mean_mapped_pct"), row.get("ci95_mapped_pct"), 1))
-            cells += [_num(row["p_all_identified"], 3), _num(row["p_95_identified"], 3), str(n)]
-        else:
-            cells += ["–"] * (len(header) - len(cells) - 1) + ["0"]
-        rows.append(cells)
-    return header, rows
+
+    def measures(row: pd.Series) -> list[str]:
+        cells = [
+            _pm(row["mean_end_min"], row["ci95_end_min"]),
+            _pm(row["mean_identified"], row["ci95_identified"]),
+        ]
+        if mapping:
+            cells.append(_pm(row.get("mean_mapped_pct"), row.get("ci95_mapped_pct"), 1))
+        return cells + [_num(row["p_all_identified"], 3), _num(row["p_95_identified"], 3)]
+
+    return _rows(data, stats, group, others, header, measures)
 
 
 def _line_label(data: StudyData, cell: int) -> str:

@@ -107,6 +107,20 @@ def _atomic_write_table(table: pa.Table, path: Path) -> None:
     os.replace(tmp, path)
 
 
+def _replication_columns(cell: int, summary: Mapping[str, Any], reps: np.ndarray, reached: np.ndarray) -> dict[str, Any]:
+    """One row per replication: the engine's summary, end_min, and t95_min — the first minute
+    at which `reached` (replication x minute: the 95 % goal met) holds, NaN if never."""
+    cols: dict[str, Any] = {"cell": np.full(reps.size, cell, dtype=np.uint32), "replication": reps}
+    for key, values in summary.items():
+        if key == "replication":
+            continue
+        cols[key] = np.asarray(values)
+        if key == "end_s":
+            cols["end_min"] = np.asarray(values, dtype=np.float64) / 60.0
+    cols["t95_min"] = np.where(reached.any(axis=1), reached.argmax(axis=1).astype(np.float64), np.nan)
+    return cols
+
+
 def chunk_tables(cell: int, raw: Mapping[str, Any]) -> dict[str, pa.Table]:
     """The engine's output for one chunk of one cell as the three tables of the dataset."""
     summary = raw["summary"]
@@ -115,18 +129,7 @@ def chunk_tables(cell: int, raw: Mapping[str, Any]) -> dict[str, pa.Table]:
     curves = np.asarray(raw["curves"], dtype=np.uint32).reshape(n, -1)
     columns = curves.shape[1]
     threats = int(raw["threats"])
-    reached = curves >= goal(threats)
-    t95 = np.where(reached.any(axis=1), reached.argmax(axis=1).astype(np.float64), np.nan)
-
-    rep_cols: dict[str, Any] = {"cell": np.full(n, cell, dtype=np.uint32), "replication": reps}
-    for key, values in summary.items():
-        if key == "replication":
-            continue
-        rep_cols[key] = np.asarray(values)
-        if key == "end_s":
-            rep_cols["end_min"] = np.asarray(values, dtype=np.float64) / 60.0
-    rep_cols["t95_min"] = t95
-    replications = pa.table(rep_cols)
+    replications = pa.table(_replication_columns(cell, summary, reps, curves >= goal(threats)))
 
     curve_cols = {
         "cell": np.full(n * columns, cell, dtype=np.uint32),
@@ -176,17 +179,7 @@ def land_chunk_tables(cell: int, raw: Mapping[str, Any]) -> dict[str, pa.Table]:
     columns = curves.shape[1]
     counts = np.asarray(summary["targets"], dtype=np.int64)
     need = np.array([goal(int(c)) for c in counts], dtype=np.int64).reshape(n, 1)
-    reached = curves >= need
-    t95 = np.where(reached.any(axis=1), reached.argmax(axis=1).astype(np.float64), np.nan)
-
-    rep_cols: dict[str, Any] = {"cell": np.full(n, cell, dtype=np.uint32), "replication": reps}
-    for key, values in summary.items():
-        if key == "replication":
-            continue
-        rep_cols[key] = np.asarray(values)
-        if key == "end_s":
-            rep_cols["end_min"] = np.asarray(values, dtype=np.float64) / 60.0
-    rep_cols["t95_min"] = t95
+    rep_cols = _replication_columns(cell, summary, reps, curves >= need)
     curve_table = pa.table({
         "cell": np.full(n * columns, cell, dtype=np.uint32),
         "replication": np.repeat(reps, columns),
