@@ -2,8 +2,11 @@
 
 from __future__ import annotations
 
+import os
+import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -27,6 +30,25 @@ def cli(*args: str, timeout: float = 300) -> subprocess.CompletedProcess:
         stdin=subprocess.DEVNULL,
         timeout=timeout,
     )
+
+
+def kill_study_midway(study: Path, out: Path, chunks: int = 3) -> None:
+    """Start ``swarmsearch study STUDY --out OUT`` (chunks of 2, one thread) and kill -9 it once
+    at least ``chunks`` chunk files are written; fails if the study ends first."""
+    command = [sys.executable, "-m", "swarmsearch", "study", str(study), "--out", str(out), "--chunk", "2",
+               "--threads", "1", "--no-progress", "-q"]
+    proc = subprocess.Popen(command, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    folder = out / "data" / "replications"
+    deadline = time.monotonic() + 120
+    try:
+        while time.monotonic() < deadline and proc.poll() is None:
+            if folder.is_dir() and sum(1 for n in os.listdir(folder) if n.startswith("c")) >= chunks:
+                break
+            time.sleep(0.002)
+    finally:
+        proc.send_signal(signal.SIGKILL)
+        proc.wait()
+    assert proc.returncode == -signal.SIGKILL, "the study ended before it could be killed"
 
 
 @pytest.fixture

@@ -4,10 +4,7 @@ from __future__ import annotations
 
 import math
 import os
-import signal
-import subprocess
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -16,7 +13,7 @@ import pyarrow.parquet as pq
 import pytest
 
 import swarmsearch as ss
-from conftest import TESTS, cli
+from conftest import TESTS, cli, kill_study_midway
 from swarmsearch.study import DaskMissingError, Study, StudyError, expand_axis, load_study, study_names
 from swarmsearch.study_run import plan_chunks, run_study
 from swarmsearch.study_store import StudyStore, StudyStoreError, missing_ranges, open_study, split_range
@@ -259,21 +256,7 @@ def _exactly_once(out: Path, cells: int, replications: int) -> None:
 
 def test_resume_after_kill_9_computes_only_what_is_missing(tmp_path):
     out = tmp_path / "killed"
-    command = [sys.executable, "-m", "swarmsearch", "study", str(SLOW), "--out", str(out), "--chunk", "2",
-               "--threads", "1", "--no-progress", "-q"]
-    proc = subprocess.Popen(command, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
-                            stderr=subprocess.PIPE)
-    folder = out / "data" / "replications"
-    deadline = time.monotonic() + 120
-    try:
-        while time.monotonic() < deadline and proc.poll() is None:
-            if folder.is_dir() and sum(1 for n in os.listdir(folder) if n.startswith("c")) >= 3:
-                break
-            time.sleep(0.002)
-    finally:
-        proc.send_signal(signal.SIGKILL)
-        proc.wait()
-    assert proc.returncode == -signal.SIGKILL, "the study ended before it could be killed"
+    kill_study_midway(SLOW, out)
     before = _chunk_files(out)
     total = 2 * 120 // 2
     assert 3 <= len(before) < total
@@ -285,7 +268,7 @@ def test_resume_after_kill_9_computes_only_what_is_missing(tmp_path):
     after = _chunk_files(out)
     assert all(after[name] == mtime for name, mtime in before.items())  # nothing rewritten
     _exactly_once(out, 2, 120)
-    assert not [n for n in os.listdir(folder) if n.startswith(".tmp")]
+    assert not [n for n in os.listdir(out / "data" / "replications") if n.startswith(".tmp")]
 
     # the same numbers as an uninterrupted run
     run_study(load_study(SLOW), tmp_path / "whole", chunk=50)

@@ -13,7 +13,7 @@ import pyarrow.parquet as pq
 import pytest
 
 import swarmsearch as ss
-from conftest import TESTS, cli
+from conftest import TESTS, cli, kill_study_midway
 from swarmsearch.optimize import smallest_fleet
 from swarmsearch.report import write_report
 from swarmsearch.study import load_study
@@ -222,27 +222,10 @@ def test_incomplete_land_study_is_reported_as_such(tmp_path):
 
 
 def test_land_resume_after_kill_9_and_on_dask_processes(tmp_path):
-    import signal
-    import subprocess
-    import sys
-    import time
-
     slow = TESTS / "studies" / "land-slow.toml"
     out = tmp_path / "killed"
-    command = [sys.executable, "-m", "swarmsearch", "study", str(slow), "--out", str(out), "--chunk", "2",
-               "--threads", "1", "--no-progress", "-q"]
-    proc = subprocess.Popen(command, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     folder = out / "data" / "replications"
-    deadline = time.monotonic() + 120
-    try:
-        while time.monotonic() < deadline and proc.poll() is None:
-            if folder.is_dir() and sum(1 for n in os.listdir(folder) if n.startswith("c")) >= 3:
-                break
-            time.sleep(0.002)
-    finally:
-        proc.send_signal(signal.SIGKILL)
-        proc.wait()
-    assert proc.returncode == -signal.SIGKILL, "the study ended before it could be killed"
+    kill_study_midway(slow, out)
     before = sorted(n for n in os.listdir(folder) if n.startswith("c"))
     assert 3 <= len(before) < 100
     # resumed on a Dask LocalCluster of worker processes, with another chunk size

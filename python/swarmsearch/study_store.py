@@ -639,6 +639,15 @@ class StudyData:
                           matrix.shape[1] - 1)
 
     # -- statistics -------------------------------------------------------------------------
+    def _cells_with_rows(self):
+        """Each cell with its record so far ({"cell", "n"}) and its replication rows (None if none)."""
+        rows = self.replication_rows
+        groups = {int(cell): frame for cell, frame in rows.groupby("cell")} if len(rows) else {}
+        for cell in range(len(self.params)):
+            frame = groups.get(cell)
+            has = frame is not None and len(frame) > 0
+            yield cell, {"cell": cell, "n": len(frame) if has else 0}, (frame if has else None)
+
     def cell_stats(self) -> pd.DataFrame:
         """Per cell: axis values, replications done, mean and 95% CI half-width of each measure,
         P(all threats identified), P(95% of threats identified within the mission) and the mean
@@ -646,14 +655,9 @@ class StudyData:
         mission's length). A land study has its own measures (:meth:`land_cell_stats`)."""
         if self.is_land:
             return self.land_cell_stats()
-        rows = self.replication_rows
-        groups = {int(cell): frame for cell, frame in rows.groupby("cell")} if len(rows) else {}
         records = []
-        for cell in range(len(self.params)):
-            record: dict[str, Any] = {"cell": cell, "n": 0}
-            frame = groups.get(cell)
-            if frame is not None and len(frame):
-                record["n"] = len(frame)
+        for cell, record, frame in self._cells_with_rows():
+            if frame is not None:
                 threats = int(frame["threats"].iloc[0])
                 record["threats"] = threats
                 for name in MEASURES:
@@ -691,15 +695,10 @@ class StudyData:
         mission's last minute if shorter; ``pct_minute`` says which) and of ``t95_min`` (time to
         95% cleared; a replication that never gets there counts as the mission's length);
         ``p_all_cleared`` and ``p_95_cleared`` (95% cleared within the mission)."""
-        rows = self.replication_rows
-        groups = {int(cell): frame for cell, frame in rows.groupby("cell")} if len(rows) else {}
         curves = self.curves
         records = []
-        for cell in range(len(self.params)):
-            record: dict[str, Any] = {"cell": cell, "n": 0}
-            frame = groups.get(cell)
-            if frame is not None and len(frame):
-                record["n"] = len(frame)
+        for cell, record, frame in self._cells_with_rows():
+            if frame is not None:
                 targets = int(frame["targets"].iloc[0])
                 record["targets"] = targets
                 for name in ("end_min", "cleared", "picked", "contacts"):
