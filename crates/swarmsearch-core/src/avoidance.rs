@@ -63,7 +63,11 @@ impl Crowd {
                     // the lower-ranked (higher-numbered) of the two waits
                     vehicles[i.max(j)].yield_next = true;
                 }
-                closest = closest.min(r2.sqrt());
+                // a root only for a pair that may be the closest (the slack keeps every pair with
+                // sqrt(r2) < closest, so the minimum is the one of all the roots)
+                if r2 <= closest * closest * (1.0 + 1e-9) {
+                    closest = closest.min(r2.sqrt());
+                }
             }
         }
         closest
