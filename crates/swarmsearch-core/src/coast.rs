@@ -120,22 +120,33 @@ impl Vehicle {
         let v = self.speed;
         let (dx, dy) = (self.heading.x * v, self.heading.y * v);
         self.coast_step = (dx, dy);
-        // the post-move position after j moves stays clear of the edge band (chk_bnd_area)
         let lane = &w.field.lane;
         let (lo, hi) = lane.zone(self.zone);
         let b = lane.band;
-        let mut j = moves_inside(self.x, dx, b, lane.width - b).min(moves_inside(self.y, dy, lo + b, hi - b));
-        // the sensing position of second t + j (after j - 1 moves) is out of range of every target
         let nearest = w.field.target_clearance.at(self.x, self.y);
-        j = j.min(1.0 + floor((nearest - rules.sensor_r - EPS) / v));
-        // ... and of every obstacle point (the sector ignored), and no move reaches a rock's circle
-        if !w.obstacles.is_empty() {
-            let gap = w.obstacles.clearance.at(self.x, self.y);
-            j = j.min(1.0 + floor((gap - rules.obstacle_r - EPS) / v)).min(floor((gap - EPS) / v));
-        }
-        // ... and ends with the second the heading change falls due, if that comes first
+        // the run ends with the second the heading change falls due, at the latest
         let turn = self.seconds_to_turn(rules);
-        j = j.min(turn as f64);
+        let mut j = turn as f64;
+        // Most runs last until the heading change: checked first with multiplications and a
+        // margin (a bound may come out short, never long: a shorter run is only less skipping).
+        let reach = j * v + 1e-6;
+        let open = !w.obstacles.is_empty()
+            || self.x - reach <= b
+            || self.x + reach >= lane.width - b
+            || self.y - reach <= lo + b
+            || self.y + reach >= hi - b
+            || nearest - rules.sensor_r <= reach;
+        if open {
+            // the post-move position after j moves stays clear of the edge band (chk_bnd_area)
+            j = j.min(moves_inside(self.x, dx, b, lane.width - b)).min(moves_inside(self.y, dy, lo + b, hi - b));
+            // the sensing position of second t + j (after j - 1 moves) is out of range of every target
+            j = j.min(1.0 + floor((nearest - rules.sensor_r - EPS) / v));
+            // ... and of every obstacle point (the sector ignored), and no move reaches a rock's circle
+            if !w.obstacles.is_empty() {
+                let gap = w.obstacles.clearance.at(self.x, self.y);
+                j = j.min(1.0 + floor((gap - rules.obstacle_r - EPS) / v)).min(floor((gap - EPS) / v));
+            }
+        }
         if j >= 1.0 {
             self.quiet_until = t + j.min(1e6) as u32;
             self.turn_at = t + turn;
