@@ -158,12 +158,16 @@ impl Obstacles {
         start..end
     }
 
-    /// Whether (x, y) lies inside a rock's circle.
-    #[inline]
+    /// Whether (x, y) lies inside a rock's circle (the common answers inline: no rocks, or the
+    /// clearance bound says the point is clear).
+    #[inline(always)]
     pub fn inside(&self, x: f64, y: f64) -> bool {
-        if self.rocks.is_empty() || self.clearance.at(x, y) > MARGIN {
-            return false;
-        }
+        !self.rocks.is_empty() && self.clearance.at(x, y) <= MARGIN && self.inside_near(x, y)
+    }
+
+    /// The rocks near (x, y): whether one's circle holds it.
+    #[inline(never)]
+    fn inside_near(&self, x: f64, y: f64) -> bool {
         let mut hit = false;
         self.centre_grid.for_near(x, y, self.max_radius, |id, d2| {
             let r = self.rocks[id as usize].diameter / 2.0;
