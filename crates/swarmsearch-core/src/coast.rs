@@ -130,7 +130,8 @@ impl Vehicle {
         // Most runs last until the heading change: checked first with multiplications and a
         // margin (a bound may come out short, never long: a shorter run is only less skipping).
         let reach = j * v + 1e-6;
-        let open = !w.obstacles.is_empty()
+        let gap = if w.obstacles.is_empty() { f64::INFINITY } else { w.obstacles.clearance.at(self.x, self.y) };
+        let open = gap - rules.obstacle_r <= reach
             || self.x - reach <= b
             || self.x + reach >= lane.width - b
             || self.y - reach <= lo + b
@@ -143,7 +144,6 @@ impl Vehicle {
             j = j.min(1.0 + floor((nearest - rules.sensor_r - EPS) / v));
             // ... and of every obstacle point (the sector ignored), and no move reaches a rock's circle
             if !w.obstacles.is_empty() {
-                let gap = w.obstacles.clearance.at(self.x, self.y);
                 j = j.min(1.0 + floor((gap - rules.obstacle_r - EPS) / v)).min(floor((gap - EPS) / v));
             }
         }
