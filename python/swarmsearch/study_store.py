@@ -639,6 +639,15 @@ class StudyData:
                           matrix.shape[1] - 1)
 
     # -- statistics -------------------------------------------------------------------------
+    def _put_t95(self, record: dict[str, Any], cell: int, frame: pd.DataFrame) -> None:
+        """Mean and 95% CI of the time to 95% done; a replication that never gets there counts as
+        the mission's length."""
+        duration_min = float(self.cell_scenario(cell).get("mission.duration_s")) / 60.0
+        t95 = frame["t95_min"].to_numpy(np.float64)
+        mean, ci = mean_ci95(np.where(np.isnan(t95), duration_min, t95))
+        record["mean_t95_min"] = mean
+        record["ci95_t95_min"] = ci
+
     def _cells_with_rows(self):
         """Each cell with its record so far ({"cell", "n"}) and its replication rows (None if none)."""
         rows = self.replication_rows
@@ -673,11 +682,7 @@ class StudyData:
                 record["p_all_identified"] = float(frame["all_identified"].astype(bool).mean())
                 reached = frame["identified"].to_numpy() >= goal(threats)
                 record["p_95_identified"] = float(reached.mean())
-                duration_min = float(self.cell_scenario(cell).get("mission.duration_s")) / 60.0
-                t95 = frame["t95_min"].to_numpy(np.float64)
-                mean, ci = mean_ci95(np.where(np.isnan(t95), duration_min, t95))
-                record["mean_t95_min"] = mean
-                record["ci95_t95_min"] = ci
+                self._put_t95(record, cell, frame)
                 if "obstacles" in frame.columns and (frame["obstacles"] > 0).any():
                     count = frame["obstacles"].to_numpy(np.float64)
                     pct = 100.0 * frame["mapped"].to_numpy(np.float64) / np.where(count > 0, count, 1)
@@ -714,11 +719,7 @@ class StudyData:
                 record["pct_minute"] = minute
                 record["mean_pct_50"] = mean
                 record["ci95_pct_50"] = ci
-                duration_min = float(self.cell_scenario(cell).get("mission.duration_s")) / 60.0
-                t95 = frame["t95_min"].to_numpy(np.float64)
-                mean, ci = mean_ci95(np.where(np.isnan(t95), duration_min, t95))
-                record["mean_t95_min"] = mean
-                record["ci95_t95_min"] = ci
+                self._put_t95(record, cell, frame)
             records.append(record)
         stats = pd.DataFrame.from_records(records)
         return self.cells.merge(stats, on="cell", how="left")
