@@ -1,8 +1,8 @@
 """The land UXO field (``kind = "land-puca"``): running it, its results and its trace plot.
 
 Thesis chapters II.B, II.D, III.A, III.B and V.B (see docs/land.md). The engine is
-``swarmsearch-core``'s ``land`` module, reached through ``_core.land_run_chunk`` and
-``_core.land_trace``; :func:`swarmsearch.run` dispatches here on the scenario's ``kind``.
+``swarmsearch-core``'s ``land`` module, reached through ``_core.run_chunk`` and
+``_core.trace``; :func:`swarmsearch.run` dispatches here on the scenario's ``kind``.
 """
 
 from __future__ import annotations
@@ -42,7 +42,7 @@ def run_land(scenario: Scenario, resolved: Scenario, replications: int, seed: in
     chunks = []
     for first in range(0, replications, size):
         count = min(size, replications - first)
-        chunks.append(engine.land_run_chunk(text, seed, first, count, threads))
+        chunks.append(engine.run_chunk(text, str(resolved.base_dir), seed, first, count, threads))
         advance(count)
     wall_s = time.perf_counter() - started
     summary = {k: np.concatenate([np.asarray(c["summary"][k]) for c in chunks]) for k in chunks[0]["summary"]}
@@ -189,7 +189,7 @@ class LandResult(Result):
 def trace(scenario: Scenario, seed: int = 1, replication: int = 0, every_s: int = 1) -> dict[str, Any]:
     """The engine's trace of one land replication (frames of poses, modes, loads; the layout)."""
     scenario.validate()
-    return core().land_trace(scenario.to_json(), seed, replication, every_s)
+    return core().trace(scenario.to_json(), str(scenario.base_dir), seed, replication, every_s)
 
 
 def plot_trace(scenario: Scenario, seed: int = 1, replication: int = 0, ax: Axes | None = None,

@@ -21,7 +21,7 @@ runs with the same seed, so replication ``i`` of every cell reads the same rando
 
 The base scenario's ``kind`` decides the model of the whole study: the surf-zone lane (no
 ``kind``) or the land UXO field (``kind = "land-puca"``, e.g. ``scenario = "land-puca-thesis"``;
-docs/land.md). Land studies run ``_core.land_run_chunk`` and store the land engine's tables
+docs/land.md). Land studies run ``_core.run_chunk`` and store the land engine's tables
 (study_store.py); ``kind`` cannot be an axis.
 
 This module reads and checks the study file (axes, cells, hash); :mod:`swarmsearch.study_run`

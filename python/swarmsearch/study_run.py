@@ -167,13 +167,6 @@ def _chunk_task(scenario_json: str, base_dir: str, seed: int, first: int, count:
     return _core().run_chunk(scenario_json, base_dir, seed, first, count, 1)
 
 
-def _land_chunk_task(scenario_json: str, seed: int, first: int, count: int) -> dict[str, Any]:
-    """One land chunk on a Dask worker: the land engine (``scenario_json`` resolved), single-threaded."""
-    from swarmsearch._native import core as _core
-
-    return _core().land_run_chunk(scenario_json, seed, first, count, 1)
-
-
 def _import_distributed():
     try:
         import dask  # noqa: F401
@@ -269,13 +262,9 @@ def run_study(
         kind = study.kind
 
         def local_chunk(engine: Any, cell: int, first: int, count: int) -> dict[str, Any]:
-            if land:
-                return engine.land_run_chunk(texts[cell], seed, first, count, threads)
             return engine.run_chunk(texts[cell], dirs[cell], seed, first, count, threads)
 
         def submit(client: Any, cell: int, first: int, count: int, key: str) -> Any:
-            if land:
-                return client.submit(_land_chunk_task, texts[cell], seed, first, count, key=key, retries=2)
             return client.submit(_chunk_task, texts[cell], dirs[cell], seed, first, count, key=key, retries=2)
         run_log: dict[str, Any] = {
             "started": _now(), "mode": "local" if dask is None else "dask", "chunk": size,

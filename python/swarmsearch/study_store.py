@@ -169,7 +169,7 @@ def chunk_tables(cell: int, raw: Mapping[str, Any]) -> dict[str, pa.Table]:
 
 
 def land_chunk_tables(cell: int, raw: Mapping[str, Any]) -> dict[str, pa.Table]:
-    """The land engine's output (``_core.land_run_chunk``) for one chunk of one cell as the
+    """The land engine's output (``_core.run_chunk``) for one chunk of one cell as the
     replications, curves and targets tables. ``t95_min`` is the first minute with at least 95%
     of the targets at the pile (NaN if never)."""
     summary = raw["summary"]

@@ -67,7 +67,8 @@ fn target_dict<'py>(py: Python<'py>, t: &[swarmsearch_core::targets::Target]) ->
     Ok(d)
 }
 
-/// Run replications first .. first + count (threads = 0: all cores) and return numpy arrays.
+/// Run replications first .. first + count (threads = 0: all cores) of a scenario of either
+/// kind and return numpy arrays (the lane's or the land's tables).
 #[pyfunction]
 #[pyo3(signature = (scenario_json, base_dir, seed, first, count, threads=0))]
 fn run_chunk<'py>(
@@ -79,10 +80,26 @@ fn run_chunk<'py>(
     count: u64,
     threads: usize,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let sc = parse(scenario_json, base_dir).map_err(invalid)?;
     if count == 0 {
         return Err(PyValueError::new_err("count must be at least 1"));
     }
+    match AnyScenario::from_json_str(scenario_json, Path::new(base_dir)).map_err(invalid)? {
+        AnyScenario::Lane(sc) => lane_run_chunk(py, *sc, seed, first, count, threads),
+        AnyScenario::Land(sc) => land_run_chunk(py, *sc, seed, first, count, threads),
+    }
+}
+
+/// The full trace of one replication of a scenario of either kind.
+#[pyfunction]
+#[pyo3(signature = (scenario_json, base_dir, seed, replication, every_s=1))]
+fn trace<'py>(py: Python<'py>, scenario_json: &str, base_dir: &str, seed: u64, replication: u64, every_s: u32) -> PyResult<Bound<'py, PyDict>> {
+    match AnyScenario::from_json_str(scenario_json, Path::new(base_dir)).map_err(invalid)? {
+        AnyScenario::Lane(sc) => lane_trace(py, *sc, seed, replication, every_s),
+        AnyScenario::Land(sc) => land_trace(py, *sc, seed, replication, every_s),
+    }
+}
+
+fn lane_run_chunk<'py>(py: Python<'py>, sc: Scenario, seed: u64, first: u64, count: u64, threads: usize) -> PyResult<Bound<'py, PyDict>> {
     let model = Model::new(sc);
     let chunk = py
         .detach(|| std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| model.run_chunk(seed, first, count, threads))))
@@ -149,12 +166,8 @@ fn run_chunk<'py>(
     Ok(out)
 }
 
-/// The full trace of one replication: frames of every vehicle's pose and mode, target events,
-/// the lane's geometry.
-#[pyfunction]
-#[pyo3(signature = (scenario_json, base_dir, seed, replication, every_s=1))]
-fn trace<'py>(py: Python<'py>, scenario_json: &str, base_dir: &str, seed: u64, replication: u64, every_s: u32) -> PyResult<Bound<'py, PyDict>> {
-    let sc = parse(scenario_json, base_dir).map_err(invalid)?;
+/// The lane: frames of every vehicle's pose and mode, target events, the lane's geometry.
+fn lane_trace<'py>(py: Python<'py>, sc: Scenario, seed: u64, replication: u64, every_s: u32) -> PyResult<Bound<'py, PyDict>> {
     let model = Model::new(sc);
     let tr = py
         .detach(|| std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| model.trace(seed, replication, every_s))))
@@ -195,10 +208,6 @@ fn trace<'py>(py: Python<'py>, scenario_json: &str, base_dir: &str, seed: u64, r
     Ok(d)
 }
 
-fn parse_land(scenario_json: &str) -> PyResult<LandScenario> {
-    LandScenario::from_json_str(scenario_json).map_err(invalid)
-}
-
 fn engine<T>(py: Python<'_>, f: impl FnOnce() -> T + Send) -> PyResult<T>
 where
     T: Send,
@@ -210,15 +219,8 @@ where
     Ok(out)
 }
 
-/// Land PUCA: run replications first .. first + count and return numpy arrays
-/// (summary per replication, cleared-by-minute curves, one row per replication and target).
-#[pyfunction]
-#[pyo3(signature = (scenario_json, seed, first, count, threads=0))]
-fn land_run_chunk<'py>(py: Python<'py>, scenario_json: &str, seed: u64, first: u64, count: u64, threads: usize) -> PyResult<Bound<'py, PyDict>> {
-    let sc = parse_land(scenario_json)?;
-    if count == 0 {
-        return Err(PyValueError::new_err("count must be at least 1"));
-    }
+/// Land PUCA: summary per replication, cleared-by-minute curves, one row per replication and target.
+fn land_run_chunk<'py>(py: Python<'py>, sc: LandScenario, seed: u64, first: u64, count: u64, threads: usize) -> PyResult<Bound<'py, PyDict>> {
     let model = LandModel::new(sc);
     let reps = engine(py, || model.run_chunk(seed, first, count, threads))?.map_err(PyRuntimeError::new_err)?;
     let summary = PyDict::new(py);
@@ -250,11 +252,9 @@ fn land_run_chunk<'py>(py: Python<'py>, scenario_json: &str, seed: u64, first: u
     Ok(out)
 }
 
-/// Land PUCA: the trace of one replication (frames of poses, modes and loads; obstacles, targets, field).
-#[pyfunction]
-#[pyo3(signature = (scenario_json, seed, replication, every_s=1))]
-fn land_trace<'py>(py: Python<'py>, scenario_json: &str, seed: u64, replication: u64, every_s: u32) -> PyResult<Bound<'py, PyDict>> {
-    let model = LandModel::new(parse_land(scenario_json)?);
+/// Land PUCA: frames of poses, modes and loads; obstacles, targets, field.
+fn land_trace<'py>(py: Python<'py>, sc: LandScenario, seed: u64, replication: u64, every_s: u32) -> PyResult<Bound<'py, PyDict>> {
+    let model = LandModel::new(sc);
     let tr = engine(py, || model.trace(seed, replication, every_s))?;
     let shape = [tr.t.len(), tr.vehicles];
     let d = PyDict::new(py);
@@ -295,7 +295,5 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(targets, m)?)?;
     m.add_function(wrap_pyfunction!(run_chunk, m)?)?;
     m.add_function(wrap_pyfunction!(trace, m)?)?;
-    m.add_function(wrap_pyfunction!(land_run_chunk, m)?)?;
-    m.add_function(wrap_pyfunction!(land_trace, m)?)?;
     Ok(())
 }
