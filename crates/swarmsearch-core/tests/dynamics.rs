@@ -4,11 +4,11 @@
 use serde_json::json;
 use std::f64::consts::PI;
 use std::path::Path;
-use swarmsearch_core::coast::Stepping;
-use swarmsearch_core::kinematics::{self, forward, track_speeds, turning_radius, wrap, KinModel, Kinematics, Pose};
-use swarmsearch_core::navigation::{bounded_gauss, Markov};
-use swarmsearch_core::rng::Stream;
-use swarmsearch_core::vehicle::Mode;
+use swarmsearch_core::common::kinematics::{self, forward, track_speeds, turning_radius, wrap, KinModel, Kinematics, Pose};
+use swarmsearch_core::common::navigation::{bounded_gauss, Markov};
+use swarmsearch_core::common::rng::Stream;
+use swarmsearch_core::lane::vehicle::Mode;
+use swarmsearch_core::lane::vehicle::coast::Stepping;
 use swarmsearch_core::{Model, Scenario};
 
 fn scenario(v: serde_json::Value) -> Scenario {

@@ -4,11 +4,12 @@
 use serde_json::{json, Value};
 use std::f64::consts::FRAC_PI_2;
 use std::path::Path;
-use swarmsearch_core::field::Heading;
+use swarmsearch_core::AnyScenario;
+use swarmsearch_core::common::geometry::Heading;
+use swarmsearch_core::common::rng::Stream;
 use swarmsearch_core::land::field::{Fence, Layout, Pile, Square};
 use swarmsearch_core::land::vehicle::{Goal, Mode, Rules, TargetState, Vehicle, World};
-use swarmsearch_core::land::{AnyScenario, LandModel, LandScenario};
-use swarmsearch_core::rng::Stream;
+use swarmsearch_core::land::{LandModel, LandScenario};
 
 fn land(extra: Value) -> LandScenario {
     let mut doc = json!({"kind": "land-puca"});

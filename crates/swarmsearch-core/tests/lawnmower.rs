@@ -3,9 +3,9 @@
 
 use serde_json::json;
 use std::path::Path;
-use swarmsearch_core::field::Lane;
-use swarmsearch_core::lawnmower::{assign, tracks};
-use swarmsearch_core::vehicle::Mode;
+use swarmsearch_core::lane::policy::lawnmower::{assign, tracks};
+use swarmsearch_core::lane::vehicle::Mode;
+use swarmsearch_core::lane::zones::Lane;
 use swarmsearch_core::{Model, Scenario};
 
 fn scenario(v: serde_json::Value) -> Scenario {
@@ -128,7 +128,7 @@ fn with_perfect_navigation_and_p_1_the_lane_is_cleared_by_the_exhaustive_time() 
     let theory = a / (u * 2.0 * m.scenario.sensor.target_radius_m * m.scenario.fleet.vehicles as f64);
     let plans = {
         let mut f = m.fleet(1, 0, 0);
-        let rng = swarmsearch_core::rng::Stream::new(1, 0);
+        let rng = swarmsearch_core::common::rng::Stream::new(1, 0);
         m.equip(&mut f, &rng);
         f.into_iter().map(|v| v.lawn.unwrap()).collect::<Vec<_>>()
     };

@@ -2,13 +2,15 @@
 
 use serde_json::json;
 use std::path::Path;
-use swarmsearch_core::behavior::Rules;
-use swarmsearch_core::field::{Corner, Heading, Lane};
-use swarmsearch_core::obstacles::{Obstacles, Rock};
-use swarmsearch_core::reader::FT;
-use swarmsearch_core::rng::Stream;
-use swarmsearch_core::vehicle::{Mode, Vehicle};
-use swarmsearch_core::world::{Field, World};
+use swarmsearch_core::common::geometry::Heading;
+use swarmsearch_core::common::reader::FT;
+use swarmsearch_core::common::rng::Stream;
+use swarmsearch_core::lane::obstacles::Obstacles;
+use swarmsearch_core::lane::rules::Rules;
+use swarmsearch_core::lane::spec::obstacles::Rock;
+use swarmsearch_core::lane::vehicle::{Mode, Vehicle};
+use swarmsearch_core::lane::world::{Field, World};
+use swarmsearch_core::lane::zones::{Corner, Lane};
 use swarmsearch_core::{Model, Scenario};
 
 fn scenario(v: serde_json::Value) -> Scenario {
@@ -21,7 +23,7 @@ fn a_lone_rock_of_each_size_is_circumnavigated_and_measured() {
     // diameter estimate is within 15 % of the truth, for rocks of 1 to 10 ft
     let sc = scenario(json!({"search": {"tbhc_s": 86400, "turn_range_deg": 0.0}}));
     let rules = Rules::new(&sc);
-    let field = Field::new(Lane::new(&sc), vec![], rules.sensor_r);
+    let field = Field::new(Lane::of(&sc), vec![], rules.sensor_r);
     for d_ft in 1..=10 {
         let d = d_ft as f64 * FT;
         let rock = Rock { x: 22.0, y: 40.0, diameter: d };
@@ -108,7 +110,7 @@ fn shared_map_avoids_mapping_twice() {
     let b = Model::new(scenario(own)).run_chunk(5, 0, 16, 0).unwrap();
     // the same rocks (their own stream) in both
     assert_eq!(a.replications[0].rocks, b.replications[0].rocks);
-    let per_mapped = |c: &swarmsearch_core::montecarlo::Chunk| -> f64 {
+    let per_mapped = |c: &swarmsearch_core::lane::replication::Chunk| -> f64 {
         let circ: u32 = c.replications.iter().map(|r| r.circumnavigations).sum();
         let mapped: u32 = c.replications.iter().map(|r| r.mapped).sum();
         circ as f64 / mapped as f64

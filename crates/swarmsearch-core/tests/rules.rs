@@ -2,13 +2,14 @@
 
 use serde_json::json;
 use std::path::Path;
-use swarmsearch_core::behavior::Rules;
-use swarmsearch_core::field::{Corner, Heading, Lane};
-use swarmsearch_core::rng::Stream;
-use swarmsearch_core::targets::Target;
-use swarmsearch_core::vehicle::{Mode, Vehicle};
-use swarmsearch_core::obstacles::Obstacles;
-use swarmsearch_core::world::{Field, World};
+use swarmsearch_core::common::geometry::Heading;
+use swarmsearch_core::common::rng::Stream;
+use swarmsearch_core::lane::obstacles::Obstacles;
+use swarmsearch_core::lane::rules::Rules;
+use swarmsearch_core::lane::spec::Target;
+use swarmsearch_core::lane::vehicle::{Mode, Vehicle};
+use swarmsearch_core::lane::world::{Field, World};
+use swarmsearch_core::lane::zones::{Corner, Lane};
 use swarmsearch_core::{Model, Scenario};
 
 fn scenario(v: serde_json::Value) -> Scenario {
@@ -84,7 +85,7 @@ fn nto_call_passes_through_the_object() {
     // blind to that object for nto_pass_s + 1 moves (vh_pass_tm), and never meets it again.
     let sc = straight(json!({"sensor": {"pcc": 0.0}}));
     let rules = Rules::new(&sc);
-    let field = Field::new(Lane::new(&sc), vec![Target { x: 20.5, y: 40.0, threat: true }], rules.sensor_r);
+    let field = Field::new(Lane::of(&sc), vec![Target { x: 20.5, y: 40.0, threat: true }], rules.sensor_r);
     let none = Obstacles::none(45.72, 384.048);
     let mut w = World::new(&field, &none);
     let mut rng = Stream::new(1, 0);
@@ -111,7 +112,7 @@ fn nto_clear_rule_passes_until_out_of_circle_plus_a_radius() {
     // passing until it is two radii away does not.
     let sc = straight(json!({"sensor": {"pcc": 0.0, "target_radius_ft": 4.0, "nto_pass": "clear"}}));
     let rules = Rules::new(&sc);
-    let field = Field::new(Lane::new(&sc), vec![Target { x: 21.0, y: 40.0, threat: true }], rules.sensor_r);
+    let field = Field::new(Lane::of(&sc), vec![Target { x: 21.0, y: 40.0, threat: true }], rules.sensor_r);
     let none = Obstacles::none(45.72, 384.048);
     let mut w = World::new(&field, &none);
     let mut rng = Stream::new(1, 0);
@@ -137,7 +138,7 @@ fn to_call_reports_backs_up_and_turns_away() {
     // PCC 1: stop TC + TD = 20 s, step back one move, turn 180 deg, 1 s position check, then leave.
     let sc = straight(json!({"sensor": {"pcc": 1.0}}));
     let rules = Rules::new(&sc);
-    let field = Field::new(Lane::new(&sc), vec![Target { x: 21.0, y: 40.0, threat: true }], rules.sensor_r);
+    let field = Field::new(Lane::of(&sc), vec![Target { x: 21.0, y: 40.0, threat: true }], rules.sensor_r);
     let none = Obstacles::none(45.72, 384.048);
     let mut w = World::new(&field, &none);
     let mut rng = Stream::new(1, 0);
@@ -163,7 +164,7 @@ fn to_call_reports_backs_up_and_turns_away() {
 fn heading_changes_every_tbhc_seconds_of_zone_clock() {
     let sc = scenario(json!({"search": {"tbhc_s": 9}}));
     let rules = Rules::new(&sc);
-    let field = Field::new(Lane::new(&sc), vec![], rules.sensor_r);
+    let field = Field::new(Lane::of(&sc), vec![], rules.sensor_r);
     let none = Obstacles::none(45.72, 384.048);
     let mut w = World::new(&field, &none);
     let mut rng = Stream::new(3, 0);
@@ -215,7 +216,7 @@ fn lower_ranked_vehicle_waits_for_a_close_neighbour() {
     let sc = scenario(json!({}));
     let rules = Rules::new(&sc);
     let mut fleet = vec![searcher(20.0, 40.0, &rules), searcher(20.5, 40.0, &rules), searcher(30.0, 40.0, &rules)];
-    let mut crowd = swarmsearch_core::avoidance::Crowd::new(0.6096, 3);
+    let mut crowd = swarmsearch_core::lane::avoidance::Crowd::new(0.6096, 3);
     crowd.apply(&mut fleet);
     assert!(!fleet[0].yield_next, "the higher rank never waits");
     assert!(fleet[1].yield_next, "within 0.61 m of vehicle 0");

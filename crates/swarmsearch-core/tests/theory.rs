@@ -32,7 +32,7 @@ fn uniform_start_starts_every_vehicle_searching_inside_its_zone() {
     let m = idealised(45.72, 76.8, 40, 90.0, 9, 10);
     let fleet = m.fleet(3, 0, 0);
     assert!(fleet.iter().all(|v| (0.0..=45.72).contains(&v.x) && (0.0..=76.8).contains(&v.y)));
-    assert!(fleet.iter().all(|v| v.mode == swarmsearch_core::vehicle::Mode::Search && v.speed == m.rules.search_speed));
+    assert!(fleet.iter().all(|v| v.mode == swarmsearch_core::lane::vehicle::Mode::Search && v.speed == m.rules.search_speed));
     // the same (seed, replication) gives the same start; another replication another
     let again = m.fleet(3, 0, 0);
     assert!(fleet.iter().zip(&again).all(|(a, b)| (a.x, a.y) == (b.x, b.y)));

@@ -7,7 +7,8 @@ use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use std::path::Path;
-use swarmsearch_core::land::{AnyScenario, LandModel, LandScenario};
+use swarmsearch_core::AnyScenario;
+use swarmsearch_core::land::{LandModel, LandScenario};
 use swarmsearch_core::{Model, Problem, Scenario, ScenarioError};
 
 fn parse(scenario_json: &str, base_dir: &str) -> Result<Scenario, ScenarioError> {
@@ -58,7 +59,7 @@ fn targets<'py>(py: Python<'py>, scenario_json: &str, base_dir: &str) -> PyResul
     target_dict(py, &sc.target_list)
 }
 
-fn target_dict<'py>(py: Python<'py>, t: &[swarmsearch_core::targets::Target]) -> PyResult<Bound<'py, PyDict>> {
+fn target_dict<'py>(py: Python<'py>, t: &[swarmsearch_core::lane::spec::Target]) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("x_m", PyArray1::from_vec(py, t.iter().map(|t| t.x).collect()))?;
     d.set_item("y_m", PyArray1::from_vec(py, t.iter().map(|t| t.y).collect()))?;
@@ -182,7 +183,7 @@ fn lane_trace<'py>(py: Python<'py>, sc: Scenario, seed: u64, replication: u64, e
     d.set_item("y", PyArray1::from_vec(py, tr.y).reshape(shape)?)?;
     d.set_item("heading", PyArray1::from_vec(py, tr.heading).reshape(shape)?)?;
     d.set_item("mode", PyArray1::from_vec(py, tr.mode).reshape(shape)?)?;
-    d.set_item("mode_names", swarmsearch_core::vehicle::MODE_NAMES.to_vec())?;
+    d.set_item("mode_names", swarmsearch_core::lane::vehicle::MODE_NAMES.to_vec())?;
     d.set_item("identified", PyArray1::from_vec(py, tr.identified))?;
     d.set_item("mapped", PyArray1::from_vec(py, tr.mapped))?;
     let rocks = PyDict::new(py);

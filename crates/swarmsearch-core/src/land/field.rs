@@ -1,9 +1,9 @@
 //! The fenced square, its four electronic fences, the drop-off pile at its centre, and one
 //! replication's random layout of point obstacles and targets (II.B, Fig. 2.1).
 
-use super::scenario::LandScenario;
-use crate::field::Heading;
-use crate::rng::Stream;
+use crate::common::geometry::Heading;
+use crate::common::rng::Stream;
+use super::spec::LandScenario;
 
 /// One of the four fences; each emits its own frequency, so the vehicle knows which it approaches (II.B).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

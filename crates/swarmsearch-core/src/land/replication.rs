@@ -1,62 +1,16 @@
 //! `LandModel` (the scenario compiled once) and one replication's main loop; many replications
-//! in rayon chunks with the same determinism contract as the lane (`montecarlo`).
+//! in chunks through `common::montecarlo`, with the same determinism contract as the lane.
 
+use crate::common::montecarlo;
+use crate::common::rng::Stream;
 use super::field::{Layout, Pile, Square};
-use super::scenario::LandScenario;
+use super::metrics::{LandReplication, TargetOutcome};
+use super::spec::LandScenario;
 use super::vehicle::{Rules, TargetState, Vehicle, World};
-use crate::rng::Stream;
-use rayon::prelude::*;
 
 /// Land streams have their own keys, so they never coincide with the lane's streams.
 const LAYOUT_KEY: u64 = 0x4C41_4E44_4C41_594F; // "LANDLAYO"
 const MOTION_KEY: u64 = 0x4C41_4E44_4D4F_5645; // "LANDMOVE"
-
-/// Per target in one replication: where it lay and what became of it (-1: never).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct TargetOutcome {
-    pub x: f64,
-    pub y: f64,
-    pub picked_s: i64,
-    pub cleared_s: i64,
-    pub by: i64,
-}
-
-/// One replication's results.
-#[derive(Debug, Clone, PartialEq)]
-pub struct LandReplication {
-    pub replication: u64,
-    /// The second the last target was dropped at the pile, or the mission end.
-    pub end_s: u32,
-    pub cleared: u32,
-    pub targets: u32,
-    /// Targets picked up (cleared plus those still being carried at the end).
-    pub picked: u32,
-    pub contacts: u32,
-    pub vehicle_steps: u64,
-    /// Targets cleared at t = 0, 60, 120, ... s.
-    pub curve: Vec<u32>,
-    pub outcomes: Vec<TargetOutcome>,
-}
-
-impl LandReplication {
-    pub fn all_cleared(&self) -> bool {
-        self.cleared == self.targets
-    }
-}
-
-/// Every vehicle's pose and mode, frame by frame, and the replication's points.
-#[derive(Debug, Clone, Default)]
-pub struct LandTrace {
-    pub vehicles: usize,
-    pub t: Vec<u32>,
-    pub x: Vec<f32>,
-    pub y: Vec<f32>,
-    pub mode: Vec<u8>,
-    pub loaded: Vec<bool>,
-    pub cleared: Vec<u32>,
-    pub layout: Layout,
-    pub result: Option<LandReplication>,
-}
 
 /// The scenario compiled once and shared read-only by all replications.
 pub struct LandModel {
@@ -142,42 +96,6 @@ impl LandModel {
 
     /// Replications `first .. first + count` with `threads` threads (0: all cores), in order.
     pub fn run_chunk(&self, seed: u64, first: u64, count: u64, threads: usize) -> Result<Vec<LandReplication>, String> {
-        let work = || -> Vec<LandReplication> { (first..first + count).into_par_iter().map(|k| self.replicate(seed, k)).collect() };
-        if threads == 0 {
-            Ok(work())
-        } else {
-            Ok(rayon::ThreadPoolBuilder::new().num_threads(threads).build().map_err(|e| e.to_string())?.install(work))
-        }
-    }
-
-    /// The trace of replication `rep`, a frame every `every` seconds (and the last).
-    pub fn trace(&self, seed: u64, rep: u64, every: u32) -> LandTrace {
-        let every = every.max(1);
-        let layout = self.layout(seed, rep);
-        let mut tr = LandTrace { vehicles: layout.starts.len(), ..Default::default() };
-        let push = |tr: &mut LandTrace, t: u32, fleet: &[(f64, f64, u8, bool)], cleared: u32| {
-            tr.t.push(t);
-            for &(x, y, m, l) in fleet {
-                tr.x.push(x as f32);
-                tr.y.push(y as f32);
-                tr.mode.push(m);
-                tr.loaded.push(l);
-            }
-            tr.cleared.push(cleared);
-        };
-        let start: Vec<(f64, f64, u8, bool)> = layout.starts.iter().map(|&(x, y)| (x, y, 0, false)).collect();
-        push(&mut tr, 0, &start, 0);
-        let duration = self.scenario.mission.duration_s;
-        let n = layout.targets.len() as u32;
-        let end_all = self.scenario.mission.end_when_all_cleared;
-        let result = self.replicate_with(seed, rep, &layout, |t, fleet, w| {
-            if t % every == 0 || t == duration || (end_all && w.cleared == n) {
-                let f: Vec<(f64, f64, u8, bool)> = fleet.iter().map(|v| (v.x, v.y, v.acted.code(), v.load.is_some())).collect();
-                push(&mut tr, t, &f, w.cleared);
-            }
-        });
-        tr.layout = layout;
-        tr.result = Some(result);
-        tr
+        montecarlo::run_chunk(first, count, threads, |k| self.replicate(seed, k))
     }
 }

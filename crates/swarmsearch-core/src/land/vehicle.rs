@@ -2,11 +2,11 @@
 //! (search / pick up / carry / drop) and 3.6 (Veer Right, Avoid Right, Avoid Back) read off the
 //! match arms; III.A's state-based back-up and Fig. 3.3's sector rotation are states too.
 
-use super::field::{blocks, dot, reflect, Pile, Square};
-use super::scenario::{AvoidancePolicy, BoundaryPolicy, LandScenario};
-use crate::field::Heading;
-use crate::rng::Stream;
+use crate::common::geometry::Heading;
+use crate::common::rng::Stream;
 use std::f64::consts::FRAC_PI_2;
+use super::field::{blocks, dot, reflect, Pile, Square};
+use super::spec::{AvoidancePolicy, BoundaryPolicy, LandScenario};
 
 /// Where a behaviour-based avoidance turns back to when it is done (Fig. 3.3: "head to goal point").
 #[derive(Debug, Clone, Copy, PartialEq)]

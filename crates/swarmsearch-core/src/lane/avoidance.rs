@@ -6,7 +6,7 @@
 //! all of them, and the closest pair bounds how many seconds must pass before any pair can be
 //! close (the quiet seconds of coast.rs).
 
-use crate::vehicle::Vehicle;
+use crate::lane::vehicle::Vehicle;
 
 pub struct Crowd {
     dist: f64,

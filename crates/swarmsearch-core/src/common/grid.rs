@@ -91,7 +91,7 @@ mod tests {
     #[test]
     fn nearest_matches_brute_force() {
         let mut pts = Vec::new();
-        let mut s = crate::rng::Stream::new(3, 0);
+        let mut s = crate::common::rng::Stream::new(3, 0);
         for _ in 0..500 {
             pts.push((s.range(0.0, 45.0), s.range(0.0, 380.0)));
         }
@@ -183,7 +183,7 @@ mod clearance_tests {
 
     #[test]
     fn clearance_never_exceeds_the_true_distance() {
-        let mut s = crate::rng::Stream::new(4, 0);
+        let mut s = crate::common::rng::Stream::new(4, 0);
         let pts: Vec<(f64, f64, f64)> = (0..60).map(|_| (s.range(0.0, 45.0), s.range(0.0, 380.0), s.range(0.0, 1.5))).collect();
         let true_d = |x: f64, y: f64| pts.iter().map(|p| (p.0 - x).hypot(p.1 - y) - p.2).fold(f64::INFINITY, f64::min);
         let c = Clearance::around(45.0, 380.0, 0.5, 6.0, &pts);

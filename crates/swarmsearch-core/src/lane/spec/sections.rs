@@ -1,16 +1,10 @@
-//! A typed, validated scenario: everything one study cell needs, in SI units.
-//!
-//! Defaults are the thesis's surf-zone program (appendix, `set_env`) with the table runs'
-//! settings (Table 5.3 best row: 25 vehicles, +-90 deg, TBHC 9 s, p = 0.6, 2 ft sensor).
-//! Where the thesis's text and its code disagree the code's rule is the default and the
-//! text's rule an option (see docs/model.md).
+//! The lane scenario's sections (every one but the kinematics and navigation of `motion`): their
+//! typed specs and their readers.
 
-use crate::error::ScenarioError;
-use crate::reader::{top_level, Reader, Section};
-use crate::targets::{self, Target};
+use crate::common::reader::Section;
 use serde::Serialize;
-use serde_json::Value;
 use std::path::{Path, PathBuf};
+use super::obstacles::Rock;
 
 /// The approach lane (II.C, Fig. 2.3): seaward edge at y = 0, beach at y = length.
 #[derive(Debug, Clone, Serialize)]
@@ -79,10 +73,27 @@ pub struct SearchSpec {
     /// Dispersal heading range from the left corner, degrees from the x axis (rand_pi(3));
     /// mirrored (180 - angle) for vehicles from the right corner.
     pub dispersal_heading_deg: [f64; 2],
-    /// "random" (the thesis) or "lawnmower" (lawnmower.rs).
-    pub policy: crate::lawnmower::Policy,
+    /// "random" (the thesis) or "lawnmower" (lane/policy/lawnmower.rs).
+    pub policy: Policy,
     /// Lawnmower track spacing (2 x the target sensor radius unless given).
     pub track_spacing_m: f64,
+}
+
+/// The search policy (`search.policy`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Policy {
+    Random,
+    Lawnmower,
+}
+
+pub fn read_policy(s: &Section) -> (Policy, f64) {
+    let policy = match s.choice("policy", "random", &["random", "lawnmower"]).as_str() {
+        "lawnmower" => Policy::Lawnmower,
+        _ => Policy::Random,
+    };
+    // NaN: not given, 2 x the sensor radius once that is known
+    (policy, s.length("track_spacing", f64::NAN, 1e-3, 1e4))
 }
 
 /// When a vehicle in the edge band of its zone stops for a second.
@@ -206,7 +217,7 @@ pub struct ObstaclesSpec {
     pub max_mapping_s: u32,
     /// The file's rocks, once read (not written to scenario files).
     #[serde(skip)]
-    pub fixed: Vec<crate::obstacles::Rock>,
+    pub fixed: Vec<Rock>,
 }
 
 #[derive(Debug, Clone, Serialize)]
@@ -221,141 +232,7 @@ pub struct MissionSpec {
     pub end_when_all_identified: bool,
 }
 
-/// A whole scenario, every field resolved.
-#[derive(Debug, Clone, Serialize)]
-pub struct Scenario {
-    pub name: String,
-    pub description: String,
-    pub lane: LaneSpec,
-    pub fleet: FleetSpec,
-    pub search: SearchSpec,
-    pub boundary: BoundarySpec,
-    pub sensor: SensorSpec,
-    pub targets: TargetsSpec,
-    pub obstacles: ObstaclesSpec,
-    pub avoidance: AvoidanceSpec,
-    pub mission: MissionSpec,
-    pub kinematics: crate::kinematics::KinematicsSpec,
-    pub navigation: crate::navigation::NavigationSpec,
-    /// The target layout, computed from `targets` (not written to scenario files).
-    #[serde(skip)]
-    pub target_list: Vec<Target>,
-}
-
-impl Scenario {
-    /// Parse and validate a scenario document; relative file paths are resolved against `base_dir`.
-    pub fn from_value(doc: &Value, base_dir: &Path) -> Result<Scenario, ScenarioError> {
-        let root = match doc {
-            Value::Object(m) => m,
-            other => return Err(ScenarioError::single("(document)", other.to_string(), "a table of sections")),
-        };
-        let r = Reader::default();
-        let top = top_level(&r, root);
-        read_kind(&top);
-        let name = top.string("name", "unnamed");
-        let description = top.string("description", "");
-        let lane = finished(top.table("lane"), |s| read_lane(s));
-        let fleet = finished(top.table("fleet"), |s| read_fleet(s));
-        let search = finished(top.table("search"), |s| read_search(s));
-        let boundary = finished(top.table("boundary"), |s| read_boundary(s));
-        let sensor = finished(top.table("sensor"), |s| read_sensor(s));
-        let targets = finished(top.table("targets"), |s| read_targets(s, base_dir));
-        let obstacles = finished(top.table("obstacles"), |s| read_obstacles(s, base_dir));
-        let avoidance = finished(top.table("avoidance"), |s| read_avoidance(s, sensor.target_radius_m));
-        let mission = finished(top.table("mission"), |s| read_mission(s));
-        let kinematics = finished(top.table("kinematics"), |s| crate::kinematics::read_kinematics(s));
-        let navigation = finished(top.table("navigation"), |s| crate::navigation::read_navigation(s));
-        let mut search = search;
-        if search.track_spacing_m.is_nan() {
-            search.track_spacing_m = 2.0 * sensor.target_radius_m;
-        }
-        if search.policy == crate::lawnmower::Policy::Lawnmower && fleet.transit != Transit::Straight {
-            r.problem("fleet.transit", "\"random-heading\"", "\"straight\" when search.policy = \"lawnmower\" (vehicles transit up the lane's side to their first track)");
-        }
-        if search.policy == crate::lawnmower::Policy::Lawnmower && fleet.start == Start::Uniform {
-            r.problem("fleet.start", "\"uniform\"", "\"corners\" when search.policy = \"lawnmower\" (each vehicle's tracks start from its release corner)");
-        }
-        top.finish();
-        let mut sc = Scenario {
-            name,
-            description,
-            lane,
-            fleet,
-            search,
-            boundary,
-            sensor,
-            targets,
-            obstacles,
-            avoidance,
-            mission,
-            kinematics,
-            navigation,
-            target_list: Vec::new(),
-        };
-        // invalid fields were read as their defaults, so the layout can be checked as well
-        sc.target_list = targets::layout(&sc, &r);
-        sc.obstacles.fixed = crate::obstacles::load(&sc, &r);
-        let problems = r.into_problems();
-        if problems.is_empty() { Ok(sc) } else { Err(ScenarioError { problems }) }
-    }
-
-    pub fn from_json_str(text: &str, base_dir: &Path) -> Result<Scenario, ScenarioError> {
-        let v: Value = serde_json::from_str(text)
-            .map_err(|e| ScenarioError::single("(document)", e.to_string(), "valid JSON"))?;
-        Scenario::from_value(&v, base_dir)
-    }
-
-    pub fn from_toml_str(text: &str, base_dir: &Path) -> Result<Scenario, ScenarioError> {
-        let v: Value = toml::from_str(text)
-            .map_err(|e| ScenarioError::single("(document)", e.to_string().trim().to_string(), "valid TOML"))?;
-        Scenario::from_value(&v, base_dir)
-    }
-
-    /// The thesis's Table 5.3 best row with every default.
-    pub fn thesis_default() -> Scenario {
-        let v = serde_json::json!({"name": "surf-zone-thesis"});
-        Scenario::from_value(&v, Path::new(".")).expect("defaults are valid")
-    }
-
-    pub fn to_toml_string(&self) -> String {
-        toml::to_string(self).expect("a scenario serialises to TOML")
-    }
-
-    pub fn to_json_value(&self) -> Value {
-        serde_json::to_value(self).expect("a scenario serialises to JSON")
-    }
-
-    pub fn threat_count(&self) -> u32 {
-        match self.targets.layout {
-            Layout::Uniform => self.targets.count,
-            _ => self.target_list.iter().filter(|t| t.threat).count() as u32,
-        }
-    }
-
-    /// Sub-steps per second: enough that no move exceeds the sensor radius (set_env: no_subst).
-    pub fn substeps(&self) -> u32 {
-        (self.fleet.search_speed_mps / self.sensor.target_radius_m).floor() as u32 + 1
-    }
-}
-
-/// The scenario kinds: the top-level `kind` key (absent: "lane"); `land::AnyScenario` dispatches on it.
-pub const KINDS: [&str; 2] = ["lane", "land-puca"];
-
-/// This reader reads the lane; a land document belongs to `land::LandScenario`.
-fn read_kind(top: &Section) {
-    if top.choice("kind", "lane", &KINDS) == "land-puca" {
-        top.reader().problem("kind", "\"land-puca\"", "\"lane\" for this reader (read land-puca documents with land::AnyScenario)");
-    }
-}
-
-/// Read one section with `read`, then report its unknown keys.
-fn finished<'a, T>(s: Section<'a>, read: impl FnOnce(&Section<'a>) -> T) -> T {
-    let out = read(&s);
-    s.finish();
-    out
-}
-
-fn read_lane(s: &Section) -> LaneSpec {
+pub(super) fn read_lane(s: &Section) -> LaneSpec {
     LaneSpec {
         width_m: s.length("width", 45.72, 1e-3, 1e5),
         length_m: s.length("length", 384.048, 1e-3, 1e5),
@@ -363,7 +240,7 @@ fn read_lane(s: &Section) -> LaneSpec {
     }
 }
 
-fn read_fleet(s: &Section) -> FleetSpec {
+pub(super) fn read_fleet(s: &Section) -> FleetSpec {
     FleetSpec {
         vehicles: s.uint("vehicles", 25, 1, 100_000) as u32,
         release_interval_s: s.uint("release_interval_s", 3, 0, 86_400) as u32,
@@ -380,8 +257,8 @@ fn read_fleet(s: &Section) -> FleetSpec {
     }
 }
 
-fn read_search(s: &Section) -> SearchSpec {
-    let (policy, track_spacing_m) = crate::lawnmower::read_policy(s);
+pub(super) fn read_search(s: &Section) -> SearchSpec {
+    let (policy, track_spacing_m) = read_policy(s);
     SearchSpec {
         turn_range_deg: s.f64("turn_range_deg", 90.0, 0.0, 180.0),
         tbhc_s: s.uint("tbhc_s", 9, 1, 86_400) as u32,
@@ -397,7 +274,7 @@ fn read_search(s: &Section) -> SearchSpec {
     }
 }
 
-fn read_boundary(s: &Section) -> BoundarySpec {
+pub(super) fn read_boundary(s: &Section) -> BoundarySpec {
     BoundarySpec {
         policy: s.choice("policy", "reflect", &["reflect"]),
         edge_band_stop: match s.choice("edge_band_stop", "on-reflect", &["on-reflect", "always"]).as_str() {
@@ -407,7 +284,7 @@ fn read_boundary(s: &Section) -> BoundarySpec {
     }
 }
 
-fn read_sensor(s: &Section) -> SensorSpec {
+pub(super) fn read_sensor(s: &Section) -> SensorSpec {
     SensorSpec {
         target_radius_m: s.length("target_radius", 0.6096, 1e-4, 1e3),
         detection_p: s.f64("detection_p", 1.0, 0.0, 1.0),
@@ -427,21 +304,7 @@ fn read_sensor(s: &Section) -> SensorSpec {
     }
 }
 
-/// The section's `file` key: required when its layout is "file", and resolved against `base_dir`.
-fn data_file(s: &Section, base_dir: &Path, required: bool) -> String {
-    let file = s.string("file", "");
-    if !required {
-        return file;
-    }
-    if file.is_empty() {
-        s.reader().problem(&s.path("file"), "\"\"", format!("a CSV path when {} = \"file\"", s.path("layout")));
-        return file;
-    }
-    let p = PathBuf::from(&file);
-    if p.is_absolute() { file } else { base_dir.join(p).to_string_lossy().into_owned() }
-}
-
-fn read_targets(s: &Section, base_dir: &Path) -> TargetsSpec {
+pub(super) fn read_targets(s: &Section, base_dir: &Path) -> TargetsSpec {
     let layout = match s.choice("layout", "bands", &["bands", "file", "uniform"]).as_str() {
         "file" => Layout::File,
         "uniform" => Layout::Uniform,
@@ -453,7 +316,7 @@ fn read_targets(s: &Section, base_dir: &Path) -> TargetsSpec {
         bands: s.uint("bands", 3, 1, 10_000) as u32,
         count: s.uint("count", 57, 0, 1_000_000) as u32,
         rows: s.uint("rows", 3, 1, 1000) as u32,
-        row_spacing_m: s.length("row_spacing", 3.0 * crate::reader::YD, 0.0, 1e4),
+        row_spacing_m: s.length("row_spacing", 3.0 * crate::common::reader::YD, 0.0, 1e4),
         file,
         memory: match s.choice("memory", "none", &["none", "vehicle", "fleet"]).as_str() {
             "vehicle" => Memory::Vehicle,
@@ -463,13 +326,13 @@ fn read_targets(s: &Section, base_dir: &Path) -> TargetsSpec {
     }
 }
 
-fn read_obstacles(s: &Section, base_dir: &Path) -> ObstaclesSpec {
+pub(super) fn read_obstacles(s: &Section, base_dir: &Path) -> ObstaclesSpec {
     let layout = match s.choice("layout", "random", &["random", "file"]).as_str() {
         "file" => ObstacleLayout::File,
         _ => ObstacleLayout::Random,
     };
     let file = data_file(s, base_dir, layout == ObstacleLayout::File);
-    let ft = crate::reader::FT;
+    let ft = crate::common::reader::FT;
     let range = s.length_pair("diameter_range", [ft, 10.0 * ft], 0.0, 1e4);
     ObstaclesSpec {
         kind: s.choice("kind", "rocks", &["rocks"]),
@@ -484,14 +347,29 @@ fn read_obstacles(s: &Section, base_dir: &Path) -> ObstaclesSpec {
     }
 }
 
-fn read_avoidance(s: &Section, sensor_radius_m: f64) -> AvoidanceSpec {
+pub(super) fn read_avoidance(s: &Section, sensor_radius_m: f64) -> AvoidanceSpec {
     // bb_dist = ob_sensor, which the table runs set equal to the target sensor radius.
     AvoidanceSpec { vehicle_distance_m: s.length("vehicle_distance", sensor_radius_m, 0.0, 1e3) }
 }
 
-fn read_mission(s: &Section) -> MissionSpec {
+pub(super) fn read_mission(s: &Section) -> MissionSpec {
     MissionSpec {
         duration_s: s.uint("duration_s", 14_400, 1, 30 * 86_400) as u32,
         end_when_all_identified: s.bool("end_when_all_identified", true),
     }
 }
+
+/// The section's `file` key: required when its layout is "file", and resolved against `base_dir`.
+fn data_file(s: &Section, base_dir: &Path, required: bool) -> String {
+    let file = s.string("file", "");
+    if !required {
+        return file;
+    }
+    if file.is_empty() {
+        s.reader().problem(&s.path("file"), "\"\"", format!("a CSV path when {} = \"file\"", s.path("layout")));
+        return file;
+    }
+    let p = PathBuf::from(&file);
+    if p.is_absolute() { file } else { base_dir.join(p).to_string_lossy().into_owned() }
+}
+

@@ -1,10 +1,11 @@
 //! The target sensor: cookie-cutter detection within a radius (II.D; srh_tg) and classification
 //! with a probability of correct classification (II.D; cl_pr).
 
-use crate::behavior::Rules;
-use crate::rng::Stream;
-use crate::scenario::Memory;
-use crate::world::{has_bit, Board, Field};
+use crate::common::bits::has_bit;
+use crate::common::rng::Stream;
+use crate::lane::rules::Rules;
+use crate::lane::spec::Memory;
+use crate::lane::world::{Board, Field};
 
 /// A classification's outcome.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -74,9 +75,9 @@ pub fn classify(t: u32, field: &Field, board: &mut Board, rules: &Rules, rng: &m
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::field::Lane;
-    use crate::scenario::Scenario;
-    use crate::targets::Target;
+    use crate::lane::zones::Lane;
+    use crate::lane::spec::Scenario;
+    use crate::lane::spec::targets::Target;
 
     #[test]
     fn classification_frequency_matches_pcc() {
@@ -85,7 +86,7 @@ mod tests {
         let sc = Scenario::thesis_default();
         let rules = Rules::new(&sc);
         let targets = vec![Target { x: 1.0, y: 1.0, threat: true }, Target { x: 5.0, y: 1.0, threat: false }];
-        let field = Field::new(Lane::new(&sc), targets, rules.sensor_r);
+        let field = Field::new(Lane::of(&sc), targets, rules.sensor_r);
         let mut board = Board::new(2);
         let mut rng = Stream::new(7, 0);
         let n = 20_000;

@@ -4,7 +4,7 @@
 //! every problem (unknown key, wrong type, value out of range) with its dotted path and reads on,
 //! so a user sees all that is wrong with a file at once.
 
-use crate::error::Problem;
+use crate::common::error::Problem;
 use serde_json::{Map, Value};
 use std::cell::RefCell;
 

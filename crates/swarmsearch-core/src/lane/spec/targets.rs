@@ -9,8 +9,8 @@
 //! make_targets.py's default layout; the bundled scenario uses 3 bands of 19 (at 1/6, 1/2, 5/6
 //! of the lane), which fit the thesis's Tables 5.3, 5.7 and 5.8 better (docs/calibration.md).
 
-use crate::reader::Reader;
-use crate::scenario::{Layout, Scenario};
+use crate::common::reader::Reader;
+use super::sections::{LaneSpec, Layout, TargetsSpec};
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Target {
@@ -21,10 +21,9 @@ pub struct Target {
 }
 
 /// The scenario's targets, or problems recorded in `r`.
-pub fn layout(sc: &Scenario, r: &Reader) -> Vec<Target> {
-    let t = &sc.targets;
+pub fn layout(t: &TargetsSpec, lane: &LaneSpec, r: &Reader) -> Vec<Target> {
     let (list, lines) = match t.layout {
-        Layout::Bands => (bands(sc.lane.width_m, sc.lane.length_m, t.bands, t.count, t.rows, t.row_spacing_m), Vec::new()),
+        Layout::Bands => (bands(lane.width_m, lane.length_m, t.bands, t.count, t.rows, t.row_spacing_m), Vec::new()),
         // placed anew in every replication (`uniform`)
         Layout::Uniform => (Vec::new(), Vec::new()),
         Layout::File => match std::fs::read_to_string(&t.file) {
@@ -36,7 +35,7 @@ pub fn layout(sc: &Scenario, r: &Reader) -> Vec<Target> {
         },
     };
     for (i, tg) in list.iter().enumerate() {
-        if !(0.0..=sc.lane.width_m).contains(&tg.x) || !(0.0..=sc.lane.length_m).contains(&tg.y) {
+        if !(0.0..=lane.width_m).contains(&tg.x) || !(0.0..=lane.length_m).contains(&tg.y) {
             let path = match lines.get(i) {
                 Some(line) => format!("targets.file:{line}"),
                 None => format!("targets[{i}]"),
@@ -44,7 +43,7 @@ pub fn layout(sc: &Scenario, r: &Reader) -> Vec<Target> {
             r.problem(
                 &path,
                 format!("({}, {})", tg.x, tg.y),
-                format!("a point inside the lane, 0 <= x_m <= {} and 0 <= y_m <= {}", sc.lane.width_m, sc.lane.length_m),
+                format!("a point inside the lane, 0 <= x_m <= {} and 0 <= y_m <= {}", lane.width_m, lane.length_m),
             );
         }
     }
@@ -68,7 +67,7 @@ pub fn bands(width: f64, length: f64, bands: u32, count: u32, rows: u32, row_dy:
 }
 
 /// `count` threats at independent uniform points of the `width` x `length` lane.
-pub fn uniform(width: f64, length: f64, count: u32, rng: &mut crate::rng::Stream) -> Vec<Target> {
+pub fn uniform(width: f64, length: f64, count: u32, rng: &mut crate::common::rng::Stream) -> Vec<Target> {
     (0..count).map(|_| Target { x: rng.range(0.0, width), y: rng.range(0.0, length), threat: true }).collect()
 }
 

@@ -13,28 +13,10 @@
 //! call after a TO too: the random search's back-off-and-turn would break the pattern). After
 //! its last track the vehicle searches at random for the rest of the mission.
 
-use crate::field::{Heading, Lane};
-use crate::reader::Section;
-use crate::vehicle::{Mode, Vehicle};
-use crate::world::World;
-use serde::Serialize;
-
-/// The search policy (`search.policy`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Policy {
-    Random,
-    Lawnmower,
-}
-
-pub fn read_policy(s: &Section) -> (Policy, f64) {
-    let policy = match s.choice("policy", "random", &["random", "lawnmower"]).as_str() {
-        "lawnmower" => Policy::Lawnmower,
-        _ => Policy::Random,
-    };
-    // NaN: not given, 2 x the sensor radius once that is known
-    (policy, s.length("track_spacing", f64::NAN, 1e-3, 1e4))
-}
+use crate::common::geometry::Heading;
+use crate::lane::vehicle::{Mode, Vehicle};
+use crate::lane::world::World;
+use crate::lane::zones::Lane;
 
 /// A step-over (or the transit to the first track) ends within this of the track's y, m.
 pub const ON_TRACK: f64 = 1e-3;

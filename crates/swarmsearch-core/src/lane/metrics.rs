@@ -1,8 +1,8 @@
 //! What a replication reports, and sums over many replications that keep every figure exact
 //! (integers only), whatever the order they are merged in.
 
-use crate::obstacles::Rock;
-use crate::world::Board;
+use crate::lane::spec::obstacles::Rock;
+use crate::lane::world::Board;
 
 /// One replication's summary, its clearance curve and its per-target counts.
 #[derive(Debug, Clone, PartialEq)]

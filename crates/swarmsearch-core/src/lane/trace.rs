@@ -1,7 +1,7 @@
 //! The full trace of one replication: every vehicle's pose and mode, second by second (or every
 //! `every` seconds), and when each target was first met and identified — for plots and replays.
 
-use crate::replication::Model;
+use crate::lane::replication::Model;
 
 #[derive(Debug, Clone, Default)]
 pub struct Trace {
@@ -19,11 +19,11 @@ pub struct Trace {
     pub first_encounter_s: Vec<i64>,
     pub identified_s: Vec<i64>,
     /// The replication's targets (placed anew per replication with `targets.layout = "uniform"`).
-    pub targets: Vec<crate::targets::Target>,
+    pub targets: Vec<crate::lane::spec::targets::Target>,
     pub end_s: u32,
     /// The replication's obstacles and what became of them.
-    pub rocks: Vec<crate::obstacles::Rock>,
-    pub rock_outcomes: Vec<crate::world::RockOutcome>,
+    pub rocks: Vec<crate::lane::spec::obstacles::Rock>,
+    pub rock_outcomes: Vec<crate::lane::world::RockOutcome>,
     /// Obstacles mapped at each frame.
     pub mapped: Vec<u32>,
 }
@@ -36,7 +36,7 @@ impl Model {
         let n_t = targets.len();
         let fleet = self.fleet(seed, rep, 0);
         let mut tr = Trace { vehicles: fleet.len(), first_encounter_s: vec![-1; n_t], identified_s: vec![-1; n_t], targets, ..Default::default() };
-        let push = |tr: &mut Trace, t: u32, fleet: &[crate::vehicle::Vehicle], identified: u32, mapped: u32| {
+        let push = |tr: &mut Trace, t: u32, fleet: &[crate::lane::vehicle::Vehicle], identified: u32, mapped: u32| {
             tr.t.push(t);
             for v in fleet {
                 tr.x.push(v.x as f32);

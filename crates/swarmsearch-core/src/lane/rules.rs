@@ -1,8 +1,9 @@
 //! Behaviour rules, compiled from a scenario into the constants the step loop reads.
 
-use crate::field::{Corner, Heading};
-use crate::rng::Stream;
-use crate::scenario::{EdgeBandStop, Memory, NtoPass, OnDetection, Scenario, TbhcClock, Transit};
+use crate::common::geometry::Heading;
+use crate::common::rng::Stream;
+use crate::lane::spec::{EdgeBandStop, Memory, NtoPass, OnDetection, Scenario, TbhcClock, Transit};
+use crate::lane::zones::Corner;
 
 /// Everything a vehicle's step needs to know about the scenario, in SI units and radians.
 #[derive(Debug, Clone)]
@@ -38,8 +39,8 @@ pub struct Rules {
     pub operational_d: f64,
     pub max_mapping_s: u32,
     /// Kinematic model constants (kinematics.rs).
-    pub kinematics: crate::kinematics::Kinematics,
-    pub policy: crate::lawnmower::Policy,
+    pub kinematics: crate::common::kinematics::Kinematics,
+    pub policy: crate::lane::spec::Policy,
     /// Non-ideal kinematics or any navigation error: vehicles carry `Dynamics`.
     pub dynamic: bool,
 }
@@ -73,9 +74,9 @@ impl Rules {
             shared_map: sc.obstacles.shared_map,
             operational_d: sc.obstacles.operational_diameter_m,
             max_mapping_s: sc.obstacles.max_mapping_s,
-            kinematics: crate::kinematics::Kinematics::new(&sc.kinematics),
+            kinematics: crate::common::kinematics::Kinematics::new(&sc.kinematics),
             policy: sc.search.policy,
-            dynamic: sc.kinematics.model != crate::kinematics::KinModel::Ideal || sc.navigation.any_error(),
+            dynamic: sc.kinematics.model != crate::common::kinematics::KinModel::Ideal || sc.navigation.any_error(),
         }
     }
 

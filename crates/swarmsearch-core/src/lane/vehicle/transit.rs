@@ -1,12 +1,13 @@
 //! Release and transit (II.C; init_veh, chk_zone): a vehicle leaves its seaward corner at its
 //! release time, drives to its zone at transit speed sensing nothing, and enters it.
 
-use crate::behavior::Rules;
-use crate::field::{Corner, Heading};
-use crate::rng::Stream;
-use crate::scenario::Transit;
-use crate::vehicle::{Mode, Vehicle};
-use crate::world::World;
+use crate::common::geometry::Heading;
+use crate::common::rng::Stream;
+use crate::lane::rules::Rules;
+use crate::lane::spec::Transit;
+use crate::lane::vehicle::{Mode, Vehicle};
+use crate::lane::world::World;
+use crate::lane::zones::Corner;
 
 impl Vehicle {
     /// Leave the release corner: aim for the zone (the program: straight up the lane's edge).

@@ -5,8 +5,8 @@
 //! boundary reflection with state-based obstacle avoidance (BRSB). The vehicle speed is not in
 //! the thesis: its default is calibrated on Table 5.2 (docs/land.md).
 
-use crate::error::ScenarioError;
-use crate::reader::{top_level, Reader, Section};
+use crate::common::error::ScenarioError;
+use crate::common::reader::{top_level, Reader, Section};
 use serde::Serialize;
 use serde_json::Value;
 

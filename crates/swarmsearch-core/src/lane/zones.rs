@@ -1,38 +1,7 @@
 //! The search field: the approach lane split into zones, its release points and its boundaries.
 
-use crate::scenario::{EdgeBandStop, Scenario};
-
-/// A unit heading vector (cos psi, sin psi): trigonometry only when a vehicle turns.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Heading {
-    pub x: f64,
-    pub y: f64,
-}
-
-impl Heading {
-    pub fn from_angle(psi: f64) -> Heading {
-        let (s, c) = psi.sin_cos();
-        Heading { x: c, y: s }
-    }
-
-    /// Angle in [0, 2 pi), as the thesis's psi.
-    pub fn angle(self) -> f64 {
-        let a = self.y.atan2(self.x);
-        if a < 0.0 { a + std::f64::consts::TAU } else { a }
-    }
-
-    /// Turn by `delta` radians (counter-clockwise positive), renormalised.
-    pub fn rotated(self, delta: f64) -> Heading {
-        let (s, c) = delta.sin_cos();
-        let (x, y) = (self.x * c - self.y * s, self.x * s + self.y * c);
-        let n = (x * x + y * y).sqrt();
-        Heading { x: x / n, y: y / n }
-    }
-
-    pub fn reversed(self) -> Heading {
-        Heading { x: -self.x, y: -self.y }
-    }
-}
+use crate::common::geometry::Heading;
+use crate::lane::spec::{EdgeBandStop, LaneSpec, Scenario};
 
 /// Which release corner a vehicle starts from (the two buoys of II.C).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -73,12 +42,18 @@ pub struct Lane {
 }
 
 impl Lane {
-    pub fn new(sc: &Scenario) -> Lane {
-        let z = sc.lane.zones as usize;
-        let dz = sc.lane.length_m / z as f64;
+    /// The lane of `spec`, its edge band `band` wide (one second at search speed).
+    pub fn new(spec: &LaneSpec, band: f64) -> Lane {
+        let z = spec.zones as usize;
+        let dz = spec.length_m / z as f64;
         let mut zone_bounds: Vec<f64> = (0..z).map(|j| j as f64 * dz).collect();
-        zone_bounds.push(sc.lane.length_m);
-        Lane { width: sc.lane.width_m, length: sc.lane.length_m, zone_bounds, band: sc.fleet.search_speed_mps }
+        zone_bounds.push(spec.length_m);
+        Lane { width: spec.width_m, length: spec.length_m, zone_bounds, band }
+    }
+
+    /// The lane of scenario `sc`.
+    pub fn of(sc: &Scenario) -> Lane {
+        Lane::new(&sc.lane, sc.fleet.search_speed_mps)
     }
 
     pub fn zones(&self) -> usize {
@@ -143,7 +118,7 @@ mod tests {
     use std::f64::consts::PI;
 
     fn lane() -> Lane {
-        Lane::new(&Scenario::thesis_default())
+        Lane::of(&Scenario::thesis_default())
     }
 
     #[test]

@@ -9,8 +9,7 @@
 //! drawn from the vehicle's own navigation stream (`Stream::fork`), never from the replication's
 //! stream, so that a scenario with no error reproduces every earlier result bit for bit.
 
-use crate::reader::Section;
-use crate::rng::Stream;
+use crate::common::rng::Stream;
 use serde::Serialize;
 
 /// How DGPS position fixes are corrupted.
@@ -44,28 +43,6 @@ impl NavigationSpec {
     /// Whether any navigation error is set.
     pub fn any_error(&self) -> bool {
         self.gps != Gps::None || self.compass_bias_deg > 0.0 || self.compass_noise_deg > 0.0
-    }
-}
-
-pub fn read_navigation(s: &Section) -> NavigationSpec {
-    let gps = match s.choice("gps", "none", &["none", "bounded", "gauss-markov"]).as_str() {
-        "bounded" => Gps::Bounded,
-        "gauss-markov" => Gps::GaussMarkov,
-        _ => Gps::None,
-    };
-    let gps_sigma_m = s.length("gps_sigma", 0.14, 0.0, 1e3);
-    let gps_bound_m = s.length("gps_bound", gps_sigma_m, 0.0, 1e4);
-    if gps == Gps::Bounded && gps_sigma_m > 0.0 && gps_bound_m <= 0.0 {
-        s.reader().problem(&s.path("gps_bound_m"), gps_bound_m.to_string(), "a bound > 0 when navigation.gps = \"bounded\"");
-    }
-    NavigationSpec {
-        gps,
-        gps_sigma_m,
-        gps_bound_m,
-        gps_tau_s: s.f64("gps_tau_s", 60.0, 1e-3, 1e7),
-        compass_bias_deg: s.f64("compass_bias_deg", 0.0, 0.0, 90.0),
-        compass_noise_deg: s.f64("compass_noise_deg", 0.0, 0.0, 90.0),
-        compass_tau_s: s.f64("compass_tau_s", 60.0, 1e-3, 1e7),
     }
 }
 

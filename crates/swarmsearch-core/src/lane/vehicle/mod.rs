@@ -5,13 +5,20 @@
 //! a vehicle first serves its timed mode (the `trafic` switch), then, if it may move, senses and
 //! moves in sub-steps, then checks what the move brought (zone entry, dispersal end, boundary).
 
-use crate::behavior::Rules;
-use crate::field::{Corner, Heading};
-use crate::mapping::Mapping;
-use crate::rng::Stream;
-use crate::scenario::{Memory, NtoPass, OnDetection, TbhcClock};
-use crate::sensor::{self, Call, Ignore};
-use crate::world::{has_bit, set_bit, World};
+pub mod coast;
+pub mod dynamics;
+pub mod mapping;
+pub mod transit;
+
+use crate::common::bits::{has_bit, set_bit};
+use crate::common::geometry::Heading;
+use crate::common::rng::Stream;
+use crate::lane::rules::Rules;
+use crate::lane::sensor::{self, Call, Ignore};
+use crate::lane::spec::{Memory, NtoPass, OnDetection, TbhcClock};
+use crate::lane::vehicle::mapping::Mapping;
+use crate::lane::world::World;
+use crate::lane::zones::Corner;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Mode {
@@ -99,9 +106,9 @@ pub struct Vehicle {
     /// The move of each quiet second of the run (coast.rs).
     pub coast_step: (f64, f64),
     /// True heading and navigation errors (kinematics.rs, navigation.rs); None: ideal and exact.
-    pub dynamics: Option<Box<crate::kinematics::Dynamics>>,
+    pub dynamics: Option<Box<dynamics::Dynamics>>,
     /// Its lawnmower plan (lawnmower.rs); None: random search.
-    pub lawn: Option<crate::lawnmower::Lawn>,
+    pub lawn: Option<crate::lane::policy::lawnmower::Lawn>,
 }
 
 impl Vehicle {
@@ -358,7 +365,7 @@ impl Vehicle {
 
     /// An obstacle in the sector while searching: face it; circumnavigate and map it if it is
     /// unknown, else back off (srh_ob; move_one_sec).
-    fn meet_obstacle(&mut self, c: crate::obstacles::Contact, w: &mut World, rules: &Rules) {
+    fn meet_obstacle(&mut self, c: crate::lane::obstacles::Contact, w: &mut World, rules: &Rules) {
         self.heading = Heading { x: c.dir.0, y: c.dir.1 };
         if self.knows_rock(c.rock, w, rules) {
             self.mode = Mode::Avoid;

@@ -7,10 +7,10 @@
 //! a full one (the same additions in the same order), so results are bit-identical to stepping
 //! every second in full (`Stepping::Plain`, the reference, tested against this on many seeds).
 
-use crate::behavior::Rules;
-use crate::scenario::TbhcClock;
-use crate::vehicle::{Mode, Vehicle};
-use crate::world::World;
+use crate::lane::rules::Rules;
+use crate::lane::spec::TbhcClock;
+use crate::lane::vehicle::{Mode, Vehicle};
+use crate::lane::world::World;
 
 /// How the replication loop steps vehicles.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -1,24 +1,10 @@
 //! The world of one replication: the lane, the targets with their spatial grid, and what the
 //! fleet has learnt of them so far.
 
-use crate::field::Lane;
-use crate::grid::{Clearance, Grid};
-use crate::obstacles::Obstacles;
-use crate::targets::Target;
-
-/// Whether bit `i` of a bit set is set (false beyond its end).
-#[inline]
-pub fn has_bit(bits: &[u64], i: u32) -> bool {
-    bits.get((i / 64) as usize).is_some_and(|b| b & (1 << (i % 64)) != 0)
-}
-
-/// Set bit `i` of a bit set (ignored beyond its end).
-#[inline]
-pub fn set_bit(bits: &mut [u64], i: u32) {
-    if let Some(b) = bits.get_mut((i / 64) as usize) {
-        *b |= 1 << (i % 64);
-    }
-}
+use crate::common::grid::{Clearance, Grid};
+use crate::lane::obstacles::Obstacles;
+use crate::lane::spec::targets::Target;
+use crate::lane::zones::Lane;
 
 /// What became of one obstacle in a replication (a new output: the thesis had none).
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -1,17 +1,19 @@
 //! One replication of a mission: release the fleet, step every vehicle once a second, record
 //! what was identified, end at the mission time or when every threat is identified (main loop).
 
-use crate::avoidance::Crowd;
-use crate::behavior::Rules;
-use crate::coast::Stepping;
-use crate::field::{zone_assignment, Corner, Heading};
-use crate::metrics::Replication;
-use crate::rng::Stream;
-use crate::obstacles::Obstacles;
-use crate::scenario::{Layout, ObstacleLayout, Scenario, Start};
+use crate::common::geometry::Heading;
+use crate::common::montecarlo;
+use crate::common::rng::Stream;
+use crate::lane::avoidance::Crowd;
+use crate::lane::metrics::{Replication, TargetTotals};
+use crate::lane::obstacles::Obstacles;
+use crate::lane::rules::Rules;
+use crate::lane::spec::{Layout, ObstacleLayout, Policy, Scenario, Start};
+use crate::lane::vehicle::Vehicle;
+use crate::lane::vehicle::coast::Stepping;
+use crate::lane::world::{Board, Field, World};
+use crate::lane::zones::{zone_assignment, Corner};
 use std::borrow::Cow;
-use crate::vehicle::Vehicle;
-use crate::world::{Board, Field, World};
 
 /// Key of the obstacle-layout stream: rocks are drawn from their own stream, so the same
 /// (seed, replication) gives the same rocks whatever the vehicles do (common random numbers).
@@ -36,7 +38,7 @@ pub struct Model {
 impl Model {
     pub fn new(scenario: Scenario) -> Model {
         let rules = Rules::new(&scenario);
-        let lane = crate::field::Lane::new(&scenario);
+        let lane = crate::lane::zones::Lane::of(&scenario);
         let mut field = Field::new(lane, scenario.target_list.clone(), rules.sensor_r);
         // uniform targets are placed per replication (`field_of`); the count is known
         field.threats = scenario.threat_count();
@@ -85,9 +87,9 @@ impl Model {
 
     /// The rows of the per-target tables: the scenario's targets, or for uniform placement one
     /// row per target slot with no fixed position (NaN).
-    pub fn target_rows(&self) -> Vec<crate::targets::Target> {
+    pub fn target_rows(&self) -> Vec<crate::lane::spec::targets::Target> {
         match self.scenario.targets.layout {
-            Layout::Uniform => vec![crate::targets::Target { x: f64::NAN, y: f64::NAN, threat: true }; self.target_slots()],
+            Layout::Uniform => vec![crate::lane::spec::targets::Target { x: f64::NAN, y: f64::NAN, threat: true }; self.target_slots()],
             _ => self.field.targets.clone(),
         }
     }
@@ -100,7 +102,7 @@ impl Model {
         }
         let mut rng = Stream::new(seed ^ TARGETS, rep);
         let lane = &self.field.lane;
-        let targets = crate::targets::uniform(lane.width, lane.length, self.scenario.targets.count, &mut rng);
+        let targets = crate::lane::spec::targets::uniform(lane.width, lane.length, self.scenario.targets.count, &mut rng);
         Cow::Owned(Field::new(lane.clone(), targets, self.rules.sensor_r))
     }
 
@@ -197,21 +199,21 @@ impl Model {
     /// Whether quiet-second skipping would be inexact: coasting assumes straight motion along the
     /// commanded heading at constant speed, random-search turns and exact navigation.
     pub fn needs_plain(&self) -> bool {
-        self.rules.dynamic || self.rules.policy == crate::lawnmower::Policy::Lawnmower
+        self.rules.dynamic || self.rules.policy == Policy::Lawnmower
     }
 
     /// Fit the fleet with what the scenario's kinematics, navigation and policy need.
     pub fn equip(&self, fleet: &mut [Vehicle], rng: &Stream) {
         if self.rules.dynamic {
             for v in fleet.iter_mut() {
-                let nav = crate::navigation::Nav::new(&self.scenario.navigation, rng.fork(NAV ^ v.id as u64));
-                v.dynamics = Some(Box::new(crate::kinematics::Dynamics { psi: v.heading.angle(), nav }));
+                let nav = crate::common::navigation::Nav::new(&self.scenario.navigation, rng.fork(NAV ^ v.id as u64));
+                v.dynamics = Some(Box::new(crate::lane::vehicle::dynamics::Dynamics { psi: v.heading.angle(), nav }));
             }
         }
-        if self.rules.policy == crate::lawnmower::Policy::Lawnmower {
+        if self.rules.policy == Policy::Lawnmower {
             let zones: Vec<usize> = fleet.iter().map(|v| v.zone).collect();
             let left: Vec<bool> = fleet.iter().map(|v| v.corner == Corner::Left).collect();
-            let plans = crate::lawnmower::assign(&self.field.lane, &zones, &left, self.scenario.search.track_spacing_m);
+            let plans = crate::lane::policy::lawnmower::assign(&self.field.lane, &zones, &left, self.scenario.search.track_spacing_m);
             for (v, p) in fleet.iter_mut().zip(plans) {
                 v.lawn = Some(p);
             }
@@ -221,4 +223,26 @@ impl Model {
     pub fn replicate(&self, seed: u64, rep: u64) -> Replication {
         self.replicate_with(seed, rep, |_, _, _| {})
     }
+
+    /// Run replications `first .. first + count` with `threads` threads (0: all cores).
+    pub fn run_chunk(&self, seed: u64, first: u64, count: u64, threads: usize) -> Result<Chunk, String> {
+        let mut replications = montecarlo::run_chunk(first, count, threads, |r| self.replicate(seed, r))?;
+        let mut targets = TargetTotals::new(self.target_slots());
+        for r in &replications {
+            targets.add(&r.board);
+        }
+        // per-target detail is in the sums; keep the per-replication rows light (rock outcomes stay)
+        for r in &mut replications {
+            let rocks = std::mem::take(&mut r.board.rocks);
+            r.board = Board::new(0);
+            r.board.rocks = rocks;
+        }
+        Ok(Chunk { replications, targets })
+    }
+}
+
+/// The replications of one chunk, in replication order, and their per-target sums.
+pub struct Chunk {
+    pub replications: Vec<Replication>,
+    pub targets: TargetTotals,
 }

@@ -13,13 +13,14 @@
 //! mapped from the side seen (flagged partial); an unfinished circumnavigation is abandoned
 //! after `obstacles.max_mapping_s`.
 
-use crate::behavior::Rules;
-use crate::field::Heading;
-use crate::obstacles::Contact;
-use crate::rng::Stream;
-use crate::sensor::{self, Ignore};
-use crate::vehicle::{Mode, Vehicle};
-use crate::world::{set_bit, RockOutcome, World};
+use crate::common::bits::set_bit;
+use crate::common::geometry::Heading;
+use crate::common::rng::Stream;
+use crate::lane::obstacles::Contact;
+use crate::lane::rules::Rules;
+use crate::lane::sensor::{self, Ignore};
+use crate::lane::vehicle::{Mode, Vehicle};
+use crate::lane::world::{RockOutcome, World};
 
 const LEFT_50: f64 = 0.8727; // the program's 50 deg turn, rad
 const RIGHT_90: f64 = -std::f64::consts::FRAC_PI_2;

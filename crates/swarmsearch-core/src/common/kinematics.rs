@@ -12,9 +12,9 @@
 //!   commanded rate sets the steering angle beta = atan(L r_com / (2 U)), limited to
 //!   +-max_steer, so the tightest turn has radius L / (2 tan beta_max).
 //!
-//! The continuous model is integrated with `STEPS` fixed Euler steps per move (deterministic).
+//! Pure functions on plain state (`Pose`); the lane's vehicles drive through them in
+//! `lane/vehicle/dynamics.rs`. The continuous model is integrated with `STEPS` fixed Euler steps per move (deterministic).
 
-use crate::reader::Section;
 use serde::Serialize;
 
 /// Euler steps per move (per sub-step of the 1-s step).
@@ -43,23 +43,6 @@ pub struct KinematicsSpec {
     /// Wheelbase L of the steered vehicle, m.
     pub wheelbase_m: f64,
     pub max_steer_deg: f64,
-}
-
-pub fn read_kinematics(s: &Section) -> KinematicsSpec {
-    KinematicsSpec {
-        model: match s.choice("model", "ideal", &["ideal", "tracked", "steered"]).as_str() {
-            "tracked" => KinModel::Tracked,
-            "steered" => KinModel::Steered,
-            _ => KinModel::Ideal,
-        },
-        // K dt < 2 keeps the Euler integration of the heading loop stable (dt = 1/STEPS s or less)
-        heading_gain_per_s: s.f64("heading_gain_per_s", 1.0, 1e-3, 10.0),
-        max_heading_rate_deg_s: s.f64("max_heading_rate_deg_s", 45.0, 1e-3, 3600.0),
-        track_width_m: s.length("track_width", 0.3, 1e-3, 100.0),
-        track_slip: s.f64("track_slip", 0.0, 0.0, 0.99),
-        wheelbase_m: s.length("wheelbase", 0.3, 1e-3, 100.0),
-        max_steer_deg: s.f64("max_steer_deg", 30.0, 0.1, 89.0),
-    }
 }
 
 /// Compiled kinematics constants (SI, radians).
@@ -161,113 +144,3 @@ impl Kinematics {
         q
     }
 }
-
-/// A vehicle's continuous state beyond the ideal model: its true heading and navigation errors.
-#[derive(Debug, Clone)]
-pub struct Dynamics {
-    /// True heading, rad (the vehicle's `heading` is the commanded one).
-    pub psi: f64,
-    pub nav: crate::navigation::Nav,
-}
-
-use crate::behavior::Rules;
-use crate::vehicle::Vehicle;
-use crate::world::World;
-
-impl Vehicle {
-    /// Where the vehicle believes it is: the truth plus its position-fix error.
-    #[inline]
-    pub fn belief(&self) -> (f64, f64) {
-        match &self.dynamics {
-            None => (self.x, self.y),
-            Some(d) => (self.x + d.nav.ex, self.y + d.nav.ey),
-        }
-    }
-
-    /// Position-fix error now (belief minus truth).
-    #[inline]
-    pub fn nav_error(&self) -> (f64, f64) {
-        match &self.dynamics {
-            None => (0.0, 0.0),
-            Some(d) => (d.nav.ex, d.nav.ey),
-        }
-    }
-
-    /// The direction the vehicle actually faces (its commanded heading when ideal and error-free).
-    #[inline]
-    pub fn facing(&self) -> Heading {
-        match &self.dynamics {
-            None => self.heading,
-            Some(d) => Heading::from_angle(d.psi),
-        }
-    }
-
-    /// At the lane's edge with dynamics: mirror the commanded heading's components that point
-    /// out of the lane (one that already points inward is kept: the compass error took the
-    /// vehicle out, not the command).
-    pub(crate) fn mirror_outward(&mut self, nx: f64, ny: f64, lane: &crate::field::Lane) {
-        if (nx < 0.0 && self.heading.x < 0.0) || (nx > lane.width && self.heading.x > 0.0) {
-            self.heading.x = -self.heading.x;
-        }
-        if (ny < 0.0 && self.heading.y < 0.0) || (ny > lane.length && self.heading.y > 0.0) {
-            self.heading.y = -self.heading.y;
-        }
-    }
-
-    /// Once a second: the navigation errors move on.
-    #[inline]
-    pub(crate) fn tick_navigation(&mut self) {
-        if let Some(d) = self.dynamics.as_mut() {
-            d.nav.tick();
-        }
-    }
-
-    /// The true heading follows a move made without the controller (transit, mapping, back-off).
-    #[inline]
-    pub(crate) fn sync_heading(&mut self) {
-        // (the angle only when there are dynamics: atan2 on every back-off costs the ideal path)
-        if self.dynamics.is_some() {
-            let a = self.heading.angle();
-            if let Some(d) = self.dynamics.as_mut() {
-                d.psi = a;
-            }
-        }
-    }
-
-    /// One controlled move of `len` toward the commanded heading: with no dynamics exactly
-    /// `try_move`; else the kinematic model steering by the compass as read. A refused move (the
-    /// lane's edge, a rock) keeps the heading change but not the displacement. Err holds where
-    /// the refused move would have gone.
-    pub(crate) fn try_drive(&mut self, len: f64, w: &World, rules: &Rules) -> Result<(), (f64, f64)> {
-        let Some(d) = self.dynamics.as_mut() else {
-            return if self.try_move(len, w) { Ok(()) } else { Err(self.ahead(self.heading, len)) };
-        };
-        let err = d.nav.compass_error();
-        let psi_com = self.heading.angle();
-        let (nx, ny) = match rules.kinematics.model {
-            KinModel::Ideal => {
-                // instant turn: the true heading is the command less the compass error
-                d.psi = wrap(psi_com - err);
-                let (s, c) = d.psi.sin_cos();
-                (self.x + len * c, self.y + len * s)
-            }
-            _ => {
-                let p = rules.kinematics.advance(Pose { x: self.x, y: self.y, psi: d.psi }, psi_com, err, self.speed, len / self.speed);
-                d.psi = p.psi;
-                (p.x, p.y)
-            }
-        };
-        let lane = &w.field.lane;
-        const EPS: f64 = 1e-9;
-        if nx < -EPS || ny < -EPS || nx > lane.width + EPS || ny > lane.length + EPS || w.obstacles.inside(nx, ny) {
-            return Err((nx, ny));
-        }
-        self.px = self.x;
-        self.py = self.y;
-        self.x = nx;
-        self.y = ny;
-        Ok(())
-    }
-}
-
-use crate::field::Heading;

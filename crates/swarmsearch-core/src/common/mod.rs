@@ -1,0 +1,13 @@
+//! What every model shares: geometry primitives, grids, random streams, the scenario reader and
+//! its errors, vehicle motion (kinematics, navigation error) as pure functions on plain state,
+//! the Monte Carlo chunk runner and the output table type. Nothing here knows a model.
+
+pub mod bits;
+pub mod error;
+pub mod geometry;
+pub mod grid;
+pub mod kinematics;
+pub mod montecarlo;
+pub mod navigation;
+pub mod reader;
+pub mod rng;

@@ -1,0 +1,3 @@
+//! Search policies.
+
+pub mod lawnmower;

@@ -1,0 +1,161 @@
+//! A typed, validated scenario: everything one study cell needs, in SI units.
+//!
+//! Defaults are the thesis's surf-zone program (appendix, `set_env`) with the table runs'
+//! settings (Table 5.3 best row: 25 vehicles, +-90 deg, TBHC 9 s, p = 0.6, 2 ft sensor).
+//! Where the thesis's text and its code disagree the code's rule is the default and the
+//! text's rule an option (see docs/model.md).
+
+//!
+//! This module and its sections depend on `common` and plain data only: the runtime modules
+//! read their specs from here, never the other way round.
+
+pub mod motion;
+pub mod obstacles;
+pub mod sections;
+pub mod targets;
+
+pub use crate::common::kinematics::{KinModel, KinematicsSpec};
+pub use crate::common::navigation::{Gps, NavigationSpec};
+pub use sections::*;
+pub use targets::Target;
+
+use crate::common::error::ScenarioError;
+use crate::common::reader::{top_level, Reader, Section};
+use serde::Serialize;
+use serde_json::Value;
+use std::path::Path;
+
+/// A whole scenario, every field resolved.
+#[derive(Debug, Clone, Serialize)]
+pub struct Scenario {
+    pub name: String,
+    pub description: String,
+    pub lane: LaneSpec,
+    pub fleet: FleetSpec,
+    pub search: SearchSpec,
+    pub boundary: BoundarySpec,
+    pub sensor: SensorSpec,
+    pub targets: TargetsSpec,
+    pub obstacles: ObstaclesSpec,
+    pub avoidance: AvoidanceSpec,
+    pub mission: MissionSpec,
+    pub kinematics: KinematicsSpec,
+    pub navigation: NavigationSpec,
+    /// The target layout, computed from `targets` (not written to scenario files).
+    #[serde(skip)]
+    pub target_list: Vec<Target>,
+}
+
+impl Scenario {
+    /// Parse and validate a scenario document; relative file paths are resolved against `base_dir`.
+    pub fn from_value(doc: &Value, base_dir: &Path) -> Result<Scenario, ScenarioError> {
+        let root = match doc {
+            Value::Object(m) => m,
+            other => return Err(ScenarioError::single("(document)", other.to_string(), "a table of sections")),
+        };
+        let r = Reader::default();
+        let top = top_level(&r, root);
+        read_kind(&top);
+        let name = top.string("name", "unnamed");
+        let description = top.string("description", "");
+        let lane = finished(top.table("lane"), |s| read_lane(s));
+        let fleet = finished(top.table("fleet"), |s| read_fleet(s));
+        let search = finished(top.table("search"), |s| read_search(s));
+        let boundary = finished(top.table("boundary"), |s| read_boundary(s));
+        let sensor = finished(top.table("sensor"), |s| read_sensor(s));
+        let targets = finished(top.table("targets"), |s| read_targets(s, base_dir));
+        let obstacles = finished(top.table("obstacles"), |s| read_obstacles(s, base_dir));
+        let avoidance = finished(top.table("avoidance"), |s| read_avoidance(s, sensor.target_radius_m));
+        let mission = finished(top.table("mission"), |s| read_mission(s));
+        let kinematics = finished(top.table("kinematics"), |s| motion::read_kinematics(s));
+        let navigation = finished(top.table("navigation"), |s| motion::read_navigation(s));
+        let mut search = search;
+        if search.track_spacing_m.is_nan() {
+            search.track_spacing_m = 2.0 * sensor.target_radius_m;
+        }
+        if search.policy == Policy::Lawnmower && fleet.transit != Transit::Straight {
+            r.problem("fleet.transit", "\"random-heading\"", "\"straight\" when search.policy = \"lawnmower\" (vehicles transit up the lane's side to their first track)");
+        }
+        if search.policy == Policy::Lawnmower && fleet.start == Start::Uniform {
+            r.problem("fleet.start", "\"uniform\"", "\"corners\" when search.policy = \"lawnmower\" (each vehicle's tracks start from its release corner)");
+        }
+        top.finish();
+        let mut sc = Scenario {
+            name,
+            description,
+            lane,
+            fleet,
+            search,
+            boundary,
+            sensor,
+            targets,
+            obstacles,
+            avoidance,
+            mission,
+            kinematics,
+            navigation,
+            target_list: Vec::new(),
+        };
+        // invalid fields were read as their defaults, so the layout can be checked as well
+        sc.target_list = targets::layout(&sc.targets, &sc.lane, &r);
+        sc.obstacles.fixed = obstacles::load(&sc.obstacles, &sc.lane, &r);
+        let problems = r.into_problems();
+        if problems.is_empty() { Ok(sc) } else { Err(ScenarioError { problems }) }
+    }
+
+    pub fn from_json_str(text: &str, base_dir: &Path) -> Result<Scenario, ScenarioError> {
+        let v: Value = serde_json::from_str(text)
+            .map_err(|e| ScenarioError::single("(document)", e.to_string(), "valid JSON"))?;
+        Scenario::from_value(&v, base_dir)
+    }
+
+    pub fn from_toml_str(text: &str, base_dir: &Path) -> Result<Scenario, ScenarioError> {
+        let v: Value = toml::from_str(text)
+            .map_err(|e| ScenarioError::single("(document)", e.to_string().trim().to_string(), "valid TOML"))?;
+        Scenario::from_value(&v, base_dir)
+    }
+
+    /// The thesis's Table 5.3 best row with every default.
+    pub fn thesis_default() -> Scenario {
+        let v = serde_json::json!({"name": "surf-zone-thesis"});
+        Scenario::from_value(&v, Path::new(".")).expect("defaults are valid")
+    }
+
+    pub fn to_toml_string(&self) -> String {
+        toml::to_string(self).expect("a scenario serialises to TOML")
+    }
+
+    pub fn to_json_value(&self) -> Value {
+        serde_json::to_value(self).expect("a scenario serialises to JSON")
+    }
+
+    pub fn threat_count(&self) -> u32 {
+        match self.targets.layout {
+            Layout::Uniform => self.targets.count,
+            _ => self.target_list.iter().filter(|t| t.threat).count() as u32,
+        }
+    }
+
+    /// Sub-steps per second: enough that no move exceeds the sensor radius (set_env: no_subst).
+    pub fn substeps(&self) -> u32 {
+        (self.fleet.search_speed_mps / self.sensor.target_radius_m).floor() as u32 + 1
+    }
+}
+
+/// The scenario kinds: the top-level `kind` key (absent: "lane"); `land::AnyScenario` dispatches on it.
+pub const KINDS: [&str; 2] = ["lane", "land-puca"];
+
+/// This reader reads the lane; a land document belongs to `land::LandScenario`.
+fn read_kind(top: &Section) {
+    if top.choice("kind", "lane", &KINDS) == "land-puca" {
+        top.reader().problem("kind", "\"land-puca\"", "\"lane\" for this reader (read land-puca documents with land::AnyScenario)");
+    }
+}
+
+/// Read one section with `read`, then report its unknown keys.
+fn finished<'a, T>(s: Section<'a>, read: impl FnOnce(&Section<'a>) -> T) -> T {
+    let out = read(&s);
+    s.finish();
+    out
+}
+

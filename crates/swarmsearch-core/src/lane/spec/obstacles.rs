@@ -1,0 +1,76 @@
+//! Scenario-given obstacles: rocks (circles, or points of diameter 0) from a CSV file, checked
+//! against the lane (III.C, V.C.1).
+
+use crate::common::error::Problem;
+use crate::common::reader::Reader;
+use super::sections::{LaneSpec, ObstacleLayout, ObstaclesSpec};
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Rock {
+    pub x: f64,
+    pub y: f64,
+    pub diameter: f64,
+}
+
+/// Parse `x_m,y_m,diameter_m` rows (a header first) of scenario-given obstacles; diameter 0 is
+/// a single point obstacle. Every bad row is reported.
+pub fn parse_csv(text: &str, r: &Reader) -> Vec<Rock> {
+    let mut out = Vec::new();
+    let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
+    let Some((_, head)) = lines.next() else {
+        r.problem("obstacles.file", "an empty file", "a header x_m,y_m,diameter_m and one row per obstacle");
+        return out;
+    };
+    let header: Vec<String> = head.split(',').map(|c| c.trim().to_ascii_lowercase()).collect();
+    let col = |n: &str| header.iter().position(|h| h == n);
+    let (Some(ix), Some(iy)) = (col("x_m"), col("y_m")) else {
+        r.problem("obstacles.file:1", head.to_string(), "a header with columns x_m, y_m and diameter_m");
+        return out;
+    };
+    let id = col("diameter_m");
+    for (n, line) in lines {
+        let cells: Vec<&str> = line.split(',').map(str::trim).collect();
+        let num = |i: usize| cells.get(i).and_then(|c| c.parse::<f64>().ok()).filter(|v| v.is_finite());
+        let d = match id {
+            Some(i) => num(i).filter(|d| *d >= 0.0),
+            None => Some(0.0),
+        };
+        match (num(ix), num(iy), d) {
+            (Some(x), Some(y), Some(diameter)) => out.push(Rock { x, y, diameter }),
+            _ => r.problem(&format!("obstacles.file:{}", n + 1), format!("{line:?}"), "x_m,y_m as numbers and diameter_m >= 0"),
+        }
+    }
+    out
+}
+
+/// The scenario-given obstacles (layout = "file"), or problems recorded in `r`.
+pub fn load(o: &ObstaclesSpec, lane: &LaneSpec, r: &Reader) -> Vec<Rock> {
+    if o.layout != ObstacleLayout::File || o.file.is_empty() {
+        return Vec::new();
+    }
+    let rocks = match std::fs::read_to_string(&o.file) {
+        Ok(text) => parse_csv(&text, r),
+        Err(e) => {
+            r.problem("obstacles.file", format!("{:?}", o.file), format!("a readable CSV file ({e})"));
+            return Vec::new();
+        }
+    };
+    for p in check_inside(&rocks, lane.width_m, lane.length_m) {
+        r.problem(&p.path, p.value, p.allowed);
+    }
+    rocks
+}
+
+/// Problems of scenario-given rocks against the lane.
+pub fn check_inside(rocks: &[Rock], width: f64, length: f64) -> Vec<Problem> {
+    rocks
+        .iter()
+        .enumerate()
+        .filter(|(_, k)| !(0.0..=width).contains(&k.x) || !(0.0..=length).contains(&k.y))
+        .map(|(i, k)| Problem {
+            path: format!("obstacles[{i}]"),
+            value: format!("({}, {})", k.x, k.y),
+            allowed: format!("a centre inside the lane, 0 <= x_m <= {width} and 0 <= y_m <= {length}"),
+        })
+        .collect()
+}

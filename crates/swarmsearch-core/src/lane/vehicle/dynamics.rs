@@ -1,0 +1,113 @@
+//! A vehicle that is not ideal (chapter IV): its true heading and navigation errors, and the
+//! controlled move through the kinematic model of `common::kinematics`.
+
+use crate::common::geometry::Heading;
+use crate::common::kinematics::{wrap, KinModel, Pose};
+use crate::lane::rules::Rules;
+use crate::lane::vehicle::Vehicle;
+use crate::lane::world::World;
+
+/// A vehicle's continuous state beyond the ideal model: its true heading and navigation errors.
+#[derive(Debug, Clone)]
+pub struct Dynamics {
+    /// True heading, rad (the vehicle's `heading` is the commanded one).
+    pub psi: f64,
+    pub nav: crate::common::navigation::Nav,
+}
+
+impl Vehicle {
+    /// Where the vehicle believes it is: the truth plus its position-fix error.
+    #[inline]
+    pub fn belief(&self) -> (f64, f64) {
+        match &self.dynamics {
+            None => (self.x, self.y),
+            Some(d) => (self.x + d.nav.ex, self.y + d.nav.ey),
+        }
+    }
+
+    /// Position-fix error now (belief minus truth).
+    #[inline]
+    pub fn nav_error(&self) -> (f64, f64) {
+        match &self.dynamics {
+            None => (0.0, 0.0),
+            Some(d) => (d.nav.ex, d.nav.ey),
+        }
+    }
+
+    /// The direction the vehicle actually faces (its commanded heading when ideal and error-free).
+    #[inline]
+    pub fn facing(&self) -> Heading {
+        match &self.dynamics {
+            None => self.heading,
+            Some(d) => Heading::from_angle(d.psi),
+        }
+    }
+
+    /// At the lane's edge with dynamics: mirror the commanded heading's components that point
+    /// out of the lane (one that already points inward is kept: the compass error took the
+    /// vehicle out, not the command).
+    pub(crate) fn mirror_outward(&mut self, nx: f64, ny: f64, lane: &crate::lane::zones::Lane) {
+        if (nx < 0.0 && self.heading.x < 0.0) || (nx > lane.width && self.heading.x > 0.0) {
+            self.heading.x = -self.heading.x;
+        }
+        if (ny < 0.0 && self.heading.y < 0.0) || (ny > lane.length && self.heading.y > 0.0) {
+            self.heading.y = -self.heading.y;
+        }
+    }
+
+    /// Once a second: the navigation errors move on.
+    #[inline]
+    pub(crate) fn tick_navigation(&mut self) {
+        if let Some(d) = self.dynamics.as_mut() {
+            d.nav.tick();
+        }
+    }
+
+    /// The true heading follows a move made without the controller (transit, mapping, back-off).
+    #[inline]
+    pub(crate) fn sync_heading(&mut self) {
+        // (the angle only when there are dynamics: atan2 on every back-off costs the ideal path)
+        if self.dynamics.is_some() {
+            let a = self.heading.angle();
+            if let Some(d) = self.dynamics.as_mut() {
+                d.psi = a;
+            }
+        }
+    }
+
+    /// One controlled move of `len` toward the commanded heading: with no dynamics exactly
+    /// `try_move`; else the kinematic model steering by the compass as read. A refused move (the
+    /// lane's edge, a rock) keeps the heading change but not the displacement. Err holds where
+    /// the refused move would have gone.
+    pub(crate) fn try_drive(&mut self, len: f64, w: &World, rules: &Rules) -> Result<(), (f64, f64)> {
+        let Some(d) = self.dynamics.as_mut() else {
+            return if self.try_move(len, w) { Ok(()) } else { Err(self.ahead(self.heading, len)) };
+        };
+        let err = d.nav.compass_error();
+        let psi_com = self.heading.angle();
+        let (nx, ny) = match rules.kinematics.model {
+            KinModel::Ideal => {
+                // instant turn: the true heading is the command less the compass error
+                d.psi = wrap(psi_com - err);
+                let (s, c) = d.psi.sin_cos();
+                (self.x + len * c, self.y + len * s)
+            }
+            _ => {
+                let p = rules.kinematics.advance(Pose { x: self.x, y: self.y, psi: d.psi }, psi_com, err, self.speed, len / self.speed);
+                d.psi = p.psi;
+                (p.x, p.y)
+            }
+        };
+        let lane = &w.field.lane;
+        const EPS: f64 = 1e-9;
+        if nx < -EPS || ny < -EPS || nx > lane.width + EPS || ny > lane.length + EPS || w.obstacles.inside(nx, ny) {
+            return Err((nx, ny));
+        }
+        self.px = self.x;
+        self.py = self.y;
+        self.x = nx;
+        self.y = ny;
+        Ok(())
+    }
+}
+
