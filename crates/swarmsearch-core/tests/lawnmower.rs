@@ -84,12 +84,12 @@ fn sweep(m: &Model, seed: u64, rep: u64, check_strips: bool) -> Sweep {
     let r = m.replicate_with(seed, rep, |t, fleet, board| {
         curve.push(board.identified_count);
         for (i, v) in fleet.iter().enumerate() {
-            let on = v.lawn.is_some() && !matches!(v.mode, Mode::Queued | Mode::Transit);
+            let on = v.plan.lawn().is_some() && !matches!(v.mode, Mode::Queued | Mode::Transit);
             if on && entry[i] == 0 {
                 entry[i] = t;
             }
             if entry[i] > 0 && done[i] == 0 {
-                if v.lawn.is_none() {
+                if v.plan.lawn().is_none() {
                     done[i] = t;
                 } else if (v.x, v.y) == last[i] {
                     stopped[i] += 1;
@@ -97,7 +97,7 @@ fn sweep(m: &Model, seed: u64, rep: u64, check_strips: bool) -> Sweep {
                 if check_strips {
                     // between its first and last track (plus one move's overshoot): its swath
                     // (+-r, r = s/2) reaches into another's strip by at most one move
-                    if let Some(l) = v.lawn.as_ref() {
+                    if let Some(l) = v.plan.lawn() {
                         let u = m.rules.search_speed;
                         assert!(v.y >= l.tracks[0] - 1e-9 && v.y <= l.tracks.last().unwrap() + u + 1e-9,
                                 "vehicle {i} at y {} outside its strip {:?}", v.y, l.strip);
@@ -130,7 +130,7 @@ fn with_perfect_navigation_and_p_1_the_lane_is_cleared_by_the_exhaustive_time() 
         let mut f = m.fleet(1, 0, 0);
         let rng = swarmsearch_core::common::rng::Stream::new(1, 0);
         m.equip(&mut f, &rng);
-        f.into_iter().map(|v| v.lawn.unwrap()).collect::<Vec<_>>()
+        f.into_iter().map(|v| v.plan.lawn().cloned().unwrap()).collect::<Vec<_>>()
     };
     for rep in 0..3 {
         // the mission runs on after the last threat, so that every vehicle finishes its strip

@@ -1,4 +1,4 @@
-//! Geometry primitives: unit headings.
+//! Geometry primitives: unit headings, an inline floor.
 
 /// A unit heading vector (cos psi, sin psi): trigonometry only when a vehicle turns.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -30,4 +30,12 @@ impl Heading {
     pub fn reversed(self) -> Heading {
         Heading { x: -self.x, y: -self.y }
     }
+}
+
+/// floor(x) inline (no libm call): exact for |x| < 2^63; beyond, it saturates, which only
+/// changes bounds that are capped anyway.
+#[inline]
+pub fn floor(x: f64) -> f64 {
+    let t = x as i64 as f64;
+    if t > x { t - 1.0 } else { t }
 }

@@ -4,7 +4,7 @@
 //! The fleet is kept sorted along the lane (y), which changes little from one second to the next
 //! (an insertion sort is then O(vehicles)); a sweep over it finds the close pairs without testing
 //! all of them, and the closest pair bounds how many seconds must pass before any pair can be
-//! close (the quiet seconds of coast.rs).
+//! close (the quiet seconds of lane/vehicle/coast.rs).
 
 use crate::lane::vehicle::Vehicle;
 

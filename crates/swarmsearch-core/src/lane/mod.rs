@@ -7,6 +7,7 @@
 //! the rules that read it; `policy` the search plans; `vehicle` one vehicle's mode machine;
 //! `replication` the main loop; `metrics` and `trace` the output tables.
 
+pub mod area;
 pub mod avoidance;
 pub mod metrics;
 pub mod obstacles;

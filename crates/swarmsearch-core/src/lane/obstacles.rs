@@ -18,7 +18,7 @@ pub struct Obstacles {
     point_grid: Grid,
     centre_grid: Grid,
     max_radius: f64,
-    /// Lower bounds on the distance to the nearest rock's circle (for quiet runs, coast.rs).
+    /// Lower bounds on the distance to the nearest rock's circle (for quiet runs, lane/vehicle/coast.rs).
     pub clearance: Clearance,
 }
 

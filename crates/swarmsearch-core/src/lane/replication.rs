@@ -7,6 +7,7 @@ use crate::common::rng::Stream;
 use crate::lane::avoidance::Crowd;
 use crate::lane::metrics::{Replication, TargetTotals};
 use crate::lane::obstacles::Obstacles;
+use crate::lane::policy::SearchPlan;
 use crate::lane::rules::Rules;
 use crate::lane::spec::{Layout, ObstacleLayout, Policy, Scenario, Start};
 use crate::lane::vehicle::Vehicle;
@@ -215,7 +216,7 @@ impl Model {
             let left: Vec<bool> = fleet.iter().map(|v| v.corner == Corner::Left).collect();
             let plans = crate::lane::policy::lawnmower::assign(&self.field.lane, &zones, &left, self.scenario.search.track_spacing_m);
             for (v, p) in fleet.iter_mut().zip(plans) {
-                v.lawn = Some(p);
+                v.plan = SearchPlan::Lawnmower(p);
             }
         }
     }

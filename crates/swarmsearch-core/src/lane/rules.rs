@@ -38,7 +38,7 @@ pub struct Rules {
     pub shared_map: bool,
     pub operational_d: f64,
     pub max_mapping_s: u32,
-    /// Kinematic model constants (kinematics.rs).
+    /// Kinematic model constants (common/kinematics.rs).
     pub kinematics: crate::common::kinematics::Kinematics,
     pub policy: crate::lane::spec::Policy,
     /// Non-ideal kinematics or any navigation error: vehicles carry `Dynamics`.

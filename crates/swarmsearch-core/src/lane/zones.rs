@@ -1,7 +1,8 @@
-//! The search field: the approach lane split into zones, its release points and its boundaries.
+//! The approach lane split into zones, its release points and its boundaries.
 
 use crate::common::geometry::Heading;
-use crate::lane::spec::{EdgeBandStop, LaneSpec, Scenario};
+use crate::lane::area::{Area, Edge};
+use crate::lane::spec::{LaneSpec, Scenario};
 
 /// Which release corner a vehicle starts from (the two buoys of II.C).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -10,31 +11,15 @@ pub enum Corner {
     Right,
 }
 
-/// What the boundary check found after a move (chk_bnd_area).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Edge {
-    /// Clear of the edge band.
-    Clear,
-    /// In the edge band of the zone or lane: `reflected` if the heading pointed outward and was mirrored.
-    Band { reflected: bool },
-}
-
-impl Edge {
-    /// Whether this edge contact makes the vehicle stop (trafic 4), by the scenario's rule.
-    pub fn stops(self, rule: EdgeBandStop) -> bool {
-        match (self, rule) {
-            (Edge::Clear, _) => false,
-            (Edge::Band { .. }, EdgeBandStop::Always) => true,
-            (Edge::Band { reflected }, EdgeBandStop::OnReflect) => reflected,
-        }
-    }
-}
-
 /// The approach lane: x across (0..width), y from the sea (0) to the beach (length).
 #[derive(Debug, Clone)]
 pub struct Lane {
+    /// The lane's bounding box (grids, release corners, placement).
     pub width: f64,
     pub length: f64,
+    /// The lane's shape, and each zone's.
+    pub area: Area,
+    pub zone_areas: Vec<Area>,
     /// Seaward (lower) y bound of each zone, plus the beach as the last entry.
     pub zone_bounds: Vec<f64>,
     /// Width of the edge band in which the boundary reflects a vehicle (one second at search speed).
@@ -48,7 +33,10 @@ impl Lane {
         let dz = spec.length_m / z as f64;
         let mut zone_bounds: Vec<f64> = (0..z).map(|j| j as f64 * dz).collect();
         zone_bounds.push(spec.length_m);
-        Lane { width: spec.width_m, length: spec.length_m, zone_bounds, band }
+        let (width, length) = (spec.width_m, spec.length_m);
+        let rect = |y0: f64, y1: f64| Area::Rect { x0: 0.0, y0, x1: width, y1 };
+        let zone_areas = zone_bounds.windows(2).map(|b| rect(b[0], b[1])).collect();
+        Lane { width, length, area: rect(0.0, length), zone_areas, zone_bounds, band }
     }
 
     /// The lane of scenario `sc`.
@@ -72,31 +60,11 @@ impl Lane {
         }
     }
 
-    /// Reflect at the angle of incidence when in the edge band of zone `z` (V.A; chk_bnd_area):
-    /// the side walls are checked first, then the zone's seaward and beachward bounds; one wall a step.
+    /// Reflect at the angle of incidence when in the edge band of zone `z` (V.A; chk_bnd_area).
+    #[inline]
     pub fn reflect(&self, z: usize, x: f64, y: f64, h: &mut Heading) -> Edge {
-        let (lo, hi) = self.zone(z);
-        let b = self.band;
-        let reflected = if x <= b {
-            { let out = h.x <= 0.0; mirror(&mut h.x, out) }
-        } else if x >= self.width - b {
-            { let out = h.x >= 0.0; mirror(&mut h.x, out) }
-        } else if y <= lo + b {
-            { let out = h.y <= 0.0; mirror(&mut h.y, out) }
-        } else if y >= hi - b {
-            { let out = h.y >= 0.0; mirror(&mut h.y, out) }
-        } else {
-            return Edge::Clear;
-        };
-        Edge::Band { reflected }
+        self.zone_areas[z].reflect(x, y, self.band, h)
     }
-}
-
-fn mirror(component: &mut f64, outward: bool) -> bool {
-    if outward {
-        *component = -*component;
-    }
-    outward
 }
 
 /// Zone of each vehicle: the same number per zone, beachward zones filled first (init_veh);
@@ -146,13 +114,5 @@ mod tests {
         assert!((h.angle() - 10f64.to_radians()).abs() < 1e-12);
         let mut h = Heading::from_angle(1.0);
         assert_eq!(l.reflect(0, 20.0, 40.0, &mut h), Edge::Clear);
-    }
-
-    #[test]
-    fn edge_stop_rules() {
-        assert!(Edge::Band { reflected: false }.stops(EdgeBandStop::Always));
-        assert!(!Edge::Band { reflected: false }.stops(EdgeBandStop::OnReflect));
-        assert!(Edge::Band { reflected: true }.stops(EdgeBandStop::OnReflect));
-        assert!(!Edge::Clear.stops(EdgeBandStop::Always));
     }
 }

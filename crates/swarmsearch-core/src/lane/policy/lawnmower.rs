@@ -14,8 +14,6 @@
 //! its last track the vehicle searches at random for the rest of the mission.
 
 use crate::common::geometry::Heading;
-use crate::lane::vehicle::{Mode, Vehicle};
-use crate::lane::world::World;
 use crate::lane::zones::Lane;
 
 /// A step-over (or the transit to the first track) ends within this of the track's y, m.
@@ -124,65 +122,5 @@ impl Lawn {
     /// The way is blocked (the lane's edge, a known rock): end the leg or the step-over.
     pub fn blocked(&mut self) -> Turn {
         if self.stepping { self.end_step() } else { self.end_leg() }
-    }
-}
-
-impl Vehicle {
-    /// Whether transit has brought the vehicle to its zone (random search: the zone's seaward
-    /// bound) or to its first track (lawnmower, by position fix).
-    #[inline]
-    pub(crate) fn arrived(&self, w: &World) -> bool {
-        match &self.lawn {
-            None => self.y >= w.field.lane.zone(self.zone).0,
-            Some(l) => self.belief().1 >= l.first_y() - ON_TRACK,
-        }
-    }
-
-    /// The length of the next move: `len`, but on the lawnmower the move that reaches the next
-    /// track (in transit or stepping over) is cut short so as to end on it, not up to a move
-    /// beyond it (which would open gaps of up to s + U between tracks).
-    #[inline]
-    pub(crate) fn lawn_len(&self, len: f64) -> f64 {
-        let Some(l) = &self.lawn else { return len };
-        let goal = match self.mode {
-            Mode::Transit => l.first_y(),
-            _ if l.stepping => l.tracks[l.i + 1],
-            _ => return len,
-        };
-        len.min((goal - self.belief().1).max(ON_TRACK))
-    }
-
-    fn apply_turn(&mut self, t: Turn) -> bool {
-        match t {
-            Turn::Hold => false,
-            Turn::Turn(h) => {
-                self.heading = h;
-                false
-            }
-            Turn::Done => {
-                // the strip is done: random search from here on
-                self.lawn = None;
-                self.mode = Mode::PositionCheck { waited: 0 };
-                true
-            }
-        }
-    }
-
-    /// After a move on the lawnmower: turn at a leg's end or a step-over's; returns whether
-    /// the vehicle stops (its last track is done).
-    pub(crate) fn lawn_moved(&mut self) -> bool {
-        let (bx, by) = self.belief();
-        let t = match self.lawn.as_mut() {
-            Some(l) => l.after_move(bx, by),
-            None => return false,
-        };
-        self.apply_turn(t)
-    }
-
-    /// The way ahead is blocked on the lawnmower.
-    pub(crate) fn lawn_blocked(&mut self) {
-        if let Some(t) = self.lawn.as_mut().map(|l| l.blocked()) {
-            self.apply_turn(t);
-        }
     }
 }

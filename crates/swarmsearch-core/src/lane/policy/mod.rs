@@ -1,3 +1,87 @@
-//! Search policies.
+//! A vehicle's search plan in its zone: random search (II.C, the thesis) or the lawnmower (II.A,
+//! `lawnmower`). Every policy branch of a vehicle's second is a question to its plan; a new
+//! policy is a new case here (and its own module beside `lawnmower`).
 
 pub mod lawnmower;
+
+use crate::common::geometry::Heading;
+use lawnmower::{Lawn, Turn, ON_TRACK};
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum SearchPlan {
+    /// Random search: forward for TBHC, stop, a random turn (II.C).
+    Random,
+    /// Parallel tracks across the lane (II.A); random search after the last track.
+    Lawnmower(Lawn),
+}
+
+impl SearchPlan {
+    /// The lawnmower's plan, if the vehicle follows one.
+    pub fn lawn(&self) -> Option<&Lawn> {
+        match self {
+            SearchPlan::Random => None,
+            SearchPlan::Lawnmower(l) => Some(l),
+        }
+    }
+
+    /// Whether the periodic heading change applies (random search: forward for TBHC, then turn).
+    #[inline]
+    pub fn turns_periodically(&self) -> bool {
+        matches!(self, SearchPlan::Random)
+    }
+
+    /// The heading the plan commands now (the lawnmower's leg or step-over), if it commands one:
+    /// at zone entry, after a position check and after a classification (the lawnmower holds its
+    /// track past the object whatever the call).
+    #[inline]
+    pub fn track_heading(&self) -> Option<Heading> {
+        match self {
+            SearchPlan::Random => None,
+            SearchPlan::Lawnmower(l) => Some(l.heading()),
+        }
+    }
+
+    /// Whether transit has brought the vehicle to its zone (random search: its true y at the
+    /// zone's seaward bound) or to its first track (lawnmower, by position fix).
+    #[inline]
+    pub fn arrived(&self, y: f64, believed_y: f64, zone_lo: f64) -> bool {
+        match self {
+            SearchPlan::Random => y >= zone_lo,
+            SearchPlan::Lawnmower(l) => believed_y >= l.first_y() - ON_TRACK,
+        }
+    }
+
+    /// The length of the next move: `len`, but on the lawnmower the move that reaches the next
+    /// track (in transit or stepping over) is cut short so as to end on it, not up to a move
+    /// beyond it (which would open gaps of up to s + U between tracks).
+    #[inline]
+    pub fn move_len(&self, len: f64, in_transit: bool, believed_y: f64) -> f64 {
+        let SearchPlan::Lawnmower(l) = self else { return len };
+        let goal = match in_transit {
+            true => l.first_y(),
+            false if l.stepping => l.tracks[l.i + 1],
+            false => return len,
+        };
+        len.min((goal - believed_y).max(ON_TRACK))
+    }
+
+    /// After a move to the believed position (bx, by): the lawnmower's turn at a leg's or a
+    /// step-over's end; None for random search (whose boundary rule applies).
+    #[inline]
+    pub fn after_move(&mut self, bx: f64, by: f64) -> Option<Turn> {
+        match self {
+            SearchPlan::Random => None,
+            SearchPlan::Lawnmower(l) => Some(l.after_move(bx, by)),
+        }
+    }
+
+    /// The way ahead is blocked (the lane's edge, a known rock): the lawnmower ends its leg or
+    /// step-over; None for random search (whose own rule applies).
+    #[inline]
+    pub fn blocked(&mut self) -> Option<Turn> {
+        match self {
+            SearchPlan::Random => None,
+            SearchPlan::Lawnmower(l) => Some(l.blocked()),
+        }
+    }
+}

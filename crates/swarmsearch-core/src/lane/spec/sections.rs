@@ -169,7 +169,7 @@ pub enum Memory {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Layout {
-    /// The bundled layout: threats in bands parallel to the beach (see targets.rs).
+    /// The bundled layout: threats in bands parallel to the beach (see spec/targets.rs).
     Bands,
     /// A CSV file with columns x_m, y_m, kind.
     File,

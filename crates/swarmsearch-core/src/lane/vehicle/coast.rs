@@ -7,6 +7,8 @@
 //! a full one (the same additions in the same order), so results are bit-identical to stepping
 //! every second in full (`Stepping::Plain`, the reference, tested against this on many seeds).
 
+use crate::common::geometry::floor;
+use crate::lane::area::BOUND_EPS as EPS;
 use crate::lane::rules::Rules;
 use crate::lane::spec::TbhcClock;
 use crate::lane::vehicle::{Mode, Vehicle};
@@ -21,34 +23,22 @@ pub enum Stepping {
     Quiet,
 }
 
-/// Safety margin against rounding in the bounds, m.
-const EPS: f64 = 1e-7;
-
-/// floor(x) inline (no libm call): exact for |x| < 2^63; beyond, it saturates, which only
-/// changes bounds that are capped anyway.
-#[inline]
-fn floor(x: f64) -> f64 {
-    let t = x as i64 as f64;
-    if t > x { t - 1.0 } else { t }
-}
-
-/// Moves j = 1, 2, ... along `d` (per move) from `x` that stay strictly inside (lo, hi).
-#[inline]
-fn moves_inside(x: f64, d: f64, lo: f64, hi: f64) -> f64 {
-    if d > 0.0 {
-        floor((hi - EPS - x) / d)
-    } else if d < 0.0 {
-        floor((x - lo - EPS) / -d)
-    } else {
-        f64::INFINITY
-    }
+/// A vehicle's quiet-run bookkeeping (no model state: a Plain replication never reads it).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Quiet {
+    /// The last second of its current quiet run.
+    pub until: u32,
+    /// The second in which the heading change falls due, if within the quiet run.
+    pub turn_at: u32,
+    /// The move of each quiet second of the run.
+    pub step: (f64, f64),
 }
 
 impl Vehicle {
     /// Whether second `t` is a quiet second for this vehicle.
     #[inline]
     pub fn quiet_at(&self, t: u32) -> bool {
-        t <= self.quiet_until && !self.yield_next
+        t <= self.quiet.until && !self.yield_next
     }
 
     /// A quiet second: for a stopped vehicle, the clock and its wait counter (all that a full
@@ -67,7 +57,7 @@ impl Vehicle {
             _ => {}
         }
         // the move planned with the run: ahead(heading, speed / 1) (a quiet run has one sub-step)
-        let (dx, dy) = self.coast_step;
+        let (dx, dy) = self.quiet.step;
         self.px = self.x;
         self.py = self.y;
         self.x += dx;
@@ -75,9 +65,9 @@ impl Vehicle {
         self.free_s += 1;
         // the heading change falls due (worked out by plan_quiet, which ends the run there);
         // the position check's waiting seconds follow as quiet seconds
-        if t == self.turn_at {
+        if t == self.quiet.turn_at {
             self.mode = Mode::PositionCheck { waited: 0 };
-            self.quiet_until = t + rules.position_check_s;
+            self.quiet.until = t + rules.position_check_s;
         }
     }
 
@@ -108,10 +98,10 @@ impl Vehicle {
 
     /// After a full second `t`: the last second of the quiet run that follows (t if none).
     pub fn plan_quiet(&mut self, t: u32, w: &World, rules: &Rules) {
-        self.quiet_until = t;
+        self.quiet.until = t;
         let waits = self.waits_left(rules);
         if waits > 0 {
-            self.quiet_until = t + waits;
+            self.quiet.until = t + waits;
             return;
         }
         if !matches!(self.mode, Mode::Search) || rules.substeps != 1 || self.missed.is_some() {
@@ -119,9 +109,9 @@ impl Vehicle {
         }
         let v = self.speed;
         let (dx, dy) = (self.heading.x * v, self.heading.y * v);
-        self.coast_step = (dx, dy);
+        self.quiet.step = (dx, dy);
         let lane = &w.field.lane;
-        let (lo, hi) = lane.zone(self.zone);
+        let zone = &lane.zone_areas[self.zone];
         let b = lane.band;
         let nearest = w.field.target_clearance.at(self.x, self.y);
         // the run ends with the second the heading change falls due, at the latest
@@ -132,14 +122,11 @@ impl Vehicle {
         let reach = j * v + 1e-6;
         let gap = if w.obstacles.is_empty() { f64::INFINITY } else { w.obstacles.clearance.at(self.x, self.y) };
         let open = gap - rules.obstacle_r <= reach
-            || self.x - reach <= b
-            || self.x + reach >= lane.width - b
-            || self.y - reach <= lo + b
-            || self.y + reach >= hi - b
+            || zone.reaches_band(self.x, self.y, reach, b)
             || nearest - rules.sensor_r <= reach;
         if open {
             // the post-move position after j moves stays clear of the edge band (chk_bnd_area)
-            j = j.min(moves_inside(self.x, dx, b, lane.width - b)).min(moves_inside(self.y, dy, lo + b, hi - b));
+            j = j.min(zone.moves_clear_of_band(self.x, self.y, dx, dy, b));
             // the sensing position of second t + j (after j - 1 moves) is out of range of every target
             j = j.min(1.0 + floor((nearest - rules.sensor_r - EPS) / v));
             // ... and of every obstacle point (the sector ignored), and no move reaches a rock's circle
@@ -148,8 +135,8 @@ impl Vehicle {
             }
         }
         if j >= 1.0 {
-            self.quiet_until = t + j.min(1e6) as u32;
-            self.turn_at = t + turn;
+            self.quiet.until = t + j.min(1e6) as u32;
+            self.quiet.turn_at = t + turn;
         }
     }
 }

@@ -6,6 +6,7 @@ use crate::common::kinematics::{wrap, KinModel, Pose};
 use crate::lane::rules::Rules;
 use crate::lane::vehicle::Vehicle;
 use crate::lane::world::World;
+use super::search::MOVE_EPS;
 
 /// A vehicle's continuous state beyond the ideal model: its true heading and navigation errors.
 #[derive(Debug, Clone)]
@@ -40,18 +41,6 @@ impl Vehicle {
         match &self.dynamics {
             None => self.heading,
             Some(d) => Heading::from_angle(d.psi),
-        }
-    }
-
-    /// At the lane's edge with dynamics: mirror the commanded heading's components that point
-    /// out of the lane (one that already points inward is kept: the compass error took the
-    /// vehicle out, not the command).
-    pub(crate) fn mirror_outward(&mut self, nx: f64, ny: f64, lane: &crate::lane::zones::Lane) {
-        if (nx < 0.0 && self.heading.x < 0.0) || (nx > lane.width && self.heading.x > 0.0) {
-            self.heading.x = -self.heading.x;
-        }
-        if (ny < 0.0 && self.heading.y < 0.0) || (ny > lane.length && self.heading.y > 0.0) {
-            self.heading.y = -self.heading.y;
         }
     }
 
@@ -98,9 +87,7 @@ impl Vehicle {
                 (p.x, p.y)
             }
         };
-        let lane = &w.field.lane;
-        const EPS: f64 = 1e-9;
-        if nx < -EPS || ny < -EPS || nx > lane.width + EPS || ny > lane.length + EPS || w.obstacles.inside(nx, ny) {
+        if w.field.lane.area.beyond(nx, ny, MOVE_EPS) || w.obstacles.inside(nx, ny) {
             return Err((nx, ny));
         }
         self.px = self.x;

@@ -60,7 +60,7 @@ impl Vehicle {
         w.board.rock_claimed[c.rock as usize] = true;
         w.board.circumnavigations += 1;
         let (px, py) = w.obstacles.points[c.point as usize];
-        // the point as placed on the vehicle's map: off by its position-fix error (navigation.rs)
+        // the point as placed on the vehicle's map: off by its position-fix error (common/navigation.rs)
         let (ex, ey) = self.nav_error();
         let (px, py) = (px + ex, py + ey);
         let mut m = Mapping {

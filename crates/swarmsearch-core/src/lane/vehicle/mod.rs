@@ -8,14 +8,17 @@
 pub mod coast;
 pub mod dynamics;
 pub mod mapping;
+pub mod search;
 pub mod transit;
 
-use crate::common::bits::{has_bit, set_bit};
+use coast::Quiet;
 use crate::common::geometry::Heading;
 use crate::common::rng::Stream;
+use crate::lane::policy::SearchPlan;
+use crate::lane::policy::lawnmower::Turn;
 use crate::lane::rules::Rules;
-use crate::lane::sensor::{self, Call, Ignore};
-use crate::lane::spec::{Memory, NtoPass, OnDetection, TbhcClock};
+use crate::lane::sensor::{self, Call};
+use crate::lane::spec::{Memory, NtoPass, TbhcClock};
 use crate::lane::vehicle::mapping::Mapping;
 use crate::lane::world::World;
 use crate::lane::zones::Corner;
@@ -99,16 +102,12 @@ pub struct Vehicle {
     pub mapped: Vec<u64>,
     /// In transit, steps left of backing out of a pocket between rocks.
     pub backout: u8,
-    /// The last second of its current quiet run (coast.rs).
-    pub quiet_until: u32,
-    /// The second in which the heading change falls due, if within the quiet run (coast.rs).
-    pub turn_at: u32,
-    /// The move of each quiet second of the run (coast.rs).
-    pub coast_step: (f64, f64),
-    /// True heading and navigation errors (kinematics.rs, navigation.rs); None: ideal and exact.
+    /// True heading and navigation errors (dynamics.rs); None: ideal and exact.
     pub dynamics: Option<Box<dynamics::Dynamics>>,
-    /// Its lawnmower plan (lawnmower.rs); None: random search.
-    pub lawn: Option<crate::lane::policy::lawnmower::Lawn>,
+    /// Its search plan in the zone (lane/policy).
+    pub plan: SearchPlan,
+    /// Bookkeeping of the quiet run it is in (coast.rs): no model state.
+    pub quiet: Quiet,
 }
 
 impl Vehicle {
@@ -136,11 +135,9 @@ impl Vehicle {
             last_nto: None,
             mapped: Vec::new(),
             backout: 0,
-            quiet_until: 0,
-            turn_at: 0,
-            coast_step: (0.0, 0.0),
             dynamics: None,
-            lawn: None,
+            plan: SearchPlan::Random,
+            quiet: Quiet::default(),
         }
     }
 
@@ -179,7 +176,7 @@ impl Vehicle {
             self.free_s += 1;
         }
         // The periodic heading change falls due (II.C: forward for TBHC, stop, turn).
-        if matches!(self.mode, Mode::Search) && self.lawn.is_none() && self.heading_change_due(rules) {
+        if matches!(self.mode, Mode::Search) && self.plan.turns_periodically() && self.heading_change_due(rules) {
             self.mode = Mode::PositionCheck { waited: 0 };
         }
     }
@@ -210,7 +207,9 @@ impl Vehicle {
             }
             Mode::Avoid => {
                 self.back_off();
-                self.lawn_blocked();
+                if let Some(turn) = self.plan.blocked() {
+                    self.follow(turn);
+                }
                 return false;
             }
             Mode::PositionCheck { waited } => {
@@ -218,8 +217,9 @@ impl Vehicle {
                 if *waited <= rules.position_check_s {
                     return false;
                 }
-                self.heading = match &self.lawn {
-                    Some(l) => l.heading(),
+                // the plan's heading, or a random turn (II.C: ch_dir)
+                self.heading = match self.plan.track_heading() {
+                    Some(h) => h,
                     None => rules.random_turn(self.heading, rng),
                 };
                 self.free_s = 0;
@@ -237,19 +237,19 @@ impl Vehicle {
                 if *waited < *wait {
                     return false;
                 }
-                match *call {
+                match (*call, self.plan.track_heading()) {
                     // lawnmower: hold the track past the object, whatever the call
-                    _ if self.lawn.is_some() => {
+                    (_, Some(h)) => {
                         self.mode = Mode::Pass { target: *target, passed: 0 };
-                        self.heading = self.lawn.as_ref().map_or(self.heading, |l| l.heading());
+                        self.heading = h;
                     }
                     // TO: one step back, turn 180 deg, position check, random turn (case 2: swap, psi += pi)
-                    Call::To => {
+                    (Call::To, None) => {
                         self.back_off();
                         return false;
                     }
                     // NTO: drive on through the object (case 3 -> trafic 5)
-                    Call::Nto => self.mode = Mode::Pass { target: *target, passed: 0 },
+                    (Call::Nto, None) => self.mode = Mode::Pass { target: *target, passed: 0 },
                 }
             }
             Mode::Pass { target, passed } => {
@@ -275,178 +275,25 @@ impl Vehicle {
         self.mode = Mode::PositionCheck { waited: 0 };
     }
 
-    /// Where a step of `len` along `h` would take the vehicle.
+    /// The length of the next move of `len`, as the plan cuts it (lane/policy).
     #[inline]
-    pub(crate) fn ahead(&self, h: Heading, len: f64) -> (f64, f64) {
-        (self.x + h.x * len, self.y + h.y * len)
+    pub(crate) fn move_len(&self, len: f64) -> f64 {
+        self.plan.move_len(len, matches!(self.mode, Mode::Transit), self.belief().1)
     }
 
-    /// Move `len` along the heading unless that leaves the lane or enters a rock's circle
-    /// (the program lets vehicles do both); returns whether it moved.
-    pub(crate) fn try_move(&mut self, len: f64, w: &World) -> bool {
-        let (nx, ny) = self.ahead(self.heading, len);
-        let lane = &w.field.lane;
-        const EPS: f64 = 1e-9;
-        if nx < -EPS || ny < -EPS || nx > lane.width + EPS || ny > lane.length + EPS || w.obstacles.inside(nx, ny) {
-            return false;
-        }
-        self.px = self.x;
-        self.py = self.y;
-        self.x = nx;
-        self.y = ny;
-        self.sync_heading();
-        true
-    }
-
-    /// Sense and move in sub-steps until something stops the vehicle or the second is over:
-    /// the obstacle sensor first (srh_ob), then the target sensor (srh_tg), then the move.
-    fn drive(&mut self, w: &mut World, rules: &Rules, rng: &mut Stream) -> bool {
-        let len = self.speed / rules.substeps as f64;
-        let mut moved = false;
-        for _ in 0..rules.substeps {
-            if !w.obstacles.is_empty() {
-                let f = self.facing();
-                if let Some(c) = w.obstacles.sense(self.x, self.y, (f.x, f.y), rules.obstacle_r) {
-                    self.meet_obstacle(c, w, rules);
-                    return moved;
-                }
+    /// Follow the plan's turn; returns whether the vehicle stops (its plan is done: random
+    /// search from here on, after a position check).
+    pub(crate) fn follow(&mut self, t: Turn) -> bool {
+        match t {
+            Turn::Hold => false,
+            Turn::Turn(h) => {
+                self.heading = h;
+                false
             }
-            if self.sense(w, rules, rng) {
-                return moved;
-            }
-            if let Err((nx, ny)) = self.try_drive(self.lawn_len(len), w, rules) {
-                // a rock the sector did not see (a glancing approach), or the lane's edge
-                match w.obstacles.rock_at(nx, ny) {
-                    Some(rock) => self.meet_obstacle(w.obstacles.contact_with(rock, self.x, self.y), w, rules),
-                    None if self.lawn.is_some() => self.lawn_blocked(),
-                    None => {
-                        // the lane's edge (a corner can need both components mirrored)
-                        let lane = &w.field.lane;
-                        if self.dynamics.is_some() {
-                            // with compass error the command may already point inward
-                            self.mirror_outward(nx, ny, lane);
-                        } else {
-                            if nx < 0.0 || nx > lane.width {
-                                self.heading.x = -self.heading.x;
-                            }
-                            if ny < 0.0 || ny > lane.length {
-                                self.heading.y = -self.heading.y;
-                            }
-                        }
-                        self.mode = Mode::EdgeStop { waited: 0 };
-                    }
-                }
-                return moved;
-            }
-            moved = true;
-            if self.lawn.is_some() {
-                if self.lawn_moved() {
-                    return moved;
-                }
-                continue;
-            }
-            if matches!(self.mode, Mode::Disperse) {
-                // The program checks no boundary while dispersing; we reflect without stopping.
-                w.field.lane.reflect(self.zone, self.x, self.y, &mut self.heading);
-                if self.clock >= rules.dispersal_s as i64 {
-                    self.mode = Mode::PositionCheck { waited: 0 };
-                    return moved;
-                }
-            } else {
-                let edge = w.field.lane.reflect(self.zone, self.x, self.y, &mut self.heading);
-                if edge.stops(rules.edge_band_stop) {
-                    self.mode = Mode::EdgeStop { waited: 0 };
-                    return moved;
-                }
-            }
-        }
-        moved
-    }
-
-    /// An obstacle in the sector while searching: face it; circumnavigate and map it if it is
-    /// unknown, else back off (srh_ob; move_one_sec).
-    fn meet_obstacle(&mut self, c: crate::lane::obstacles::Contact, w: &mut World, rules: &Rules) {
-        self.heading = Heading { x: c.dir.0, y: c.dir.1 };
-        if self.knows_rock(c.rock, w, rules) {
-            self.mode = Mode::Avoid;
-        } else {
-            self.start_mapping(c, w, rules);
-        }
-    }
-
-    /// Whether the vehicle knows the rock: from the shared map, or from its own.
-    pub(crate) fn knows_rock(&self, rock: u32, w: &World, rules: &Rules) -> bool {
-        if rules.shared_map {
-            w.board.rock_claimed[rock as usize]
-        } else {
-            has_bit(&self.mapped, rock)
-        }
-    }
-
-    /// Look for a target; on detection stop and classify it. Returns whether the vehicle stopped.
-    fn sense(&mut self, w: &mut World, rules: &Rules, rng: &mut Stream) -> bool {
-        // no target within range where the clearance bound says so (O(1); most calls)
-        if w.field.target_clearance.at(self.x, self.y) > rules.sensor_r + 1e-7 {
-            self.missed = None;
-            return false;
-        }
-        if let Some(m) = self.missed {
-            if !sensor::within(w.field, m, self.x, self.y, rules.sensor_r) {
-                self.missed = None;
-            }
-        }
-        let passing = match self.mode {
-            Mode::Pass { target, .. } => Some(target),
-            _ => None,
-        };
-        let ig = Ignore { passing, missed: self.missed, known: &self.known };
-        let Some(t) = sensor::nearest(w.field, &w.board, rules, self.x, self.y, ig) else {
-            return false;
-        };
-        if !self.detects(t, rules, rng) {
-            return false;
-        }
-        if rules.on_detection == OnDetection::Count {
-            // classify in passing and drive on (idealised sensor): a TO call takes the target out
-            // of everyone's search (memory = fleet), an NTO call is ignored until out of range
-            if self.classify(t, w, rules, rng).0 == Call::Nto {
-                self.missed = Some(t);
-            }
-            return false;
-        }
-        let (call, wait) = self.classify(t, w, rules, rng);
-        // The boundary check still runs at the stopping point (chk_bnd_area after cl_pr): it may
-        // reflect the heading, and an NTO call in the edge band waits one second more (TC + 1).
-        let edge = w.field.lane.reflect(self.zone, self.x, self.y, &mut self.heading);
-        let extra = u32::from(call == Call::Nto && edge.stops(rules.edge_band_stop));
-        self.mode = Mode::Classify { target: t, call, waited: 0, wait: wait + extra };
-        true
-    }
-
-    /// The detection roll for target `t` (detection p per encounter): a miss is remembered, and
-    /// the target ignored until it leaves the sensor circle.
-    pub(crate) fn detects(&mut self, t: u32, rules: &Rules, rng: &mut Stream) -> bool {
-        if rules.detection_p < 1.0 && !rng.chance(rules.detection_p) {
-            self.missed = Some(t);
-            return false;
-        }
-        true
-    }
-
-    /// Classify target `t` (cl_pr), remember the call, and return it with the time it costs.
-    pub(crate) fn classify(&mut self, t: u32, w: &mut World, rules: &Rules, rng: &mut Stream) -> (Call, u32) {
-        let call = sensor::classify(t, w.field, &mut w.board, rules, rng);
-        match call {
-            Call::To => {
-                self.last_to = Some(t);
-                if rules.memory == Memory::Vehicle {
-                    set_bit(&mut self.known, t);
-                }
-                (call, rules.classify_s + rules.report_s)
-            }
-            Call::Nto => {
-                self.last_nto = Some(t);
-                (call, rules.classify_s)
+            Turn::Done => {
+                self.plan = SearchPlan::Random;
+                self.mode = Mode::PositionCheck { waited: 0 };
+                true
             }
         }
     }

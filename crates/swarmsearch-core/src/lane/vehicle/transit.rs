@@ -37,11 +37,11 @@ impl Vehicle {
             if !w.obstacles.is_empty() {
                 self.heading = self.transit_detour(len, w);
             }
-            if !self.try_move(self.lawn_len(len), w) {
+            if !self.try_move(self.move_len(len), w) {
                 return moved;
             }
             moved = true;
-            if self.arrived(w) {
+            if self.plan.arrived(self.y, self.belief().1, w.field.lane.zone(self.zone).0) {
                 self.enter_zone(rules, rng);
                 return moved;
             }
@@ -55,11 +55,11 @@ impl Vehicle {
     /// beyond 90 deg, held for `BACKOUT` steps, so that it tries again from elsewhere.
     fn transit_detour(&mut self, len: f64, w: &World) -> Heading {
         const BACKOUT: u8 = 4;
-        let lane = &w.field.lane;
+        let area = &w.field.lane.area;
         let (x, y) = (self.x, self.y);
         let free = |h: Heading| {
             let (nx, ny) = (x + h.x * len, y + h.y * len);
-            (0.0..=lane.width).contains(&nx) && (0.0..=lane.length).contains(&ny) && !w.obstacles.inside(nx, ny)
+            area.contains(nx, ny) && !w.obstacles.inside(nx, ny)
         };
         if self.backout > 0 {
             if free(self.heading) {
@@ -91,9 +91,9 @@ impl Vehicle {
         self.mode = Mode::Disperse;
         self.speed = rules.search_speed;
         self.clock = 1;
-        if let Some(l) = &self.lawn {
+        if let Some(h) = self.plan.track_heading() {
             // lawnmower: straight on to the first leg, no dispersal
-            self.heading = l.heading();
+            self.heading = h;
             self.mode = Mode::Search;
             return;
         }

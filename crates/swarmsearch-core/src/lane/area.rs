@@ -1,0 +1,164 @@
+//! The shape of a searched area — the lane, or one zone of it — behind one type that answers
+//! whether a point is inside, whether a run comes within reach of the edge band, and how a
+//! heading reflects off the edge. The rectangle is the first shape; another (a polygon) is
+//! another case of `Area`, and the vehicle does not change.
+//!
+//! Every comparison and every sum is written as the rectangle's code always had it (with the
+//! lane's x0 = 0, `x0 + band` is exactly `band`), so results are bit-identical.
+
+use crate::common::geometry::{floor, Heading};
+use crate::lane::spec::EdgeBandStop;
+
+/// Safety margin of the quiet-run bounds against rounding, m.
+pub const BOUND_EPS: f64 = 1e-7;
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Area {
+    /// The rectangle [x0, x1] x [y0, y1].
+    Rect { x0: f64, y0: f64, x1: f64, y1: f64 },
+}
+
+/// What the boundary check found after a move (chk_bnd_area).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Edge {
+    /// Clear of the edge band.
+    Clear,
+    /// In the edge band of the zone or lane: `reflected` if the heading pointed outward and was mirrored.
+    Band { reflected: bool },
+}
+
+impl Edge {
+    /// Whether this edge contact makes the vehicle stop (trafic 4), by the scenario's rule.
+    pub fn stops(self, rule: EdgeBandStop) -> bool {
+        match (self, rule) {
+            (Edge::Clear, _) => false,
+            (Edge::Band { .. }, EdgeBandStop::Always) => true,
+            (Edge::Band { reflected }, EdgeBandStop::OnReflect) => reflected,
+        }
+    }
+}
+
+impl Area {
+    /// Whether (x, y) lies inside (edge included).
+    #[inline]
+    pub fn contains(&self, x: f64, y: f64) -> bool {
+        match *self {
+            Area::Rect { x0, y0, x1, y1 } => (x0..=x1).contains(&x) && (y0..=y1).contains(&y),
+        }
+    }
+
+    /// Whether (x, y) lies outside by more than `margin`.
+    #[inline]
+    pub fn beyond(&self, x: f64, y: f64, margin: f64) -> bool {
+        match *self {
+            Area::Rect { x0, y0, x1, y1 } => x < x0 - margin || y < y0 - margin || x > x1 + margin || y > y1 + margin,
+        }
+    }
+
+    /// A move to (nx, ny) left the area: mirror the heading's components that cross the edge
+    /// there (a corner can need both).
+    pub fn mirror_off(&self, nx: f64, ny: f64, h: &mut Heading) {
+        match *self {
+            Area::Rect { x0, y0, x1, y1 } => {
+                if nx < x0 || nx > x1 {
+                    h.x = -h.x;
+                }
+                if ny < y0 || ny > y1 {
+                    h.y = -h.y;
+                }
+            }
+        }
+    }
+
+    /// As `mirror_off`, but a component that already points inward is kept (with compass error
+    /// the error took the vehicle out, not the command).
+    pub fn mirror_outward(&self, nx: f64, ny: f64, h: &mut Heading) {
+        match *self {
+            Area::Rect { x0, y0, x1, y1 } => {
+                if (nx < x0 && h.x < 0.0) || (nx > x1 && h.x > 0.0) {
+                    h.x = -h.x;
+                }
+                if (ny < y0 && h.y < 0.0) || (ny > y1 && h.y > 0.0) {
+                    h.y = -h.y;
+                }
+            }
+        }
+    }
+
+    /// Reflect at the angle of incidence when (x, y) is in the edge band `band` wide (V.A;
+    /// chk_bnd_area): the side walls are checked first, then the seaward and beachward bounds;
+    /// one wall a step.
+    #[inline]
+    pub fn reflect(&self, x: f64, y: f64, band: f64, h: &mut Heading) -> Edge {
+        match *self {
+            Area::Rect { x0, y0, x1, y1 } => {
+                let b = band;
+                let reflected = if x <= x0 + b {
+                    let out = h.x <= 0.0;
+                    mirror(&mut h.x, out)
+                } else if x >= x1 - b {
+                    let out = h.x >= 0.0;
+                    mirror(&mut h.x, out)
+                } else if y <= y0 + b {
+                    let out = h.y <= 0.0;
+                    mirror(&mut h.y, out)
+                } else if y >= y1 - b {
+                    let out = h.y >= 0.0;
+                    mirror(&mut h.y, out)
+                } else {
+                    return Edge::Clear;
+                };
+                Edge::Band { reflected }
+            }
+        }
+    }
+
+    /// Whether a point within `reach` of (x, y) may lie in the edge band (a quick, conservative test).
+    #[inline]
+    pub fn reaches_band(&self, x: f64, y: f64, reach: f64, band: f64) -> bool {
+        match *self {
+            Area::Rect { x0, y0, x1, y1 } => x - reach <= x0 + band || x + reach >= x1 - band || y - reach <= y0 + band || y + reach >= y1 - band,
+        }
+    }
+
+    /// Moves j = 1, 2, ... of (dx, dy) each from (x, y) whose end stays strictly clear of the
+    /// edge band (infinite if none leaves it).
+    #[inline]
+    pub fn moves_clear_of_band(&self, x: f64, y: f64, dx: f64, dy: f64, band: f64) -> f64 {
+        match *self {
+            Area::Rect { x0, y0, x1, y1 } => moves_inside(x, dx, x0 + band, x1 - band).min(moves_inside(y, dy, y0 + band, y1 - band)),
+        }
+    }
+}
+
+fn mirror(component: &mut f64, outward: bool) -> bool {
+    if outward {
+        *component = -*component;
+    }
+    outward
+}
+
+/// Moves j = 1, 2, ... along `d` (per move) from `x` that stay strictly inside (lo, hi).
+#[inline]
+fn moves_inside(x: f64, d: f64, lo: f64, hi: f64) -> f64 {
+    if d > 0.0 {
+        floor((hi - BOUND_EPS - x) / d)
+    } else if d < 0.0 {
+        floor((x - lo - BOUND_EPS) / -d)
+    } else {
+        f64::INFINITY
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn edge_stop_rules() {
+        assert!(Edge::Band { reflected: false }.stops(EdgeBandStop::Always));
+        assert!(!Edge::Band { reflected: false }.stops(EdgeBandStop::OnReflect));
+        assert!(Edge::Band { reflected: true }.stops(EdgeBandStop::OnReflect));
+        assert!(!Edge::Clear.stops(EdgeBandStop::Always));
+    }
+}
