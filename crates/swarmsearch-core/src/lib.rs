@@ -13,6 +13,7 @@ pub mod land;
 pub mod lane;
 
 pub use common::error::{Problem, ScenarioError};
+pub use common::table::Table;
 pub use kind::AnyScenario;
 pub use lane::metrics::Replication;
 pub use lane::replication::Model;

@@ -110,7 +110,7 @@ fn shared_map_avoids_mapping_twice() {
     let b = Model::new(scenario(own)).run_chunk(5, 0, 16, 0).unwrap();
     // the same rocks (their own stream) in both
     assert_eq!(a.replications[0].rocks, b.replications[0].rocks);
-    let per_mapped = |c: &swarmsearch_core::lane::replication::Chunk| -> f64 {
+    let per_mapped = |c: &swarmsearch_core::lane::metrics::Chunk| -> f64 {
         let circ: u32 = c.replications.iter().map(|r| r.circumnavigations).sum();
         let mapped: u32 = c.replications.iter().map(|r| r.mapped).sum();
         circ as f64 / mapped as f64

@@ -11,3 +11,4 @@ pub mod montecarlo;
 pub mod navigation;
 pub mod reader;
 pub mod rng;
+pub mod table;

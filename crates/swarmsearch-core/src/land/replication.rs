@@ -3,8 +3,9 @@
 
 use crate::common::montecarlo;
 use crate::common::rng::Stream;
+use crate::common::table::Table;
 use super::field::{Layout, Pile, Square};
-use super::metrics::{LandReplication, TargetOutcome};
+use super::metrics::{chunk_table, LandReplication, TargetOutcome};
 use super::spec::LandScenario;
 use super::vehicle::{Rules, TargetState, Vehicle, World};
 
@@ -97,5 +98,10 @@ impl LandModel {
     /// Replications `first .. first + count` with `threads` threads (0: all cores), in order.
     pub fn run_chunk(&self, seed: u64, first: u64, count: u64, threads: usize) -> Result<Vec<LandReplication>, String> {
         montecarlo::run_chunk(first, count, threads, |k| self.replicate(seed, k))
+    }
+
+    /// `run_chunk`'s output tables (metrics.rs).
+    pub fn chunk_table(&self, seed: u64, first: u64, count: u64, threads: usize) -> Result<Table, String> {
+        Ok(chunk_table(&self.run_chunk(seed, first, count, threads)?, self.minutes()))
     }
 }

@@ -1,8 +1,10 @@
 //! The full trace of one land replication: every vehicle's pose, mode and load, frame by frame.
 
+use crate::common::table::{Entry, Matrix, Table};
 use super::field::Layout;
 use super::metrics::LandReplication;
 use super::replication::LandModel;
+use super::vehicle::MODE_NAMES;
 
 /// Every vehicle's pose and mode, frame by frame, and the replication's points.
 #[derive(Debug, Clone, Default)]
@@ -48,5 +50,33 @@ impl LandModel {
         tr.layout = layout;
         tr.result = Some(result);
         tr
+    }
+
+    /// `trace`'s tables: `t` and frame-major `x`, `y`, `mode`, `loaded` (frames x vehicles), the
+    /// mode names, the cleared count per frame, the obstacles, the targets with their events, the
+    /// field (side, fence range, pile).
+    pub fn trace_table(&self, seed: u64, rep: u64, every: u32) -> Table {
+        let tr = self.trace(seed, rep, every);
+        let (frames, vehicles) = (tr.t.len(), tr.vehicles);
+        let points = |v: &[(f64, f64)]| Table::new().with("x_m", v.iter().map(|q| q.0).collect::<Vec<f64>>()).with("y_m", v.iter().map(|q| q.1).collect::<Vec<f64>>());
+        let res = tr.result.expect("a trace has its result");
+        let targets = points(&tr.layout.targets)
+            .with("picked_s", res.outcomes.iter().map(|o| o.picked_s).collect::<Vec<i64>>())
+            .with("cleared_s", res.outcomes.iter().map(|o| o.cleared_s).collect::<Vec<i64>>());
+        Table::new()
+            .with("vehicles", Entry::Int(vehicles as i64))
+            .with("t", tr.t)
+            .with("x", Matrix::from_rows(frames, vehicles, tr.x))
+            .with("y", Matrix::from_rows(frames, vehicles, tr.y))
+            .with("mode", Matrix::from_rows(frames, vehicles, tr.mode))
+            .with("loaded", Matrix::from_rows(frames, vehicles, tr.loaded))
+            .with("mode_names", Entry::Names(MODE_NAMES.iter().map(|m| m.to_string()).collect()))
+            .with("cleared", tr.cleared)
+            .with("obstacles", points(&tr.layout.obstacles))
+            .with("targets", targets)
+            .with("end_s", Entry::Int(res.end_s as i64))
+            .with("side_m", Entry::Float(self.square.side))
+            .with("fence_range_m", Entry::Float(self.square.fence_range))
+            .with("pile", Entry::Tuple(vec![self.pile.x, self.pile.y, self.pile.radius]))
     }
 }

@@ -1,6 +1,9 @@
-//! What a replication reports, and sums over many replications that keep every figure exact
-//! (integers only), whatever the order they are merged in.
+//! What a replication reports, sums over many replications that keep every figure exact
+//! (integers only), whatever the order they are merged in, and the output tables of a chunk:
+//! the column schema the Python package reads.
 
+use crate::common::table::{Entry, Matrix, Table};
+use crate::lane::spec::Target;
 use crate::lane::spec::obstacles::Rock;
 use crate::lane::world::Board;
 
@@ -78,4 +81,70 @@ impl TargetTotals {
             self.identified[i] += b.identified[i] as u64;
         }
     }
+}
+
+/// The replications of one chunk, in replication order, and their per-target sums.
+pub struct Chunk {
+    pub replications: Vec<Replication>,
+    pub targets: TargetTotals,
+}
+
+impl Chunk {
+    /// The chunk's tables: `summary` (one row per replication), the clearance and mapping
+    /// `curves` (replications x minutes + 1), `obstacles` (one row per replication and
+    /// obstacle), `targets` (one row per target of `rows`, with the sums), `minutes`, `threats`.
+    pub fn table(self, rows: &[Target], minutes: usize, threats: u32) -> Table {
+        let reps = &self.replications;
+        let col = |f: &dyn Fn(&Replication) -> u32| -> Vec<u32> { reps.iter().map(f).collect() };
+        let summary = Table::new()
+            .with("replication", reps.iter().map(|r| r.replication).collect::<Vec<u64>>())
+            .with("end_s", reps.iter().map(|r| r.end_s as f64).collect::<Vec<f64>>())
+            .with("identified", col(&|r| r.identified))
+            .with("threats", col(&|r| r.threats))
+            .with("all_identified", reps.iter().map(|r| r.all_identified()).collect::<Vec<bool>>())
+            .with("false_alarms", col(&|r| r.false_alarms))
+            .with("encounters", col(&|r| r.encounters))
+            .with("to_classifications", col(&|r| r.to_classifications))
+            .with("nto_classifications", col(&|r| r.nto_classifications))
+            .with("vehicle_steps", reps.iter().map(|r| r.vehicle_steps).collect::<Vec<u64>>())
+            .with("obstacles", col(&|r| r.rocks.len() as u32))
+            .with("mapped", col(&|r| r.mapped))
+            .with("circumnavigations", col(&|r| r.circumnavigations));
+        let curve = |f: &dyn Fn(&Replication) -> &[u32]| Matrix::from_rows(reps.len(), minutes + 1, reps.iter().flat_map(|r| f(r).iter().copied()).collect());
+        let curves = curve(&|r| &r.curve);
+        let mapped_curves = curve(&|r| &r.mapped_curve);
+        // one row per replication and obstacle: truth, estimate, when and by whom it was mapped
+        let rows_of = || reps.iter().flat_map(|r| r.rocks.iter().zip(r.board.rocks.iter()).enumerate().map(move |(i, (k, o))| (r.replication, i, k, o)));
+        let obstacles = Table::new()
+            .with("replication", rows_of().map(|(r, ..)| r).collect::<Vec<u64>>())
+            .with("obstacle", rows_of().map(|(_, i, ..)| i as u32).collect::<Vec<u32>>())
+            .with("x_m", rows_of().map(|(_, _, k, _)| k.x).collect::<Vec<f64>>())
+            .with("y_m", rows_of().map(|(_, _, k, _)| k.y).collect::<Vec<f64>>())
+            .with("diameter_m", rows_of().map(|(_, _, k, _)| k.diameter).collect::<Vec<f64>>())
+            .with("mapped_s", rows_of().map(|(.., o)| o.mapped_s).collect::<Vec<i64>>())
+            .with("by_vehicle", rows_of().map(|(.., o)| o.by).collect::<Vec<i64>>())
+            .with("est_x_m", rows_of().map(|(.., o)| o.est_x).collect::<Vec<f64>>())
+            .with("est_y_m", rows_of().map(|(.., o)| o.est_y).collect::<Vec<f64>>())
+            .with("est_diameter_m", rows_of().map(|(.., o)| o.est_d).collect::<Vec<f64>>())
+            .with("operational", rows_of().map(|(.., o)| o.operational).collect::<Vec<bool>>())
+            .with("partial", rows_of().map(|(.., o)| o.partial).collect::<Vec<bool>>());
+        let t = self.targets;
+        let targets = target_table(rows).with("encounters", t.encounters).with("to", t.to).with("nto", t.nto).with("identified", t.identified);
+        Table::new()
+            .with("summary", summary)
+            .with("curves", curves)
+            .with("mapped_curves", mapped_curves)
+            .with("obstacles", obstacles)
+            .with("targets", targets)
+            .with("minutes", Entry::Int(minutes as i64))
+            .with("threats", Entry::Int(threats as i64))
+    }
+}
+
+/// Targets as a table: x_m, y_m, kind ("threat" or "non-threat").
+pub fn target_table(t: &[Target]) -> Table {
+    Table::new()
+        .with("x_m", t.iter().map(|t| t.x).collect::<Vec<f64>>())
+        .with("y_m", t.iter().map(|t| t.y).collect::<Vec<f64>>())
+        .with("kind", Entry::Names(t.iter().map(|t| if t.threat { "threat" } else { "non-threat" }.to_string()).collect()))
 }

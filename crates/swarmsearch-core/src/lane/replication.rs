@@ -4,8 +4,9 @@
 use crate::common::geometry::Heading;
 use crate::common::montecarlo;
 use crate::common::rng::Stream;
+use crate::common::table::Table;
 use crate::lane::avoidance::Crowd;
-use crate::lane::metrics::{Replication, TargetTotals};
+use crate::lane::metrics::{Chunk, Replication, TargetTotals};
 use crate::lane::obstacles::Obstacles;
 use crate::lane::policy::SearchPlan;
 use crate::lane::rules::Rules;
@@ -240,10 +241,11 @@ impl Model {
         }
         Ok(Chunk { replications, targets })
     }
+
+    /// `run_chunk`'s output tables (metrics.rs).
+    pub fn chunk_table(&self, seed: u64, first: u64, count: u64, threads: usize) -> Result<Table, String> {
+        let chunk = self.run_chunk(seed, first, count, threads)?;
+        Ok(chunk.table(&self.target_rows(), self.minutes(), self.field.threats))
+    }
 }
 
-/// The replications of one chunk, in replication order, and their per-target sums.
-pub struct Chunk {
-    pub replications: Vec<Replication>,
-    pub targets: TargetTotals,
-}

@@ -1,7 +1,10 @@
 //! The full trace of one replication: every vehicle's pose and mode, second by second (or every
 //! `every` seconds), and when each target was first met and identified — for plots and replays.
 
+use crate::common::table::{Entry, Matrix, Table};
+use crate::lane::metrics::target_table;
 use crate::lane::replication::Model;
+use crate::lane::vehicle::MODE_NAMES;
 
 #[derive(Debug, Clone, Default)]
 pub struct Trace {
@@ -66,5 +69,41 @@ impl Model {
         tr.rocks = rep_result.rocks.clone();
         tr.rock_outcomes = rep_result.board.rocks.clone();
         tr
+    }
+
+    /// `trace`'s tables: `t` and frame-major `x`, `y`, `heading`, `mode` (frames x vehicles),
+    /// the mode names, the counts per frame, the rocks and targets with their events, the lane.
+    pub fn trace_table(&self, seed: u64, rep: u64, every: u32) -> Table {
+        let tr = self.trace(seed, rep, every);
+        let (frames, vehicles) = (tr.t.len(), tr.vehicles);
+        let rocks = Table::new()
+            .with("x_m", tr.rocks.iter().map(|k| k.x).collect::<Vec<f64>>())
+            .with("y_m", tr.rocks.iter().map(|k| k.y).collect::<Vec<f64>>())
+            .with("diameter_m", tr.rocks.iter().map(|k| k.diameter).collect::<Vec<f64>>())
+            .with("mapped_s", tr.rock_outcomes.iter().map(|o| o.mapped_s).collect::<Vec<i64>>())
+            .with("est_x_m", tr.rock_outcomes.iter().map(|o| o.est_x).collect::<Vec<f64>>())
+            .with("est_y_m", tr.rock_outcomes.iter().map(|o| o.est_y).collect::<Vec<f64>>())
+            .with("est_diameter_m", tr.rock_outcomes.iter().map(|o| o.est_d).collect::<Vec<f64>>());
+        let targets = target_table(&tr.targets).with("first_encounter_s", tr.first_encounter_s).with("identified_s", tr.identified_s);
+        let lane = &self.field.lane;
+        let lane = Table::new()
+            .with("width_m", Entry::Float(lane.width))
+            .with("length_m", Entry::Float(lane.length))
+            .with("zone_bounds_m", Entry::Floats(lane.zone_bounds.clone()));
+        Table::new()
+            .with("vehicles", Entry::Int(vehicles as i64))
+            .with("t", tr.t)
+            .with("x", Matrix::from_rows(frames, vehicles, tr.x))
+            .with("y", Matrix::from_rows(frames, vehicles, tr.y))
+            .with("heading", Matrix::from_rows(frames, vehicles, tr.heading))
+            .with("mode", Matrix::from_rows(frames, vehicles, tr.mode))
+            .with("mode_names", Entry::Names(MODE_NAMES.iter().map(|m| m.to_string()).collect()))
+            .with("identified", tr.identified)
+            .with("mapped", tr.mapped)
+            .with("rocks", rocks)
+            .with("end_s", Entry::Int(tr.end_s as i64))
+            .with("threats", Entry::Int(self.field.threats as i64))
+            .with("targets", targets)
+            .with("lane", lane)
     }
 }

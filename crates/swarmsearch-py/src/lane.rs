@@ -1,0 +1,21 @@
+//! The lane model's entry points: a chunk of replications and one replication's trace.
+
+use crate::convert::{dict, engine};
+use pyo3::exceptions::PyRuntimeError;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use swarmsearch_core::{Model, Scenario};
+
+/// Replications first .. first + count: the core's chunk tables (lane/metrics.rs).
+pub fn run_chunk(py: Python<'_>, sc: Scenario, seed: u64, first: u64, count: u64, threads: usize) -> PyResult<Bound<'_, PyDict>> {
+    let model = Model::new(sc);
+    let table = engine(py, || model.chunk_table(seed, first, count, threads))?.map_err(PyRuntimeError::new_err)?;
+    dict(py, table)
+}
+
+/// Frames of every vehicle's pose and mode, target and rock events, the lane's geometry (lane/trace.rs).
+pub fn trace(py: Python<'_>, sc: Scenario, seed: u64, replication: u64, every_s: u32) -> PyResult<Bound<'_, PyDict>> {
+    let model = Model::new(sc);
+    let table = engine(py, || model.trace_table(seed, replication, every_s))?;
+    dict(py, table)
+}
