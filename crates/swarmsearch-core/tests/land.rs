@@ -8,7 +8,9 @@ use swarmsearch_core::AnyScenario;
 use swarmsearch_core::common::geometry::Heading;
 use swarmsearch_core::common::rng::Stream;
 use swarmsearch_core::land::field::{Fence, Layout, Pile, Square};
-use swarmsearch_core::land::vehicle::{Goal, Mode, Rules, TargetState, Vehicle, World};
+use swarmsearch_core::land::rules::Rules;
+use swarmsearch_core::land::vehicle::{Goal, Mode, Vehicle};
+use swarmsearch_core::land::world::{TargetState, World};
 use swarmsearch_core::land::{LandModel, LandScenario};
 
 fn land(extra: Value) -> LandScenario {

@@ -7,7 +7,7 @@ use swarmsearch_core::common::reader::FT;
 use swarmsearch_core::common::rng::Stream;
 use swarmsearch_core::lane::obstacles::Obstacles;
 use swarmsearch_core::lane::rules::Rules;
-use swarmsearch_core::lane::spec::obstacles::Rock;
+use swarmsearch_core::lane::spec::Rock;
 use swarmsearch_core::lane::vehicle::{Mode, Vehicle};
 use swarmsearch_core::lane::world::{Field, World};
 use swarmsearch_core::lane::zones::{Corner, Lane};

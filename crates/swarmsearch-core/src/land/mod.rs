@@ -5,9 +5,11 @@
 pub mod field;
 pub mod metrics;
 pub mod replication;
+pub mod rules;
 pub mod spec;
 pub mod trace;
 pub mod vehicle;
+pub mod world;
 
 pub use metrics::{LandReplication, TargetOutcome};
 pub use replication::LandModel;

@@ -6,8 +6,10 @@ use crate::common::rng::Stream;
 use crate::common::table::Table;
 use super::field::{Layout, Pile, Square};
 use super::metrics::{chunk_table, LandReplication, TargetOutcome};
+use super::rules::Rules;
 use super::spec::LandScenario;
-use super::vehicle::{Rules, TargetState, Vehicle, World};
+use super::vehicle::Vehicle;
+use super::world::{TargetState, World};
 
 /// Land streams have their own keys, so they never coincide with the lane's streams.
 const LAYOUT_KEY: u64 = 0x4C41_4E44_4C41_594F; // "LANDLAYO"

@@ -5,8 +5,10 @@
 use crate::common::geometry::Heading;
 use crate::common::rng::Stream;
 use std::f64::consts::FRAC_PI_2;
-use super::field::{blocks, dot, reflect, Pile, Square};
-use super::spec::{AvoidancePolicy, BoundaryPolicy, LandScenario};
+use super::field::{blocks, dot, reflect, Square};
+use super::rules::Rules;
+use super::spec::{AvoidancePolicy, BoundaryPolicy};
+use super::world::{TargetState, World};
 
 /// Where a behaviour-based avoidance turns back to when it is done (Fig. 3.3: "head to goal point").
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -66,74 +68,6 @@ impl Mode {
             Mode::Drop => 9,
         }
     }
-}
-
-/// A target's state in one replication.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum TargetState {
-    Lying,
-    Carried { by: u32, since_s: u32 },
-    Cleared { by: u32, picked_s: u32, at_s: u32 },
-}
-
-/// The scenario compiled into step constants (radians, metres per second).
-#[derive(Debug, Clone)]
-pub struct Rules {
-    pub step: f64,
-    pub vehicle_radius: f64,
-    pub turn_range: f64,
-    pub tbhc: u32,
-    pub target_radius: f64,
-    pub detection_p: f64,
-    pub obstacle_radius: f64,
-    pub sector_cos: f64,
-    pub boundary: BoundaryPolicy,
-    pub fence_back_up: f64,
-    pub fence_turn: f64,
-    pub fence_forward: f64,
-    pub fence_reset_bias: bool,
-    pub avoidance: AvoidancePolicy,
-    pub avoid_turn: f64,
-    pub avoid_forward: f64,
-    pub avoid_back_up: f64,
-    pub rotate: f64,
-}
-
-impl Rules {
-    pub fn new(sc: &LandScenario) -> Rules {
-        Rules {
-            step: sc.fleet.speed_mps,
-            vehicle_radius: sc.fleet.vehicle_radius_m,
-            turn_range: sc.search.turn_range_deg.to_radians(),
-            tbhc: sc.search.tbhc_s,
-            target_radius: sc.sensor.target_radius_m,
-            detection_p: sc.sensor.detection_p,
-            obstacle_radius: sc.sensor.obstacle_radius_m,
-            sector_cos: sc.sensor.obstacle_sector_deg.to_radians().cos(),
-            boundary: sc.boundary.policy,
-            fence_back_up: sc.boundary.back_up_m,
-            fence_turn: sc.boundary.turn_deg.to_radians(),
-            fence_forward: sc.boundary.forward_m,
-            fence_reset_bias: sc.boundary.reset_bias,
-            avoidance: sc.avoidance.policy,
-            avoid_turn: sc.avoidance.turn_deg.to_radians(),
-            avoid_forward: sc.avoidance.forward_m,
-            avoid_back_up: sc.avoidance.back_up_m,
-            rotate: sc.avoidance.rotate_deg.to_radians(),
-        }
-    }
-}
-
-/// What the vehicles share in one replication: the field, the points and the targets' states.
-pub struct World<'a> {
-    pub square: Square,
-    pub pile: Pile,
-    pub obstacles: &'a [(f64, f64)],
-    pub targets: &'a [(f64, f64)],
-    pub state: Vec<TargetState>,
-    pub cleared: u32,
-    /// Avoidance manoeuvres started (obstacle or fence contacts).
-    pub contacts: u32,
 }
 
 pub struct Vehicle {

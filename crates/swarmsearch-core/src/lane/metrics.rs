@@ -3,8 +3,8 @@
 //! the column schema the Python package reads.
 
 use crate::common::table::{Entry, Matrix, Table};
+use crate::lane::spec::Rock;
 use crate::lane::spec::Target;
-use crate::lane::spec::obstacles::Rock;
 use crate::lane::world::Board;
 
 /// One replication's summary, its clearance curve and its per-target counts.

@@ -5,8 +5,8 @@
 use crate::common::grid::{Clearance, Grid};
 use crate::common::reader::FT;
 use crate::common::rng::Stream;
+use crate::lane::spec::Rock;
 use crate::lane::spec::Target;
-use crate::lane::spec::obstacles::Rock;
 
 /// The obstacles of one replication.
 #[derive(Debug, Clone)]

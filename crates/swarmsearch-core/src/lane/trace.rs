@@ -25,7 +25,7 @@ pub struct Trace {
     pub targets: Vec<crate::lane::spec::targets::Target>,
     pub end_s: u32,
     /// The replication's obstacles and what became of them.
-    pub rocks: Vec<crate::lane::spec::obstacles::Rock>,
+    pub rocks: Vec<crate::lane::spec::Rock>,
     pub rock_outcomes: Vec<crate::lane::world::RockOutcome>,
     /// Obstacles mapped at each frame.
     pub mapped: Vec<u32>,

@@ -3,14 +3,7 @@
 
 use crate::common::error::Problem;
 use crate::common::reader::Reader;
-use super::sections::{LaneSpec, ObstacleLayout, ObstaclesSpec};
-
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Rock {
-    pub x: f64,
-    pub y: f64,
-    pub diameter: f64,
-}
+use super::sections::{LaneSpec, ObstacleLayout, ObstaclesSpec, Rock};
 
 /// Parse `x_m,y_m,diameter_m` rows (a header first) of scenario-given obstacles; diameter 0 is
 /// a single point obstacle. Every bad row is reported.

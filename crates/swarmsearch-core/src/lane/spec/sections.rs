@@ -4,7 +4,6 @@
 use crate::common::reader::Section;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
-use super::obstacles::Rock;
 
 /// The approach lane (II.C, Fig. 2.3): seaward edge at y = 0, beach at y = length.
 #[derive(Debug, Clone, Serialize)]
@@ -85,15 +84,6 @@ pub struct SearchSpec {
 pub enum Policy {
     Random,
     Lawnmower,
-}
-
-pub fn read_policy(s: &Section) -> (Policy, f64) {
-    let policy = match s.choice("policy", "random", &["random", "lawnmower"]).as_str() {
-        "lawnmower" => Policy::Lawnmower,
-        _ => Policy::Random,
-    };
-    // NaN: not given, 2 x the sensor radius once that is known
-    (policy, s.length("track_spacing", f64::NAN, 1e-3, 1e4))
 }
 
 /// When a vehicle in the edge band of its zone stops for a second.
@@ -190,6 +180,14 @@ pub struct TargetsSpec {
     pub memory: Memory,
 }
 
+/// An obstacle: a rock (a circle, or a point of diameter 0).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Rock {
+    pub x: f64,
+    pub y: f64,
+    pub diameter: f64,
+}
+
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum ObstacleLayout {
@@ -272,6 +270,16 @@ pub(super) fn read_search(s: &Section) -> SearchSpec {
         policy,
         track_spacing_m,
     }
+}
+
+/// `search.policy` and its track spacing.
+fn read_policy(s: &Section) -> (Policy, f64) {
+    let policy = match s.choice("policy", "random", &["random", "lawnmower"]).as_str() {
+        "lawnmower" => Policy::Lawnmower,
+        _ => Policy::Random,
+    };
+    // NaN: not given, 2 x the sensor radius once that is known
+    (policy, s.length("track_spacing", f64::NAN, 1e-3, 1e4))
 }
 
 pub(super) fn read_boundary(s: &Section) -> BoundarySpec {

@@ -19,9 +19,9 @@ use crate::lane::policy::lawnmower::Turn;
 use crate::lane::rules::Rules;
 use crate::lane::sensor::{self, Call};
 use crate::lane::spec::{Memory, NtoPass, TbhcClock};
-use crate::lane::vehicle::mapping::Mapping;
 use crate::lane::world::World;
 use crate::lane::zones::Corner;
+use mapping::Mapping;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Mode {
