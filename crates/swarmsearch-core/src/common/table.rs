@@ -54,11 +54,6 @@ impl Table {
         self.entries.push((name, entry.into()));
         self
     }
-
-    /// The entry named `name`.
-    pub fn get(&self, name: &str) -> Option<&Entry> {
-        self.entries.iter().find(|(n, _)| *n == name).map(|(_, e)| e)
-    }
 }
 
 impl Matrix {

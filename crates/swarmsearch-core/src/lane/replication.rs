@@ -8,9 +8,9 @@ use crate::common::table::Table;
 use crate::lane::avoidance::Crowd;
 use crate::lane::metrics::{Chunk, Replication, TargetTotals};
 use crate::lane::obstacles::Obstacles;
-use crate::lane::policy::SearchPlan;
+use crate::lane::policy;
 use crate::lane::rules::Rules;
-use crate::lane::spec::{Layout, ObstacleLayout, Policy, Scenario, Start};
+use crate::lane::spec::{Layout, ObstacleLayout, Scenario, Start};
 use crate::lane::vehicle::Vehicle;
 use crate::lane::vehicle::coast::Stepping;
 use crate::lane::world::{Board, Field, World};
@@ -201,7 +201,7 @@ impl Model {
     /// Whether quiet-second skipping would be inexact: coasting assumes straight motion along the
     /// commanded heading at constant speed, random-search turns and exact navigation.
     pub fn needs_plain(&self) -> bool {
-        self.rules.dynamic || self.rules.policy == Policy::Lawnmower
+        self.rules.dynamic || !policy::coasts(self.rules.policy)
     }
 
     /// Fit the fleet with what the scenario's kinematics, navigation and policy need.
@@ -212,13 +212,11 @@ impl Model {
                 v.dynamics = Some(Box::new(crate::lane::vehicle::dynamics::Dynamics { psi: v.heading.angle(), nav }));
             }
         }
-        if self.rules.policy == Policy::Lawnmower {
-            let zones: Vec<usize> = fleet.iter().map(|v| v.zone).collect();
-            let left: Vec<bool> = fleet.iter().map(|v| v.corner == Corner::Left).collect();
-            let plans = crate::lane::policy::lawnmower::assign(&self.field.lane, &zones, &left, self.scenario.search.track_spacing_m);
-            for (v, p) in fleet.iter_mut().zip(plans) {
-                v.plan = SearchPlan::Lawnmower(p);
-            }
+        let zones: Vec<usize> = fleet.iter().map(|v| v.zone).collect();
+        let left: Vec<bool> = fleet.iter().map(|v| v.corner == Corner::Left).collect();
+        let plans = policy::for_fleet(self.rules.policy, &self.field.lane, &zones, &left, self.scenario.search.track_spacing_m);
+        for (v, p) in fleet.iter_mut().zip(plans) {
+            v.plan = p;
         }
     }
 

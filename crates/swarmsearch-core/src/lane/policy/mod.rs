@@ -1,11 +1,29 @@
 //! A vehicle's search plan in its zone: random search (II.C, the thesis) or the lawnmower (II.A,
-//! `lawnmower`). Every policy branch of a vehicle's second is a question to its plan; a new
-//! policy is a new case here (and its own module beside `lawnmower`).
+//! `lawnmower`). Every policy branch of a vehicle's second is a question to its plan, and the
+//! fleet's plans are drawn up here; a new policy is a new case here (and its own module beside
+//! `lawnmower`), plus its name in `spec::Policy`.
 
 pub mod lawnmower;
 
 use crate::common::geometry::Heading;
+use crate::lane::spec::Policy;
+use crate::lane::zones::Lane;
 use lawnmower::{Lawn, Turn, ON_TRACK};
+
+/// The plans of a fleet under `policy`: vehicle i searches zone `zones[i]`, from the left
+/// release corner if `left[i]`; `spacing` is the lawnmower's track spacing.
+pub fn for_fleet(policy: Policy, lane: &Lane, zones: &[usize], left: &[bool], spacing: f64) -> Vec<SearchPlan> {
+    match policy {
+        Policy::Random => vec![SearchPlan::Random; zones.len()],
+        Policy::Lawnmower => lawnmower::assign(lane, zones, left, spacing).into_iter().map(SearchPlan::Lawnmower).collect(),
+    }
+}
+
+/// Whether quiet-second skipping is exact under `policy` (a quiet run assumes random search:
+/// straight runs between periodic turns).
+pub fn coasts(policy: Policy) -> bool {
+    matches!(policy, Policy::Random)
+}
 
 #[derive(Debug, Clone, PartialEq)]
 pub enum SearchPlan {
