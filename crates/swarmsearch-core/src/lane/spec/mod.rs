@@ -142,12 +142,13 @@ impl Scenario {
     }
 }
 
-/// The scenario kinds: the top-level `kind` key (absent: "lane"); `land::AnyScenario` dispatches on it.
+/// The scenario kinds: the top-level `kind` key (absent: "lane"); `kind::AnyScenario` dispatches on it.
 pub const KINDS: [&str; 2] = ["lane", "land-puca"];
 
 /// This reader reads the lane; a land document belongs to `land::LandScenario`.
 fn read_kind(top: &Section) {
     if top.choice("kind", "lane", &KINDS) == "land-puca" {
+        // (the message's words are kept as users and tests have seen them)
         top.reader().problem("kind", "\"land-puca\"", "\"lane\" for this reader (read land-puca documents with land::AnyScenario)");
     }
 }

@@ -4,6 +4,11 @@
 //! (moving / position check / TO / NTO / boundary / pass); here they are one `Mode`. Each second
 //! a vehicle first serves its timed mode (the `trafic` switch), then, if it may move, senses and
 //! moves in sub-steps, then checks what the move brought (zone entry, dispersal end, boundary).
+//!
+//! This file is the mode machine; the modes' work lives beside it: `transit` (release, transit,
+//! zone entry), `search` (sensing and moving in sub-steps, classification), `mapping`
+//! (circumnavigation), `dynamics` (non-ideal kinematics and navigation error), `coast` (quiet
+//! seconds). What the search plan decides is asked of `plan` (lane/policy).
 
 pub mod coast;
 pub mod dynamics;
