@@ -110,7 +110,7 @@ def test_plot_trace_draws_fences_pile_obstacles_targets_and_paths():
     labels = set(ax.get_legend_handles_labels()[1])
     assert {"fences", "pile (drop-off)", "obstacles"} <= labels
     assert len(ax.lines) >= 5  # one path per vehicle (and its loaded legs)
-    tr = ss.land.trace(short(), 2, 0, every_s=10)
+    tr = ss.simulate.trace(short(), 2, 0, every_s=10)
     assert tr["x"].shape == (len(tr["t"]), 5) and len(tr["obstacles"]["x_m"]) == 20
     assert (tr["x"] >= 0).all() and (tr["x"] <= 30).all()
     assert set(np.unique(tr["mode"])) <= set(range(len(tr["mode_names"])))

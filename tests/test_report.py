@@ -9,10 +9,10 @@ from pathlib import Path
 import pytest
 
 from conftest import TESTS, cli
-from swarmsearch.report import describe, format_value, write_report
+from swarmsearch.study.report import describe, format_value, write_report
 from swarmsearch.study import load_study
-from swarmsearch.study_run import run_study
-from swarmsearch.study_store import open_study
+from swarmsearch.study.run import run_study
+from swarmsearch.study.data import open_study
 
 SMALL = TESTS / "studies" / "small.toml"
 

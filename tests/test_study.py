@@ -15,8 +15,9 @@ import pytest
 import swarmsearch as ss
 from conftest import TESTS, cli, kill_study_midway
 from swarmsearch.study import DaskMissingError, Study, StudyError, expand_axis, load_study, study_names
-from swarmsearch.study_run import plan_chunks, run_study
-from swarmsearch.study_store import StudyStore, StudyStoreError, missing_ranges, open_study, split_range
+from swarmsearch.study.run import plan_chunks, run_study
+from swarmsearch.study.data import open_study
+from swarmsearch.study.store import StudyStore, StudyStoreError, missing_ranges, split_range
 
 STUDIES = TESTS / "studies"
 SMALL = STUDIES / "small.toml"
@@ -356,8 +357,8 @@ def _quick_lane() -> ss.Scenario:
 
 
 def test_optimize_tbhc_by_successive_halving_with_common_random_numbers():
-    from swarmsearch.optimize import optimize_tbhc
-    from swarmsearch.study_store import goal
+    from swarmsearch.study.optimize import optimize_tbhc
+    from swarmsearch.stats import goal
 
     scenario = _quick_lane()
     opt = optimize_tbhc(scenario, lo=5, hi=8, first_round=4, replications=16, seed=3)
@@ -375,7 +376,8 @@ def test_optimize_tbhc_by_successive_halving_with_common_random_numbers():
 
 
 def test_smallest_fleet_bisects():
-    from swarmsearch.optimize import smallest_fleet, wilson_ci95
+    from swarmsearch.stats import wilson_ci95
+    from swarmsearch.study.optimize import smallest_fleet
 
     calls = []
 

@@ -14,11 +14,12 @@ import pytest
 
 import swarmsearch as ss
 from conftest import TESTS, cli, kill_study_midway
-from swarmsearch.optimize import smallest_fleet
-from swarmsearch.report import write_report
+from swarmsearch.study.optimize import smallest_fleet
+from swarmsearch.study.report import write_report
 from swarmsearch.study import load_study
-from swarmsearch.study_run import run_study
-from swarmsearch.study_store import goal, open_study
+from swarmsearch.study.run import run_study
+from swarmsearch.stats import goal
+from swarmsearch.study.data import open_study
 from test_report import parse
 
 LAND = TESTS / "studies" / "land-small.toml"

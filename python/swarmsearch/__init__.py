@@ -8,14 +8,15 @@ Example::
     print(result.stats()["end_min"])   # mean and 95% CI half-width of the mission end time
 
 The engine is Rust (crates/swarmsearch-core), reached through the compiled module
-``swarmsearch._core``; this package reads scenarios, runs replications in chunks and
-turns the engine's arrays into tables, figures and files.
+``swarmsearch._core`` (imported only by ``_native.py``); this package reads scenarios, runs
+replications in chunks (``simulate.py``), turns the engine's arrays into tables, figures and
+files through each model kind's adapter (``models/``), and runs studies (``study/``).
 """
 
 from importlib.metadata import PackageNotFoundError, version as _dist_version
 
 from . import scenarios, theory
-from .land import LandResult
+from .land_result import LandResult
 from .result import Result
 from .scenario import Scenario, ScenarioError
 from .simulate import run

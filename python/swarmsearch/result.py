@@ -1,8 +1,11 @@
-"""The results of a Monte Carlo run: per-replication summary, clearance curves, per-target counts."""
+"""The results of a Monte Carlo run: per-replication summary, clearance curves, per-target counts.
+
+:class:`Result` is the lane's result and what every model's result shares (the land's,
+:class:`~swarmsearch.LandResult`, derives from it): the tables, the measures with their 95%
+confidence half-widths, the clearance curve and its figure, the files ``save`` writes."""
 
 from __future__ import annotations
 
-import math
 from functools import cached_property
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -10,13 +13,12 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import pandas as pd
 
-from .mapping import mapped_pct, mapping_curve, mapping_json, obstacle_table, plot_mapping, plot_trace
+from .mapping import mapped_pct, mapping_curve, mapping_json, obstacle_table
 from .scenario import Scenario
+from .stats import band95, mean_ci95
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.axes import Axes
-
-Z95 = 1.96
 
 # Per-replication measures reported with a mean and a 95% confidence half-width.
 MEASURES = (
@@ -32,22 +34,19 @@ MEASURES = (
 SAVED_FILES = ("summary.parquet", "curves.parquet", "targets.csv", "scenario.toml", "clearance.png")
 
 
-def mean_ci95(values: np.ndarray) -> tuple[float, float]:
-    """Mean and 95% confidence half-width (1.96 sd / sqrt(n)); the width is 0 for n = 1."""
-    values = np.asarray(values, dtype=np.float64)
-    n = values.size
-    mean = float(values.mean())
-    sd = float(values.std(ddof=1)) if n > 1 else 0.0
-    return mean, Z95 * sd / math.sqrt(n)
-
-
 class Result:
     """What ``swarmsearch.run`` returns.
 
     Attributes: ``scenario`` (the resolved Scenario), ``seed``, ``replications``,
     ``wall_s`` (seconds the engine ran), ``threats`` (threat targets in the lane) and
-    ``minutes`` (the last minute column of the clearance curves).
+    ``minutes`` (the last minute column of the clearance curves); ``to_find`` is the count of
+    objects to find (the lane's threats; a land field's targets).
     """
+
+    #: what the clearance curves count (the summary's and the curves' column)
+    FOUND = "identified"
+    #: per-replication measures reported with a mean and a 95% confidence half-width
+    MEASURES = MEASURES
 
     def __init__(
         self,
@@ -63,17 +62,27 @@ class Result:
         mapped_curves: np.ndarray | None = None,
         obstacles: dict[str, np.ndarray] | None = None,
     ):
+        self._keep(scenario, seed, replications, wall_s, summary, curves, targets, minutes)
+        self.threats = int(threats)
+        self._mapped_curves = None if mapped_curves is None else np.asarray(mapped_curves)
+        self._obstacles = obstacles or {}
+
+    def _keep(self, scenario: Scenario, seed: int, replications: int, wall_s: float,
+              summary: dict[str, np.ndarray], curves: np.ndarray, targets: dict[str, Any], minutes: int) -> None:
+        """What every model's result holds."""
         self.scenario = scenario
         self.seed = seed
         self.replications = replications
         self.wall_s = float(wall_s)
         self.minutes = int(minutes)
-        self.threats = int(threats)
         self._summary = summary
         self._curves = np.asarray(curves)
         self._targets = targets
-        self._mapped_curves = None if mapped_curves is None else np.asarray(mapped_curves)
-        self._obstacles = obstacles or {}
+
+    @property
+    def to_find(self) -> int:
+        """The count of objects to find: the lane's threat targets."""
+        return self.threats
 
     # -- tables ---------------------------------------------------------------------------
     @cached_property
@@ -85,13 +94,14 @@ class Result:
 
     @cached_property
     def curves(self) -> pd.DataFrame:
-        """Long table (replication, minute, identified): threats identified by each minute."""
+        """Long table (replication, minute, identified): threats identified by each minute
+        (land: ``cleared``, targets at the pile)."""
         count, columns = self._curves.shape
         return pd.DataFrame(
             {
                 "replication": np.repeat(np.asarray(self._summary["replication"]), columns),
                 "minute": np.tile(np.arange(columns, dtype=np.uint32), count),
-                "identified": self._curves.reshape(-1),
+                self.FOUND: self._curves.reshape(-1),
             }
         )
 
@@ -113,17 +123,14 @@ class Result:
         )
 
     def clearance(self) -> pd.DataFrame:
-        """Per minute: mean threats identified, its sd, and the 95% confidence band of the mean."""
-        curves = self._curves.astype(np.float64)
-        n = curves.shape[0]
-        mean = curves.mean(axis=0)
-        sd = curves.std(axis=0, ddof=1) if n > 1 else np.zeros_like(mean)
-        half = Z95 * sd / math.sqrt(n)
+        """Per minute: mean threats identified, its sd, and the 95% confidence band of the mean
+        (land: ``mean_cleared``, ``sd_cleared``...)."""
+        mean, sd, half = band95(self._curves)
         return pd.DataFrame(
             {
-                "minute": np.arange(curves.shape[1]),
-                "mean_identified": mean,
-                "sd_identified": sd,
+                "minute": np.arange(self._curves.shape[1]),
+                f"mean_{self.FOUND}": mean,
+                f"sd_{self.FOUND}": sd,
                 "ci95_low": mean - half,
                 "ci95_high": mean + half,
             }
@@ -141,12 +148,14 @@ class Result:
         return np.asarray(s[name], dtype=np.float64)
 
     def stats(self) -> dict[str, Any]:
-        """Mean and 95% CI half-width of each measure, P(all threats identified), total vehicle-steps."""
+        """Mean and 95% CI half-width of each measure, P(all threats identified) (land: P(all
+        cleared)), total vehicle-steps."""
         out: dict[str, Any] = {}
-        for name in MEASURES:
+        for name in self.MEASURES:
             mean, ci95 = mean_ci95(self._measure(name))
             out[name] = {"mean": mean, "ci95": ci95}
-        out["p_all_identified"] = float(np.mean(np.asarray(self._summary["all_identified"], dtype=bool)))
+        key = f"all_{self.FOUND}"
+        out[f"p_{key}"] = float(np.mean(np.asarray(self._summary[key], dtype=bool)))
         out["vehicle_steps"] = int(np.sum(np.asarray(self._summary["vehicle_steps"], dtype=np.uint64)))
         return out
 
@@ -165,13 +174,19 @@ class Result:
             "threats": self.threats,
             "minutes": self.minutes,
         }
-        for name in MEASURES:
+        out.update(self._headline(stats))
+        out.update(mapping_json(self.mapped_pct()))
+        out.update(self._throughput(stats))
+        return out
+
+    def _headline(self, stats: dict) -> dict[str, Any]:
+        """Each measure's mean and CI, P(all found) and the mean found by each minute, for the JSON summary."""
+        out: dict[str, Any] = {}
+        for name in self.MEASURES:
             out[f"mean_{name}"] = stats[name]["mean"]
             out[f"ci95_{name}"] = stats[name]["ci95"]
-        out["p_all_identified"] = stats["p_all_identified"]
-        out["identified_by_minute"] = [float(v) for v in self.clearance()["mean_identified"]]
-        out.update(mapping_json(self))
-        out.update(self._throughput(stats))
+        out[f"p_all_{self.FOUND}"] = stats[f"p_all_{self.FOUND}"]
+        out[f"{self.FOUND}_by_minute"] = [float(v) for v in self.clearance()[f"mean_{self.FOUND}"]]
         return out
 
     # -- pictures and files ---------------------------------------------------------------
@@ -245,24 +260,28 @@ class Result:
 
     def mapped_pct(self) -> np.ndarray | None:
         """Percent of obstacles mapped, replication x minute (None without obstacles)."""
-        return mapped_pct(self)
+        return mapped_pct(self._summary.get("obstacles"), self._mapped_curves)
 
     def mapping(self) -> pd.DataFrame:
         """Per minute: mean percent of obstacles mapped, with its 95% band."""
-        return mapping_curve(self)
+        return mapping_curve(self.mapped_pct(), self.minutes)
 
     def plot_mapping(self, ax: Axes | None = None) -> Axes:
         """Mean percent of obstacles mapped against mission time."""
-        return plot_mapping(self, ax)
+        from .plots.lane import plot_mapping
+
+        return plot_mapping(self.mapping(), self.scenario.name, self.replications, self.minutes, ax)
 
     def replay(self, replication: int = 0, **kwargs: Any):
-        """Watch replication `replication` in the browser (inline in a notebook); see replay.py."""
+        """Watch replication `replication` in the browser (inline in a notebook); see swarmsearch.replay."""
         from .replay import replay
 
         return replay(self, replication, **kwargs)
 
     def plot_trace(self, replication: int = 0, ax: Axes | None = None, every_s: int = 5) -> Axes:
         """The lane, its zones, targets, rock rings and every vehicle's path in one replication."""
+        from .plots.lane import plot_trace
+
         return plot_trace(self.scenario, self.seed, replication, ax=ax, every_s=every_s)
 
     def __repr__(self) -> str:

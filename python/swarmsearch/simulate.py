@@ -1,5 +1,10 @@
 """Running replications of a scenario on the Rust engine, in chunks, with optional progress.
 
+:func:`run_replications` is the one chunk loop over the engine's ``run_chunk`` (either model
+kind): :func:`run` (``ss.run``), ``swarmsearch optimize`` and studies go through it, and
+:func:`trace` is the one way to the engine's trace. What the chunks become is the model's
+adapter's business (:mod:`swarmsearch.models`).
+
 Each replication's random stream depends only on (seed, replication index), so how the
 replications are split into chunks, and how many threads run them, never changes results.
 Chunking keeps the progress bar moving and lets Ctrl-C stop a long run between chunks.
@@ -15,9 +20,7 @@ from collections.abc import Iterator, Mapping
 from contextlib import contextmanager
 from typing import Any, Callable, Union
 
-import numpy as np
-
-from . import scenarios
+from . import models, scenarios
 from ._native import core
 from .result import Result
 from .scenario import Scenario
@@ -99,33 +102,39 @@ def _progress_bar(total: int, label: str, enabled: bool) -> Iterator[Callable[[i
         yield lambda n: bar.advance(task, n)
 
 
-def _merge(chunks: list[dict[str, Any]], replications: int) -> dict[str, Any]:
-    """Join the engine's chunk results in replication order; sum the per-target counts."""
-    first = chunks[0]
-    summary = {key: np.concatenate([c["summary"][key] for c in chunks]) for key in first["summary"]}
-    curves = np.concatenate([np.asarray(c["curves"]) for c in chunks], axis=0)
-    targets: dict[str, Any] = {
-        "x_m": np.asarray(first["targets"]["x_m"]),
-        "y_m": np.asarray(first["targets"]["y_m"]),
-        "kind": list(first["targets"]["kind"]),
-    }
-    for key in ("encounters", "to", "nto", "identified"):
-        targets[key] = np.sum([np.asarray(c["targets"][key], dtype=np.uint64) for c in chunks], axis=0)
-    if len(summary["replication"]) != replications or curves.shape[0] != replications:
-        raise RuntimeError(
-            f"engine returned {len(summary['replication'])} replications, expected {replications}"
-        )
-    mapped_curves = np.concatenate([np.asarray(c["mapped_curves"]) for c in chunks], axis=0)
-    obstacles = {key: np.concatenate([np.asarray(c["obstacles"][key]) for c in chunks]) for key in first["obstacles"]}
-    return {
-        "summary": summary,
-        "curves": curves,
-        "mapped_curves": mapped_curves,
-        "obstacles": obstacles,
-        "targets": targets,
-        "minutes": int(first["minutes"]),
-        "threats": int(first["threats"]),
-    }
+def run_replications(
+    scenario: Scenario,
+    seed: int,
+    first: int,
+    count: int,
+    threads: int = 0,
+    size: int | None = None,
+    advance: Callable[[int], None] | None = None,
+) -> list[dict[str, Any]]:
+    """The engine's results for replications ``first .. first + count - 1`` of ``scenario``, one
+    dict per engine call of at most ``size`` replications (default: all in one call), in order.
+
+    The one chunk loop of the package: :func:`run`, ``swarmsearch optimize`` and (per chunk)
+    studies all call the engine's ``run_chunk`` through here or with the same arguments.
+    ``advance(n)`` is called after each chunk (a progress bar).
+    """
+    text, base_dir = scenario.to_json(), str(scenario.base_dir)
+    engine = core()
+    size = count if size is None else size
+    chunks = []
+    for start in range(first, first + count, size):
+        n = min(size, first + count - start)
+        chunks.append(engine.run_chunk(text, base_dir, seed, start, n, threads))
+        if advance is not None:
+            advance(n)
+    return chunks
+
+
+def trace(scenario: Scenario, seed: int, replication: int, every_s: int = 1) -> dict[str, Any]:
+    """The engine's trace of one replication (either kind), straight from the engine: frames of
+    poses and modes every ``every_s`` seconds, the layout, the targets. Validates ``scenario``."""
+    scenario.validate()
+    return core().trace(scenario.to_json(), str(scenario.base_dir), int(seed), int(replication), int(every_s))
 
 
 def run(
@@ -150,30 +159,10 @@ def run(
 
     scenario = as_scenario(scenario)
     resolved = scenario.resolved()  # validates: ScenarioError lists every problem
-    from .land import is_land, run_land
-
-    if is_land(resolved):  # kind = "land-puca": the land UXO field (land.py)
-        with _progress_bar(replications, resolved.name or "land", progress) as advance:
-            return run_land(scenario, resolved, replications, seed, threads, size, advance)
-    text, base_dir = scenario.to_json(), str(scenario.base_dir)
-    engine = core()
-
-    label = resolved.name or "swarmsearch"
+    model = models.of(resolved)
+    label = resolved.name or model.label
     started = time.perf_counter()
-    chunks = []
     with _progress_bar(replications, label, progress) as advance:
-        for first in range(0, replications, size):
-            count = min(size, replications - first)
-            chunks.append(engine.run_chunk(text, base_dir, seed, first, count, threads))
-            advance(count)
+        chunks = run_replications(scenario, seed, 0, replications, threads, size, advance)
     wall_s = time.perf_counter() - started
-
-    merged = _merge(chunks, replications)
-    return Result(
-        scenario=resolved,
-        seed=seed,
-        replications=replications,
-        wall_s=wall_s,
-        **merged,
-    )
-
+    return model.result(resolved, seed, replications, wall_s, chunks)

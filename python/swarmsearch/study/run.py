@@ -1,10 +1,9 @@
 """Running a study: chunks of replications locally (rayon) or as Dask tasks, written atomically
-to the study folder, resumed after any interruption; and the `swarmsearch study` command.
-The study file itself (parsing, axes, cells, hash) is in study.py."""
+to the study folder, resumed after any interruption. The study file itself (parsing, axes,
+cells, hash) is in :mod:`swarmsearch.study.spec`; the command in :mod:`swarmsearch.cli.study`."""
 
 from __future__ import annotations
 
-import argparse
 import datetime as _dt
 import math
 import os
@@ -17,22 +16,12 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable
 
-from ._native import core, core_version
-from .scenario import Scenario
-from .study_store import StudyData, StudyStore, StudyStoreError, missing_ranges, open_study, split_range
-from .study import (
-    ChunkFailedError,
-    DaskMissingError,
-    EXIT_FAILED,
-    EXIT_OK,
-    EXIT_USAGE,
-    HASH_FORMAT,
-    MAX_CHUNK,
-    Study,
-    StudyError,
-    load_study,
-    study_names,
-)
+from .._native import core_version
+from ..scenario import Scenario
+from ..simulate import run_replications
+from .data import open_study
+from .spec import ChunkFailedError, DaskMissingError, HASH_FORMAT, MAX_CHUNK, Study, StudyError, load_study
+from .store import StudyStore, missing_ranges, split_range
 
 
 # -- running ----------------------------------------------------------------------------------
@@ -254,15 +243,13 @@ def run_study(
         size = chunk or default_chunk(study.replications, threads if dask is None else 1)
         todo = plan_chunks(study, done, size)
         cells = study.cells
-        land = study.is_land
-        # land: the resolved scenario, as run_land (ss.run) gives the land engine
-        texts = [(c.scenario.resolved() if land else c.scenario).to_json() for c in cells]
+        model = study.model
+        texts = [c.scenario.to_json() for c in cells]
         dirs = [str(c.scenario.base_dir) for c in cells]
         seed = study.seed
-        kind = study.kind
 
-        def local_chunk(engine: Any, cell: int, first: int, count: int) -> dict[str, Any]:
-            return engine.run_chunk(texts[cell], dirs[cell], seed, first, count, threads)
+        def local_chunk(cell: int, first: int, count: int) -> dict[str, Any]:
+            return run_replications(cells[cell].scenario, seed, first, count, threads)[0]
 
         def submit(client: Any, cell: int, first: int, count: int, key: str) -> Any:
             return client.submit(_chunk_task, texts[cell], dirs[cell], seed, first, count, key=key, retries=2)
@@ -276,18 +263,17 @@ def run_study(
 
         def write(cell: int, first: int, count: int, raw: dict[str, Any]) -> None:
             nonlocal computed
-            store.write_chunk(cell, first, count, raw, kind)
+            store.write_chunk(cell, first, count, raw, model)
             computed += 1
             if on_chunk is not None:
                 on_chunk(cell, first, count)
 
         try:
             if dask is None:
-                engine = core()
                 workers = threads or os.cpu_count() or 1
                 with _chunk_bar(len(todo), label, progress) as advance:
                     for cell, first, count in todo:
-                        write(cell, first, count, local_chunk(engine, cell, first, count))
+                        write(cell, first, count, local_chunk(cell, first, count))
                         advance(1)
             else:
                 with dask_client(dask) as client:
@@ -334,114 +320,3 @@ def run_study(
         wall_s=wall, mode=run_log["mode"], workers=workers, complete=complete, hash=manifest["hash"],
         extra={"resumed": resumed, "chunk": size},
     )
-
-
-# -- the command ------------------------------------------------------------------------------
-def _print_cells(data: StudyData) -> None:
-    from rich.console import Console
-    from rich.table import Table
-
-    from .report import axis_label, format_value
-
-    stats = data.cell_stats()
-    land = data.is_land
-    table = Table(title=f"{data.name}: {len(stats)} cells x {data.replications} replications, seed {data.seed}")
-    for path in data.axis_paths:
-        table.add_column(axis_label(path))
-    table.add_column("time to clear (min)" if land else "end time (min)", justify="right")
-    table.add_column("cleared" if land else "identified", justify="right")
-    if land:
-        table.add_column("% at 50 min", justify="right")
-    table.add_column("P(all)", justify="right")
-    table.add_column("n", justify="right")
-    for _, row in stats.iterrows():
-        cells = [format_value(p, data.params[int(row["cell"])][p]) for p in data.axis_paths]
-        if row["n"] > 0 and land:
-            cells += [
-                f"{row['mean_end_min']:.2f} ± {row['ci95_end_min']:.2f}",
-                f"{row['mean_cleared']:.2f} ± {row['ci95_cleared']:.2f}",
-                f"{row['mean_pct_50']:.1f} ± {row['ci95_pct_50']:.1f}",
-                f"{row['p_all_cleared']:.3f}",
-                f"{int(row['n'])}",
-            ]
-        elif row["n"] > 0:
-            cells += [
-                f"{row['mean_end_min']:.2f} ± {row['ci95_end_min']:.2f}",
-                f"{row['mean_identified']:.2f} ± {row['ci95_identified']:.2f}",
-                f"{row['p_all_identified']:.3f}",
-                f"{int(row['n'])}",
-            ]
-        else:
-            cells += ["-"] * (4 if land else 3) + ["0"]
-        table.add_row(*cells)
-    Console().print(table)
-
-
-def _study_command(args: argparse.Namespace) -> int:
-    if args.list:
-        for name in study_names():
-            study = load_study(name)
-            line = f"{name}\t{study.description}" if study.description else name
-            print(line)
-        return EXIT_OK
-    if not args.study:
-        print("swarmsearch study: error: give a study file or a bundled study name (or --list)", file=sys.stderr)
-        return EXIT_USAGE
-    if not args.out:
-        print("swarmsearch study: error: --out DIR is required", file=sys.stderr)
-        return EXIT_USAGE
-    try:
-        study = load_study(args.study, replications=args.replications, seed=args.seed)
-        study.validate()
-        progress = not args.no_progress and sys.stderr.isatty()
-        summary = run_study(study, args.out, dask=args.dask, chunk=args.chunk, threads=args.threads,
-                            progress=progress, force=args.force)
-    except (StudyError, StudyStoreError) as err:
-        print(f"swarmsearch: {err}", file=sys.stderr)
-        return EXIT_USAGE
-    except (DaskMissingError, ChunkFailedError) as err:
-        print(f"swarmsearch: {err}", file=sys.stderr)
-        return EXIT_FAILED
-    where = "locally" if summary.mode == "local" else f"on Dask ({summary.workers} workers)"
-    print(
-        f"{summary.name}: {summary.cells} cells x {summary.replications} replications; "
-        f"{summary.chunks_computed} chunks computed {where}, {summary.chunks_before} already done, "
-        f"in {summary.wall_s:.1f} s; results in {summary.out}",
-        file=sys.stderr,
-    )
-    if not args.quiet:
-        _print_cells(open_study(summary.out))
-    return EXIT_OK if summary.complete else EXIT_FAILED
-
-
-def register(commands: argparse._SubParsersAction) -> None:
-    """Add ``swarmsearch study``, ``swarmsearch report`` (:mod:`swarmsearch.report`) and
-    ``swarmsearch optimize`` (:mod:`swarmsearch.optimize`) to the command's sub-parsers
-    (cli.build_parser calls this once for all three)."""
-    cmd = commands.add_parser(
-        "study",
-        help="run (or resume) a study: a parameter matrix over a scenario",
-        description="Run every cell of a study file into a study folder, locally or on Dask. "
-        "Running the same command again resumes: only missing replications are computed.",
-    )
-    cmd.add_argument("study", nargs="?", metavar="STUDY",
-                     help="a study .toml file or a bundled study name (see --list)")
-    cmd.add_argument("--out", "-o", metavar="DIR", help="the study folder to write (and resume)")
-    cmd.add_argument("--dask", metavar="ADDRESS",
-                     help="run chunks as Dask tasks: a scheduler address (tcp://host:8786) or local:N")
-    cmd.add_argument("-n", "--replications", type=int, metavar="N",
-                     help="replications per cell (overrides the file; part of the study's hash)")
-    cmd.add_argument("--seed", type=int, metavar="S", help="random seed (overrides the file; part of the hash)")
-    cmd.add_argument("--chunk", type=int, metavar="C", help="replications per engine call (default: about 1/10 of a cell, at most 100)")
-    cmd.add_argument("--threads", type=int, default=0, metavar="T",
-                     help="local engine threads, 0 = all cores (default: 0)")
-    cmd.add_argument("--force", action="store_true", help="discard the results of a different study in DIR")
-    cmd.add_argument("--no-progress", action="store_true", help="never draw the progress bar")
-    cmd.add_argument("--quiet", "-q", action="store_true", help="do not print the table of cells at the end")
-    cmd.add_argument("--list", action="store_true", help="list the bundled studies and exit")
-    cmd.set_defaults(func=_study_command)
-
-    from . import optimize, report
-
-    report.register(commands)
-    optimize.register(commands)

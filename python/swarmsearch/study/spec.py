@@ -1,4 +1,4 @@
-"""Studies: a parameter matrix over a scenario, run locally or on a Dask cluster, resumable.
+"""A study file: a parameter matrix over a scenario (parsing, axes, cells, hash).
 
 A study file (TOML) names a base scenario, the axes, the replications per cell and a seed::
 
@@ -21,13 +21,13 @@ runs with the same seed, so replication ``i`` of every cell reads the same rando
 
 The base scenario's ``kind`` decides the model of the whole study: the surf-zone lane (no
 ``kind``) or the land UXO field (``kind = "land-puca"``, e.g. ``scenario = "land-puca-thesis"``;
-docs/land.md). Land studies run ``_core.run_chunk`` and store the land engine's tables
-(study_store.py); ``kind`` cannot be an axis.
+docs/land.md). Each kind's study tables come from its adapter (:mod:`swarmsearch.models`);
+``kind`` cannot be an axis.
 
-This module reads and checks the study file (axes, cells, hash); :mod:`swarmsearch.study_run`
+This module reads and checks the study file (axes, cells, hash); :mod:`swarmsearch.study.run`
 runs it. Each cell's replications are split into chunks; a chunk is one call of the engine, run on the
 local cores (rayon) or as a Dask task on a single-threaded engine. Results go to a study
-folder (:mod:`swarmsearch.study_store`) chunk by chunk, so a run that is stopped, by Ctrl-C or
+folder (:mod:`swarmsearch.study.store`) chunk by chunk, so a run that is stopped, by Ctrl-C or
 ``kill -9`` or a lost worker, is resumed by running the same command again: only the missing
 replications are computed. A replication's random stream depends only on (seed, replication),
 so the numbers are the same locally and on Dask, with any chunk size and any worker count.
@@ -40,29 +40,26 @@ import hashlib
 import itertools
 import json
 import math
-import numbers
 import os
 import sys
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
-from . import scenarios
-from .scenario import Scenario, ScenarioError
-from .study_store import StudyData, open_study
+from .. import models, scenarios
+from ..scenario import Scenario, ScenarioError
+from .axes import MAX_CELLS, _flatten, _is_range, _norm_path, _show, _whole, expand_axis
 
 if sys.version_info >= (3, 11):
     import tomllib
 else:  # pragma: no cover - exercised on Python 3.10 only
     import tomli as tomllib
 
-__all__ = ["Axis", "Cell", "Study", "StudyError", "DaskMissingError", "load_study", "study_names", "open_study", "StudyData"]
+__all__ = ["Axis", "Cell", "Study", "StudyError", "DaskMissingError", "load_study", "study_names"]
 
 STUDY_KEYS = ("name", "description", "scenario", "replications", "seed", "set", "axes", "report")
-RANGE_KEYS = ("start", "stop", "step")
-MAX_CELLS = 10_000
 MAX_SEED = 2**64 - 1
 DEFAULT_REPLICATIONS = 1000
 DEFAULT_SEED = 1
@@ -117,94 +114,6 @@ class Cell:
     @property
     def label(self) -> str:
         return ", ".join(f"{path}={_show(value)}" for path, value in self.params.items()) or "(base)"
-
-
-def _show(value: Any) -> str:
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, float):
-        return f"{value:g}"
-    if isinstance(value, str):
-        return value
-    return json.dumps(value)
-
-
-def _is_number(value: Any) -> bool:
-    return isinstance(value, numbers.Real) and not isinstance(value, bool)
-
-
-def _norm_path(path: str) -> str | None:
-    parts = [part.strip() for part in str(path).split(".")]
-    if not path or any(not part for part in parts):
-        return None
-    return ".".join(parts)
-
-
-def _flatten(table: Mapping[str, Any], prefix: str, is_leaf: Callable[[Any], bool]) -> list[tuple[str, Any]]:
-    """Nested tables to (dotted path, value); ``"fleet.vehicles" = ...`` and ``[x.fleet] vehicles = ...`` alike."""
-    out: list[tuple[str, Any]] = []
-    for key, value in table.items():
-        path = f"{prefix}.{key}" if prefix else str(key)
-        if isinstance(value, Mapping) and not is_leaf(value):
-            out.extend(_flatten(value, path, is_leaf))
-        else:
-            out.append((path, value))
-    return out
-
-
-def _is_range(value: Any) -> bool:
-    return isinstance(value, Mapping) and bool(set(value) & set(RANGE_KEYS))
-
-
-def expand_axis(path: str, spec: Any) -> tuple[list[Any], list[str]]:
-    """An axis's values from a list or a ``{start, stop, step}`` table (stop included); and problems."""
-    if isinstance(spec, list):
-        if not spec:
-            return [], [f"axis {path}: the list of values is empty"]
-        seen: list[Any] = []
-        dupes = []
-        for value in spec:
-            if value in seen and value not in dupes:
-                dupes.append(value)
-            seen.append(value)
-        if dupes:
-            return [], [f"axis {path}: repeated value(s) {', '.join(_show(v) for v in dupes)}"]
-        return list(spec), []
-    if not _is_range(spec):
-        return [], [f"axis {path}: expected a list of values or {{start, stop, step}}, not {_show(spec)}"]
-    problems = []
-    extra = sorted(set(spec) - set(RANGE_KEYS))
-    if extra:
-        problems.append(f"axis {path}: unknown key(s) {', '.join(extra)} in {{start, stop, step}}")
-    missing = [k for k in RANGE_KEYS if k not in spec]
-    if missing:
-        problems.append(f"axis {path}: {{start, stop, step}} lacks {', '.join(missing)}")
-    for key in RANGE_KEYS:
-        if key in spec and not _is_number(spec[key]):
-            problems.append(f"axis {path}: {key} = {_show(spec[key])}: expected a number")
-    if problems:
-        return [], problems
-    start, stop, step = (spec[k] for k in RANGE_KEYS)
-    if not all(math.isfinite(v) for v in (start, stop, step)):
-        return [], [f"axis {path}: start, stop and step must be finite numbers"]
-    if step <= 0:
-        return [], [f"axis {path}: step = {_show(step)}: expected a number > 0"]
-    if stop < start:
-        return [], [f"axis {path}: stop = {_show(stop)} is below start = {_show(start)}"]
-    count = int(math.floor((stop - start) / step + 1e-9)) + 1
-    if count > MAX_CELLS:
-        return [], [f"axis {path}: {count} values; at most {MAX_CELLS} cells are allowed"]
-    if all(isinstance(v, int) for v in (start, stop, step)):
-        return [start + i * step for i in range(count)], []
-    return [round(start + i * step, 12) for i in range(count)], []
-
-
-def _whole(name: str, value: Any, low: int, high: int) -> tuple[int | None, list[str]]:
-    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
-        return None, [f"{name} = {_show(value)}: expected a whole number in [{low}, {high}]"]
-    if not low <= int(value) <= high:
-        return None, [f"{name} = {value}: expected a whole number in [{low}, {high}]"]
-    return int(value), []
 
 
 def _looks_like_path(text: str) -> bool:
@@ -348,12 +257,13 @@ class Study:
     def kind(self) -> str:
         """The base scenario's kind: ``"lane"`` (the surf-zone lane) or ``"land-puca"`` (the land field)."""
         if self.base is None:
-            return "lane"
-        return str(self.base.get("kind", "lane"))
+            return models.DEFAULT_KIND
+        return models.kind_of(self.base)
 
     @property
-    def is_land(self) -> bool:
-        return self.kind == "land-puca"
+    def model(self):
+        """The adapter of the base scenario's kind (:mod:`swarmsearch.models`)."""
+        return models.adapter(self.kind)
 
     # -- cells ----------------------------------------------------------------------------
     @property

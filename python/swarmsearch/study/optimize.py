@@ -15,27 +15,25 @@ within the mission) >= a probability (0.9 by default), by bisection on the fleet
 
 from __future__ import annotations
 
-import argparse
 import math
-import sys
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
-from . import scenarios
-from ._native import core
-from .result import Z95, mean_ci95
-from .scenario import Scenario, ScenarioError
-from .study_store import GOAL_FRACTION, goal
+from .. import models, scenarios
+from ..scenario import Scenario
+from ..simulate import run_replications
+from ..stats import mean_ci95, minute_goal_reached, time_to_goal, wilson_ci95
 
-__all__ = ["optimize_tbhc", "smallest_fleet", "TbhcOptimum", "FleetSize", "wilson_ci95"]
+__all__ = ["optimize_tbhc", "smallest_fleet", "TbhcOptimum", "FleetSize", "wilson_ci95"]  # wilson_ci95: swarmsearch.stats
 
 
 def _lane_only(scenario: Scenario) -> None:
     """Refuse a land scenario: both searches measure the lane's threats identified."""
-    if scenario.get("kind", "lane") != "lane":
+    kind = models.kind_of(scenario)
+    if kind not in models.KINDS or not models.adapter(kind).optimizable:
         raise ValueError(
             f"swarmsearch optimize works on the surf-zone lane only; {scenario.name or 'this scenario'} is "
             f"kind = {scenario.get('kind')!r} (the land field). Compare land settings with a study instead: "
@@ -49,7 +47,6 @@ class _Runs:
         self.scenario = scenario
         self.seed = seed
         self.threads = threads
-        self.engine = core()
         self._t95: dict[Any, np.ndarray] = {}
         self._reached: dict[Any, np.ndarray] = {}
         self.replications_run = 0
@@ -62,14 +59,12 @@ class _Runs:
         have = self._t95.get(key, np.empty(0))
         if have.size >= count:
             return
-        raw = self.engine.run_chunk(scenario.to_json(), str(scenario.base_dir), self.seed, have.size,
-                                    count - have.size, self.threads)
+        (raw,) = run_replications(scenario, self.seed, have.size, count - have.size, self.threads)
         curves = np.asarray(raw["curves"])
-        threats = int(raw["threats"])
-        duration_min = curves.shape[1] - 1
-        hit = curves >= goal(threats)
-        reached = hit.any(axis=1)
-        t95 = np.where(reached, hit.argmax(axis=1), duration_min).astype(np.float64)
+        minute = minute_goal_reached(curves, int(raw["threats"]))
+        reached = ~np.isnan(minute)
+        # censored at the curves' last minute column (see swarmsearch.stats)
+        t95 = time_to_goal(minute, curves.shape[1] - 1)
         self._t95[key] = np.concatenate([have, t95])
         self._reached[key] = np.concatenate([self._reached.get(key, np.empty(0, dtype=bool)), reached])
         self.replications_run += count - have.size
@@ -155,17 +150,6 @@ def optimize_tbhc(
     )
 
 
-def wilson_ci95(successes: int, n: int) -> tuple[float, float]:
-    """The Wilson score 95% interval of a proportion."""
-    if n == 0:
-        return 0.0, 1.0
-    p = successes / n
-    z2 = Z95 * Z95
-    centre = (p + z2 / (2 * n)) / (1 + z2 / n)
-    half = Z95 * math.sqrt(p * (1 - p) / n + z2 / (4 * n * n)) / (1 + z2 / n)
-    return max(0.0, centre - half), min(1.0, centre + half)
-
-
 @dataclass
 class FleetSize:
     """The result of :func:`smallest_fleet`: ``vehicles`` is None when even ``hi`` falls short."""
@@ -235,75 +219,3 @@ def smallest_fleet(
         else:
             low = mid
     return result(high)
-
-
-# -- the command ------------------------------------------------------------------------------
-def _scenario(args: argparse.Namespace) -> Scenario:
-    return scenarios.load(args.scenario).with_overrides(args.overrides)
-
-
-def _optimize_command(args: argparse.Namespace) -> int:
-    log = (lambda line: print(line, file=sys.stderr)) if not args.quiet else None
-    try:
-        scenario = _scenario(args)
-        _lane_only(scenario)
-        scenario.validate()
-        if args.what == "tbhc":
-            lo, hi = args.range or (1, 20)
-            opt = optimize_tbhc(scenario, lo, hi, first_round=args.first_round,
-                                replications=args.replications or 400, seed=args.seed, threads=args.threads,
-                                log=log)
-            print(f"best TBHC: {opt.tbhc_s} s: mean time to {GOAL_FRACTION:.0%} identified "
-                  f"{opt.mean_t95_min:.1f} ± {opt.ci95_min:.1f} min (95% CI, {opt.replications} replications; "
-                  f"P(reached within the mission) {opt.p_reached:.3f})")
-            if opt.runner_up is not None:
-                print(f"runner-up: {opt.runner_up} s, {opt.difference_min:+.2f} ± {opt.difference_ci95_min:.2f} min "
-                      "later (paired over the same replications: common random numbers)")
-            print(f"{opt.replications_run} replications run in {len(opt.rounds)} rounds of successive halving")
-        else:
-            lo, hi = args.range or (1, 200)
-            size = smallest_fleet(scenario, lo, hi, replications=args.replications or 200,
-                                  probability=args.probability, seed=args.seed, threads=args.threads, log=log)
-            if size.vehicles is None:
-                print(f"no fleet of up to {hi} vehicles reaches {GOAL_FRACTION:.0%} identified within the mission "
-                      f"with probability >= {args.probability} (P = {size.evaluated[hi]:.3f} at {hi})")
-                return 1
-            low, high = size.ci95 or (0.0, 1.0)
-            print(f"smallest fleet: {size.vehicles} vehicles: P({GOAL_FRACTION:.0%} identified within the mission) "
-                  f"= {size.probability:.3f} (95% CI {low:.3f}-{high:.3f}, {size.replications} replications)")
-            if size.vehicles - 1 in size.evaluated:
-                print(f"{size.vehicles - 1} vehicles: P = {size.evaluated[size.vehicles - 1]:.3f}")
-    except ValueError as err:
-        if isinstance(err, ScenarioError):
-            raise
-        print(f"swarmsearch optimize: error: {err}", file=sys.stderr)
-        return 2
-    return 0
-
-
-def register(commands: argparse._SubParsersAction) -> None:
-    """Add ``swarmsearch optimize`` (tbhc | fleet) to the command's sub-parsers."""
-    cmd = commands.add_parser(
-        "optimize",
-        help="find the best TBHC (tbhc) or the smallest sufficient fleet (fleet) for a scenario",
-        description="tbhc: the time between heading changes (whole seconds) with the least mean time to 95%% "
-        "identified, by successive halving with common random numbers. fleet: the smallest fleet.vehicles "
-        "with P(95%% identified within the mission) >= --probability, by bisection.",
-    )
-    cmd.add_argument("what", choices=("tbhc", "fleet"))
-    cmd.add_argument("scenario", nargs="?", default=scenarios.DEFAULT, metavar="SCENARIO",
-                     help=f"a bundled scenario name or a .toml path (default: {scenarios.DEFAULT})")
-    cmd.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
-                     help="override a setting (VALUE read as TOML; repeatable)")
-    cmd.add_argument("--range", nargs=2, type=int, metavar=("LO", "HI"),
-                     help="the values searched (default: tbhc 1 20, fleet 1 200)")
-    cmd.add_argument("-n", "--replications", type=int, metavar="N",
-                     help="replications at the end (tbhc, default 400) or per fleet size (fleet, default 200)")
-    cmd.add_argument("--first-round", type=int, default=25, metavar="N",
-                     help="tbhc: replications per candidate in the first round (default: 25)")
-    cmd.add_argument("--probability", type=float, default=0.9, metavar="P",
-                     help="fleet: the probability to reach (default: 0.9)")
-    cmd.add_argument("--seed", type=int, default=1, metavar="S", help="random seed (default: 1)")
-    cmd.add_argument("--threads", type=int, default=0, metavar="T", help="engine threads, 0 = all cores")
-    cmd.add_argument("--quiet", "-q", action="store_true", help="do not print the rounds / evaluations")
-    cmd.set_defaults(func=_optimize_command)

@@ -1,0 +1,102 @@
+"""``swarmsearch run``, ``validate`` and ``scenarios``: run a scenario's replications and print
+its table (or JSON, or files), check a scenario, list the bundled ones."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Sequence
+
+from .. import models, scenarios
+from ..scenario import Scenario
+from ..simulate import RunArgumentError, run
+
+
+def add_overrides(parser: argparse.ArgumentParser) -> None:
+    """``--set KEY=VALUE`` (repeatable)."""
+    parser.add_argument(
+        "--set",
+        dest="overrides",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="override a setting, e.g. --set fleet.vehicles=50 (VALUE is read as TOML; repeatable)",
+    )
+
+
+def register(commands: argparse._SubParsersAction) -> None:
+    """Add ``swarmsearch run``, ``validate`` and ``scenarios`` to the command's sub-parsers."""
+    run_cmd = commands.add_parser("run", help="run Monte Carlo replications of a scenario")
+    run_cmd.add_argument(
+        "scenario",
+        nargs="?",
+        default=scenarios.DEFAULT,
+        metavar="SCENARIO",
+        help=f"a bundled scenario name or a path to a .toml file (default: {scenarios.DEFAULT})",
+    )
+    run_cmd.add_argument("-n", "--replications", type=int, default=1000, metavar="N",
+                         help="number of replications (default: 1000)")
+    run_cmd.add_argument("--seed", type=int, default=1, metavar="S", help="random seed (default: 1)")
+    run_cmd.add_argument("--threads", type=int, default=0, metavar="T",
+                         help="worker threads, 0 = all cores (default: 0)")
+    add_overrides(run_cmd)
+    run_cmd.add_argument("--out", metavar="DIR",
+                         help="write summary.parquet, curves.parquet, targets.csv, scenario.toml, clearance.png")
+    run_cmd.add_argument("--json", action="store_true",
+                         help="print one JSON object with the results to stdout, nothing else")
+    run_cmd.add_argument("--no-progress", action="store_true", help="never draw the progress bar")
+    run_cmd.add_argument("--trace", type=int, metavar="K",
+                         help="also write DIR/trace_K.npz, the full trace of replication K (needs --out; "
+                              "see `swarmsearch view`)")
+
+    validate_cmd = commands.add_parser("validate", help="check a scenario and list every problem")
+    validate_cmd.add_argument("scenario", metavar="SCENARIO", help="a bundled scenario name or a .toml path")
+    add_overrides(validate_cmd)
+
+    commands.add_parser("scenarios", help="list the bundled scenarios").set_defaults(func=_list)
+    run_cmd.set_defaults(func=_run)
+    validate_cmd.set_defaults(func=_validate)
+
+
+def _load(name: str, overrides: Sequence[str]) -> Scenario:
+    return scenarios.load(name).with_overrides(overrides)
+
+
+def _run(args: argparse.Namespace) -> int:
+    scenario = _load(args.scenario, args.overrides)
+    if args.trace is not None and (args.out is None or not 0 <= args.trace < args.replications):
+        raise RunArgumentError(f"--trace K needs --out DIR and 0 <= K < {args.replications} (got {args.trace})")
+    progress = not args.no_progress and sys.stderr.isatty()
+    model = models.of(scenario)
+    if not model.replay and args.trace is not None:
+        raise RunArgumentError("--trace is for the lane; for a land scenario use Result.plot_trace(K)")
+    result = run(scenario, replications=args.replications, seed=args.seed, threads=args.threads,
+                 progress=progress)
+    if args.out:
+        result.save(args.out)
+        if args.trace is not None:
+            from ..replay import save_trace
+
+            save_trace(result.scenario, args.seed, args.trace, args.out)
+    if args.json:
+        json.dump(result.to_json_dict(), sys.stdout, allow_nan=False)
+        sys.stdout.write("\n")
+    else:
+        model.print_table(result)
+    if args.out:
+        print(f"results written to {args.out}", file=sys.stderr)
+    return 0
+
+
+def _validate(args: argparse.Namespace) -> int:
+    _load(args.scenario, args.overrides).validate()
+    print("ok")
+    return 0
+
+
+def _list(args: argparse.Namespace) -> int:
+    for name in scenarios.names():
+        description = scenarios.load(name).get("description", "")
+        print(f"{name}\t{description}" if description else name)
+    return 0

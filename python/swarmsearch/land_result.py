@@ -1,0 +1,127 @@
+"""The result of a land UXO field run (``kind = "land-puca"``; thesis chapters II.B, II.D,
+III.A, III.B and V.B, see docs/land.md): what :func:`swarmsearch.run` returns for a land
+scenario. Its adapter is :mod:`swarmsearch.models.land`."""
+
+from __future__ import annotations
+
+import math
+from functools import cached_property
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+import pandas as pd
+
+from .result import Result
+from .scenario import Scenario
+
+if TYPE_CHECKING:  # pragma: no cover
+    from matplotlib.axes import Axes
+
+KIND = "land-puca"
+
+# Per-replication measures reported with a mean and a 95% confidence half-width.
+LAND_MEASURES = ("end_min", "cleared", "picked", "contacts")
+
+
+class LandResult(Result):
+    """What ``swarmsearch.run`` returns for a land scenario.
+
+    Tables: ``summary`` (one row per replication: ``end_s``/``end_min`` = when the last target
+    reached the pile, or the mission end; ``cleared``, ``picked``, ``contacts``...),
+    ``curves`` (replication, minute, cleared), ``targets`` (one row per replication and
+    target: where it lay, when it was picked up and cleared, by which vehicle; -1 = never).
+    ``target_count`` (= ``to_find``) is the scenario's ``targets.count``.
+    """
+
+    FOUND = "cleared"
+    MEASURES = LAND_MEASURES
+
+    def __init__(self, scenario: Scenario, seed: int, replications: int, wall_s: float,
+                 summary: dict[str, np.ndarray], curves: np.ndarray, targets: dict[str, np.ndarray], minutes: int):
+        self._keep(scenario, seed, replications, wall_s, summary, curves, targets, minutes)
+        self.target_count = int(scenario.get("targets.count"))
+
+    @property
+    def to_find(self) -> int:
+        """The count of objects to find: the field's targets."""
+        return self.target_count
+
+    @cached_property
+    def targets(self) -> pd.DataFrame:
+        """One row per replication and target (targets are drawn anew every replication)."""
+        frame = pd.DataFrame({k: np.asarray(v) for k, v in self._targets.items()})
+        side = float(self.scenario.get("field.side_m"))
+        frame["pile_distance_m"] = np.hypot(frame["x_m"] - side / 2, frame["y_m"] - side / 2)
+        frame["carry_s"] = np.where(frame["cleared_s"] >= 0, frame["cleared_s"] - frame["picked_s"], -1)
+        return frame
+
+    def target_stats(self) -> dict[str, float]:
+        """Per-target figures over all replications: P(cleared), mean pick-up and clear times,
+        mean carry (homing) time of a cleared target, each with its standard error."""
+        t = self.targets
+        cleared = t["cleared_s"] >= 0
+        out: dict[str, float] = {"p_cleared": float(cleared.mean())}
+        for name, col in (("picked_min", t.loc[t["picked_s"] >= 0, "picked_s"] / 60.0),
+                          ("cleared_min", t.loc[cleared, "cleared_s"] / 60.0),
+                          ("carry_s", t.loc[cleared, "carry_s"].astype(float))):
+            out[f"mean_{name}"] = float(col.mean()) if len(col) else float("nan")
+            out[f"se_{name}"] = float(col.std(ddof=1) / math.sqrt(len(col))) if len(col) > 1 else float("nan")
+        return out
+
+    def clearance(self) -> pd.DataFrame:
+        """Per minute: mean targets cleared, its sd and 95% band, and the mean percent cleared."""
+        frame = super().clearance()
+        frame["pct_cleared"] = 100.0 * frame["mean_cleared"].to_numpy() / max(self.target_count, 1)
+        return frame
+
+    def cleared_pct_at(self, minute: int) -> tuple[float, float]:
+        """Mean percent of targets cleared at ``minute`` and its standard error."""
+        col = self._curves[:, min(minute, self._curves.shape[1] - 1)].astype(np.float64) * 100.0 / self.target_count
+        se = float(col.std(ddof=1) / math.sqrt(col.size)) if col.size > 1 else 0.0
+        return float(col.mean()), se
+
+    def to_json_dict(self) -> dict[str, Any]:
+        """The headline numbers: mean_end_min, mean_cleared, cleared_by_minute and the lane's keys that apply."""
+        stats = self.stats()
+        out: dict[str, Any] = {
+            "scenario": self.scenario.name,
+            "kind": KIND,
+            "replications": self.replications,
+            "seed": self.seed,
+            "targets": self.target_count,
+            "minutes": self.minutes,
+        }
+        out.update(self._headline(stats))
+        out.update({k: (None if isinstance(v, float) and math.isnan(v) else v) for k, v in self.target_stats().items()})
+        out.update(self._throughput(stats))
+        return out
+
+    def plot_clearance(self, ax: Axes | None = None, theory: bool = False) -> Axes:
+        """Mean targets cleared against mission time with its 95% band (like Figs 5.1, 5.3–5.10)."""
+        ax = self._clearance_axes(ax, "mean_cleared", "cleared", self.target_count, "targets")
+        ax.legend(loc="lower right")
+        return ax
+
+    @cached_property
+    def obstacles(self) -> pd.DataFrame:
+        """Land obstacles are points drawn per replication; see ``trace`` for one replication's."""
+        return pd.DataFrame()
+
+    def mapped_pct(self):
+        return None
+
+    def replay(self, replication: int = 0, **kwargs: Any):
+        raise NotImplementedError("the HTML replay is lane-only; use plot_trace() for the land field")
+
+    def plot_trace(self, replication: int = 0, ax: Axes | None = None, every_s: int = 2) -> Axes:
+        """Fences, pile, obstacles, targets and every vehicle's path in one replication (Figs 3.4–3.5)."""
+        from .plots.land import plot_trace
+
+        return plot_trace(self.scenario, self.seed, replication, ax=ax, every_s=every_s)
+
+    def __repr__(self) -> str:
+        s = self.stats()
+        end, cl = s["end_min"], s["cleared"]
+        return (f"<LandResult {self.scenario.name or 'land'!r}: {self.replications} replications, seed {self.seed}; "
+                f"end {end['mean']:.1f} ± {end['ci95']:.1f} min, cleared {cl['mean']:.2f} ± {cl['ci95']:.2f} "
+                f"of {self.target_count}, P(all) {s['p_all_cleared']:.3f}; {self.wall_s:.2f} s>")

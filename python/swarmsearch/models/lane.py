@@ -1,0 +1,259 @@
+"""The surf-zone lane (no ``kind``, or ``kind = "lane"``): thesis chapters IV and V.C.
+
+The engine gives per-replication summaries, the threats identified and the obstacles mapped by
+each minute, per-obstacle mapping rows and per-target counts summed over a chunk's
+replications; the result is a :class:`~swarmsearch.Result`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from ..result import MEASURES, Result
+from ..stats import goal
+from . import base
+
+if TYPE_CHECKING:  # pragma: no cover
+    import pandas as pd
+    import pyarrow as pa
+
+    from ..scenario import Scenario
+    from ..study.data import StudyData
+    from ..study.tables import Group
+
+TARGET_COUNTS = ("encounters", "to", "nto", "identified")  # per target, summed over replications
+
+
+class Lane(base.Model):
+    kind = "lane"
+    label = "swarmsearch"
+    title = "surf-zone lane"
+    found = "identified"
+    total = "threats"
+    replay = True
+    optimizable = True
+    targets_per_replication = False  # per-target counts summed over replications (target_sums)
+    study_found = "target identification"
+    intro = ("Mean mission end time (minutes) and mean threats identified per cell, each with its 95% "
+             "confidence half-width (1.96 s / √n); clearance curves show the mean threats identified by each "
+             "minute with the 95% confidence band of the mean.")
+    intro_md = ("Mean mission end time (minutes) and mean threats identified per cell, each with its 95% "
+                "confidence half-width (1.96 s / √n).")
+
+    # -- a run ------------------------------------------------------------------------------
+    def chunk_to_find(self, raw: Mapping[str, Any]) -> int:
+        """The threats in the lane (the same in every replication)."""
+        return int(raw["threats"])
+
+    def result(self, scenario: Scenario, seed: int, replications: int, wall_s: float,
+               chunks: list[dict[str, Any]]) -> Result:
+        """Join the chunks in replication order; sum the per-target counts."""
+        summary, curves = base.merged_summary(chunks, replications)
+        first = chunks[0]
+        targets: dict[str, Any] = {
+            "x_m": np.asarray(first["targets"]["x_m"]),
+            "y_m": np.asarray(first["targets"]["y_m"]),
+            "kind": list(first["targets"]["kind"]),
+        }
+        for key in TARGET_COUNTS:
+            targets[key] = np.sum([np.asarray(c["targets"][key], dtype=np.uint64) for c in chunks], axis=0)
+        return Result(
+            scenario=scenario, seed=seed, replications=replications, wall_s=wall_s,
+            summary=summary, curves=curves, targets=targets,
+            mapped_curves=np.concatenate([np.asarray(c["mapped_curves"]) for c in chunks], axis=0),
+            obstacles=base.concatenated(chunks, "obstacles"),
+            minutes=int(first["minutes"]), threats=self.chunk_to_find(first),
+        )
+
+    def print_table(self, result: Result) -> None:
+        from rich.console import Console
+        from rich.table import Table
+
+        stats = result.stats()
+        table = Table(title=f"{result.scenario.name or 'scenario'}: {result.replications} replications, "
+                            f"seed {result.seed}")
+        table.add_column("measure")
+        table.add_column("mean", justify="right")
+        table.add_column("95% CI", justify="right")
+
+        def row(label: str, key: str, digits: int = 2) -> None:
+            m = stats[key]
+            table.add_row(label, f"{m['mean']:.{digits}f}", f"± {m['ci95']:.{digits}f}")
+
+        row("mission end time (min)", "end_min", 1)
+        row(f"threats identified (of {result.threats})", "identified")
+        row("encounters", "encounters", 1)
+        row("classifications (TO + NTO)", "classifications", 1)
+        row("  threat-object (TO)", "to_classifications", 1)
+        row("  non-threat-object (NTO)", "nto_classifications", 1)
+        row("false alarms", "false_alarms")
+        table.add_row("P(all threats identified)", f"{stats['p_all_identified']:.3f}", "")
+
+        console = Console()
+        console.print(table)
+        console.print(
+            f"{stats['vehicle_steps']:,} vehicle-steps in {result.wall_s:.2f} s "
+            f"({result.vehicle_steps_per_s:,.0f} vehicle-steps/s)"
+        )
+
+    # -- a study's chunk files ----------------------------------------------------------------
+    def chunk_tables(self, cell: int, raw: Mapping[str, Any]) -> dict[str, pa.Table]:
+        """replications, curves (with ``mapped``: obstacles mapped by each minute), targets (per
+        chunk and target: the summed counts) and obstacles (per replication and obstacle)."""
+        import pyarrow as pa
+
+        summary, reps, curves = base.chunk_arrays(raw)
+        n = reps.size
+        replications = pa.table(base.replication_columns(cell, summary, reps, curves, self.chunk_to_find(raw)))
+        curve_cols = base.curve_columns(cell, reps, curves, self.found)
+        if raw.get("mapped_curves") is not None:  # obstacles mapped by each minute
+            curve_cols["mapped"] = np.asarray(raw["mapped_curves"], dtype=np.uint32).reshape(-1)
+        t = raw["targets"]
+        count = len(t["kind"])
+        first = int(reps[0]) if n else 0
+        targets = pa.table(
+            {
+                "cell": np.full(count, cell, dtype=np.uint32),
+                "first": np.full(count, first, dtype=np.uint64),
+                "count": np.full(count, n, dtype=np.uint64),
+                "target": np.arange(count, dtype=np.uint32),
+                "x_m": np.asarray(t["x_m"], dtype=np.float64),
+                "y_m": np.asarray(t["y_m"], dtype=np.float64),
+                "kind": pa.array(list(t["kind"]), type=pa.string()),
+                **{key: np.asarray(t[key], dtype=np.uint64) for key in TARGET_COUNTS},
+            }
+        )
+        out = {"replications": replications, "curves": pa.table(curve_cols), "targets": targets}
+        obstacles = raw.get("obstacles")
+        if obstacles is not None:
+            out["obstacles"] = pa.table(base.with_cell(cell, obstacles))
+        return out
+
+    # -- reading a study back -------------------------------------------------------------------
+    def cell_result(self, data: StudyData, cell: int, rows: pd.DataFrame) -> Result:
+        curves = data.curves[data.curves["cell"] == cell]
+        n = len(rows)
+        matrix = curves[self.found].to_numpy(dtype=np.uint32).reshape(n, -1)
+        targets = data.target_sums[data.target_sums["cell"] == cell]
+        target_dict = {
+            "x_m": targets["x_m"].to_numpy(),
+            "y_m": targets["y_m"].to_numpy(),
+            "kind": list(targets["kind"]),
+            **{k: targets[k].to_numpy(dtype=np.uint64) for k in TARGET_COUNTS},
+        }
+        extra: dict[str, Any] = {}
+        if "mapped" in curves.columns:
+            extra["mapped_curves"] = curves["mapped"].to_numpy(dtype=np.uint32).reshape(n, -1)
+            obstacles = data.obstacle_rows
+            obstacles = obstacles[obstacles["cell"] == cell] if len(obstacles) else obstacles
+            extra["obstacles"] = {k: obstacles[k].to_numpy() for k in obstacles.columns if k != "cell"}
+        return Result(
+            scenario=data.cell_scenario(cell), seed=data.seed, replications=n, wall_s=0.0,
+            summary=base.cell_summary(rows), curves=matrix, targets=target_dict,
+            minutes=matrix.shape[1] - 1, threats=int(rows[self.total].iloc[0]), **extra,
+        )
+
+    def cell_record(self, data: StudyData, cell: int, frame: pd.DataFrame, record: dict[str, Any]) -> None:
+        """``threats``, each of Result's measures, P(all identified), P(95% identified within the
+        mission), the time to 95% identified, and the percent of obstacles mapped (with obstacles)."""
+        threats = int(frame["threats"].iloc[0])
+        record["threats"] = threats
+        for name in MEASURES:
+            if name == "classifications":
+                values = frame["to_classifications"].to_numpy(np.float64) + frame[
+                    "nto_classifications"
+                ].to_numpy(np.float64)
+            else:
+                values = frame[name].to_numpy(np.float64)
+            base.put_mean(record, name, values)
+        record["p_all_identified"] = float(frame["all_identified"].astype(bool).mean())
+        record["p_95_identified"] = float((frame["identified"].to_numpy() >= goal(threats)).mean())
+        base.put_t95(record, data, cell, frame)
+        if "obstacles" in frame.columns and (frame["obstacles"] > 0).any():
+            count = frame["obstacles"].to_numpy(np.float64)
+            pct = 100.0 * frame["mapped"].to_numpy(np.float64) / np.where(count > 0, count, 1)
+            base.put_mean(record, "mapped_pct", pct[count > 0])
+
+    # -- the study's tables and report ----------------------------------------------------------
+    def cells_columns(self) -> list[str]:
+        return ["end time (min)", "identified"]
+
+    def cells_row(self, row: pd.Series) -> list[str]:
+        return [
+            f"{row['mean_end_min']:.2f} ± {row['ci95_end_min']:.2f}",
+            f"{row['mean_identified']:.2f} ± {row['ci95_identified']:.2f}",
+            f"{row['p_all_identified']:.3f}",
+        ]
+
+    def table_rows(self, data: StudyData, stats: pd.DataFrame, group: Group) -> tuple[list[str], list[list[str]]]:
+        """Tables 5.3-5.6's columns, and the percent of obstacles mapped in a study with obstacles."""
+        from ..study.labels import axis_label
+        from ..study.tables import cell_rows, num, pm
+
+        others = [p for p in data.axis_paths if p not in data.group_by]
+        threats = stats["threats"].dropna()
+        of = f" (of {int(threats.iloc[0])})" if len(threats) else ""
+        mapping = data.has_obstacles
+        header = [axis_label(p) for p in others] + [
+            "mean end time (min) ± 95% CI",
+            f"mean threats identified{of} ± 95% CI",
+        ] + (["mean % obstacles mapped ± 95% CI"] if mapping else []) + [
+            "P(all identified)",
+            "P(≥95% identified)",
+            "replications",
+        ]
+
+        def measures(row: pd.Series) -> list[str]:
+            cells = [
+                pm(row["mean_end_min"], row["ci95_end_min"]),
+                pm(row["mean_identified"], row["ci95_identified"]),
+            ]
+            if mapping:
+                cells.append(pm(row.get("mean_mapped_pct"), row.get("ci95_mapped_pct"), 1))
+            return cells + [num(row["p_all_identified"], 3), num(row["p_95_identified"], 3)]
+
+        return cell_rows(data, stats, group, others, header, measures)
+
+    def figures(self, data: StudyData, stats: pd.DataFrame, grouped: list[Group], number: int) -> list[tuple[str, str]]:
+        """Identification curves per group (Figs 5.14-5.22), obstacle mapping per group (with
+        obstacles) and, with several groups, the best cell of each."""
+        from ..plots.panels import curves_panel
+        from ..study.tables import best_cells, by_cell, line_label
+
+        pictures = []
+        curves = by_cell(data.clearance())
+        threats = stats["threats"].dropna()
+        threats_n = int(threats.iloc[0]) if len(threats) else None
+        for k, group in enumerate(grouped, start=1):
+            lines = [(line_label(data, c), curves[c]) for c in group.cells if c in curves]
+            if not lines:
+                continue
+            caption = f"Figure {number}.{k}. {group.title}: identification rate comparison (mean, 95% band)"
+            pictures.append((caption, curves_panel(f"{data.name}: {group.title}", lines, threats_n)))
+        if data.has_obstacles:
+            mapped = by_cell(data.mapping())
+            k = len(pictures)
+            for group in grouped:
+                lines = [(line_label(data, c), mapped[c]) for c in group.cells if c in mapped]
+                if not lines:
+                    continue
+                k += 1
+                caption = f"Figure {number}.{k}. {group.title}: obstacle mapping comparison (mean %, 95% band)"
+                pictures.append((caption, curves_panel(f"{data.name}: {group.title}, obstacles mapped", lines, None,
+                                                       column="mean_mapped_pct",
+                                                       ylabel="obstacles mapped (%, mean, 95% band)", ymax=105)))
+        if len(grouped) > 1:
+            best = [(f"{g.title}: {line_label(data, c)}", curves[c])
+                    for g, c in best_cells(stats, grouped, "mean_identified", curves)]
+            if best:
+                k = len(pictures) + 1
+                caption = (f"Figure {number}.{k}. Summary of identification rates, all groups "
+                           "(the best cell of each group: most threats identified)")
+                pictures.append((caption, curves_panel(f"{data.name}: summary, all groups", best, threats_n)))
+        return pictures
+
+
+MODEL = Lane()

@@ -1,0 +1,205 @@
+"""Replay pages: one self-contained HTML page of a trace (:mod:`swarmsearch.replay.traces`).
+
+``write_page`` / ``swarmsearch view DIR`` turn a
+trace into one self-contained HTML page (its data and script inside, nothing fetched), and
+``replay(result_or_dir, k)`` returns an object that a notebook shows inline.
+
+The page's data: frames decimated to one every ``every_s`` seconds (and the last); positions
+quantised to centimetres (coarser only for a field over 650 m) as uint16 deltas along each
+vehicle's time series, summed modulo 2**16; headings as 1/256 turn, also delta-coded; modes as
+uint8 codes; all vehicle-major, gzip-compressed (unpacked in the browser by
+``DecompressionStream``) and base64-encoded. See docs/replay.md.
+"""
+
+
+from __future__ import annotations
+
+import base64
+import gzip
+import html
+import json
+import math
+import os
+from collections.abc import Mapping
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .traces import TraceError, _whole, load_trace, trace, trace_path
+
+PAGE_EVERY_S = 2
+QUANTUM_M = 0.01
+_U16_SPAN = 65000  # quantised extent kept under 2**16
+
+
+# -- the page ----------------------------------------------------------------------------------
+def _decimate(t: np.ndarray, every_s: int) -> np.ndarray:
+    """Indices of the frames kept: the first, then each at least ``every_s`` after the last kept, and the last."""
+    keep = [0]
+    for i in range(1, len(t)):
+        if int(t[i]) - int(t[keep[-1]]) >= every_s:
+            keep.append(i)
+    if keep[-1] != len(t) - 1:
+        keep.append(len(t) - 1)
+    return np.asarray(keep, dtype=np.int64)
+
+
+def _quantise(values: np.ndarray) -> tuple[np.ndarray, float, float]:
+    """Positions [frames, vehicles] as uint16 steps of a quantum from an origin, and (origin, quantum)."""
+    values = np.nan_to_num(values.astype(np.float64))
+    low, high = (float(values.min()), float(values.max())) if values.size else (0.0, 0.0)
+    quantum = max(QUANTUM_M, (high - low) / _U16_SPAN)
+    origin = math.floor(low / quantum) * quantum
+    steps = np.round((values - origin) / quantum).astype(np.int64)
+    return steps, origin, quantum
+
+
+def _deltas(steps: np.ndarray, modulus: int, dtype: str) -> bytes:
+    """Vehicle-major deltas along time of [frames, vehicles] integers, modulo ``modulus``."""
+    d = np.diff(steps, axis=0, prepend=np.zeros((1, steps.shape[1]), dtype=steps.dtype))
+    return np.ascontiguousarray((d % modulus).astype(dtype).T).tobytes()
+
+
+def encode(data: Mapping[str, Any], every_s: int = PAGE_EVERY_S, compress: bool = True) -> dict[str, Any]:
+    """The page's data: JSON-ready metadata and the packed frames (see the module's docstring)."""
+    every_s = _whole("every_s", every_s, 1)
+    keep = _decimate(data["t"], every_s)
+    t = np.asarray(data["t"], dtype=np.int64)[keep]
+    x, y = data["x"][keep], data["y"][keep]
+    heading, mode = data["heading"][keep], data["mode"][keep]
+    frames, vehicles = x.shape
+    # one quantum for both axes, so that the map's scale is the same across and along the lane
+    both, origin, quantum = _quantise(np.concatenate([x, y], axis=1))
+    sx, sy = both[:, :vehicles], both[:, vehicles:]
+    ox = oy = origin
+    turns = np.round(np.nan_to_num(heading.astype(np.float64)) / (2 * math.pi) * 256).astype(np.int64) % 256
+    blob = b"".join([
+        (np.diff(t, prepend=0) % 2**32).astype("<u4").tobytes(),
+        _deltas(sx, 2**16, "<u2"),
+        _deltas(sy, 2**16, "<u2"),
+        _deltas(turns, 2**8, "u1"),
+        np.ascontiguousarray(mode.T).astype("u1").tobytes(),
+    ])
+    layout = [
+        {"name": "t", "type": "u32", "count": frames},
+        {"name": "x", "type": "u16", "count": frames * vehicles},
+        {"name": "y", "type": "u16", "count": frames * vehicles},
+        {"name": "heading", "type": "u8", "count": frames * vehicles},
+        {"name": "mode", "type": "u8", "count": frames * vehicles},
+    ]
+    packed = gzip.compress(blob, compresslevel=9, mtime=0) if compress else blob
+    tg = data["targets"]
+    page: dict[str, Any] = {
+        "format": "swarmsearch-replay",
+        "version": 1,
+        "title": data.get("name") or "scenario",
+        "seed": data.get("seed"),
+        "replication": data.get("replication"),
+        "every_s": every_s if data.get("every_s") is None else max(every_s, int(data["every_s"])),
+        "frames": int(frames),
+        "vehicles": int(vehicles),
+        "end_s": int(data["end_s"]),
+        "threats": int(data["threats"]),
+        "mode_names": list(data["mode_names"]),
+        "lane": data["lane"],
+        "targets": {
+            "x_m": [round(float(v), 3) for v in tg["x_m"]],
+            "y_m": [round(float(v), 3) for v in tg["y_m"]],
+            "threat": [k == "threat" for k in tg["kind"]],
+            "first_encounter_s": [int(v) for v in tg["first_encounter_s"]],
+            "identified_s": [int(v) for v in tg["identified_s"]],
+        },
+        "origin_x_m": ox,
+        "origin_y_m": oy,
+        "quantum_m": quantum,
+        "layout": layout,
+        "compression": "gzip" if compress else "none",
+        "blob": base64.b64encode(packed).decode("ascii"),
+    }
+    rocks = data.get("rocks")
+    if rocks is not None and len(rocks.get("x_m", ())) > 0:
+        page["rocks"] = {  # an estimate the engine has not made (NaN) becomes null
+            key: [int(v) for v in value] if key == "mapped_s"
+            else [round(float(v), 3) if math.isfinite(v) else None for v in value]
+            for key, value in rocks.items()
+        }
+    return page
+
+
+def _template() -> str:
+    return resources.files("swarmsearch.replay").joinpath("replay_template.html").read_text(encoding="utf-8")
+
+
+def render(data: Mapping[str, Any], every_s: int = PAGE_EVERY_S, compress: bool = True) -> str:
+    """The self-contained HTML page of a trace."""
+    page = encode(data, every_s=every_s, compress=compress)
+    payload = json.dumps(page, separators=(",", ":"), allow_nan=False).replace("<", "\\u003c")
+    title = f"swarmsearch replay: {page['title']}, seed {page['seed']}, replication {page['replication']}"
+    text = _template()
+    return text.replace("__REPLAY_TITLE__", html.escape(title)).replace("__REPLAY_DATA__", payload)
+
+
+def write_page(data: Mapping[str, Any], path: str | os.PathLike, every_s: int = PAGE_EVERY_S,
+               compress: bool = True) -> Path:
+    """Write the replay page of a trace to ``path`` (folders made as needed)."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(render(data, every_s=every_s, compress=compress), encoding="utf-8")
+    return path
+
+
+class Replay:
+    """A replay page; a notebook shows it inline (an iframe with the page in ``srcdoc``)."""
+
+    def __init__(self, page: str, data: Mapping[str, Any]):
+        self.html = page
+        self.replication = data.get("replication")
+        self.seed = data.get("seed")
+        self.end_s = int(data["end_s"])
+        lane = data["lane"]
+        across = lane["length_m"] > 1.6 * lane["width_m"]
+        self.height = 560 if across else 900
+
+    def _repr_html_(self) -> str:
+        return (
+            f'<iframe srcdoc="{html.escape(self.html, quote=True)}" '
+            f'style="width:100%;height:{self.height}px;border:1px solid #ddd" '
+            'title="swarmsearch replay"></iframe>'
+        )
+
+    def save(self, path: str | os.PathLike) -> Path:
+        """Write the page to ``path``."""
+        path = Path(path)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(self.html, encoding="utf-8")
+        return path
+
+    def __repr__(self) -> str:
+        return (f"<Replay: seed {self.seed}, replication {self.replication}, "
+                f"{self.end_s} s, {len(self.html) / 1e6:.2f} MB page>")
+
+
+def replay(result_or_dir: Any, replication: int = 0, every_s: int = PAGE_EVERY_S,
+           compress: bool = True) -> Replay:
+    """A replay of replication ``replication``, shown inline by a notebook.
+
+    ``result_or_dir`` is a ``Result`` (the replication is traced again, from the result's
+    scenario and seed), a folder holding ``trace_<K>.npz`` files, a trace file, or a trace dict.
+    """
+    from ..result import Result
+
+    replication = _whole("replication", replication, 0)
+    if isinstance(result_or_dir, Result):
+        if replication >= result_or_dir.replications:
+            raise TraceError(
+                f"replication must be in [0, {result_or_dir.replications - 1}], not {replication}"
+            )
+        data = trace(result_or_dir.scenario, result_or_dir.seed, replication, every_s)
+    elif isinstance(result_or_dir, Mapping):
+        data = dict(result_or_dir)
+    else:
+        location = Path(result_or_dir)
+        data = load_trace(trace_path(location, replication if location.is_dir() else None))
+    return Replay(render(data, every_s=every_s, compress=compress), data)

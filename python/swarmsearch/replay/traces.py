@@ -1,0 +1,223 @@
+"""Traces: the full record of one lane replication, kept in ``trace_<K>.npz`` files.
+
+``save_trace`` runs one replication again through the engine's ``trace`` (a replication's
+random stream depends only on the seed and its index, so it is the same mission as replication
+K of ``run``) and writes ``trace_<K>.npz``; ``load_trace`` reads it back. The page is made in
+:mod:`swarmsearch.replay.page`; see docs/replay.md.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import zipfile
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+FORMAT = "swarmsearch-trace"
+FORMAT_VERSION = 1
+TRACE_GLOB = "trace_*.npz"
+_TRACE_NAME = re.compile(r"^trace_(\d+)\.npz$")
+TARGET_KEYS = ("x_m", "y_m", "first_encounter_s", "identified_s")
+ROCK_KEYS = ("x_m", "y_m", "diameter_m", "mapped_s", "est_x_m", "est_y_m", "est_diameter_m")
+FRAME_KEYS = ("t", "x", "y", "heading", "mode", "identified")
+OPTIONAL_FRAME_KEYS = ("mapped",)  # obstacles mapped at each frame, from engines with obstacles
+
+
+class TraceError(ValueError):
+    """No usable trace: a missing or unreadable file, a folder without one, a bad argument."""
+
+
+# -- traces ------------------------------------------------------------------------------------
+def _whole(name: str, value: Any, low: int) -> int:
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+        raise TraceError(f"{name} must be a whole number, not {value!r}")
+    if value < low:
+        raise TraceError(f"{name} must be >= {low}, not {value}")
+    return int(value)
+
+
+def trace(scenario: Any, seed: int, replication: int, every_s: int = 1) -> dict[str, Any]:
+    """The trace of replication ``replication`` of ``seed``, a frame every ``every_s`` seconds.
+
+    ``scenario`` is anything ``swarmsearch.run`` takes. The dict has the engine's keys
+    (``t``, ``x``, ``y``, ``heading``, ``mode``, ``mode_names``, ``identified``, ``end_s``,
+    ``threats``, ``targets``, ``lane``; ``mapped`` and ``rocks`` when the engine gives them) plus ``seed``,
+    ``replication``, ``every_s``, ``name``.
+    """
+    from ..simulate import MAX_SEED, as_scenario, trace as engine_trace
+
+    seed = _whole("seed", seed, 0)
+    if seed > MAX_SEED:
+        raise TraceError(f"seed must be at most {MAX_SEED}, not {seed}")
+    replication = _whole("replication", replication, 0)
+    every_s = _whole("every_s", every_s, 1)
+    scenario = as_scenario(scenario)
+    resolved = scenario.resolved()  # ScenarioError lists every problem
+    raw = engine_trace(scenario, seed, replication, every_s)
+    out = _normalise(raw)
+    out.update(seed=seed, replication=replication, every_s=every_s, name=resolved.name or "",
+               scenario_json=resolved.to_json())
+    return out
+
+
+def _normalise(raw: Mapping[str, Any]) -> dict[str, Any]:
+    """The engine's trace dict with numpy arrays of fixed dtypes (and ``rocks`` only if given)."""
+    frames = len(raw["t"])
+    vehicles = int(raw["vehicles"])
+    out: dict[str, Any] = {
+        "vehicles": vehicles,
+        "t": np.asarray(raw["t"], dtype=np.uint32),
+        "x": np.asarray(raw["x"], dtype=np.float32).reshape(frames, vehicles),
+        "y": np.asarray(raw["y"], dtype=np.float32).reshape(frames, vehicles),
+        "heading": np.asarray(raw["heading"], dtype=np.float32).reshape(frames, vehicles),
+        "mode": np.asarray(raw["mode"], dtype=np.uint8).reshape(frames, vehicles),
+        "mode_names": [str(m) for m in raw["mode_names"]],
+        "identified": np.asarray(raw["identified"], dtype=np.uint32),
+        "end_s": int(raw["end_s"]),
+        "threats": int(raw["threats"]),
+        "lane": {
+            "width_m": float(raw["lane"]["width_m"]),
+            "length_m": float(raw["lane"]["length_m"]),
+            "zone_bounds_m": [float(b) for b in raw["lane"]["zone_bounds_m"]],
+        },
+    }
+    for key in OPTIONAL_FRAME_KEYS:
+        if key in raw:
+            out[key] = np.asarray(raw[key], dtype=np.uint32)
+    tg = raw["targets"]
+    out["targets"] = {
+        "x_m": np.asarray(tg["x_m"], dtype=np.float64),
+        "y_m": np.asarray(tg["y_m"], dtype=np.float64),
+        "kind": [str(k) for k in tg["kind"]],
+        "first_encounter_s": np.asarray(tg["first_encounter_s"], dtype=np.int64),
+        "identified_s": np.asarray(tg["identified_s"], dtype=np.int64),
+    }
+    rocks = raw.get("rocks")
+    if rocks is not None:
+        out["rocks"] = {
+            key: np.asarray(rocks[key], dtype=np.int64 if key == "mapped_s" else np.float64)
+            for key in ROCK_KEYS
+            if key in rocks
+        }
+    if frames == 0 or out["t"][0] != 0:
+        raise TraceError("a trace must start with a frame at t = 0")
+    return out
+
+
+def save_trace(scenario: Any, seed: int, replication: int, out_dir: str | os.PathLike,
+               every_s: int = 1) -> Path:
+    """Trace replication ``replication`` of ``seed`` and write ``out_dir/trace_<replication>.npz``.
+
+    A frame every ``every_s`` seconds (1: the full trace). Returns the file's path.
+    """
+    data = trace(scenario, seed, replication, every_s)
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    path = out / f"trace_{data['replication']}.npz"
+    write_trace(data, path)
+    return path
+
+
+def write_trace(data: Mapping[str, Any], path: str | os.PathLike) -> Path:
+    """Write a trace dict (as :func:`trace` returns) to ``path`` (compressed ``.npz``)."""
+    meta = {
+        "format": FORMAT,
+        "version": FORMAT_VERSION,
+        "vehicles": int(data["vehicles"]),
+        "mode_names": list(data["mode_names"]),
+        "end_s": int(data["end_s"]),
+        "threats": int(data["threats"]),
+        "lane": data["lane"],
+        "target_kind": list(data["targets"]["kind"]),
+        "seed": data.get("seed"),
+        "replication": data.get("replication"),
+        "every_s": data.get("every_s"),
+        "name": data.get("name", ""),
+        "scenario_json": data.get("scenario_json"),
+        "rocks": "rocks" in data,
+    }
+    arrays = {key: np.asarray(data[key]) for key in FRAME_KEYS + OPTIONAL_FRAME_KEYS if key in data}
+    for key in TARGET_KEYS:
+        arrays[f"target_{key}"] = np.asarray(data["targets"][key])
+    for key, value in data.get("rocks", {}).items():
+        arrays[f"rock_{key}"] = np.asarray(value)
+    arrays["meta"] = np.array(json.dumps(meta))
+    path = Path(path)
+    with open(path, "wb") as fh:
+        np.savez_compressed(fh, **arrays)
+    return path
+
+
+def load_trace(path: str | os.PathLike) -> dict[str, Any]:
+    """Read a trace written by :func:`save_trace`; TraceError if it is missing or not a trace."""
+    path = Path(path)
+    if not path.is_file():
+        raise TraceError(f"no trace file {path}")
+    if not zipfile.is_zipfile(path):
+        raise TraceError(f"{path} is not a swarmsearch trace (not an .npz file)")
+    try:
+        with np.load(path, allow_pickle=False) as npz:
+            meta = json.loads(str(npz["meta"]))
+            if meta.get("format") != FORMAT:
+                raise TraceError(f"{path} is not a swarmsearch trace")
+            if int(meta.get("version", 0)) > FORMAT_VERSION:
+                raise TraceError(f"{path} is a trace of format version {meta['version']}; "
+                                 f"this swarmsearch reads up to version {FORMAT_VERSION}")
+            raw: dict[str, Any] = {key: npz[key] for key in FRAME_KEYS}
+            raw.update({key: npz[key] for key in OPTIONAL_FRAME_KEYS if key in npz})
+            raw["targets"] = {key: npz[f"target_{key}"] for key in TARGET_KEYS}
+            raw["targets"]["kind"] = meta["target_kind"]
+            if meta.get("rocks"):
+                raw["rocks"] = {key: npz[f"rock_{key}"] for key in ROCK_KEYS if f"rock_{key}" in npz}
+    except TraceError:
+        raise
+    except (OSError, ValueError, KeyError, TypeError, zipfile.BadZipFile) as err:
+        raise TraceError(f"{path} is not a readable swarmsearch trace ({type(err).__name__}: {err})") from None
+    for key in ("vehicles", "mode_names", "end_s", "threats", "lane"):
+        raw[key] = meta[key]
+    out = _normalise(raw)
+    for key in ("seed", "replication", "every_s", "name", "scenario_json"):
+        out[key] = meta.get(key)
+    return out
+
+
+def find_traces(folder: str | os.PathLike) -> dict[int, Path]:
+    """The traces in ``folder``, by replication index."""
+    found = {}
+    for path in Path(folder).glob(TRACE_GLOB):
+        match = _TRACE_NAME.match(path.name)
+        if match and path.is_file():
+            found[int(match.group(1))] = path
+    return dict(sorted(found.items()))
+
+
+def trace_path(location: str | os.PathLike, replication: int | None = None) -> Path:
+    """The trace file that ``location`` (a trace file, or a folder holding traces) names.
+
+    In a folder: ``trace_<replication>.npz``, or the only (else the lowest-numbered) trace
+    when ``replication`` is None. Raises TraceError with a message fit for a user.
+    """
+    location = Path(location)
+    if not location.exists():
+        raise TraceError(f"{location} does not exist")
+    if location.is_file():
+        return location
+    if not location.is_dir():
+        raise TraceError(f"{location} is neither a folder nor a trace file")
+    found = find_traces(location)
+    if not found:
+        raise TraceError(
+            f"no trace in {location} (expected {TRACE_GLOB}; write one with "
+            "`swarmsearch run --trace K --out DIR`)"
+        )
+    if replication is None:
+        return next(iter(found.values()))
+    if replication not in found:
+        have = ", ".join(str(k) for k in found)
+        raise TraceError(f"no trace of replication {replication} in {location} (it has: {have})")
+    return found[replication]

@@ -1,0 +1,101 @@
+"""A study file's values: dotted setting paths, nested tables flattened to them, an axis's
+values from a list or a ``{start, stop, step}`` range, and values shown as in the file."""
+
+from __future__ import annotations
+
+import json
+import math
+import numbers
+from collections.abc import Mapping
+from typing import Any, Callable
+
+RANGE_KEYS = ("start", "stop", "step")
+MAX_CELLS = 10_000
+
+
+def _show(value: Any) -> str:
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, float):
+        return f"{value:g}"
+    if isinstance(value, str):
+        return value
+    return json.dumps(value)
+
+
+def _is_number(value: Any) -> bool:
+    return isinstance(value, numbers.Real) and not isinstance(value, bool)
+
+
+def _norm_path(path: str) -> str | None:
+    parts = [part.strip() for part in str(path).split(".")]
+    if not path or any(not part for part in parts):
+        return None
+    return ".".join(parts)
+
+
+def _flatten(table: Mapping[str, Any], prefix: str, is_leaf: Callable[[Any], bool]) -> list[tuple[str, Any]]:
+    """Nested tables to (dotted path, value); ``"fleet.vehicles" = ...`` and ``[x.fleet] vehicles = ...`` alike."""
+    out: list[tuple[str, Any]] = []
+    for key, value in table.items():
+        path = f"{prefix}.{key}" if prefix else str(key)
+        if isinstance(value, Mapping) and not is_leaf(value):
+            out.extend(_flatten(value, path, is_leaf))
+        else:
+            out.append((path, value))
+    return out
+
+
+def _is_range(value: Any) -> bool:
+    return isinstance(value, Mapping) and bool(set(value) & set(RANGE_KEYS))
+
+
+def expand_axis(path: str, spec: Any) -> tuple[list[Any], list[str]]:
+    """An axis's values from a list or a ``{start, stop, step}`` table (stop included); and problems."""
+    if isinstance(spec, list):
+        if not spec:
+            return [], [f"axis {path}: the list of values is empty"]
+        seen: list[Any] = []
+        dupes = []
+        for value in spec:
+            if value in seen and value not in dupes:
+                dupes.append(value)
+            seen.append(value)
+        if dupes:
+            return [], [f"axis {path}: repeated value(s) {', '.join(_show(v) for v in dupes)}"]
+        return list(spec), []
+    if not _is_range(spec):
+        return [], [f"axis {path}: expected a list of values or {{start, stop, step}}, not {_show(spec)}"]
+    problems = []
+    extra = sorted(set(spec) - set(RANGE_KEYS))
+    if extra:
+        problems.append(f"axis {path}: unknown key(s) {', '.join(extra)} in {{start, stop, step}}")
+    missing = [k for k in RANGE_KEYS if k not in spec]
+    if missing:
+        problems.append(f"axis {path}: {{start, stop, step}} lacks {', '.join(missing)}")
+    for key in RANGE_KEYS:
+        if key in spec and not _is_number(spec[key]):
+            problems.append(f"axis {path}: {key} = {_show(spec[key])}: expected a number")
+    if problems:
+        return [], problems
+    start, stop, step = (spec[k] for k in RANGE_KEYS)
+    if not all(math.isfinite(v) for v in (start, stop, step)):
+        return [], [f"axis {path}: start, stop and step must be finite numbers"]
+    if step <= 0:
+        return [], [f"axis {path}: step = {_show(step)}: expected a number > 0"]
+    if stop < start:
+        return [], [f"axis {path}: stop = {_show(stop)} is below start = {_show(start)}"]
+    count = int(math.floor((stop - start) / step + 1e-9)) + 1
+    if count > MAX_CELLS:
+        return [], [f"axis {path}: {count} values; at most {MAX_CELLS} cells are allowed"]
+    if all(isinstance(v, int) for v in (start, stop, step)):
+        return [start + i * step for i in range(count)], []
+    return [round(start + i * step, 12) for i in range(count)], []
+
+
+def _whole(name: str, value: Any, low: int, high: int) -> tuple[int | None, list[str]]:
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+        return None, [f"{name} = {_show(value)}: expected a whole number in [{low}, {high}]"]
+    if not low <= int(value) <= high:
+        return None, [f"{name} = {value}: expected a whole number in [{low}, {high}]"]
+    return int(value), []

@@ -1,0 +1,318 @@
+"""Reading a study folder back (see :mod:`swarmsearch.study.store` for its layout): the cells,
+per-replication rows, curves and per-target tables, each cell as the result ``ss.run`` gives,
+and the per-cell statistics of ``cells.parquet`` and the report."""
+
+from __future__ import annotations
+
+import json
+import os
+from collections.abc import Mapping
+from functools import cached_property
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+import pandas as pd
+import pyarrow as pa
+
+from .. import models
+from ..scenario import Scenario
+from ..stats import Z95
+from .store import MANIFEST, StudyStore, StudyStoreError
+
+if TYPE_CHECKING:  # pragma: no cover
+    from ..models.base import Model
+    from ..result import Result
+
+
+def _read(files: list[Path]) -> pd.DataFrame | None:
+    if not files:
+        return None
+    import pyarrow.dataset as ds
+
+    try:
+        return ds.dataset([str(f) for f in files], format="parquet").to_table().to_pandas()
+    except (OSError, pa.ArrowException) as err:  # a truncated or foreign file in data/
+        folder = files[0].parent
+        raise StudyStoreError(
+            f"{folder}: cannot read the study's chunk files ({type(err).__name__}: {err}); the folder is "
+            "damaged: remove the broken chunk files (they are recomputed) or rerun with --force"
+        ) from err
+
+
+def _column_values(values: list[Any]) -> list[Any]:
+    """Axis values as one Parquet-friendly column: scalars of one kind as they are, else JSON text."""
+    kinds = {type(v) for v in values}
+    if kinds <= {int} or kinds <= {float} or kinds <= {int, float} or kinds <= {str} or kinds <= {bool}:
+        return list(values)
+    return [json.dumps(v) for v in values]
+
+def _check_manifest(root: Path, manifest: Mapping[str, Any]) -> None:
+    """Refuse a manifest that lacks what reading the folder needs (a clear error, not a KeyError)."""
+    where = root / MANIFEST
+    content = manifest.get("content")
+    problems = []
+    if not isinstance(content, Mapping):
+        problems.append("content")
+    else:
+        for key, kind in (("scenario", Mapping), ("axes", list), ("replications", int), ("seed", int)):
+            if not isinstance(content.get(key), kind) or isinstance(content.get(key), bool):
+                problems.append(f"content.{key}")
+    cells = manifest.get("cells")
+    if not isinstance(cells, list) or not all(isinstance(c, Mapping) and isinstance(c.get("params"), Mapping)
+                                              for c in cells):
+        problems.append("cells")
+    if problems:
+        raise StudyStoreError(f"{where}: not a usable study manifest (missing or malformed: {', '.join(problems)})")
+    kind = models.manifest_kind(manifest)
+    if kind not in models.KINDS:
+        raise StudyStoreError(
+            f"{where}: unknown scenario kind {kind!r} (this swarmsearch reads {', '.join(models.KINDS)})")
+
+
+class StudyData:
+    """A study folder read back: cells, per-replication rows, curves and per-target counts.
+
+    Only whole chunks are read, in (cell, replication) order, so the tables are the same
+    however the study was split and run (locally or on Dask, in one go or resumed).
+    """
+
+    def __init__(self, root: str | os.PathLike[str]):
+        self.store = StudyStore(root)
+        self.root = self.store.root
+        manifest = self.store.read_manifest()
+        if manifest is None:
+            raise StudyStoreError(f"{self.root}: not a study folder (no {MANIFEST}; run `swarmsearch study` first)")
+        _check_manifest(self.root, manifest)
+        self.manifest = manifest
+        self.chunks = self.store.committed()
+        self._cell_scenarios: dict[int, Scenario] = {}
+
+    @property
+    def kind(self) -> str:
+        """The scenario kind of the study: ``"lane"`` or ``"land-puca"`` (land)."""
+        return models.manifest_kind(self.manifest)
+
+    @property
+    def model(self) -> Model:
+        """The adapter of the study's scenario kind (:mod:`swarmsearch.models`)."""
+        return models.adapter(self.kind)
+
+    # -- what the study is ------------------------------------------------------------------
+    @property
+    def name(self) -> str:
+        return str(self.manifest.get("name", "")) or self.root.name
+
+    @property
+    def description(self) -> str:
+        return str(self.manifest.get("description", ""))
+
+    @property
+    def hash(self) -> str:
+        return str(self.manifest["hash"])
+
+    @property
+    def replications(self) -> int:
+        return int(self.manifest["content"]["replications"])
+
+    @property
+    def seed(self) -> int:
+        return int(self.manifest["content"]["seed"])
+
+    @property
+    def axes(self) -> list[tuple[str, list[Any]]]:
+        return [(path, list(values)) for path, values in self.manifest["content"]["axes"]]
+
+    @property
+    def axis_paths(self) -> list[str]:
+        return [path for path, _ in self.axes]
+
+    @property
+    def group_by(self) -> list[str]:
+        return list(self.manifest.get("group_by", []))
+
+    @property
+    def params(self) -> list[dict[str, Any]]:
+        return [dict(c["params"]) for c in self.manifest["cells"]]
+
+    @property
+    def scenario(self) -> Scenario:
+        """The resolved base scenario (every default filled in)."""
+        return Scenario(self.manifest["content"]["scenario"], self.manifest.get("base_dir", "."))
+
+    def cell_scenario(self, cell: int) -> Scenario:
+        """One cell's resolved scenario: the base as written, its axis values, every default."""
+        cached = self._cell_scenarios.get(cell)
+        if cached is None:
+            base = self.manifest.get("base", self.manifest["content"]["scenario"])
+            scenario = Scenario(base, self.manifest.get("base_dir", "."))
+            for path, value in self.params[cell].items():
+                scenario = scenario.set(path, value)
+            cached = self._cell_scenarios[cell] = scenario.resolved()
+        return cached
+
+    @cached_property
+    def cells(self) -> pd.DataFrame:
+        """One row per cell: ``cell``, ``label`` and one column per axis (named by its path)."""
+        params = self.params
+        frame = pd.DataFrame({"cell": np.arange(len(params), dtype=np.uint32)})
+        frame["label"] = [c.get("label", "") for c in self.manifest["cells"]]
+        for path in self.axis_paths:
+            frame[path] = _column_values([p[path] for p in params])
+        return frame
+
+    # -- completeness -----------------------------------------------------------------------
+    @cached_property
+    def done(self) -> np.ndarray:
+        """Replications done per cell."""
+        out = np.zeros(len(self.params), dtype=np.int64)
+        for cell, _, count in self.chunks:
+            if cell < out.size:
+                out[cell] += count
+        return out
+
+    @property
+    def complete(self) -> bool:
+        return bool(np.all(self.done >= self.replications))
+
+    # -- tables -----------------------------------------------------------------------------
+    @cached_property
+    def replication_rows(self) -> pd.DataFrame:
+        """One row per (cell, replication), sorted, with the engine's per-replication results."""
+        frame = _read(self.store.files("replications", self.chunks))
+        if frame is None:
+            return pd.DataFrame(columns=self.model.empty_rows_columns())
+        frame = frame.sort_values(["cell", "replication"], kind="stable")
+        frame = frame.drop_duplicates(["cell", "replication"]).reset_index(drop=True)
+        return frame
+
+    @cached_property
+    def curves(self) -> pd.DataFrame:
+        """Long table (cell, replication, minute, identified), sorted."""
+        frame = _read(self.store.files("curves", self.chunks))
+        if frame is None:
+            return pd.DataFrame(columns=["cell", "replication", "minute", self.done_column])
+        frame = frame.sort_values(["cell", "replication", "minute"], kind="stable")
+        return frame.drop_duplicates(["cell", "replication", "minute"]).reset_index(drop=True)
+
+    @cached_property
+    def obstacle_rows(self) -> pd.DataFrame:
+        """Per (cell, replication, obstacle): true and estimated position and size, when mapped."""
+        frame = _read(self.store.files("obstacles", self.chunks))
+        if frame is None or frame.empty:
+            return pd.DataFrame(columns=["cell", "replication", "obstacle"])
+        frame = frame.sort_values(["cell", "replication", "obstacle"], kind="stable")
+        return frame.drop_duplicates(["cell", "replication", "obstacle"]).reset_index(drop=True)
+
+    @property
+    def has_obstacles(self) -> bool:
+        rows = self.replication_rows
+        return "obstacles" in rows.columns and bool((rows["obstacles"] > 0).any())
+
+    @property
+    def done_column(self) -> str:
+        """The curves' count column: ``cleared`` (land) or ``identified`` (lane)."""
+        return self.model.found
+
+    @cached_property
+    def target_rows(self) -> pd.DataFrame:
+        """Land: one row per (cell, replication, target): where it lay, when it was picked up and
+        cleared (-1 = never), by which vehicle. Sorted."""
+        if not self.model.targets_per_replication:
+            raise StudyStoreError(f"{self.root}: target_rows is for land studies; a lane study has target_sums")
+        frame = _read(self.store.files("targets", self.chunks))
+        if frame is None:
+            return pd.DataFrame(columns=["cell", "replication", "target", "x_m", "y_m", "picked_s", "cleared_s",
+                                         "by_vehicle"])
+        frame = frame.sort_values(["cell", "replication", "target"], kind="stable")
+        return frame.drop_duplicates(["cell", "replication", "target"]).reset_index(drop=True)
+
+    @cached_property
+    def target_sums(self) -> pd.DataFrame:
+        """Per (cell, target): position, kind and the summed counts over the cell's replications."""
+        frame = _read(self.store.files("targets", self.chunks))
+        if frame is None:
+            return pd.DataFrame(columns=["cell", "target", "x_m", "y_m", "kind", "encounters", "to", "nto", "identified"])
+        frame = frame.drop_duplicates(["cell", "first", "target"])
+        keys = ["cell", "target", "x_m", "y_m", "kind"]
+        sums = frame.groupby(keys, sort=True)[["encounters", "to", "nto", "identified", "count"]].sum()
+        return sums.reset_index()
+
+    def result(self, cell: int) -> Result:
+        """The replications done of one cell as a :class:`~swarmsearch.Result` (as ``ss.run`` gives;
+        a land study's is a :class:`~swarmsearch.LandResult`)."""
+        rows = self.replication_rows[self.replication_rows["cell"] == cell]
+        if rows.empty:
+            raise StudyStoreError(f"{self.root}: cell {cell} has no replications yet")
+        return self.model.cell_result(self, cell, rows)
+
+    # -- statistics -------------------------------------------------------------------------
+    def cell_stats(self) -> pd.DataFrame:
+        """Per cell: axis values, replications done (``n``) and the model's measures, each mean with
+        its 95% CI half-width. The lane: ``threats``, each of Result's measures, P(all threats
+        identified), P(95% of threats identified within the mission) and the mean time to 95%
+        identified (minutes; a replication that never gets there counts as the mission's length).
+        The land: ``targets``; ``end_min`` (time to clear all, or the mission end), ``cleared``,
+        ``picked``, ``contacts``, ``pct_50`` (percent of the targets at the pile at minute 50, or the
+        mission's last minute if shorter; ``pct_minute`` says which) and ``t95_min`` (time to 95%
+        cleared, censored likewise); ``p_all_cleared`` and ``p_95_cleared``."""
+        rows = self.replication_rows
+        groups = {int(cell): frame for cell, frame in rows.groupby("cell")} if len(rows) else {}
+        records = []
+        for cell in range(len(self.params)):
+            frame = groups.get(cell)
+            has = frame is not None and len(frame) > 0
+            record: dict[str, Any] = {"cell": cell, "n": len(frame) if has else 0}
+            if has:
+                self.model.cell_record(self, cell, frame, record)
+            records.append(record)
+        stats = pd.DataFrame.from_records(records)
+        return self.cells.merge(stats, on="cell", how="left")
+
+    def clearance(self) -> pd.DataFrame:
+        """Per (cell, minute): replications, mean threats identified (land: ``mean_cleared``,
+        targets at the pile) and its 95% confidence band."""
+        curves = self.curves
+        column = self.done_column
+        if curves.empty:
+            return pd.DataFrame(columns=["cell", "minute", "n", f"mean_{column}", "ci95_low", "ci95_high"])
+        grouped = curves.groupby(["cell", "minute"], sort=True)[column]
+        out = grouped.agg(["mean", "std", "count"]).reset_index()
+        sd = out["std"].fillna(0.0).to_numpy()
+        half = Z95 * sd / np.sqrt(out["count"].to_numpy(np.float64))
+        return pd.DataFrame(
+            {
+                "cell": out["cell"].to_numpy(),
+                "minute": out["minute"].to_numpy(),
+                "n": out["count"].to_numpy(),
+                f"mean_{column}": out["mean"].to_numpy(),
+                "ci95_low": out["mean"].to_numpy() - half,
+                "ci95_high": out["mean"].to_numpy() + half,
+            }
+        )
+
+    def mapping(self) -> pd.DataFrame:
+        """Per (cell, minute): mean percent of the obstacles mapped and its 95% band (cells with obstacles)."""
+        curves = self.curves
+        rows = self.replication_rows
+        empty = pd.DataFrame(columns=["cell", "minute", "n", "mean_mapped_pct", "ci95_low", "ci95_high"])
+        if "mapped" not in curves.columns or "obstacles" not in rows.columns or curves.empty:
+            return empty
+        counts = rows[["cell", "replication", "obstacles"]]
+        merged = curves.merge(counts, on=["cell", "replication"], how="inner")
+        merged = merged[merged["obstacles"] > 0]
+        if merged.empty:
+            return empty
+        merged = merged.assign(pct=100.0 * merged["mapped"].to_numpy(np.float64) / merged["obstacles"].to_numpy(np.float64))
+        out = merged.groupby(["cell", "minute"], sort=True)["pct"].agg(["mean", "std", "count"]).reset_index()
+        half = Z95 * out["std"].fillna(0.0).to_numpy() / np.sqrt(out["count"].to_numpy(np.float64))
+        return pd.DataFrame({
+            "cell": out["cell"].to_numpy(), "minute": out["minute"].to_numpy(), "n": out["count"].to_numpy(),
+            "mean_mapped_pct": out["mean"].to_numpy(), "ci95_low": out["mean"].to_numpy() - half,
+            "ci95_high": out["mean"].to_numpy() + half,
+        })
+
+
+def open_study(root: str | os.PathLike[str]) -> StudyData:
+    """Read a study folder written by ``swarmsearch study`` (complete or not)."""
+    return StudyData(root)

@@ -1,0 +1,190 @@
+"""Reports of study folders: thesis-style tables and clearance figures, as HTML or Markdown.
+
+Per study: one table per value of the study's ``group_by`` axes (by default its first axis;
+e.g. one per fleet size, like the thesis's Tables 5.3-5.6), one row per cell, with the mean
+mission end time in minutes and the mean threats identified, each with its 95% confidence
+half-width; and one clearance figure per group (like Figs 5.14-5.22): the mean threats
+identified against mission time with its 95% band, one line per cell of the group. The HTML
+file is self-contained (figures embedded as base64 PNG, styles inline, nothing fetched).
+The columns and figures of each model kind come from its adapter (:mod:`swarmsearch.models`).
+"""
+
+from __future__ import annotations
+
+import html
+import os
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+from .. import models
+from .data import StudyData, StudyStoreError, open_study
+from .labels import axis_label, describe, format_value
+from .tables import groups
+
+__all__ = ["axis_label", "format_value", "describe", "render_html", "render_markdown", "write_report"]
+
+
+@dataclass
+class Section:
+    """One study's part of a report."""
+
+    data: StudyData
+    facts: list[tuple[str, str]]
+    notes: list[str]
+    tables: list[tuple[str, list[str], list[list[str]]]]
+    figures: list[tuple[str, str]]  # (caption, base64 PNG)
+
+
+def build_section(data: StudyData, number: int, figures: bool = True) -> Section:
+    stats = data.cell_stats()
+    model = data.model
+    done = int(data.done.sum())
+    wanted = data.replications * len(data.params)
+    runs = data.manifest.get("runs", [])
+    facts = [
+        ("base scenario", str(data.manifest["content"]["scenario"].get("name", "")) or "–"),
+        ("model", model.title),
+        ("axes", " × ".join(f"{axis_label(p)} [{', '.join(format_value(p, v) for v in vs)}]" for p, vs in data.axes)
+         or "none"),
+        ("cells", str(len(data.params))),
+        ("replications per cell", str(data.replications)),
+        ("seed", f"{data.seed} (the same for every cell: common random numbers)"),
+        ("replications done", f"{done} of {wanted}"),
+        ("study hash", data.hash[:16]),
+        ("engine", str(data.manifest.get("engine", "?"))),
+    ]
+    if runs:
+        total = sum(float(r.get("wall_s", 0)) for r in runs)
+        facts.append(("compute time", f"{total:.1f} s in {len(runs)} run(s)"))
+    notes = []
+    if not data.complete:
+        notes.append(
+            f"Incomplete study: {done} of {wanted} replications are done; run the same "
+            "`swarmsearch study` command again to finish it. Numbers below cover what is done."
+        )
+    tables = []
+    grouped = groups(data)
+    for k, group in enumerate(grouped, start=1):
+        header, rows = model.table_rows(data, stats, group)
+        title = f"Table {number}.{k}. Summary of {model.study_found} results: {group.title}"
+        tables.append((title, header, rows))
+    pictures = model.figures(data, stats, grouped, number) if figures else []
+    return Section(data, facts, notes, tables, pictures)
+
+
+def _intros(sections: Sequence[Section], markdown: bool = False) -> list[str]:
+    """The introductory paragraph of each model kind in the report (in the registry's order)."""
+    present = {sec.data.model.kind for sec in sections}
+    adapters = [models.adapter(kind) for kind in models.KINDS if kind in present]
+    return [(m.intro_md or m.intro) if markdown else m.intro for m in adapters]
+
+
+# -- HTML -------------------------------------------------------------------------------------
+_CSS = """
+body { font-family: system-ui, -apple-system, "Segoe UI", sans-serif; margin: 2em auto; max-width: 70em;
+       padding: 0 1em; color: #222; }
+h1 { font-size: 1.6em; } h2 { margin-top: 2em; border-bottom: 1px solid #ccc; } h3 { font-size: 1.05em; }
+table { border-collapse: collapse; margin: 0.5em 0 1.5em; font-size: 0.9em; }
+caption { caption-side: top; text-align: left; font-weight: 600; font-size: 1.05em; margin: 0.8em 0 0.4em; }
+th, td { border: 1px solid #bbb; padding: 0.25em 0.6em; text-align: right; }
+th { background: #f0f0f0; } td.axis, th.axis { text-align: left; }
+dl.facts { display: grid; grid-template-columns: max-content auto; gap: 0.1em 1em; font-size: 0.9em; }
+dl.facts dt { font-weight: 600; } dl.facts dd { margin: 0; }
+p.note { background: #fff4d6; border-left: 4px solid #e0a800; padding: 0.4em 0.8em; }
+figure { margin: 1em 0 2em; } figure img { max-width: 100%; } figcaption { font-size: 0.9em; color: #444; }
+"""
+
+
+def _html_table(title: str, header: list[str], rows: list[list[str]], axis_columns: int) -> str:
+    e = html.escape
+    head = "".join(f'<th class="{"axis" if i < axis_columns else "num"}">{e(h)}</th>' for i, h in enumerate(header))
+    body = "\n".join(
+        "<tr>" + "".join(f'<td class="{"axis" if i < axis_columns else "num"}">{e(c)}</td>' for i, c in enumerate(r))
+        + "</tr>"
+        for r in rows
+    )
+    return f'<table class="cells">\n<caption>{e(title)}</caption>\n<thead><tr>{head}</tr></thead>\n<tbody>\n{body}\n</tbody>\n</table>'
+
+
+def render_html(sections: Sequence[Section], title: str = "swarmsearch study report") -> str:
+    e = html.escape
+    parts = [
+        "<!DOCTYPE html>",
+        '<html lang="en">',
+        f'<head><meta charset="utf-8"><title>{e(title)}</title><style>{_CSS}</style></head>',
+        "<body>",
+        f"<h1>{e(title)}</h1>",
+    ]
+    parts += [f"<p>{e(intro)}</p>" for intro in _intros(sections)]
+    for number, section in enumerate(sections, start=1):
+        data = section.data
+        parts.append(f'<section class="study" id="study-{number}">')
+        parts.append(f"<h2>{number}. {e(data.name)}</h2>")
+        if data.description:
+            parts.append(f"<p>{e(data.description)}</p>")
+        parts.append('<dl class="facts">' + "".join(f"<dt>{e(k)}</dt><dd>{e(v)}</dd>" for k, v in section.facts)
+                     + "</dl>")
+        for note in section.notes:
+            parts.append(f'<p class="note">{e(note)}</p>')
+        others = max(1, len([p for p in data.axis_paths if p not in data.group_by]))
+        for title_, header, rows in section.tables:
+            parts.append(_html_table(title_, header, rows, others))
+        for caption, png in section.figures:
+            parts.append(
+                f'<figure><img alt="{e(caption)}" src="data:image/png;base64,{png}">'
+                f"<figcaption>{e(caption)}</figcaption></figure>"
+            )
+        parts.append("</section>")
+    parts += ["</body>", "</html>", ""]
+    return "\n".join(parts)
+
+
+# -- Markdown ---------------------------------------------------------------------------------
+def _md_cell(text: str) -> str:
+    return text.replace("|", "\\|").replace("\n", " ")
+
+
+def render_markdown(sections: Sequence[Section], title: str = "swarmsearch study report") -> str:
+    lines = [f"# {title}", ""]
+    for intro in _intros(sections, markdown=True):
+        lines += [intro, ""]
+    for number, section in enumerate(sections, start=1):
+        data = section.data
+        lines += [f"## {number}. {data.name}", ""]
+        if data.description:
+            lines += [data.description, ""]
+        lines += [f"- {k}: {v}" for k, v in section.facts] + [""]
+        for note in section.notes:
+            lines += [f"> {note}", ""]
+        others = max(1, len([p for p in data.axis_paths if p not in data.group_by]))
+        for title_, header, rows in section.tables:
+            lines += [f"### {title_}", ""]
+            lines.append("| " + " | ".join(_md_cell(h) for h in header) + " |")
+            lines.append("|" + "|".join(":---" if i < others else "---:" for i in range(len(header))) + "|")
+            lines += ["| " + " | ".join(_md_cell(c) for c in row) + " |" for row in rows]
+            lines.append("")
+    return "\n".join(lines)
+
+
+def write_report(dirs: Sequence[str | os.PathLike[str]], out: str | os.PathLike[str] | None = None,
+                 fmt: str = "html") -> str:
+    """Render a report of the study folders ``dirs``; write it to ``out`` (if given) and return it."""
+    if fmt not in ("html", "md"):
+        raise ValueError(f"format must be html or md, not {fmt!r}")
+    studies = [open_study(d) for d in dirs]
+    for data in studies:
+        if int(data.done.sum()) == 0:
+            raise StudyStoreError(
+                f"{data.root}: no replication of the study is done yet (nothing to report); run "
+                "`swarmsearch study STUDY --out DIR` first (running it again resumes)")
+    sections = [build_section(data, n, figures=(fmt == "html")) for n, data in enumerate(studies, start=1)]
+    title = "swarmsearch study report" + (f": {studies[0].name}" if len(studies) == 1 else "")
+    text = render_html(sections, title) if fmt == "html" else render_markdown(sections, title)
+    if out is not None and str(out) != "-":
+        path = Path(out)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        tmp = path.with_name(f".tmp-{path.name}-{os.getpid()}")
+        tmp.write_text(text, encoding="utf-8")
+        os.replace(tmp, path)
+    return text
