@@ -98,7 +98,9 @@ class LandResult(Result):
 
     def plot_clearance(self, ax: Axes | None = None, theory: bool = False) -> Axes:
         """Mean targets cleared against mission time with its 95% band (like Figs 5.1, 5.3–5.10)."""
-        ax = self._clearance_axes(ax, "mean_cleared", "cleared", self.target_count, "targets")
+        from .plots.clearance import clearance_axes
+
+        ax = clearance_axes(self, ax, "mean_cleared", "cleared", self.target_count, "targets")
         ax.legend(loc="lower right")
         return ax
 

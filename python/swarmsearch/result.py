@@ -192,7 +192,9 @@ class Result:
     # -- pictures and files ---------------------------------------------------------------
     def plot_clearance(self, ax: Axes | None = None, theory: bool = False) -> Axes:
         """Mean threats identified against mission time, with its 95% band and the 95%-of-threats line."""
-        ax = self._clearance_axes(ax, "mean_identified", "identified", self.threats, "threats")
+        from .plots.clearance import clearance_axes
+
+        ax = clearance_axes(self, ax, "mean_identified", "identified", self.threats, "threats")
         if theory:
             # Washburn/Koopman random search and the exhaustive line, from the scenario's own U, r, p, N, A
             from .theory import random_search_curve
@@ -203,25 +205,6 @@ class Result:
         goal = 0.95 * self.threats
         ax.axhline(goal, color="0.3", linestyle="--", linewidth=1, label=f"95% of {self.threats} threats")
         ax.legend(loc="lower right")
-        return ax
-
-    def _clearance_axes(self, ax: Axes | None, column: str, verb: str, total: int, noun: str) -> Axes:
-        """The mean clearance curve `column` of :meth:`clearance` with its 95% band, on `ax` (or a new one)."""
-        if ax is None:
-            import matplotlib.pyplot as plt
-
-            _, ax = plt.subplots(figsize=(7, 4.5))
-        curve = self.clearance()
-        ax.plot(curve["minute"], curve[column], color="C0", label=f"mean {verb}")
-        ax.fill_between(
-            curve["minute"], curve["ci95_low"], curve["ci95_high"], color="C0", alpha=0.25,
-            label="95% CI of the mean",
-        )
-        ax.set_xlim(0, max(self.minutes, 1))
-        ax.set_ylim(0, max(total, 1) * 1.05)
-        ax.set_xlabel("mission time (min)")
-        ax.set_ylabel(f"{noun} {verb}")
-        ax.set_title(f"{self.scenario.name or 'scenario'}: clearance ({self.replications} replications)")
         return ax
 
     def _throughput(self, stats: dict) -> dict:

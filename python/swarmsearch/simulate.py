@@ -74,9 +74,10 @@ def chunk_size(replications: int, threads: int) -> int:
 
 
 @contextmanager
-def _progress_bar(total: int, label: str, enabled: bool) -> Iterator[Callable[[int], None]]:
-    """Yield ``advance(n)``; draws a rich progress bar on stderr when enabled."""
-    if not enabled:
+def progress_bar(total: int, label: str, enabled: bool, unit: str = "replications") -> Iterator[Callable[[int], None]]:
+    """Yield ``advance(n)``; draws a rich progress bar of ``total`` ``unit`` on stderr when enabled
+    (and there is something to do)."""
+    if not enabled or total == 0:
         yield lambda n: None
         return
     from rich.console import Console
@@ -93,7 +94,7 @@ def _progress_bar(total: int, label: str, enabled: bool) -> Iterator[Callable[[i
         TextColumn("[bold]{task.description}"),
         BarColumn(),
         MofNCompleteColumn(),
-        TextColumn("replications"),
+        TextColumn(unit),
         TimeElapsedColumn(),
         TimeRemainingColumn(),
     )
@@ -162,7 +163,7 @@ def run(
     model = models.of(resolved)
     label = resolved.name or model.label
     started = time.perf_counter()
-    with _progress_bar(replications, label, progress) as advance:
+    with progress_bar(replications, label, progress) as advance:
         chunks = run_replications(scenario, seed, 0, replications, threads, size, advance)
     wall_s = time.perf_counter() - started
     return model.result(resolved, seed, replications, wall_s, chunks)

@@ -6,19 +6,16 @@ import argparse
 import sys
 
 from .. import scenarios
-from ..scenario import Scenario, ScenarioError
+from ..scenario import ScenarioError
 from ..stats import GOAL_FRACTION
 from ..study.optimize import _lane_only, optimize_tbhc, smallest_fleet
-
-
-def _scenario(args: argparse.Namespace) -> Scenario:
-    return scenarios.load(args.scenario).with_overrides(args.overrides)
+from .run import add_overrides, load_scenario
 
 
 def _optimize_command(args: argparse.Namespace) -> int:
     log = (lambda line: print(line, file=sys.stderr)) if not args.quiet else None
     try:
-        scenario = _scenario(args)
+        scenario = load_scenario(args.scenario, args.overrides)
         _lane_only(scenario)
         scenario.validate()
         if args.what == "tbhc":
@@ -66,8 +63,7 @@ def register(commands: argparse._SubParsersAction) -> None:
     cmd.add_argument("what", choices=("tbhc", "fleet"))
     cmd.add_argument("scenario", nargs="?", default=scenarios.DEFAULT, metavar="SCENARIO",
                      help=f"a bundled scenario name or a .toml path (default: {scenarios.DEFAULT})")
-    cmd.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
-                     help="override a setting (VALUE read as TOML; repeatable)")
+    add_overrides(cmd, help_text="override a setting (VALUE read as TOML; repeatable)")
     cmd.add_argument("--range", nargs=2, type=int, metavar=("LO", "HI"),
                      help="the values searched (default: tbhc 1 20, fleet 1 200)")
     cmd.add_argument("-n", "--replications", type=int, metavar="N",

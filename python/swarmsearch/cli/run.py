@@ -13,16 +13,11 @@ from ..scenario import Scenario
 from ..simulate import RunArgumentError, run
 
 
-def add_overrides(parser: argparse.ArgumentParser) -> None:
-    """``--set KEY=VALUE`` (repeatable)."""
-    parser.add_argument(
-        "--set",
-        dest="overrides",
-        action="append",
-        default=[],
-        metavar="KEY=VALUE",
-        help="override a setting, e.g. --set fleet.vehicles=50 (VALUE is read as TOML; repeatable)",
-    )
+def add_overrides(parser: argparse.ArgumentParser,
+                  help_text: str = "override a setting, e.g. --set fleet.vehicles=50 (VALUE is read as TOML; repeatable)",
+                  ) -> None:
+    """``--set KEY=VALUE`` (repeatable), read by :func:`load_scenario`."""
+    parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE", help=help_text)
 
 
 def register(commands: argparse._SubParsersAction) -> None:
@@ -59,12 +54,13 @@ def register(commands: argparse._SubParsersAction) -> None:
     validate_cmd.set_defaults(func=_validate)
 
 
-def _load(name: str, overrides: Sequence[str]) -> Scenario:
+def load_scenario(name: str, overrides: Sequence[str]) -> Scenario:
+    """A bundled scenario or a .toml file, with the command's ``--set`` overrides."""
     return scenarios.load(name).with_overrides(overrides)
 
 
 def _run(args: argparse.Namespace) -> int:
-    scenario = _load(args.scenario, args.overrides)
+    scenario = load_scenario(args.scenario, args.overrides)
     if args.trace is not None and (args.out is None or not 0 <= args.trace < args.replications):
         raise RunArgumentError(f"--trace K needs --out DIR and 0 <= K < {args.replications} (got {args.trace})")
     progress = not args.no_progress and sys.stderr.isatty()
@@ -90,7 +86,7 @@ def _run(args: argparse.Namespace) -> int:
 
 
 def _validate(args: argparse.Namespace) -> int:
-    _load(args.scenario, args.overrides).validate()
+    load_scenario(args.scenario, args.overrides).validate()
     print("ok")
     return 0
 

@@ -276,20 +276,7 @@ class StudyData:
         column = self.done_column
         if curves.empty:
             return pd.DataFrame(columns=["cell", "minute", "n", f"mean_{column}", "ci95_low", "ci95_high"])
-        grouped = curves.groupby(["cell", "minute"], sort=True)[column]
-        out = grouped.agg(["mean", "std", "count"]).reset_index()
-        sd = out["std"].fillna(0.0).to_numpy()
-        half = Z95 * sd / np.sqrt(out["count"].to_numpy(np.float64))
-        return pd.DataFrame(
-            {
-                "cell": out["cell"].to_numpy(),
-                "minute": out["minute"].to_numpy(),
-                "n": out["count"].to_numpy(),
-                f"mean_{column}": out["mean"].to_numpy(),
-                "ci95_low": out["mean"].to_numpy() - half,
-                "ci95_high": out["mean"].to_numpy() + half,
-            }
-        )
+        return _band_by_cell_minute(curves, column, f"mean_{column}")
 
     def mapping(self) -> pd.DataFrame:
         """Per (cell, minute): mean percent of the obstacles mapped and its 95% band (cells with obstacles)."""
@@ -304,13 +291,19 @@ class StudyData:
         if merged.empty:
             return empty
         merged = merged.assign(pct=100.0 * merged["mapped"].to_numpy(np.float64) / merged["obstacles"].to_numpy(np.float64))
-        out = merged.groupby(["cell", "minute"], sort=True)["pct"].agg(["mean", "std", "count"]).reset_index()
-        half = Z95 * out["std"].fillna(0.0).to_numpy() / np.sqrt(out["count"].to_numpy(np.float64))
-        return pd.DataFrame({
-            "cell": out["cell"].to_numpy(), "minute": out["minute"].to_numpy(), "n": out["count"].to_numpy(),
-            "mean_mapped_pct": out["mean"].to_numpy(), "ci95_low": out["mean"].to_numpy() - half,
-            "ci95_high": out["mean"].to_numpy() + half,
-        })
+        return _band_by_cell_minute(merged, "pct", "mean_mapped_pct")
+
+
+def _band_by_cell_minute(frame: pd.DataFrame, column: str, mean_name: str) -> pd.DataFrame:
+    """Per (cell, minute) of a long table: replications (``n``), the mean of ``column`` (named
+    ``mean_name``) and its 95% confidence band (sd 0 for a single replication)."""
+    out = frame.groupby(["cell", "minute"], sort=True)[column].agg(["mean", "std", "count"]).reset_index()
+    half = Z95 * out["std"].fillna(0.0).to_numpy() / np.sqrt(out["count"].to_numpy(np.float64))
+    mean = out["mean"].to_numpy()
+    return pd.DataFrame({
+        "cell": out["cell"].to_numpy(), "minute": out["minute"].to_numpy(), "n": out["count"].to_numpy(),
+        mean_name: mean, "ci95_low": mean - half, "ci95_high": mean + half,
+    })
 
 
 def open_study(root: str | os.PathLike[str]) -> StudyData:

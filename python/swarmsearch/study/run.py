@@ -18,7 +18,7 @@ from typing import Any, Callable
 
 from .._native import core_version
 from ..scenario import Scenario
-from ..simulate import run_replications
+from ..simulate import progress_bar, run_replications
 from .data import open_study
 from .spec import ChunkFailedError, DaskMissingError, HASH_FORMAT, MAX_CHUNK, Study, StudyError, load_study
 from .store import StudyStore, missing_ranges, split_range
@@ -130,23 +130,6 @@ def _prepare(store: StudyStore, study: Study, force: bool) -> tuple[dict[str, An
     assert study.base is not None
     store.write_text("scenario.toml", Scenario(content["scenario"]).to_toml())
     return manifest, False
-
-
-@contextmanager
-def _chunk_bar(total: int, label: str, enabled: bool) -> Iterator[Callable[[int], None]]:
-    if not enabled or total == 0:
-        yield lambda n: None
-        return
-    from rich.console import Console
-    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
-
-    columns = (
-        TextColumn("[bold]{task.description}"), BarColumn(), MofNCompleteColumn(), TextColumn("chunks"),
-        TimeElapsedColumn(), TimeRemainingColumn(),
-    )
-    with Progress(*columns, console=Console(stderr=True)) as bar:
-        task = bar.add_task(label, total=total)
-        yield lambda n: bar.advance(task, n)
 
 
 def _chunk_task(scenario_json: str, base_dir: str, seed: int, first: int, count: int) -> dict[str, Any]:
@@ -271,7 +254,7 @@ def run_study(
         try:
             if dask is None:
                 workers = threads or os.cpu_count() or 1
-                with _chunk_bar(len(todo), label, progress) as advance:
+                with progress_bar(len(todo), label, progress, "chunks") as advance:
                     for cell, first, count in todo:
                         write(cell, first, count, local_chunk(cell, first, count))
                         advance(1)
@@ -287,7 +270,7 @@ def run_study(
                         fut = submit(client, cell, first, count, key)
                         futures[fut] = (cell, first, count)
                     try:
-                        with _chunk_bar(len(todo), label, progress) as advance:
+                        with progress_bar(len(todo), label, progress, "chunks") as advance:
                             for fut in distributed.as_completed(list(futures)):
                                 cell, first, count = futures.pop(fut)
                                 try:
