@@ -100,7 +100,7 @@ class LandResult(Result):
         """Mean targets cleared against mission time with its 95% band (like Figs 5.1, 5.3–5.10)."""
         from .plots.clearance import clearance_axes
 
-        ax = clearance_axes(self, ax, "mean_cleared", "cleared", self.target_count, "targets")
+        ax = clearance_axes(self, ax, "targets")
         ax.legend(loc="lower right")
         return ax
 

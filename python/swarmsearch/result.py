@@ -194,7 +194,7 @@ class Result:
         """Mean threats identified against mission time, with its 95% band and the 95%-of-threats line."""
         from .plots.clearance import clearance_axes
 
-        ax = clearance_axes(self, ax, "mean_identified", "identified", self.threats, "threats")
+        ax = clearance_axes(self, ax, "threats")
         if theory:
             # Washburn/Koopman random search and the exhaustive line, from the scenario's own U, r, p, N, A
             from .theory import random_search_curve

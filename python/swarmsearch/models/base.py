@@ -34,11 +34,16 @@ class Model:
     total: str = ""          #: the summary column with the count of objects to find (``threats``...)
     replay: bool = False     #: whether a run can keep a trace for the HTML replay (``--trace``)
     optimizable: bool = False  #: whether ``swarmsearch optimize`` searches it
+    targets_per_replication: bool = False  #: a study's targets table: one row per (replication, target)
     study_found: str = ""    #: the report's words for a study's results ("target identification")
     intro: str = ""          #: the report's paragraph on this kind's tables and figures
     intro_md: str = ""       #: the same in a Markdown report, where it differs (no figures there)
 
     # -- a run (each model) ---------------------------------------------------------------
+    def chunk_to_find(self, raw: Mapping[str, Any]) -> int | np.ndarray:
+        """The count of objects to find in an engine chunk: one number, or one per replication."""
+        raise NotImplementedError
+
     def result(self, scenario: Scenario, seed: int, replications: int, wall_s: float,
                chunks: list[dict[str, Any]]) -> Result:
         """The engine's chunks (in replication order) as this kind's result."""

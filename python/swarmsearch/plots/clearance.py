@@ -10,9 +10,11 @@ if TYPE_CHECKING:  # pragma: no cover
     from ..result import Result
 
 
-def clearance_axes(result: Result, ax: Axes | None, column: str, verb: str, total: int, noun: str) -> Axes:
-    """The mean clearance curve `column` of ``result.clearance()`` with its 95% band, on `ax` (or a new
-    one), scaled to `total` `noun`."""
+def clearance_axes(result: Result, ax: Axes | None, noun: str) -> Axes:
+    """The mean clearance curve of ``result.clearance()`` (the mean found by each minute) with its 95%
+    band, on `ax` (or a new one), scaled to the result's ``to_find`` (``noun``: what they are)."""
+    verb, total = result.FOUND, result.to_find
+    column = f"mean_{verb}"
     if ax is None:
         import matplotlib.pyplot as plt
 

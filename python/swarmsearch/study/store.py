@@ -1,4 +1,5 @@
-"""A study's output folder: one Parquet dataset written chunk by chunk, a manifest, and reading it back.
+"""A study's output folder: one Parquet dataset written chunk by chunk and a manifest (the writer;
+:mod:`swarmsearch.study.data` reads it back; each model's adapter makes its chunk tables).
 
 Layout of a study folder::
 
