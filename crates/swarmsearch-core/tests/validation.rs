@@ -80,3 +80,16 @@ fn resolved_scenario_round_trips() {
     assert_eq!(again.to_json_value(), sc.to_json_value());
     assert_eq!(again.target_list, sc.target_list);
 }
+
+#[test]
+fn a_pair_with_a_non_number_is_a_problem_not_dropped() {
+    // ["a", 2, 3] once read as [2, 3], and [true, "q", 1, 2] as [1, 2]
+    let p = problems(json!({
+        "search": {"dispersal_heading_deg": ["a", 2, 3]},
+        "obstacles": {"diameter_range_m": [true, "q", 1, 2]}
+    }));
+    let paths: Vec<&str> = p.iter().map(|(a, _)| a.as_str()).collect();
+    assert!(paths.contains(&"search.dispersal_heading_deg"), "{p:?}");
+    assert!(paths.contains(&"obstacles.diameter_range_m"), "{p:?}");
+    assert!(problems(json!({"search": {"dispersal_heading_deg": [10, 80]}})).is_empty());
+}

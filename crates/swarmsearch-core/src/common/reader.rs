@@ -187,7 +187,8 @@ impl<'a> Section<'a> {
         match self.get(key) {
             None => default,
             Some(v) => {
-                let xs: Option<Vec<f64>> = v.as_array().map(|a| a.iter().filter_map(|x| x.as_f64()).collect());
+                // every element must be a number: a non-number is a problem, never dropped
+                let xs: Option<Vec<f64>> = v.as_array().and_then(|a| a.iter().map(Value::as_f64).collect());
                 match xs {
                     Some(x) if x.len() == 2 && lo <= x[0] && x[0] <= x[1] && x[1] <= hi => [x[0], x[1]],
                     _ => {
