@@ -85,9 +85,11 @@ def expand_axis(path: str, spec: Any) -> tuple[list[Any], list[str]]:
         return [], [f"axis {path}: step = {_show(step)}: expected a number > 0"]
     if stop < start:
         return [], [f"axis {path}: stop = {_show(stop)} is below start = {_show(start)}"]
-    count = int(math.floor((stop - start) / step + 1e-9)) + 1
-    if count > MAX_CELLS:
-        return [], [f"axis {path}: {count} values; at most {MAX_CELLS} cells are allowed"]
+    span = (stop - start) / step  # may overflow to inf ({start = -1e308, stop = 1e308, step = 1})
+    if not span < MAX_CELLS:
+        shown = "more than 1e308" if not math.isfinite(span) else f"{int(math.floor(span + 1e-9)) + 1}"
+        return [], [f"axis {path}: {shown} values; at most {MAX_CELLS} cells are allowed"]
+    count = int(math.floor(span + 1e-9)) + 1
     if all(isinstance(v, int) for v in (start, stop, step)):
         return [start + i * step for i in range(count)], []
     return [round(start + i * step, 12) for i in range(count)], []

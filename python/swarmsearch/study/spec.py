@@ -285,7 +285,8 @@ class Study:
     def check(self) -> list[str]:
         """Every problem of the study file and of every cell's scenario (by the core), each once."""
         problems = list(self.problems)
-        if self.base is None or any(p.startswith("set ") for p in problems):
+        too_many = math.prod(len(a.values) for a in self.axes) > MAX_CELLS  # counted first: no cell is checked
+        if self.base is None or too_many or any(p.startswith("set ") for p in problems):
             return problems
         base_problems = self.base.check()
         base_found = {p["message"] for p in base_problems}

@@ -1,0 +1,36 @@
+"""Hostile input (issue #18): each case is refused with exit 2 (or a clear error) naming the field,
+never a traceback, a hang or a silently changed value."""
+
+from __future__ import annotations
+
+import time
+
+import pytest
+
+from conftest import cli
+from swarmsearch.study import Study, StudyError, expand_axis
+from swarmsearch.study.axes import MAX_CELLS
+
+
+@pytest.mark.parametrize("value, path", [
+    ('["a", 2, 3]', "search.dispersal_heading_deg"),       # once read as [2, 3]
+    ('[true, "q", 1, 2]', "obstacles.diameter_range_m"),   # once read as [1, 2]
+])
+def test_a_pair_with_non_numbers_is_refused_naming_the_field(value, path):
+    done = cli("validate", "surf-zone-thesis", "--set", f"{path}={value}")
+    assert done.returncode == 2, done.stdout + done.stderr
+    assert path in done.stderr and "Traceback" not in done.stderr
+
+
+def test_an_axis_range_that_overflows_is_a_problem_not_an_overflow_error():
+    values, problems = expand_axis("search.tbhc_s", {"start": -1e308, "stop": 1e308, "step": 1})
+    assert values == [] and problems == [f"axis search.tbhc_s: more than 1e308 values; at most {MAX_CELLS} cells are allowed"]
+
+
+def test_too_many_cells_are_refused_before_any_cell_is_checked():
+    # 10^6 cells: the count is refused at once (it took 22 minutes when every cell was checked first)
+    axes = {"search.tbhc_s": {"start": 1, "stop": 1000, "step": 1}, "fleet.vehicles": {"start": 1, "stop": 1000, "step": 1}}
+    started = time.perf_counter()
+    with pytest.raises(StudyError, match="1000000 cells; at most 10000"):
+        Study({"scenario": "surf-zone-thesis", "replications": 2, "axes": axes}).validate()
+    assert time.perf_counter() - started < 5
