@@ -34,3 +34,35 @@ def test_too_many_cells_are_refused_before_any_cell_is_checked():
     with pytest.raises(StudyError, match="1000000 cells; at most 10000"):
         Study({"scenario": "surf-zone-thesis", "replications": 2, "axes": axes}).validate()
     assert time.perf_counter() - started < 5
+
+
+@pytest.mark.parametrize("value", ["nan", "inf", "-inf", "[10, nan]"])
+def test_nan_and_inf_are_refused_naming_the_field(value):
+    done = cli("validate", "surf-zone-thesis", "--set", f"search.dispersal_heading_deg={value}")
+    assert done.returncode == 2 and "Traceback" not in done.stderr
+    assert "search.dispersal_heading_deg" in done.stderr and "expected a finite number" in done.stderr
+
+
+def test_nan_in_a_scenario_file_names_the_field(tmp_path):
+    path = tmp_path / "nan.toml"
+    path.write_text("[sensor]\npcc = nan\n", encoding="utf-8")
+    done = cli("run", str(path), "-n", "2", "--no-progress")
+    assert done.returncode == 2 and "sensor.pcc = nan: expected a finite number" in done.stderr
+
+
+@pytest.mark.parametrize("text", [
+    "a = " + "[" * 600 + "]" * 600,                  # nested arrays: the TOML parser recursed
+    "[" + ".".join(["a"] * 600) + "]\nx = 1\n",       # nested tables
+])
+def test_a_document_nested_hundreds_deep_is_refused(tmp_path, text):
+    for command in ("validate", "study"):
+        path = tmp_path / f"{command}.toml"
+        path.write_text(text if command == "validate" else 'scenario = "surf-zone-thesis"\n' + text, encoding="utf-8")
+        done = cli(command, str(path), *(["--out", str(tmp_path / "o")] if command == "study" else []))
+        assert done.returncode == 2, (command, done.stderr[-500:])
+        assert "Traceback" not in done.stderr and "nested" in done.stderr
+
+
+def test_an_override_nested_hundreds_deep_is_refused():
+    done = cli("validate", "surf-zone-thesis", "--set", "sensor.pcc=" + "[" * 600 + "]" * 600)
+    assert done.returncode == 2 and "Traceback" not in done.stderr and "sensor.pcc: nested too deeply" in done.stderr

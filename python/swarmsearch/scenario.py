@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import copy
 import json
+import math
 import sys
 from collections.abc import Iterable, Mapping
 from pathlib import Path
@@ -81,10 +82,41 @@ def parse_override(text: str) -> tuple[str, Any]:
     if not sep or not key:
         raise ScenarioError([problem("--set", text, "KEY=VALUE, e.g. fleet.vehicles=50")])
     try:
-        value = tomllib.loads(f"v = {raw}")["v"]
+        value = _toml_loads(f"v = {raw}", key)["v"]
     except tomllib.TOMLDecodeError:
         value = raw
     return key, value
+
+
+MAX_DEPTH = 32  # a scenario document nests a few levels; deeper is refused before anything recurses
+
+
+def document_problems(data: Any, root: str = "") -> list[Problem]:
+    """What no reader can take, found without recursion: a value nested deeper than MAX_DEPTH,
+    and NaN or an infinity anywhere (JSON cannot carry them to the core)."""
+    found: list[Problem] = []
+    stack: list[tuple[str, Any, int]] = [(root, data, 0)]
+    while stack:
+        path, value, depth = stack.pop()
+        if depth > MAX_DEPTH:
+            found.append(problem(path, "...", f"at most {MAX_DEPTH} levels of nesting",
+                                 f"{path}: nested deeper than {MAX_DEPTH} levels"))
+        elif isinstance(value, Mapping):
+            stack += [(f"{path}.{k}" if path else str(k), v, depth + 1) for k, v in value.items()]
+        elif isinstance(value, list):
+            stack += [(f"{path}[{i}]", v, depth + 1) for i, v in enumerate(value)]
+        elif isinstance(value, float) and not math.isfinite(value):
+            found.append(problem(path, str(value), "a finite number"))
+    return sorted(found, key=lambda p: p["path"])
+
+
+def _toml_loads(text: str, where: str) -> dict[str, Any]:
+    """tomllib.loads, with a document nested too deeply for its parser as a ScenarioError."""
+    try:
+        return tomllib.loads(text)
+    except RecursionError as err:
+        raise ScenarioError([problem(where, "...", f"at most {MAX_DEPTH} levels of nesting",
+                                     f"{where}: nested too deeply to read")]) from err
 
 
 def _split(dotted: str) -> list[str]:
@@ -118,6 +150,9 @@ class Scenario:
             data, base_dir, source = loaded._data, loaded.base_dir, loaded.source
         if not isinstance(data, Mapping):
             raise TypeError(f"scenario data must be a mapping, not {type(data).__name__}")
+        deep = [p for p in document_problems(data) if p["value"] == "..."]
+        if deep:
+            raise ScenarioError(deep, source=source)
         self._data: dict[str, Any] = copy.deepcopy(dict(data))
         self.base_dir = Path(base_dir).resolve()
         self.source = source
@@ -150,7 +185,7 @@ class Scenario:
         """A scenario from TOML text (``source`` names it in error messages)."""
         where = source or "<toml>"
         try:
-            data = tomllib.loads(text)
+            data = _toml_loads(text, where)
         except tomllib.TOMLDecodeError as err:
             raise ScenarioError(
                 [problem(where, "", "valid TOML", f"{where}: TOML syntax error: {err}")]
@@ -207,6 +242,9 @@ class Scenario:
     # -- validation (by the core) ---------------------------------------------------------
     def check(self) -> list[Problem]:
         """Every problem the core finds, ``[]`` if the scenario is valid."""
+        unreadable = document_problems(self._data)
+        if unreadable:  # NaN or inf: the core would only see broken JSON
+            return unreadable
         found = core().check(self.to_json(), str(self.base_dir))
         return [_normalise(p) for p in found]
 

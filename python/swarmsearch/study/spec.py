@@ -49,7 +49,7 @@ from pathlib import Path
 from typing import Any
 
 from .. import models, scenarios
-from ..scenario import Scenario, ScenarioError
+from ..scenario import Scenario, ScenarioError, document_problems
 from .axes import MAX_CELLS, _flatten, _is_range, _norm_path, _show, _whole, expand_axis
 
 if sys.version_info >= (3, 11):
@@ -410,4 +410,9 @@ def _from_text(text: str, base_dir: Path, source: str, replications: int | None,
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as err:
         raise StudyError([f"{source}: TOML syntax error: {err}"], head="") from err
+    except RecursionError as err:
+        raise StudyError([f"{source}: nested too deeply to read"], head="") from err
+    deep = [p["message"] for p in document_problems(data) if p["value"] == "..."]
+    if deep:
+        raise StudyError(deep, head="")
     return Study(data, base_dir, source, replications=replications, seed=seed)
