@@ -97,7 +97,6 @@ def test_hash_is_of_the_resolved_content(tmp_path):
     assert study.hash == same.hash
     changed = [
         base.replace("seed = 3", "seed = 4"),
-        base.replace("replications = 4", "replications = 5"),
         base.replace("[10, 20]", "[10, 30]"),
         base.replace("[10, 20]", "[20, 10]"),
         base + '"sensor.pcc" = [0.6]\n',
@@ -106,6 +105,8 @@ def test_hash_is_of_the_resolved_content(tmp_path):
     hashes = {load_study(write(tmp_path / f"c{i}.toml", text)).hash for i, text in enumerate(changed)}
     assert len(hashes) == len(changed) and study.hash not in hashes
     assert load_study(tmp_path / "a.toml", seed=4).hash == load_study(tmp_path / "c0.toml").hash
+    # the replication count is not part of it: a larger count tops the same folder up (test_topup.py)
+    assert load_study(tmp_path / "a.toml", replications=5).hash == study.hash
 
 
 def test_bundled_studies_are_the_thesis_matrices():
@@ -317,7 +318,7 @@ def test_changed_study_is_refused_unless_force(tmp_path):
     assert refused.returncode == 2 and "Traceback" not in refused.stderr
     assert "different study" in refused.stderr and "--force" in refused.stderr
     assert _chunk_files(out) == before and open_study(out).hash == first_hash
-    # so is a changed --replications / --seed on the command line
+    # so is a changed --seed on the command line (a changed --replications tops up: test_topup.py)
     assert cli("study", str(SMALL), "--out", str(out), "--seed", "9", "-q").returncode == 2
     # --force starts again
     forced = cli("study", str(study), "--out", str(out), "--force", "-q")

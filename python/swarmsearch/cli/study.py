@@ -63,6 +63,9 @@ def _study_command(args: argparse.Namespace) -> int:
         print(f"swarmsearch: {err}", file=sys.stderr)
         return EXIT_FAILED
     where = "locally" if summary.mode == "local" else f"on Dask ({summary.workers} workers)"
+    if summary.extra.get("topped_up_from") is not None:
+        print(f"{summary.name}: topped up from {summary.extra['topped_up_from']} to {summary.replications} "
+              "replications per cell (only the new replications are computed)", file=sys.stderr)
     print(
         f"{summary.name}: {summary.cells} cells x {summary.replications} replications; "
         f"{summary.chunks_computed} chunks computed {where}, {summary.chunks_before} already done, "
@@ -88,12 +91,14 @@ def register(commands: argparse._SubParsersAction) -> None:
     cmd.add_argument("--dask", metavar="ADDRESS",
                      help="run chunks as Dask tasks: a scheduler address (tcp://host:8786) or local:N")
     cmd.add_argument("-n", "--replications", type=int, metavar="N",
-                     help="replications per cell (overrides the file; part of the study's hash)")
+                     help="replications per cell (overrides the file; a larger count than the folder's tops it up, "
+                          "computing only the new replications; a smaller one needs --force)")
     cmd.add_argument("--seed", type=int, metavar="S", help="random seed (overrides the file; part of the hash)")
     cmd.add_argument("--chunk", type=int, metavar="C", help="replications per engine call (default: about 1/10 of a cell, at most 100)")
     cmd.add_argument("--threads", type=int, default=0, metavar="T",
                      help="local engine threads, 0 = all cores (default: 0)")
-    cmd.add_argument("--force", action="store_true", help="discard the results of a different study in DIR")
+    cmd.add_argument("--force", action="store_true",
+                     help="discard the results of a different study (or of more replications) in DIR")
     cmd.add_argument("--no-progress", action="store_true", help="never draw the progress bar")
     cmd.add_argument("--quiet", "-q", action="store_true", help="do not print the table of cells at the end")
     cmd.add_argument("--list", action="store_true", help="list the bundled studies and exit")

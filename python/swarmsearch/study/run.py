@@ -91,31 +91,66 @@ def _manifest(study: Study, content: dict[str, Any], digest: str) -> dict[str, A
     }
 
 
+def _same_study(existing: dict[str, Any], study: Study, digest: str) -> bool:
+    """Whether a folder's manifest is of this study, whatever the replication count: its hash is
+    this study's (format 2), or, in a folder from before top-ups (format 1, whose hash had the
+    count), this study's hash at the folder's count."""
+    if existing.get("hash") == digest:
+        return True
+    if existing.get("format", 1) != 1:
+        return False
+    count = existing.get("content", {}).get("replications")
+    return isinstance(count, int) and existing.get("hash") == study.legacy_hash(count)
+
+
 def _prepare(store: StudyStore, study: Study, force: bool) -> tuple[dict[str, Any], bool]:
-    """The manifest to use: the folder's (same study), or a new one. Refuses a different study."""
+    """The manifest to use: the folder's (same study; a larger replication count tops it up), or a
+    new one. Refuses a different study, or a smaller count, unless ``force`` (which starts again)."""
     content = study.content()
     digest = study.hash
     existing = store.read_manifest()
-    if existing is not None and existing.get("hash") != digest and not force:
+    same = existing is not None and _same_study(existing, study, digest)
+    if existing is not None and not same and not force:
         was = existing.get("source") or existing.get("name") or "?"
         raise StudyError(
             [
                 f"{store.root} holds the results of a different study (from {was}, created "
                 f"{existing.get('created', '?')}, hash {str(existing.get('hash'))[:12]}); this study "
-                f"hashes {digest[:12]}: its scenario, axes, replications or seed changed.",
+                f"hashes {digest[:12]}: its scenario, axes or seed changed.",
                 "Use --force to discard the old results and start again, or choose another --out.",
             ],
             head="",
         )
     if existing is None and store.has_data() and not force:
         raise StudyError([f"{store.root} has study data but no manifest; use --force to start again"], head="")
-    if existing is not None and existing.get("hash") == digest:
+    had = existing.get("content", {}).get("replications") if same and existing is not None else None
+    assert study.replications is not None
+    if same and isinstance(had, int) and study.replications < had and not force:
+        raise StudyError(
+            [
+                f"{store.root} holds this study at {had} replications per cell; {study.replications} is fewer.",
+                "A study folder only grows (a larger count computes just the new replications); use --force "
+                "to discard the results and start again at the smaller count, or choose another --out.",
+            ],
+            head="",
+        )
+    if same and existing is not None and not (isinstance(had, int) and study.replications < had):
         if existing.get("engine") != core_version():
             print(
                 f"swarmsearch: warning: {store.root} was started with engine {existing.get('engine')}, "
                 f"this is {core_version()}; resuming anyway",
                 file=sys.stderr,
             )
+        if had != study.replications or existing.get("hash") != digest:
+            # a top-up (or a folder from before top-ups): cells.parquet goes first (it is rewritten when
+            # the study is complete again), then the manifest takes the new count and hash
+            try:
+                (store.root / "cells.parquet").unlink()
+            except FileNotFoundError:
+                pass
+            if had != study.replications:
+                existing.setdefault("topups", []).append({"from": had, "to": study.replications, "at": _now()})
+            existing.update(format=HASH_FORMAT, hash=digest, content=content)
         # what is not part of the hash (titles, report grouping) follows the study file
         existing.update(name=study.name, description=study.description, source=study.source,
                         group_by=study.group_by)
@@ -130,6 +165,15 @@ def _prepare(store: StudyStore, study: Study, force: bool) -> tuple[dict[str, An
     assert study.base is not None
     store.write_text("scenario.toml", Scenario(content["scenario"]).to_toml())
     return manifest, False
+
+
+def store_topups(store: StudyStore) -> list[dict[str, Any]]:
+    """The top-ups a folder's manifest records (none for a new folder)."""
+    try:
+        manifest = store.read_manifest()
+    except Exception:  # an unreadable manifest is _prepare's to report
+        return []
+    return list((manifest or {}).get("topups", []))
 
 
 def _chunk_task(scenario_json: str, base_dir: str, seed: int, first: int, count: int) -> dict[str, Any]:
@@ -220,7 +264,9 @@ def run_study(
     store = StudyStore(out)
     started = time.perf_counter()
     with store.lock():
+        topups = len(store_topups(store))
         manifest, resumed = _prepare(store, study, force)
+        topped = manifest.get("topups", [])[topups:] if resumed else []
         store.clean()
         done = store.committed()
         size = chunk or default_chunk(study.replications, threads if dask is None else 1)
@@ -238,6 +284,7 @@ def run_study(
             return client.submit(_chunk_task, texts[cell], dirs[cell], seed, first, count, key=key, retries=2)
         run_log: dict[str, Any] = {
             "started": _now(), "mode": "local" if dask is None else "dask", "chunk": size,
+            "replications": study.replications,
             "chunks_before": len(done), "chunks_planned": len(todo), "chunks_computed": 0,
         }
         computed = 0
@@ -301,5 +348,5 @@ def run_study(
         out=store.root, name=study.name, cells=len(cells), replications=study.replications,
         chunks_total=len(done) + len(todo), chunks_before=len(done), chunks_computed=computed,
         wall_s=wall, mode=run_log["mode"], workers=workers, complete=complete, hash=manifest["hash"],
-        extra={"resumed": resumed, "chunk": size},
+        extra={"resumed": resumed, "chunk": size, "topped_up_from": topped[0]["from"] if topped else None},
     )

@@ -64,7 +64,7 @@ MAX_SEED = 2**64 - 1
 DEFAULT_REPLICATIONS = 1000
 DEFAULT_SEED = 1
 MAX_CHUNK = 100
-HASH_FORMAT = 1
+HASH_FORMAT = 2  # 2: the hash leaves out the replication count (a larger count tops a folder up); 1 had it
 
 EXIT_OK = 0
 EXIT_FAILED = 1
@@ -142,8 +142,10 @@ class Study:
         source: str | None = None,
         replications: int | None = None,
         seed: int | None = None,
+        base: Scenario | None = None,
     ):
         self.source = source
+        self._base_given = base  # a Scenario object instead of data["scenario"] (ss.sweep)
         self.base_dir = Path(base_dir).resolve()
         self.problems: list[str] = []
         self.data = copy.deepcopy(dict(data))
@@ -171,7 +173,10 @@ class Study:
         # the base scenario
         self.scenario_ref = data.get("scenario", scenarios.DEFAULT)
         self.base: Scenario | None = None
-        if not isinstance(self.scenario_ref, str) or not self.scenario_ref:
+        if self._base_given is not None:
+            self.base = self._base_given
+            self.scenario_ref = self.base.source or self.base.name or "(a Scenario)"
+        elif not isinstance(self.scenario_ref, str) or not self.scenario_ref:
             problems.append(f"scenario = {_show(self.scenario_ref)}: expected a bundled scenario name or a path")
         else:
             try:
@@ -345,13 +350,15 @@ class Study:
         return self
 
     # -- identity -------------------------------------------------------------------------
-    def content(self) -> dict[str, Any]:
-        """What the study computes: base scenario resolved, axes (expanded), replications, seed."""
+    def content(self, format: int = HASH_FORMAT) -> dict[str, Any]:
+        """What the study computes: base scenario resolved, axes (expanded), replications, seed.
+
+        ``format`` 1 is the content as study folders before top-ups hashed it (see :meth:`legacy_hash`)."""
         if self.base is None:
             raise StudyError(self.problems or ["no base scenario"], source=self.source)
         resolved = self.base.resolved().to_dict()
         out: dict[str, Any] = {
-            "format": HASH_FORMAT,
+            "format": format,
             "scenario": resolved,
             "axes": [[a.path, list(a.values)] for a in self.axes],
             "replications": self.replications,
@@ -369,20 +376,35 @@ class Study:
 
     @property
     def hash(self) -> str:
-        """sha256 of the canonical JSON of :meth:`content`."""
-        text = json.dumps(self.content(), sort_keys=True, separators=(",", ":"), allow_nan=False)
-        return hashlib.sha256(text.encode("utf-8")).hexdigest()
+        """sha256 of the canonical JSON of :meth:`content` without ``replications``: the study's
+        identity, whatever its replication count (a larger count tops the same folder up)."""
+        content = self.content()
+        del content["replications"]
+        return _sha256(content)
+
+    def legacy_hash(self, replications: int) -> str:
+        """The hash a study folder of format 1 (before top-ups) recorded for this study at
+        ``replications``: the count was part of it."""
+        content = self.content(format=1)
+        content["replications"] = replications
+        return _sha256(content)
 
     def __repr__(self) -> str:
         axes = " x ".join(f"{a.path}[{len(a.values)}]" for a in self.axes) or "no axes"
         return f"Study({self.name!r}: {axes}, {self.replications} replications, seed {self.seed})"
 
 
+def _sha256(content: Mapping[str, Any]) -> str:
+    text = json.dumps(content, sort_keys=True, separators=(",", ":"), allow_nan=False)
+    return hashlib.sha256(text.encode("utf-8")).hexdigest()
+
+
 def load_study(name_or_path: str | os.PathLike[str], replications: int | None = None,
                seed: int | None = None) -> Study:
     """A study from a file path or a bundled study name (see :func:`study_names`).
 
-    ``replications`` / ``seed`` override the file's (and so change the study's hash). A file
+    ``replications`` / ``seed`` override the file's (a seed changes the study's hash; the
+    replication count does not: a larger one tops the study's folder up). A file
     that cannot be read or is not valid TOML raises :class:`StudyError`; the other problems
     are collected in ``study.problems`` and raised by :meth:`Study.validate`.
     """
