@@ -104,6 +104,14 @@ class LandResult(Result):
         ax.legend(loc="lower right")
         return ax
 
+    @classmethod
+    def _loaded(cls, scenario: Scenario, record: dict[str, Any], parts: dict[str, Any], folder) -> LandResult:
+        """The land's result from a saved folder's tables (the targets' rows less what is derived)."""
+        t = parts["targets"]
+        targets = {k: t[k].to_numpy() for k in t.columns if k not in ("pile_distance_m", "carry_s")}
+        return cls(scenario, record["seed"], record["replications"], float(record.get("wall_s") or 0.0),
+                   parts["summary"], parts["curves"], targets, record["minutes"])
+
     @cached_property
     def obstacles(self) -> pd.DataFrame:
         """Land obstacles are points drawn per replication; see ``trace`` for one replication's."""

@@ -31,7 +31,8 @@ MEASURES = (
     "false_alarms",
 )
 
-SAVED_FILES = ("summary.parquet", "curves.parquet", "targets.csv", "scenario.toml", "clearance.png")
+SAVED_FILES = ("summary.parquet", "curves.parquet", "targets.csv", "targets.parquet", "scenario.toml", "run.json",
+               "clearance.png")
 
 
 class Result:
@@ -78,6 +79,8 @@ class Result:
         self._summary = summary
         self._curves = np.asarray(curves)
         self._targets = targets
+        #: what run.json records beyond the result (``ss.run`` and the command fill it in)
+        self.provenance: dict[str, Any] = {}
 
     @property
     def to_find(self) -> int:
@@ -216,15 +219,21 @@ class Result:
         }
 
     def save(self, out_dir: str | Path) -> Path:
-        """Write summary.parquet, curves.parquet, targets.csv, scenario.toml and clearance.png."""
+        """Write summary.parquet, curves.parquet, targets.csv (and .parquet), scenario.toml,
+        run.json (versions, seed, replications, overrides, the scenario's hash, the command line,
+        start and wall times: :mod:`swarmsearch.provenance`), clearance.png, and with obstacles
+        obstacles.parquet and mapped.parquet. :meth:`load` reads the folder back."""
         from matplotlib.backends.backend_agg import FigureCanvasAgg
         from matplotlib.figure import Figure
+
+        from .provenance import write_run_json
 
         out = Path(out_dir)
         out.mkdir(parents=True, exist_ok=True)
         self.summary.to_parquet(out / "summary.parquet", index=False)
         self.curves.to_parquet(out / "curves.parquet", index=False)
         self.targets.to_csv(out / "targets.csv", index=False)
+        self.targets.to_parquet(out / "targets.parquet", index=False)
         (out / "scenario.toml").write_text(self.scenario.to_toml(), encoding="utf-8")
         figure = Figure(figsize=(7, 4.5), layout="constrained")
         FigureCanvasAgg(figure)
@@ -232,7 +241,55 @@ class Result:
         figure.savefig(out / "clearance.png", dpi=120)
         if len(self.obstacles):
             self.obstacles.to_parquet(out / "obstacles.parquet", index=False)
+        if self.mapped_pct() is not None:
+            count, columns = self._mapped_curves.shape
+            pd.DataFrame({"replication": np.repeat(np.asarray(self._summary["replication"]), columns),
+                          "minute": np.tile(np.arange(columns, dtype=np.uint32), count),
+                          "mapped": self._mapped_curves.reshape(-1)}).to_parquet(out / "mapped.parquet", index=False)
+        self.provenance = write_run_json(self, out)
         return out
+
+    @classmethod
+    def load(cls, folder: str | Path) -> Result:
+        """A result saved by :meth:`save` (or ``swarmsearch run --out``): the same tables and
+        statistics (a land folder gives a LandResult). A folder without run.json is refused."""
+        from . import models
+        from .provenance import read_run_json
+
+        folder = Path(folder)
+        record = read_run_json(folder)
+        scenario = Scenario.from_toml(folder / "scenario.toml")
+        scenario = Scenario(scenario.to_dict(), record.get("base_dir") or folder, scenario.source)
+        summary = pd.read_parquet(folder / "summary.parquet")
+        found = pd.read_parquet(folder / "curves.parquet")
+        model = models.of(scenario)
+        parts = {
+            "summary": {k: summary[k].to_numpy() for k in summary.columns if k != "end_min"},
+            "curves": found[model.found].to_numpy().reshape(len(summary), -1),
+            "targets": pd.read_parquet(folder / "targets.parquet"),
+        }
+        result = model.result_class._loaded(scenario, record, parts, folder)
+        result.provenance = record
+        return result
+
+    @classmethod
+    def _loaded(cls, scenario: Scenario, record: dict[str, Any], parts: dict[str, Any], folder: Path) -> Result:
+        """The lane's result from a saved folder's tables (per-target counts from the means)."""
+        from .mapping import OBSTACLE_COLUMNS
+
+        n, t = record["replications"], parts["targets"]
+        targets: dict[str, Any] = {"x_m": t["x_m"].to_numpy(), "y_m": t["y_m"].to_numpy(), "kind": list(t["kind"])}
+        for key, column in (("encounters", "encounters"), ("to", "to"), ("nto", "nto"), ("identified", "p_identified")):
+            targets[key] = np.rint(t[column].to_numpy(np.float64) * n).astype(np.uint64)
+        extra: dict[str, Any] = {}
+        if (folder / "mapped.parquet").exists():
+            mapped = pd.read_parquet(folder / "mapped.parquet")["mapped"].to_numpy()
+            extra["mapped_curves"] = mapped.reshape(n, -1)
+        if (folder / "obstacles.parquet").exists():
+            rows = pd.read_parquet(folder / "obstacles.parquet")
+            extra["obstacles"] = {k: rows[k].to_numpy() for k in OBSTACLE_COLUMNS}
+        return cls(scenario, record["seed"], n, float(record.get("wall_s") or 0.0), parts["summary"],
+                   parts["curves"], targets, record["minutes"], int(record["to_find"]), **extra)
 
     # -- obstacles (see mapping.py) ---------------------------------------------------------
     @cached_property

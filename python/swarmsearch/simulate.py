@@ -162,8 +162,15 @@ def run(
     resolved = scenario.resolved()  # validates: ScenarioError lists every problem
     model = models.of(resolved)
     label = resolved.name or model.label
+    from .provenance import now, scenario_hash
+
+    started_at = now()
     started = time.perf_counter()
     with progress_bar(replications, label, progress) as advance:
         chunks = run_replications(scenario, seed, 0, replications, threads, size, advance)
     wall_s = time.perf_counter() - started
-    return model.result(resolved, seed, replications, wall_s, chunks)
+    result = model.result(resolved, seed, replications, wall_s, chunks)
+    # for run.json: a result's scenario is the resolved one
+    result.provenance.update(started=started_at, threads=threads, chunk=size,
+                             scenario_hash=scenario_hash(resolved, resolved=True))
+    return result

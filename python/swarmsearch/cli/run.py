@@ -9,6 +9,7 @@ import sys
 from collections.abc import Sequence
 
 from .. import models, scenarios
+from ..provenance import cli_overrides
 from ..scenario import Scenario
 from ..simulate import RunArgumentError, run
 
@@ -37,7 +38,8 @@ def register(commands: argparse._SubParsersAction) -> None:
                          help="worker threads, 0 = all cores (default: 0)")
     add_overrides(run_cmd)
     run_cmd.add_argument("--out", metavar="DIR",
-                         help="write summary.parquet, curves.parquet, targets.csv, scenario.toml, clearance.png")
+                         help="write summary.parquet, curves.parquet, targets.csv, scenario.toml, run.json (seed, "
+                              "replications, overrides, versions...), clearance.png")
     run_cmd.add_argument("--json", action="store_true",
                          help="print one JSON object with the results to stdout, nothing else")
     run_cmd.add_argument("--no-progress", action="store_true", help="never draw the progress bar")
@@ -69,6 +71,8 @@ def _run(args: argparse.Namespace) -> int:
         raise RunArgumentError("--trace is for the lane; for a land scenario use Result.plot_trace(K)")
     result = run(scenario, replications=args.replications, seed=args.seed, threads=args.threads,
                  progress=progress)
+    # provenance (run.json, --json): the --set overrides as given, the command line
+    result.provenance.update(overrides=cli_overrides(args.overrides), command=list(sys.argv))
     if args.out:
         result.save(args.out)
         if args.trace is not None:
@@ -76,7 +80,9 @@ def _run(args: argparse.Namespace) -> int:
 
             save_trace(result.scenario, args.seed, args.trace, args.out)
     if args.json:
-        json.dump(result.to_json_dict(), sys.stdout, allow_nan=False)
+        summary = result.to_json_dict()
+        summary.update(overrides=result.provenance["overrides"], scenario_hash=result.provenance["scenario_hash"])
+        json.dump(summary, sys.stdout, allow_nan=False)
         sys.stdout.write("\n")
     else:
         model.print_table(result)

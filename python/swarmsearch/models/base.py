@@ -32,6 +32,7 @@ class Model:
     title: str = ""          #: the model in words (the study report's facts)
     found: str = ""          #: what the curves count: the summary and curves column (``identified``...)
     total: str = ""          #: the summary column with the count of objects to find (``threats``...)
+    result_class: type = object  #: the result a run gives (``Result``, ``LandResult``): ``Result.load`` builds it
     replay: bool = False     #: whether a run can keep a trace for the HTML replay (``--trace``)
     optimizable: bool = False  #: whether ``swarmsearch optimize`` searches it
     targets_per_replication: bool = False  #: a study's targets table: one row per (replication, target)

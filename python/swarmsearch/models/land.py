@@ -36,6 +36,7 @@ class Land(base.Model):
     found = "cleared"
     total = "targets"
     replay = False
+    result_class = LandResult
     optimizable = False
     targets_per_replication = True  # one row per (replication, target): target_rows
     study_found = "target clearance"

@@ -34,6 +34,7 @@ class Lane(base.Model):
     found = "identified"
     total = "threats"
     replay = True
+    result_class = Result
     optimizable = True
     targets_per_replication = False  # per-target counts summed over replications (target_sums)
     study_found = "target identification"
