@@ -6,6 +6,8 @@ Example::
     scenario = ss.scenarios.load("surf-zone-thesis").set("fleet.vehicles", 50)
     result = ss.run(scenario, replications=200, seed=7)
     print(result.stats()["end_min"])   # mean and 95% CI half-width of the mission end time
+    sw = ss.sweep("surf-zone-thesis", {"fleet.vehicles": [10, 25], "search.tbhc_s": [5, 9]}, replications=100)
+    sw.table, sw.cells, sw.plot("t95_min", x="fleet.vehicles", hue="search.tbhc_s")
 
 The engine is Rust (crates/swarmsearch-core), reached through the compiled module
 ``swarmsearch._core`` (imported only by ``_native.py``); this package reads scenarios, runs
@@ -20,10 +22,11 @@ from .land_result import LandResult
 from .result import Result
 from .scenario import Scenario, ScenarioError
 from .simulate import run
+from .sweep import Sweep, open_study, sweep
 
 try:
     __version__ = _dist_version("swarmsearch")
 except PackageNotFoundError:  # running from a source tree that was never installed
     __version__ = "0+unknown"
 
-__all__ = ["run", "Scenario", "ScenarioError", "Result", "LandResult", "scenarios", "theory", "__version__"]
+__all__ = ["run", "sweep", "Sweep", "open_study", "Scenario", "ScenarioError", "Result", "LandResult", "scenarios", "theory", "__version__"]

@@ -88,6 +88,11 @@ class StudyData:
         self.chunks = self.store.committed()
         self._cell_scenarios: dict[int, Scenario] = {}
 
+    def _frame(self, table: str) -> pd.DataFrame | None:
+        """One of the dataset's tables (``replications``, ``curves``...): its whole chunks, read
+        (None if there are none). An in-memory sweep (:mod:`swarmsearch.sweep`) has its own."""
+        return _read(self.store.files(table, self.chunks))
+
     @property
     def kind(self) -> str:
         """The scenario kind of the study: ``"lane"`` or ``"land-puca"`` (land)."""
@@ -179,7 +184,7 @@ class StudyData:
     @cached_property
     def replication_rows(self) -> pd.DataFrame:
         """One row per (cell, replication), sorted, with the engine's per-replication results."""
-        frame = _read(self.store.files("replications", self.chunks))
+        frame = self._frame("replications")
         if frame is None:
             return pd.DataFrame(columns=self.model.empty_rows_columns())
         frame = frame.sort_values(["cell", "replication"], kind="stable")
@@ -189,7 +194,7 @@ class StudyData:
     @cached_property
     def curves(self) -> pd.DataFrame:
         """Long table (cell, replication, minute, identified), sorted."""
-        frame = _read(self.store.files("curves", self.chunks))
+        frame = self._frame("curves")
         if frame is None:
             return pd.DataFrame(columns=["cell", "replication", "minute", self.done_column])
         frame = frame.sort_values(["cell", "replication", "minute"], kind="stable")
@@ -198,7 +203,7 @@ class StudyData:
     @cached_property
     def obstacle_rows(self) -> pd.DataFrame:
         """Per (cell, replication, obstacle): true and estimated position and size, when mapped."""
-        frame = _read(self.store.files("obstacles", self.chunks))
+        frame = self._frame("obstacles")
         if frame is None or frame.empty:
             return pd.DataFrame(columns=["cell", "replication", "obstacle"])
         frame = frame.sort_values(["cell", "replication", "obstacle"], kind="stable")
@@ -220,7 +225,7 @@ class StudyData:
         cleared (-1 = never), by which vehicle. Sorted."""
         if not self.model.targets_per_replication:
             raise StudyStoreError(f"{self.root}: target_rows is for land studies; a lane study has target_sums")
-        frame = _read(self.store.files("targets", self.chunks))
+        frame = self._frame("targets")
         if frame is None:
             return pd.DataFrame(columns=["cell", "replication", "target", "x_m", "y_m", "picked_s", "cleared_s",
                                          "by_vehicle"])
@@ -230,7 +235,7 @@ class StudyData:
     @cached_property
     def target_sums(self) -> pd.DataFrame:
         """Per (cell, target): position, kind and the summed counts over the cell's replications."""
-        frame = _read(self.store.files("targets", self.chunks))
+        frame = self._frame("targets")
         if frame is None:
             return pd.DataFrame(columns=["cell", "target", "x_m", "y_m", "kind", "encounters", "to", "nto", "identified"])
         frame = frame.drop_duplicates(["cell", "first", "target"])

@@ -216,7 +216,10 @@ class StudyStore:
             raise RuntimeError(
                 f"engine returned replications {reps[:1]}..{reps[-1:]} for chunk {first}+{count} of cell {cell}"
             )
-        tables = model.chunk_tables(cell, raw)
+        self.write_tables(cell, first, count, model.chunk_tables(cell, raw))
+
+    def write_tables(self, cell: int, first: int, count: int, tables: Mapping[str, pa.Table]) -> None:
+        """Write one chunk's tables (a model's ``chunk_tables``); the replications file last."""
         name = chunk_name(cell, first, count)
         for table in TABLES:
             if table not in tables:  # an engine without obstacles
