@@ -123,7 +123,7 @@ def test_plot_a_measure_against_an_axis(sw):
     matplotlib.use("Agg")
     ax = sw.plot("t95_min", x="fleet.vehicles", hue="search.tbhc_s")
     assert len(ax.containers) == 2  # one errorbar line per TBHC
-    assert [t.get_text() for t in ax.get_legend().get_texts()] == ["TBHC = 5", "TBHC = 9"]
+    assert [t.get_text() for t in ax.get_legend().get_texts()] == ["TBHC 5 s", "TBHC 9 s"]
     line = ax.containers[0].lines[0]
     np.testing.assert_array_equal(line.get_xdata(), [10, 20])
     np.testing.assert_allclose(line.get_ydata(), sw.cells[sw.cells["search.tbhc_s"] == 5]["mean_t95_min"])

@@ -328,7 +328,7 @@ def _measure_plot(sw: Sweep, measure: str, x: str | None, hue: str | None, where
     import numpy as np
 
     from .stats import wilson_ci95
-    from .study.labels import axis_label
+    from .study.labels import axis_label, describe
 
     paths = sw.axis_paths
     stats = sw.cells[sw.cells["n"] > 0]
@@ -366,7 +366,7 @@ def _measure_plot(sw: Sweep, measure: str, x: str | None, hue: str | None, where
     groups = [(None, stats)] if hue is None else [(v, stats[stats[hue] == v]) for v in sw.axes[hue]]
     for k, (value, part) in enumerate(g for g in groups if len(g[1])):
         part = part.sort_values(x)
-        label = None if hue is None else f"{axis_label(hue)} = {value}"
+        label = None if hue is None else describe(hue, value)
         ax.errorbar(part[x].to_numpy(), part["_y"].to_numpy(), yerr=[part["_lo"].to_numpy(), part["_hi"].to_numpy()],
                     marker="o", capsize=3,
                     color=f"C{k}", label=label)
