@@ -7,7 +7,8 @@
 * :mod:`.report`: HTML / Markdown reports of study folders (:mod:`.labels`, :mod:`.tables`: their pieces);
 * :mod:`.optimize`: beyond the thesis, the best TBHC and the smallest sufficient fleet.
 
-The commands (``swarmsearch study``, ``report``, ``optimize``) are in :mod:`swarmsearch.cli`.
+The commands (``swarmsearch study``, ``report``, ``optimize``) are in :mod:`swarmsearch.cli`; a
+matrix run in memory from Python, as tidy tables, is :func:`swarmsearch.sweep` (:mod:`swarmsearch.sweep`).
 """
 
 from .axes import MAX_CELLS, RANGE_KEYS, expand_axis
