@@ -79,8 +79,9 @@ def test_cli_table_validate_list_and_bad_input():
     assert "boundary.policy" in bad.stderr and "state-based" in bad.stderr and "fleet.wheels" in bad.stderr
     kind = cli("validate", "land-puca-thesis", "--set", "kind=sea")
     assert kind.returncode == 2 and "kind" in kind.stderr and "land-puca" in kind.stderr and "Traceback" not in kind.stderr
-    trace = cli("run", "land-puca-thesis", "-n", "2", "--trace", "0", "--out", "/tmp/never-written-land")
-    assert trace.returncode == 2 and "Traceback" not in trace.stderr
+    trace = cli("run", "land-puca-thesis", "-n", "2", "--trace", "2", "--out", "/tmp/never-written-land")
+    assert trace.returncode == 2 and "(got 2)" in trace.stderr and "Traceback" not in trace.stderr
+    # (--trace 0 of a land run writes a land trace: tests/test_replay.py)
 
 
 def test_validation_lists_every_problem_at_once():

@@ -34,6 +34,8 @@ class LandResult(Result):
     """
 
     FOUND = "cleared"
+    NOUN = "targets"
+    THEORY = False  # no random-search theory curves for the land field
     MEASURES = LAND_MEASURES
 
     def __init__(self, scenario: Scenario, seed: int, replications: int, wall_s: float,
@@ -96,14 +98,6 @@ class LandResult(Result):
         out.update(self._throughput(stats))
         return out
 
-    def plot_clearance(self, ax: Axes | None = None, theory: bool = False) -> Axes:
-        """Mean targets cleared against mission time with its 95% band (like Figs 5.1, 5.3–5.10)."""
-        from .plots.clearance import clearance_axes
-
-        ax = clearance_axes(self, ax, "targets")
-        ax.legend(loc="lower right")
-        return ax
-
     @cached_property
     def obstacles(self) -> pd.DataFrame:
         """Land obstacles are points drawn per replication; see ``trace`` for one replication's."""
@@ -112,14 +106,13 @@ class LandResult(Result):
     def mapped_pct(self):
         return None
 
-    def replay(self, replication: int = 0, **kwargs: Any):
-        raise NotImplementedError("the HTML replay is lane-only; use plot_trace() for the land field")
-
-    def plot_trace(self, replication: int = 0, ax: Axes | None = None, every_s: int = 2) -> Axes:
-        """Fences, pile, obstacles, targets and every vehicle's path in one replication (Figs 3.4–3.5)."""
+    def plot_trace(self, replication: int = 0, ax: Axes | None = None, every_s: int = 2,
+                   minutes: float | None = None) -> Axes:
+        """Fences, pile, obstacles, targets and every vehicle's path in one replication (Figs 3.4–3.5);
+        ``minutes`` draws only the first minutes (the thesis's traces are short)."""
         from .plots.land import plot_trace
 
-        return plot_trace(self.scenario, self.seed, replication, ax=ax, every_s=every_s)
+        return plot_trace(self.scenario, self.seed, replication, ax=ax, every_s=every_s, minutes=minutes)
 
     def __repr__(self) -> str:
         s = self.stats()

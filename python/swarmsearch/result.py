@@ -45,6 +45,10 @@ class Result:
 
     #: what the clearance curves count (the summary's and the curves' column)
     FOUND = "identified"
+    #: what is found, in a figure's words
+    NOUN = "threats"
+    #: whether ``plot_clearance(theory=True)`` has random-search theory curves to draw
+    THEORY = True
     #: per-replication measures reported with a mean and a 95% confidence half-width
     MEASURES = MEASURES
 
@@ -149,7 +153,7 @@ class Result:
 
     def stats(self) -> dict[str, Any]:
         """Mean and 95% CI half-width of each measure, P(all threats identified) (land: P(all
-        cleared)), total vehicle-steps."""
+        cleared)), total vehicle-steps; with obstacles, ``mapped_pct`` (percent mapped at the end)."""
         out: dict[str, Any] = {}
         for name in self.MEASURES:
             mean, ci95 = mean_ci95(self._measure(name))
@@ -157,6 +161,10 @@ class Result:
         key = f"all_{self.FOUND}"
         out[f"p_{key}"] = float(np.mean(np.asarray(self._summary[key], dtype=bool)))
         out["vehicle_steps"] = int(np.sum(np.asarray(self._summary["vehicle_steps"], dtype=np.uint64)))
+        pct = self.mapped_pct()
+        if pct is not None:  # with obstacles: the percent mapped at the mission end (as --json's)
+            mean, ci95 = mean_ci95(pct[:, -1])
+            out["mapped_pct"] = {"mean": mean, "ci95": ci95}
         return out
 
     @property
@@ -190,22 +198,33 @@ class Result:
         return out
 
     # -- pictures and files ---------------------------------------------------------------
-    def plot_clearance(self, ax: Axes | None = None, theory: bool = False) -> Axes:
-        """Mean threats identified against mission time, with its 95% band and the 95%-of-threats line."""
-        from .plots.clearance import clearance_axes
+    def plot_clearance(self, ax: Axes | None = None, theory: bool = False, label: str | None = None,
+                       color: str | None = None) -> Axes:
+        """Mean threats identified (land: targets cleared) against mission time, with its 95% band
+        and the line of 95% of them (ceil(0.95 x N), once per axes). Several results can share
+        ``ax``: each takes ``label`` (default: its overrides) and ``color`` (default: the next colour)."""
+        from .plots.clearance import CURVE_GID, clearance_axes, curves_on, legend
 
-        ax = clearance_axes(self, ax, "threats")
+        if theory and not self.THEORY:
+            raise ValueError(f"{type(self).__name__} has no random-search theory curves (they are the lane's)")
+        ax = clearance_axes(self, ax, self.NOUN, label=label, color=color)
         if theory:
-            # Washburn/Koopman random search and the exhaustive line, from the scenario's own U, r, p, N, A
-            from .theory import random_search_curve
-
-            th = random_search_curve(self.scenario, self.minutes)
-            ax.plot(th["minute"], th["random_search"], color="C3", linestyle=":", label="random-search theory")
-            ax.plot(th["minute"], th["exhaustive_search"], color="0.5", linestyle="-.", linewidth=1, label="exhaustive search")
-        goal = 0.95 * self.threats
-        ax.axhline(goal, color="0.3", linestyle="--", linewidth=1, label=f"95% of {self.threats} threats")
-        ax.legend(loc="lower right")
+            mine = [line for line in ax.get_lines() if line.get_gid() == CURVE_GID][-1]
+            several = curves_on(ax) > 1 or label is not None
+            self._plot_theory(ax, mine.get_color() if several else "C3",
+                              f"random-search theory ({mine.get_label()})" if several else "random-search theory")
+        legend(ax)
         return ax
+
+    def _plot_theory(self, ax: Axes, color: str, label: str) -> None:
+        """Washburn/Koopman random search and the exhaustive line, from the scenario's own U, r, p, N, A."""
+        from .theory import random_search_curve
+
+        th = random_search_curve(self.scenario, self.minutes)
+        ax.plot(th["minute"], th["random_search"], color=color, linestyle=":", label=label)
+        if not any(line.get_gid() == "swarmsearch-exhaustive" for line in ax.get_lines()):
+            ax.plot(th["minute"], th["exhaustive_search"], color="0.5", linestyle="-.", linewidth=1,
+                    label="exhaustive search", gid="swarmsearch-exhaustive")
 
     def _throughput(self, stats: dict) -> dict:
         """The engine's work and speed, for the JSON summary."""
@@ -249,11 +268,12 @@ class Result:
         """Per minute: mean percent of obstacles mapped, with its 95% band."""
         return mapping_curve(self.mapped_pct(), self.minutes)
 
-    def plot_mapping(self, ax: Axes | None = None) -> Axes:
-        """Mean percent of obstacles mapped against mission time."""
+    def plot_mapping(self, ax: Axes | None = None, label: str | None = None, color: str | None = None) -> Axes:
+        """Mean percent of obstacles mapped against mission time, with its 95% band (several
+        results can share ``ax``, as in :meth:`plot_clearance`)."""
         from .plots.lane import plot_mapping
 
-        return plot_mapping(self.mapping(), self.scenario.name, self.replications, self.minutes, ax)
+        return plot_mapping(self, ax, label=label, color=color)
 
     def replay(self, replication: int = 0, **kwargs: Any):
         """Watch replication `replication` in the browser (inline in a notebook); see swarmsearch.replay."""
@@ -261,11 +281,13 @@ class Result:
 
         return replay(self, replication, **kwargs)
 
-    def plot_trace(self, replication: int = 0, ax: Axes | None = None, every_s: int = 5) -> Axes:
-        """The lane, its zones, targets, rock rings and every vehicle's path in one replication."""
+    def plot_trace(self, replication: int = 0, ax: Axes | None = None, every_s: int = 5,
+                   minutes: float | None = None) -> Axes:
+        """The lane, its zones, targets, rock rings and every vehicle's path in one replication;
+        ``minutes`` draws only the first minutes (targets in their state at that time)."""
         from .plots.lane import plot_trace
 
-        return plot_trace(self.scenario, self.seed, replication, ax=ax, every_s=every_s)
+        return plot_trace(self.scenario, self.seed, replication, ax=ax, every_s=every_s, minutes=minutes)
 
     def __repr__(self) -> str:
         s = self.stats()

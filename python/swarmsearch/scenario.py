@@ -10,6 +10,7 @@ at once; :meth:`Scenario.validate` raises :class:`ScenarioError` listing them al
 from __future__ import annotations
 
 import copy
+import difflib
 import json
 import sys
 from collections.abc import Iterable, Mapping
@@ -94,6 +95,29 @@ def _split(dotted: str) -> list[str]:
     return parts
 
 
+def format_value(value: Any) -> str:
+    """A setting's value as ``--set`` would spell it (a TOML literal where one exists)."""
+    try:
+        return tomli_w.dumps({"v": value}).partition("=")[2].strip() if not isinstance(value, dict) else json.dumps(value)
+    except (TypeError, ValueError):
+        return str(value)
+
+
+def dotted_keys(data: Mapping[str, Any], prefix: str = "") -> list[str]:
+    """Every dotted path of a nested dict: its sections and its settings."""
+    out = []
+    for key, value in data.items():
+        path = f"{prefix}{key}"
+        out.append(path)
+        if isinstance(value, Mapping):
+            out.extend(dotted_keys(value, f"{path}."))
+    return out
+
+
+def _is_unknown_key(p: Problem) -> bool:
+    return "unknown key" in p["allowed"]
+
+
 def _strip_none(value: Any) -> Any:
     """Drop None values, which TOML cannot hold."""
     if isinstance(value, dict):
@@ -121,6 +145,7 @@ class Scenario:
         self._data: dict[str, Any] = copy.deepcopy(dict(data))
         self.base_dir = Path(base_dir).resolve()
         self.source = source
+        self._overrides: dict[str, Any] = {}  # what set() changed since the file, in order
 
     # -- construction -------------------------------------------------------------------
     @classmethod
@@ -162,6 +187,15 @@ class Scenario:
     def name(self) -> str:
         return str(self._data.get("name", ""))
 
+    @property
+    def overrides(self) -> dict[str, Any]:
+        """The settings changed by :meth:`set` / ``--set`` since the scenario was read, in order."""
+        return copy.deepcopy(self._overrides)
+
+    def overrides_text(self) -> str:
+        """The overrides as ``key=value, ...`` (empty without any): what figure titles and errors name."""
+        return ", ".join(f"{k}={format_value(v)}" for k, v in self._overrides.items())
+
     def to_dict(self) -> dict[str, Any]:
         """A deep copy of the settings as a nested dict."""
         return copy.deepcopy(self._data)
@@ -192,6 +226,8 @@ class Scenario:
                 raise ScenarioError([problem(prefix, child, f"a section, to set {dotted}")])
             node = child
         node[parts[-1]] = copy.deepcopy(value)
+        changed._overrides = {k: v for k, v in self._overrides.items() if k != dotted}
+        changed._overrides[dotted] = copy.deepcopy(value)
         return changed
 
     def with_overrides(self, overrides: Iterable[str]) -> Scenario:
@@ -214,14 +250,61 @@ class Scenario:
         """Raise :class:`ScenarioError` listing every problem; return self if valid."""
         problems = self.check()
         if problems:
-            raise ScenarioError(problems, source=self.source or self.name or None)
+            if any(_is_unknown_key(p) for p in problems):
+                problems = self._with_suggestions(problems)
+            raise ScenarioError(problems, source=self._where())
         return self
+
+    def _where(self) -> str | None:
+        """How an error names this scenario: a bundled one by name (not its installed path), a
+        file by its path, and the overrides applied to it."""
+        label = self.source or self.name or None
+        if self.source and Path(self.source).parent == Path(__file__).parent / "scenarios":
+            label = f"{Path(self.source).stem} (bundled)"
+        if self._overrides:
+            label = f"{label or 'scenario'} with {self.overrides_text()}"
+        return label
+
+    def _known_keys(self, unknown: list[str]) -> list[str]:
+        """The dotted keys of this scenario resolved without its unknown keys (every default
+        filled in), else of the bundled scenario of its kind; [] if neither resolves."""
+        data = copy.deepcopy(self._data)
+        for dotted in unknown:
+            parts, node = dotted.split("."), data
+            for part in parts[:-1]:
+                node = node.get(part) if isinstance(node, dict) else None
+            if isinstance(node, dict):
+                node.pop(parts[-1], None)
+        try:
+            return dotted_keys(json.loads(core().resolve(json.dumps(data, default=str), str(self.base_dir))))
+        except Exception:  # noqa: BLE001 - other problems too: fall back to the bundled scenario
+            from . import scenarios
+
+            name = "land-puca-thesis" if data.get("kind") == "land-puca" else scenarios.DEFAULT
+            try:
+                return dotted_keys(scenarios.load(name).resolved().to_dict())
+            except Exception:  # noqa: BLE001
+                return []
+
+    def _with_suggestions(self, problems: list[Problem]) -> list[Problem]:
+        """Each unknown-key problem with "did you mean ...?" where a known key is close."""
+        known = self._known_keys([p["path"] for p in problems if _is_unknown_key(p)])
+        out = []
+        for p in problems:
+            candidates = [k for k in known if not p["path"].startswith(f"{k}.")]  # not its own section
+            close = difflib.get_close_matches(p["path"], candidates, n=3, cutoff=0.75) if _is_unknown_key(p) else []
+            if close:
+                p = dict(p, message=f"{p['message']}; did you mean {' or '.join(close)}?")
+            out.append(p)
+        return out
 
     def resolved(self) -> Scenario:
         """The scenario with every default filled in and all lengths in SI units."""
         self.validate()
         text = core().resolve(self.to_json(), str(self.base_dir))
-        return Scenario(json.loads(text), self.base_dir, self.source)
+        out = Scenario(json.loads(text), self.base_dir, self.source)
+        out._overrides = copy.deepcopy(self._overrides)
+        return out
 
     # -- output ---------------------------------------------------------------------------
     def to_toml(self) -> str:

@@ -56,9 +56,9 @@ def register(commands: argparse._SubParsersAction) -> None:
     cmd = commands.add_parser(
         "optimize",
         help="find the best TBHC (tbhc) or the smallest sufficient fleet (fleet) for a scenario",
-        description="tbhc: the time between heading changes (whole seconds) with the least mean time to 95%% "
+        description="tbhc: the time between heading changes (whole seconds) with the least mean time to 95% "
         "identified, by successive halving with common random numbers. fleet: the smallest fleet.vehicles "
-        "with P(95%% identified within the mission) >= --probability, by bisection.",
+        "with P(95% identified within the mission) >= --probability, by bisection.",
     )
     cmd.add_argument("what", choices=("tbhc", "fleet"))
     cmd.add_argument("scenario", nargs="?", default=scenarios.DEFAULT, metavar="SCENARIO",

@@ -35,7 +35,7 @@ def register(commands: argparse._SubParsersAction) -> None:
     cmd = commands.add_parser(
         "report",
         help="write an HTML (or Markdown) report of one or more study folders",
-        description="Thesis-style tables (mean end time and threats identified with 95%% CIs, one row "
+        description="Thesis-style tables (mean end time and threats identified with 95% CIs, one row "
         "per cell) and clearance figures (one panel per group, one line per cell) of study folders.",
     )
     cmd.add_argument("dirs", nargs="+", metavar="DIR", help="study folders written by `swarmsearch study`")

@@ -37,7 +37,8 @@ def register(commands: argparse._SubParsersAction) -> None:
                          help="worker threads, 0 = all cores (default: 0)")
     add_overrides(run_cmd)
     run_cmd.add_argument("--out", metavar="DIR",
-                         help="write summary.parquet, curves.parquet, targets.csv, scenario.toml, clearance.png")
+                         help="write summary.parquet, curves.parquet, targets.csv, scenario.toml, clearance.png "
+                              "(and mapping.png with obstacles)")
     run_cmd.add_argument("--json", action="store_true",
                          help="print one JSON object with the results to stdout, nothing else")
     run_cmd.add_argument("--no-progress", action="store_true", help="never draw the progress bar")
@@ -61,16 +62,23 @@ def load_scenario(name: str, overrides: Sequence[str]) -> Scenario:
 
 def _run(args: argparse.Namespace) -> int:
     scenario = load_scenario(args.scenario, args.overrides)
-    if args.trace is not None and (args.out is None or not 0 <= args.trace < args.replications):
-        raise RunArgumentError(f"--trace K needs --out DIR and 0 <= K < {args.replications} (got {args.trace})")
+    if args.trace is not None and args.out is None:
+        raise RunArgumentError("--trace K needs --out DIR (the trace is written there)")
+    if args.trace is not None and not 0 <= args.trace < args.replications:
+        raise RunArgumentError(f"--trace K must be a replication of the run, 0 <= K < {args.replications} "
+                               f"(got {args.trace})")
     progress = not args.no_progress and sys.stderr.isatty()
     model = models.of(scenario)
     if not model.replay and args.trace is not None:
-        raise RunArgumentError("--trace is for the lane; for a land scenario use Result.plot_trace(K)")
+        raise RunArgumentError(f"--trace: a {model.kind} scenario has no replay; use Result.plot_trace(K)")
     result = run(scenario, replications=args.replications, seed=args.seed, threads=args.threads,
                  progress=progress)
     if args.out:
         result.save(args.out)
+        if result.mapped_pct() is not None:  # with obstacles: the mapping figure beside clearance.png
+            from ..plots.lane import save_mapping
+
+            save_mapping(result, f"{args.out}/mapping.png")
         if args.trace is not None:
             from ..replay import save_trace
 

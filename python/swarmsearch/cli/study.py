@@ -56,10 +56,10 @@ def _study_command(args: argparse.Namespace) -> int:
         progress = not args.no_progress and sys.stderr.isatty()
         summary = run_study(study, args.out, dask=args.dask, chunk=args.chunk, threads=args.threads,
                             progress=progress, force=args.force)
-    except (StudyError, StudyStoreError) as err:
+    except (StudyError, StudyStoreError, DaskMissingError) as err:  # a missing dask: fix the setup, exit 2
         print(f"swarmsearch: {err}", file=sys.stderr)
         return EXIT_USAGE
-    except (DaskMissingError, ChunkFailedError) as err:
+    except ChunkFailedError as err:
         print(f"swarmsearch: {err}", file=sys.stderr)
         return EXIT_FAILED
     where = "locally" if summary.mode == "local" else f"on Dask ({summary.workers} workers)"

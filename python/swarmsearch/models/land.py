@@ -35,7 +35,7 @@ class Land(base.Model):
     title = "land UXO field (land-puca)"
     found = "cleared"
     total = "targets"
-    replay = False
+    replay = True   # --trace K and `swarmsearch view` (the land page of replay_template.html)
     optimizable = False
     targets_per_replication = True  # one row per (replication, target): target_rows
     study_found = "target clearance"

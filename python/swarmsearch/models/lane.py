@@ -90,6 +90,8 @@ class Lane(base.Model):
         row("  threat-object (TO)", "to_classifications", 1)
         row("  non-threat-object (NTO)", "nto_classifications", 1)
         row("false alarms", "false_alarms")
+        if "mapped_pct" in stats:  # with obstacles: the percent mapped at the mission end
+            row("obstacles mapped (%)", "mapped_pct", 1)
         table.add_row("P(all threats identified)", f"{stats['p_all_identified']:.3f}", "")
 
         console = Console()

@@ -27,7 +27,7 @@ from typing import Any
 
 import numpy as np
 
-from .traces import TraceError, _whole, load_trace, trace, trace_path
+from .traces import LAND, TraceError, _whole, load_trace, trace, trace_path
 
 PAGE_EVERY_S = 2
 QUANTUM_M = 0.01
@@ -62,13 +62,31 @@ def _deltas(steps: np.ndarray, modulus: int, dtype: str) -> bytes:
     return np.ascontiguousarray((d % modulus).astype(dtype).T).tobytes()
 
 
+def travel_heading(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """Per frame and vehicle, the direction of travel to the next frame (radians from +x); a
+    vehicle standing still keeps its last direction (the land engine's trace has no headings)."""
+    dx, dy = np.diff(x, axis=0), np.diff(y, axis=0)
+    moving = np.hypot(dx, dy) > 1e-6
+    heading = np.zeros(x.shape, dtype=np.float64)
+    if len(x) < 2:
+        return heading
+    step = np.where(moving, np.arctan2(dy, dx), np.nan)
+    for f in range(step.shape[0]):  # forward-fill the still frames
+        prev = heading[f - 1] if f else np.zeros(x.shape[1])
+        heading[f] = np.where(np.isnan(step[f]), prev, step[f])
+    heading[-1] = heading[-2]
+    return heading
+
+
 def encode(data: Mapping[str, Any], every_s: int = PAGE_EVERY_S, compress: bool = True) -> dict[str, Any]:
     """The page's data: JSON-ready metadata and the packed frames (see the module's docstring)."""
     every_s = _whole("every_s", every_s, 1)
+    land = data.get("kind") == LAND
     keep = _decimate(data["t"], every_s)
     t = np.asarray(data["t"], dtype=np.int64)[keep]
     x, y = data["x"][keep], data["y"][keep]
-    heading, mode = data["heading"][keep], data["mode"][keep]
+    heading = (travel_heading(data["x"], data["y"]) if land else data["heading"])[keep]
+    mode = data["mode"][keep]
     frames, vehicles = x.shape
     # one quantum for both axes, so that the map's scale is the same across and along the lane
     both, origin, quantum = _quantise(np.concatenate([x, y], axis=1))
@@ -81,19 +99,19 @@ def encode(data: Mapping[str, Any], every_s: int = PAGE_EVERY_S, compress: bool 
         _deltas(sy, 2**16, "<u2"),
         _deltas(turns, 2**8, "u1"),
         np.ascontiguousarray(mode.T).astype("u1").tobytes(),
-    ])
+    ] + ([np.ascontiguousarray(data["loaded"][keep].T).astype("u1").tobytes()] if land else []))
     layout = [
         {"name": "t", "type": "u32", "count": frames},
         {"name": "x", "type": "u16", "count": frames * vehicles},
         {"name": "y", "type": "u16", "count": frames * vehicles},
         {"name": "heading", "type": "u8", "count": frames * vehicles},
         {"name": "mode", "type": "u8", "count": frames * vehicles},
-    ]
+    ] + ([{"name": "loaded", "type": "u8", "count": frames * vehicles}] if land else [])
     packed = gzip.compress(blob, compresslevel=9, mtime=0) if compress else blob
-    tg = data["targets"]
     page: dict[str, Any] = {
         "format": "swarmsearch-replay",
         "version": 1,
+        "kind": LAND if land else "lane",
         "title": data.get("name") or "scenario",
         "seed": data.get("seed"),
         "replication": data.get("replication"),
@@ -101,8 +119,39 @@ def encode(data: Mapping[str, Any], every_s: int = PAGE_EVERY_S, compress: bool 
         "frames": int(frames),
         "vehicles": int(vehicles),
         "end_s": int(data["end_s"]),
-        "threats": int(data["threats"]),
         "mode_names": list(data["mode_names"]),
+        "origin_x_m": ox,
+        "origin_y_m": oy,
+        "quantum_m": quantum,
+        "layout": layout,
+        "compression": "gzip" if compress else "none",
+        "blob": base64.b64encode(packed).decode("ascii"),
+    }
+    page.update(_land_meta(data) if land else _lane_meta(data))
+    return page
+
+
+def _land_meta(data: Mapping[str, Any]) -> dict[str, Any]:
+    """The land page's field, point obstacles and targets (with when each was picked up and cleared)."""
+    tg, ob = data["targets"], data["obstacles"]
+    return {
+        "targets_count": len(tg["x_m"]),
+        "field": data["field"],
+        "obstacles": {k: [round(float(v), 3) for v in ob[k]] for k in ("x_m", "y_m")},
+        "targets": {
+            "x_m": [round(float(v), 3) for v in tg["x_m"]],
+            "y_m": [round(float(v), 3) for v in tg["y_m"]],
+            "picked_s": [int(v) for v in tg["picked_s"]],
+            "cleared_s": [int(v) for v in tg["cleared_s"]],
+        },
+    }
+
+
+def _lane_meta(data: Mapping[str, Any]) -> dict[str, Any]:
+    """The lane page's lane, targets and rocks."""
+    tg = data["targets"]
+    page: dict[str, Any] = {
+        "threats": int(data["threats"]),
         "lane": data["lane"],
         "targets": {
             "x_m": [round(float(v), 3) for v in tg["x_m"]],
@@ -111,12 +160,6 @@ def encode(data: Mapping[str, Any], every_s: int = PAGE_EVERY_S, compress: bool 
             "first_encounter_s": [int(v) for v in tg["first_encounter_s"]],
             "identified_s": [int(v) for v in tg["identified_s"]],
         },
-        "origin_x_m": ox,
-        "origin_y_m": oy,
-        "quantum_m": quantum,
-        "layout": layout,
-        "compression": "gzip" if compress else "none",
-        "blob": base64.b64encode(packed).decode("ascii"),
     }
     rocks = data.get("rocks")
     if rocks is not None and len(rocks.get("x_m", ())) > 0:
@@ -158,9 +201,9 @@ class Replay:
         self.replication = data.get("replication")
         self.seed = data.get("seed")
         self.end_s = int(data["end_s"])
-        lane = data["lane"]
-        across = lane["length_m"] > 1.6 * lane["width_m"]
-        self.height = 560 if across else 900
+        lane = data.get("lane")
+        across = lane is not None and lane["length_m"] > 1.6 * lane["width_m"]
+        self.height = 640 if across else 720
 
     def _repr_html_(self) -> str:
         return (

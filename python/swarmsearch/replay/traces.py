@@ -1,4 +1,4 @@
-"""Traces: the full record of one lane replication, kept in ``trace_<K>.npz`` files.
+"""Traces: the full record of one replication (lane or land), kept in ``trace_<K>.npz`` files.
 
 ``save_trace`` runs one replication again through the engine's ``trace`` (a replication's
 random stream depends only on the seed and its index, so it is the same mission as replication
@@ -26,6 +26,9 @@ TARGET_KEYS = ("x_m", "y_m", "first_encounter_s", "identified_s")
 ROCK_KEYS = ("x_m", "y_m", "diameter_m", "mapped_s", "est_x_m", "est_y_m", "est_diameter_m")
 FRAME_KEYS = ("t", "x", "y", "heading", "mode", "identified")
 OPTIONAL_FRAME_KEYS = ("mapped",)  # obstacles mapped at each frame, from engines with obstacles
+LAND = "land-puca"
+LAND_FRAME_KEYS = ("t", "x", "y", "mode", "loaded", "cleared")
+LAND_TARGET_KEYS = ("x_m", "y_m", "picked_s", "cleared_s")
 
 
 class TraceError(ValueError):
@@ -47,7 +50,9 @@ def trace(scenario: Any, seed: int, replication: int, every_s: int = 1) -> dict[
     ``scenario`` is anything ``swarmsearch.run`` takes. The dict has the engine's keys
     (``t``, ``x``, ``y``, ``heading``, ``mode``, ``mode_names``, ``identified``, ``end_s``,
     ``threats``, ``targets``, ``lane``; ``mapped`` and ``rocks`` when the engine gives them) plus ``seed``,
-    ``replication``, ``every_s``, ``name``.
+    ``replication``, ``every_s``, ``name``. A land trace (``kind = "land-puca"``) has ``t``,
+    ``x``, ``y``, ``mode``, ``loaded``, ``cleared``, ``field`` (side, fence range, pile),
+    ``obstacles`` and ``targets`` (``picked_s``, ``cleared_s``) instead (see :func:`_normalise_land`).
     """
     from ..simulate import MAX_SEED, as_scenario, trace as engine_trace
 
@@ -67,6 +72,8 @@ def trace(scenario: Any, seed: int, replication: int, every_s: int = 1) -> dict[
 
 def _normalise(raw: Mapping[str, Any]) -> dict[str, Any]:
     """The engine's trace dict with numpy arrays of fixed dtypes (and ``rocks`` only if given)."""
+    if raw.get("kind") == LAND or "side_m" in raw or "field" in raw:
+        return _normalise_land(raw)
     frames = len(raw["t"])
     vehicles = int(raw["vehicles"])
     out: dict[str, Any] = {
@@ -109,6 +116,36 @@ def _normalise(raw: Mapping[str, Any]) -> dict[str, Any]:
     return out
 
 
+def _normalise_land(raw: Mapping[str, Any]) -> dict[str, Any]:
+    """A land trace with fixed dtypes: frames of ``x``, ``y``, ``mode``, ``loaded`` (carrying a
+    target) per vehicle and ``cleared`` (targets at the pile); the ``field`` (``side_m``,
+    ``fence_range_m``, ``pile`` = [x, y, radius]); point ``obstacles``; ``targets`` with the second
+    each was picked up and reached the pile (-1: never)."""
+    frames, vehicles = len(raw["t"]), int(raw["vehicles"])
+    shape = (frames, vehicles)
+    field = raw.get("field") or {"side_m": raw["side_m"], "fence_range_m": raw["fence_range_m"], "pile": raw["pile"]}
+    out: dict[str, Any] = {
+        "kind": LAND,
+        "vehicles": vehicles,
+        "t": np.asarray(raw["t"], dtype=np.uint32),
+        "x": np.asarray(raw["x"], dtype=np.float32).reshape(shape),
+        "y": np.asarray(raw["y"], dtype=np.float32).reshape(shape),
+        "mode": np.asarray(raw["mode"], dtype=np.uint8).reshape(shape),
+        "loaded": np.asarray(raw["loaded"], dtype=bool).reshape(shape),
+        "cleared": np.asarray(raw["cleared"], dtype=np.uint32),
+        "mode_names": [str(m) for m in raw["mode_names"]],
+        "end_s": int(raw["end_s"]),
+        "field": {"side_m": float(field["side_m"]), "fence_range_m": float(field["fence_range_m"]),
+                  "pile": [float(v) for v in field["pile"]]},
+        "obstacles": {k: np.asarray(raw["obstacles"][k], dtype=np.float64) for k in ("x_m", "y_m")},
+        "targets": {k: np.asarray(raw["targets"][k], dtype=np.float64 if k.endswith("_m") else np.int64)
+                    for k in LAND_TARGET_KEYS},
+    }
+    if frames == 0 or out["t"][0] != 0:
+        raise TraceError("a trace must start with a frame at t = 0")
+    return out
+
+
 def save_trace(scenario: Any, seed: int, replication: int, out_dir: str | os.PathLike,
                every_s: int = 1) -> Path:
     """Trace replication ``replication`` of ``seed`` and write ``out_dir/trace_<replication>.npz``.
@@ -125,6 +162,8 @@ def save_trace(scenario: Any, seed: int, replication: int, out_dir: str | os.Pat
 
 def write_trace(data: Mapping[str, Any], path: str | os.PathLike) -> Path:
     """Write a trace dict (as :func:`trace` returns) to ``path`` (compressed ``.npz``)."""
+    if data.get("kind") == LAND:
+        return _write_land(data, path)
     meta = {
         "format": FORMAT,
         "version": FORMAT_VERSION,
@@ -153,6 +192,33 @@ def write_trace(data: Mapping[str, Any], path: str | os.PathLike) -> Path:
     return path
 
 
+def _meta_common(data: Mapping[str, Any]) -> dict[str, Any]:
+    return {key: data.get(key) for key in ("seed", "replication", "every_s", "scenario_json")} | {
+        "name": data.get("name", "")}
+
+
+def _write_land(data: Mapping[str, Any], path: str | os.PathLike) -> Path:
+    meta = {"format": FORMAT, "version": FORMAT_VERSION, "kind": LAND, "vehicles": int(data["vehicles"]),
+            "mode_names": list(data["mode_names"]), "end_s": int(data["end_s"]), "field": data["field"],
+            **_meta_common(data)}
+    arrays = {key: np.asarray(data[key]) for key in LAND_FRAME_KEYS}
+    arrays.update({f"target_{k}": np.asarray(data["targets"][k]) for k in LAND_TARGET_KEYS})
+    arrays.update({f"obstacle_{k}": np.asarray(data["obstacles"][k]) for k in ("x_m", "y_m")})
+    arrays["meta"] = np.array(json.dumps(meta))
+    path = Path(path)
+    with open(path, "wb") as fh:
+        np.savez_compressed(fh, **arrays)
+    return path
+
+
+def _read_land(npz: Any, meta: Mapping[str, Any]) -> dict[str, Any]:
+    raw: dict[str, Any] = {key: npz[key] for key in LAND_FRAME_KEYS}
+    raw["targets"] = {k: npz[f"target_{k}"] for k in LAND_TARGET_KEYS}
+    raw["obstacles"] = {k: npz[f"obstacle_{k}"] for k in ("x_m", "y_m")}
+    raw.update(kind=LAND, **{key: meta[key] for key in ("vehicles", "mode_names", "end_s", "field")})
+    return raw
+
+
 def load_trace(path: str | os.PathLike) -> dict[str, Any]:
     """Read a trace written by :func:`save_trace`; TraceError if it is missing or not a trace."""
     path = Path(path)
@@ -168,22 +234,30 @@ def load_trace(path: str | os.PathLike) -> dict[str, Any]:
             if int(meta.get("version", 0)) > FORMAT_VERSION:
                 raise TraceError(f"{path} is a trace of format version {meta['version']}; "
                                  f"this swarmsearch reads up to version {FORMAT_VERSION}")
-            raw: dict[str, Any] = {key: npz[key] for key in FRAME_KEYS}
-            raw.update({key: npz[key] for key in OPTIONAL_FRAME_KEYS if key in npz})
-            raw["targets"] = {key: npz[f"target_{key}"] for key in TARGET_KEYS}
-            raw["targets"]["kind"] = meta["target_kind"]
-            if meta.get("rocks"):
-                raw["rocks"] = {key: npz[f"rock_{key}"] for key in ROCK_KEYS if f"rock_{key}" in npz}
+            if meta.get("kind") == LAND:
+                raw = _read_land(npz, meta)
+            else:
+                raw = _read_lane(npz, meta)
     except TraceError:
         raise
     except (OSError, ValueError, KeyError, TypeError, zipfile.BadZipFile) as err:
         raise TraceError(f"{path} is not a readable swarmsearch trace ({type(err).__name__}: {err})") from None
-    for key in ("vehicles", "mode_names", "end_s", "threats", "lane"):
-        raw[key] = meta[key]
     out = _normalise(raw)
     for key in ("seed", "replication", "every_s", "name", "scenario_json"):
         out[key] = meta.get(key)
     return out
+
+
+def _read_lane(npz: Any, meta: Mapping[str, Any]) -> dict[str, Any]:
+    raw: dict[str, Any] = {key: npz[key] for key in FRAME_KEYS}
+    raw.update({key: npz[key] for key in OPTIONAL_FRAME_KEYS if key in npz})
+    raw["targets"] = {key: npz[f"target_{key}"] for key in TARGET_KEYS}
+    raw["targets"]["kind"] = meta["target_kind"]
+    if meta.get("rocks"):
+        raw["rocks"] = {key: npz[f"rock_{key}"] for key in ROCK_KEYS if f"rock_{key}" in npz}
+    for key in ("vehicles", "mode_names", "end_s", "threats", "lane"):
+        raw[key] = meta[key]
+    return raw
 
 
 def find_traces(folder: str | os.PathLike) -> dict[int, Path]:
