@@ -133,3 +133,33 @@ def test_land_page_shows_field_pile_obstacles_vehicles_targets_and_curve(browser
     height = view.page.evaluate("document.getElementById('map').getBoundingClientRect().height")
     assert height > 0.8 * 640
     view.close()
+
+
+def screenshot(out: Path) -> None:
+    """Replication 0 (seed 1) of the bundled land scenario, 2 min 40 s in, as docs/img/replay-land.png."""
+    import tempfile
+
+    from playwright.sync_api import sync_playwright
+
+    from replay_browser import CHROMIUM, CHROMIUM_ARGS
+
+    with tempfile.TemporaryDirectory() as tmp:
+        path = replay.save_trace(ss.scenarios.load("land-puca-thesis"), 1, 0, tmp)
+        page = replay.write_page(replay.load_trace(path), Path(tmp) / "replay.html")
+        with sync_playwright() as p:
+            b = p.chromium.launch(executable_path=str(CHROMIUM), args=CHROMIUM_ARGS)
+            view = b.new_page(viewport={"width": 1280, "height": 720}, device_scale_factor=1)
+            view.goto(page.as_uri() + "#t=160")
+            view.wait_for_function("window.replay && window.replay.ready")
+            out.parent.mkdir(parents=True, exist_ok=True)
+            view.screenshot(path=str(out))
+            b.close()
+
+
+if __name__ == "__main__":
+    import sys
+
+    if sys.argv[1:] == ["--screenshot"]:
+        target = Path(__file__).resolve().parent.parent / "docs" / "img" / "replay-land.png"
+        screenshot(target)
+        print(target)

@@ -1,8 +1,9 @@
 """The ``swarmsearch`` command: run, validate and list scenarios (:mod:`.run`), studies and their
 reports (:mod:`.study`, :mod:`.report`), ``optimize`` (:mod:`.optimize`) and replays (:mod:`.view`).
 
-Exit codes: 0 success, 1 the engine is not built or stdout was closed early, 2 a bad
-scenario or bad arguments, 130 interrupted (Ctrl-C).
+Exit codes: 0 success, 1 the engine is not built or stdout was closed early (``study``: a
+chunk failed), 2 a bad scenario, bad arguments or a missing optional dependency (``--dask``
+without dask), 130 interrupted (Ctrl-C).
 """
 
 from __future__ import annotations
