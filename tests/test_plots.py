@@ -79,6 +79,8 @@ def test_two_labelled_results_give_two_legend_entries_in_two_colours(two_lanes):
     for line, band in zip(drawn, bands):
         assert np.allclose(band.get_facecolor()[0][:3], to_rgb(line.get_color()))
     assert len(goal_lines(ax)) == 1  # the 95% line once per axes
+    # the title names what both runs share (not the fleet, which differs)
+    assert "mission.duration_s=2400" in ax.get_title() and "fleet.vehicles" not in ax.get_title()
 
 
 def test_color_is_taken_and_the_default_label_names_the_overrides(two_lanes):

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any
 
+from ..scenario import format_value
 from ..stats import goal
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -52,9 +53,13 @@ def title(ax: Axes, result: Any, what: str) -> None:
         head = f"{name}: {what} ({result.replications} replications)"
         extra = result.scenario.overrides_text()
         ax.set_title(f"{head}\n{_shorten(extra)}" if extra else head, fontsize=10)
-    else:
+    else:  # what the results share: their scenarios' names and the overrides common to all
         names = getattr(ax, "_swarmsearch_names", [])
-        ax.set_title(f"{', '.join(dict.fromkeys(names))}: {what}", fontsize=10)
+        every = getattr(ax, "_swarmsearch_overrides", [])
+        common = {k: v for k, v in every[0].items() if all(k in o and o[k] == v for o in every[1:])} if every else {}
+        head = f"{', '.join(dict.fromkeys(names))}: {what}"
+        extra = ", ".join(f"{k}={format_value(v)}" for k, v in common.items())
+        ax.set_title(f"{head}\n{_shorten(extra)}" if extra else head, fontsize=10)
 
 
 def _shorten(text: str, limit: int = 90) -> str:
@@ -75,6 +80,7 @@ def band_axes(ax: Axes | None, result: Any, curve: Any, column: str, label: str 
                     linewidth=0, label="_nolegend_")
     names = getattr(ax, "_swarmsearch_names", [])
     ax._swarmsearch_names = names + [result.scenario.name or "scenario"]
+    ax._swarmsearch_overrides = getattr(ax, "_swarmsearch_overrides", []) + [result.scenario.overrides]
     right = max(ax.get_xlim()[1] if not first else 0, max(result.minutes, 1))
     ax.set_xlim(0, right)
     ax.set_xlabel("mission time (min)")
