@@ -7,7 +7,7 @@ import time
 
 import pytest
 
-from conftest import cli
+from conftest import TESTS, cli
 from swarmsearch.study import Study, StudyError, expand_axis
 from swarmsearch.study.axes import MAX_CELLS
 
@@ -66,3 +66,27 @@ def test_a_document_nested_hundreds_deep_is_refused(tmp_path, text):
 def test_an_override_nested_hundreds_deep_is_refused():
     done = cli("validate", "surf-zone-thesis", "--set", "sensor.pcc=" + "[" * 600 + "]" * 600)
     assert done.returncode == 2 and "Traceback" not in done.stderr and "sensor.pcc: nested too deeply" in done.stderr
+
+
+def test_out_at_a_file_is_refused_before_the_run(tmp_path):
+    target = tmp_path / "a-file"
+    target.write_text("x", encoding="utf-8")
+    for out in (target, target / "below"):
+        done = cli("run", "-n", "2", "--no-progress", "--set", "mission.duration_s=60", "--out", str(out))
+        assert done.returncode == 2 and "Traceback" not in done.stderr and f"--out {out}" in done.stderr
+    assert target.read_text(encoding="utf-8") == "x"
+
+
+@pytest.mark.parametrize("what", ["tbhc", "fleet"])
+def test_optimize_with_no_replications_is_refused(what):
+    done = cli("optimize", what, "-n", "0")
+    assert done.returncode == 2 and "-n/--replications: expected a whole number >= 1, not 0" in done.stderr
+
+
+def test_a_binary_manifest_is_a_clear_error(tmp_path):
+    out = tmp_path / "s"
+    assert cli("study", str(TESTS / "studies" / "small.toml"), "--out", str(out), "--no-progress", "-q").returncode == 0
+    (out / "manifest.json").write_bytes(bytes(range(256)) * 3)
+    for args in (("report", str(out), "-o", str(tmp_path / "r.html")), ("study", str(TESTS / "studies" / "small.toml"), "--out", str(out))):
+        done = cli(*args)
+        assert done.returncode == 2 and "Traceback" not in done.stderr and "not a readable study manifest" in done.stderr

@@ -21,7 +21,7 @@ def _optimize_command(args: argparse.Namespace) -> int:
         if args.what == "tbhc":
             lo, hi = args.range or (1, 20)
             opt = optimize_tbhc(scenario, lo, hi, first_round=args.first_round,
-                                replications=args.replications or 400, seed=args.seed, threads=args.threads,
+                                replications=400 if args.replications is None else args.replications, seed=args.seed, threads=args.threads,
                                 log=log)
             print(f"best TBHC: {opt.tbhc_s} s: mean time to {GOAL_FRACTION:.0%} identified "
                   f"{opt.mean_t95_min:.1f} ± {opt.ci95_min:.1f} min (95% CI, {opt.replications} replications; "
@@ -32,7 +32,7 @@ def _optimize_command(args: argparse.Namespace) -> int:
             print(f"{opt.replications_run} replications run in {len(opt.rounds)} rounds of successive halving")
         else:
             lo, hi = args.range or (1, 200)
-            size = smallest_fleet(scenario, lo, hi, replications=args.replications or 200,
+            size = smallest_fleet(scenario, lo, hi, replications=200 if args.replications is None else args.replications,
                                   probability=args.probability, seed=args.seed, threads=args.threads, log=log)
             if size.vehicles is None:
                 print(f"no fleet of up to {hi} vehicles reaches {GOAL_FRACTION:.0%} identified within the mission "
@@ -51,6 +51,17 @@ def _optimize_command(args: argparse.Namespace) -> int:
     return 0
 
 
+def at_least_one(text: str) -> int:
+    """An argparse type: a whole number >= 1 (``-n 0`` once ran 400 replications)."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number >= 1, not {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected a whole number >= 1, not {value}")
+    return value
+
+
 def register(commands: argparse._SubParsersAction) -> None:
     """Add ``swarmsearch optimize`` (tbhc | fleet) to the command's sub-parsers."""
     cmd = commands.add_parser(
@@ -66,9 +77,9 @@ def register(commands: argparse._SubParsersAction) -> None:
     add_overrides(cmd, help_text="override a setting (VALUE read as TOML; repeatable)")
     cmd.add_argument("--range", nargs=2, type=int, metavar=("LO", "HI"),
                      help="the values searched (default: tbhc 1 20, fleet 1 200)")
-    cmd.add_argument("-n", "--replications", type=int, metavar="N",
+    cmd.add_argument("-n", "--replications", type=at_least_one, metavar="N",
                      help="replications at the end (tbhc, default 400) or per fleet size (fleet, default 200)")
-    cmd.add_argument("--first-round", type=int, default=25, metavar="N",
+    cmd.add_argument("--first-round", type=at_least_one, default=25, metavar="N",
                      help="tbhc: replications per candidate in the first round (default: 25)")
     cmd.add_argument("--probability", type=float, default=0.9, metavar="P",
                      help="fleet: the probability to reach (default: 0.9)")

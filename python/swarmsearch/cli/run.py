@@ -6,7 +6,9 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+import tempfile
 from collections.abc import Sequence
+from pathlib import Path
 
 from .. import models, scenarios
 from ..provenance import cli_overrides
@@ -62,6 +64,19 @@ def load_scenario(name: str, overrides: Sequence[str]) -> Scenario:
     return scenarios.load(name).with_overrides(overrides)
 
 
+def check_out_dir(out: str) -> None:
+    """Make sure ``--out DIR`` is (or can become) a folder this process can write in."""
+    path = Path(out)
+    try:
+        if path.exists() and not path.is_dir():
+            raise RunArgumentError(f"--out {out}: exists and is not a folder")
+        path.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryFile(dir=path):
+            pass
+    except OSError as err:
+        raise RunArgumentError(f"--out {out}: cannot write there ({err.strerror or err})") from err
+
+
 def _run(args: argparse.Namespace) -> int:
     scenario = load_scenario(args.scenario, args.overrides)
     if args.trace is not None and args.out is None:
@@ -69,6 +84,8 @@ def _run(args: argparse.Namespace) -> int:
     if args.trace is not None and not 0 <= args.trace < args.replications:
         raise RunArgumentError(f"--trace K must be a replication of the run, 0 <= K < {args.replications} "
                                f"(got {args.trace})")
+    if args.out:
+        check_out_dir(args.out)  # before the run: a bad path must not lose its results
     progress = not args.no_progress and sys.stderr.isatty()
     model = models.of(scenario)
     if not model.replay and args.trace is not None:

@@ -186,6 +186,8 @@ def smallest_fleet(
         raise ValueError(f"need 1 <= lo <= hi vehicles, not lo={lo!r}, hi={hi!r}")
     if not 0 < probability <= 1:
         raise ValueError(f"probability must be in (0, 1], not {probability}")
+    if isinstance(replications, bool) or not isinstance(replications, int) or replications < 1:
+        raise ValueError(f"replications must be a whole number >= 1, not {replications!r}")
     runs = _Runs(scenario, seed, threads)
     seen: dict[int, float] = {}
 

@@ -114,9 +114,11 @@ class StudyStore:
             text = self.manifest_path.read_text(encoding="utf-8")
         except FileNotFoundError:
             return None
+        except (OSError, UnicodeDecodeError) as err:  # binary garbage, a folder of that name...
+            raise StudyStoreError(f"{self.manifest_path}: not a readable study manifest ({err})") from err
         try:
             manifest = json.loads(text)
-        except json.JSONDecodeError as err:
+        except (json.JSONDecodeError, RecursionError) as err:
             raise StudyStoreError(f"{self.manifest_path}: not a readable study manifest ({err})") from err
         if not isinstance(manifest, dict) or "hash" not in manifest:
             raise StudyStoreError(f"{self.manifest_path}: not a study manifest")
