@@ -36,6 +36,7 @@ def main(argv=None) -> int:
     ap.add_argument("-n", "--replications", type=int, default=1000)
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
+    ap.add_argument("--threads", type=int, default=0, help="worker threads (0: all cores)")
     a = ap.parse_args(argv)
     print("| table | turns | TBHC s | p (PCC) | mission h | thesis time min | ours min (se) | diff | "
           "thesis identified | ours (se) | diff |")
@@ -44,7 +45,7 @@ def main(argv=None) -> int:
         sc = ss.scenarios.load("surf-zone-thesis").with_overrides(a.set)
         sc = (sc.set("search.turn_range_deg", turn).set("search.tbhc_s", tbhc)
               .set("sensor.pcc", pcc).set("mission.duration_s", hours * 3600))
-        res = ss.run(sc, replications=a.replications, seed=a.seed)
+        res = ss.run(sc, replications=a.replications, seed=a.seed, threads=a.threads)
         s = res.summary
         n = len(s)
         m_t, se_t = s["end_min"].mean(), s["end_min"].std() / math.sqrt(n)

@@ -3,6 +3,7 @@
 //! the column schema the Python package reads.
 
 use crate::common::table::{Entry, Matrix, Table};
+use crate::lane::obstacles::point_count;
 use crate::lane::spec::Rock;
 use crate::lane::spec::Target;
 use crate::lane::world::Board;
@@ -27,6 +28,7 @@ pub struct Replication {
     pub mapped_curve: Vec<u32>,
     /// This replication's obstacles (their outcomes are in `board.rocks`).
     pub rocks: Vec<Rock>,
+    /// Obstacles mapped: rocks, or point obstacles found (obstacles.mapped_counts = "points").
     pub mapped: u32,
     pub circumnavigations: u32,
     pub board: Board,
@@ -93,7 +95,8 @@ impl Chunk {
     /// The chunk's tables: `summary` (one row per replication), the clearance and mapping
     /// `curves` (replications x minutes + 1), `obstacles` (one row per replication and
     /// obstacle), `targets` (one row per target of `rows`, with the sums), `minutes`, `threats`.
-    pub fn table(self, rows: &[Target], minutes: usize, threats: u32) -> Table {
+    /// With `points`, `obstacles` counts each replication's point obstacles (obstacles.mapped_counts).
+    pub fn table(self, rows: &[Target], minutes: usize, threats: u32, points: bool) -> Table {
         let reps = &self.replications;
         let col = |f: &dyn Fn(&Replication) -> u32| -> Vec<u32> { reps.iter().map(f).collect() };
         let summary = Table::new()
@@ -107,7 +110,7 @@ impl Chunk {
             .with("to_classifications", col(&|r| r.to_classifications))
             .with("nto_classifications", col(&|r| r.nto_classifications))
             .with("vehicle_steps", reps.iter().map(|r| r.vehicle_steps).collect::<Vec<u64>>())
-            .with("obstacles", col(&|r| r.rocks.len() as u32))
+            .with("obstacles", col(&|r| if points { point_count(&r.rocks) } else { r.rocks.len() } as u32))
             .with("mapped", col(&|r| r.mapped))
             .with("circumnavigations", col(&|r| r.circumnavigations));
         let curve = |f: &dyn Fn(&Replication) -> &[u32]| Matrix::from_rows(reps.len(), minutes + 1, reps.iter().flat_map(|r| f(r).iter().copied()).collect());

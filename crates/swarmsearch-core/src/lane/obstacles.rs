@@ -37,6 +37,16 @@ const COS45: f64 = std::f64::consts::FRAC_1_SQRT_2;
 /// lower bound; this keeps a point at exactly the limit on the slow, exact path).
 const MARGIN: f64 = 1e-7;
 
+/// Points on the ring of a rock of diameter `d` (init_ob: floor(pi x d_ft) + 1; one for a point).
+pub fn ring_points(d: f64) -> usize {
+    if d == 0.0 { 1 } else { (std::f64::consts::PI * d / FT).floor() as usize + 1 }
+}
+
+/// Point obstacles of a set of rocks.
+pub fn point_count(rocks: &[Rock]) -> usize {
+    rocks.iter().map(|r| ring_points(r.diameter)).sum()
+}
+
 impl Obstacles {
     pub fn none(width: f64, length: f64) -> Obstacles {
         Obstacles::from_rocks(width, length, Vec::new())
@@ -47,8 +57,7 @@ impl Obstacles {
         let mut points = Vec::new();
         let mut point_rock = Vec::new();
         for (i, r) in rocks.iter().enumerate() {
-            let n = (std::f64::consts::PI * r.diameter / FT).floor() as usize + 1;
-            let n = if r.diameter == 0.0 { 1 } else { n };
+            let n = ring_points(r.diameter);
             let th = std::f64::consts::TAU / n as f64;
             for k in 0..n {
                 let a = k as f64 * th;
@@ -149,6 +158,18 @@ impl Obstacles {
         let start = self.point_rock.partition_point(|&r| r < rock);
         let end = self.point_rock.partition_point(|&r| r <= rock);
         start..end
+    }
+
+    /// Call `f` with every point obstacle strictly inside the box [x0, x1] x [y0, y1].
+    pub fn for_points_in(&self, [x0, x1, y0, y1]: [f64; 4], mut f: impl FnMut(u32)) {
+        let (cx, cy) = ((x0 + x1) / 2.0, (y0 + y1) / 2.0);
+        let r = ((x1 - x0) / 2.0).max((y1 - y0) / 2.0);
+        self.point_grid.for_near(cx, cy, r, |id, _| {
+            let (px, py) = self.points[id as usize];
+            if px > x0 && px < x1 && py > y0 && py < y1 {
+                f(id);
+            }
+        });
     }
 
     /// Whether (x, y) lies inside a rock's circle (the common answers inline: no rocks, or the

@@ -10,7 +10,7 @@ use crate::lane::metrics::{Chunk, Replication, TargetTotals};
 use crate::lane::obstacles::Obstacles;
 use crate::lane::policy;
 use crate::lane::rules::Rules;
-use crate::lane::spec::{Layout, ObstacleLayout, Scenario, Start};
+use crate::lane::spec::{Layout, MappedCounts, ObstacleLayout, Scenario, Start};
 use crate::lane::vehicle::Vehicle;
 use crate::lane::vehicle::coast::Stepping;
 use crate::lane::world::{Board, Field, World};
@@ -151,6 +151,9 @@ impl Model {
     ) -> Replication {
         self.equip(&mut fleet, rng);
         let mut w = World::new(field, obstacles);
+        if self.rules.mapped_counts == MappedCounts::Points {
+            w.count_points();
+        }
         let mut crowd = Crowd::new(self.rules.vehicle_distance, fleet.len());
         let mission = &self.scenario.mission;
         let mut curve = vec![0u32; self.minutes() + 1];
@@ -179,7 +182,7 @@ impl Model {
             watch(t, &fleet, &w.board);
             if t % 60 == 0 {
                 curve[(t / 60) as usize] = w.board.identified_count;
-                mapped[(t / 60) as usize] = w.board.mapped_count;
+                mapped[(t / 60) as usize] = w.mapped_units();
             }
             if self.mission_over(t, &w.board) {
                 end = t;
@@ -190,9 +193,11 @@ impl Model {
         let first_open = (end as usize / 60) + 1;
         for m in first_open..curve.len() {
             curve[m] = w.board.identified_count;
-            mapped[m] = w.board.mapped_count;
+            mapped[m] = w.mapped_units();
         }
+        let units = w.mapped_units();
         let mut r = Replication::from_board(rep, end, fleet.len() as u64 * end as u64, field.threats, curve, w.board);
+        r.mapped = units;
         r.mapped_curve = mapped;
         r.rocks = obstacles.rocks.clone();
         r
@@ -243,7 +248,8 @@ impl Model {
     /// `run_chunk`'s output tables (metrics.rs).
     pub fn chunk_table(&self, seed: u64, first: u64, count: u64, threads: usize) -> Result<Table, String> {
         let chunk = self.run_chunk(seed, first, count, threads)?;
-        Ok(chunk.table(&self.target_rows(), self.minutes(), self.field.threats))
+        let points = self.rules.mapped_counts == MappedCounts::Points;
+        Ok(chunk.table(&self.target_rows(), self.minutes(), self.field.threats, points))
     }
 }
 

@@ -2,7 +2,7 @@
 
 use crate::common::geometry::Heading;
 use crate::common::rng::Stream;
-use crate::lane::spec::{EdgeBandStop, Memory, NtoPass, OnDetection, Scenario, TbhcClock, Transit};
+use crate::lane::spec::{EdgeBandStop, MappedCounts, MappingTargetStop, Memory, NtoPass, OnDetection, Scenario, TbhcClock, Transit};
 use crate::lane::zones::Corner;
 
 /// Everything a vehicle's step needs to know about the scenario, in SI units and radians.
@@ -38,6 +38,8 @@ pub struct Rules {
     pub shared_map: bool,
     pub operational_d: f64,
     pub max_mapping_s: u32,
+    pub mapped_counts: MappedCounts,
+    pub mapping_target_stop: MappingTargetStop,
     /// Kinematic model constants (common/kinematics.rs).
     pub kinematics: crate::common::kinematics::Kinematics,
     pub policy: crate::lane::spec::Policy,
@@ -74,6 +76,8 @@ impl Rules {
             shared_map: sc.obstacles.shared_map,
             operational_d: sc.obstacles.operational_diameter_m,
             max_mapping_s: sc.obstacles.max_mapping_s,
+            mapped_counts: sc.obstacles.mapped_counts,
+            mapping_target_stop: sc.obstacles.mapping_target_stop,
             kinematics: crate::common::kinematics::Kinematics::new(&sc.kinematics),
             policy: sc.search.policy,
             dynamic: sc.kinematics.model != crate::common::kinematics::KinModel::Ideal || sc.navigation.any_error(),

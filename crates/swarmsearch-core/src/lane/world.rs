@@ -103,10 +103,48 @@ pub struct World<'a> {
     pub field: &'a Field,
     pub obstacles: &'a Obstacles,
     pub board: Board,
+    /// Point obstacles marked found (obstacles.mapped_counts = "points"; empty otherwise), and how many.
+    pub point_found: Vec<bool>,
+    pub points_found: u32,
 }
 
 impl<'a> World<'a> {
     pub fn new(field: &'a Field, obstacles: &'a Obstacles) -> World<'a> {
-        World { field, obstacles, board: Board::with_rocks(field.targets.len(), obstacles.rocks.len()) }
+        let board = Board::with_rocks(field.targets.len(), obstacles.rocks.len());
+        World { field, obstacles, board, point_found: Vec::new(), points_found: 0 }
+    }
+
+    /// Count point obstacles found rather than rocks mapped (obstacles.mapped_counts = "points").
+    pub fn count_points(&mut self) {
+        self.point_found = vec![false; self.obstacles.points.len()];
+    }
+
+    /// Mark point obstacle `p` found (a no-op unless points are counted).
+    pub fn mark_point(&mut self, p: u32) {
+        if let Some(f) = self.point_found.get_mut(p as usize) {
+            if !*f {
+                *f = true;
+                self.points_found += 1;
+            }
+        }
+    }
+
+    /// The mapped count: rocks mapped, or point obstacles found (obstacles.mapped_counts).
+    pub fn mapped_units(&self) -> u32 {
+        if self.point_found.is_empty() { self.board.mapped_count } else { self.points_found }
+    }
+
+    /// The program's chk_stob: every point obstacle inside the box of a completed
+    /// circumnavigation, widened by 0.15 m, is marked found (counted with "points").
+    pub fn mark_box(&mut self, [x0, x1, y0, y1]: [f64; 4]) {
+        if self.point_found.is_empty() {
+            return;
+        }
+        const WIDEN: f64 = 0.15;
+        let mut inside = Vec::new();
+        self.obstacles.for_points_in([x0 - WIDEN, x1 + WIDEN, y0 - WIDEN, y1 + WIDEN], |p| inside.push(p));
+        for p in inside {
+            self.mark_point(p);
+        }
     }
 }

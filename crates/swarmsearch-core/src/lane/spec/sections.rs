@@ -197,6 +197,30 @@ pub enum ObstacleLayout {
     File,
 }
 
+/// What the mapped count (`mapped`, the mapping curve) counts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum MappedCounts {
+    /// Rocks whose circumnavigation was completed (III.C: the obstacle's size and position reported).
+    Rocks,
+    /// Point obstacles marked found, as the program's per_ob counts them: every point a vehicle's
+    /// obstacle sensor has seen outside transit (srh_ob), and every point inside the box of a
+    /// completed circumnavigation (chk_stob). The summary's `obstacles` then counts points too.
+    Points,
+}
+
+/// When a circumnavigating vehicle's own last TO or NTO target, in range, stops it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum MappingTargetStop {
+    /// Only when it lies within +-45 deg ahead; the vehicle turns left 50 deg from it — corrected default.
+    Ahead,
+    /// Wherever it lies in range (the program: srh_tg in hm_fl 4 sets trafic 6); the vehicle turns
+    /// left 50 deg only from its last TO target and only if ahead, so a target beside or behind
+    /// holds it until the circumnavigation is abandoned (baseline README, finding 2).
+    InRange,
+}
+
 /// Obstacles on the lane (III.C, V.C.1): rocks as rings of point obstacles.
 #[derive(Debug, Clone, Serialize)]
 pub struct ObstaclesSpec {
@@ -213,6 +237,8 @@ pub struct ObstaclesSpec {
     pub operational_diameter_m: f64,
     /// A circumnavigation still unfinished after this long is abandoned (the program has no bound).
     pub max_mapping_s: u32,
+    pub mapped_counts: MappedCounts,
+    pub mapping_target_stop: MappingTargetStop,
     /// The file's rocks, once read (not written to scenario files).
     #[serde(skip)]
     pub fixed: Vec<Rock>,
@@ -351,6 +377,14 @@ pub(super) fn read_obstacles(s: &Section, base_dir: &Path) -> ObstaclesSpec {
         shared_map: s.bool("shared_map", true),
         operational_diameter_m: s.length("operational_diameter", 3.0 * ft, 0.0, 1e4),
         max_mapping_s: s.uint("max_mapping_s", 900, 1, 30 * 86_400) as u32,
+        mapped_counts: match s.choice("mapped_counts", "rocks", &["rocks", "points"]).as_str() {
+            "points" => MappedCounts::Points,
+            _ => MappedCounts::Rocks,
+        },
+        mapping_target_stop: match s.choice("mapping_target_stop", "ahead", &["ahead", "in-range"]).as_str() {
+            "in-range" => MappingTargetStop::InRange,
+            _ => MappingTargetStop::Ahead,
+        },
         fixed: Vec::new(),
     }
 }

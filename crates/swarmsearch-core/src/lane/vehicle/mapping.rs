@@ -19,6 +19,7 @@ use crate::common::rng::Stream;
 use crate::lane::obstacles::Contact;
 use crate::lane::rules::Rules;
 use crate::lane::sensor::{self, Ignore};
+use crate::lane::spec::MappingTargetStop;
 use crate::lane::vehicle::{Mode, Vehicle};
 use crate::lane::world::{RockOutcome, World};
 
@@ -77,9 +78,11 @@ impl Vehicle {
 
     /// Turn left 50 deg from the closest point while the sector sees an obstacle; bounded at
     /// eight turns (the program can loop for ever), after which the vehicle backs off.
-    fn clear_left(&mut self, first: Contact, m: &mut Mapping, w: &World, rules: &Rules) {
+    fn clear_left(&mut self, first: Contact, m: &mut Mapping, w: &mut World, rules: &Rules) {
         let mut c = first;
         for _ in 0..8 {
+            // every point sensed is marked found (srh_ob; counted with obstacles.mapped_counts = "points")
+            w.mark_point(c.point);
             m.note(c, w, self.nav_error());
             self.heading = Heading { x: c.dir.0, y: c.dir.1 }.rotated(LEFT_50);
             match w.obstacles.sense(self.x, self.y, (self.heading.x, self.heading.y), rules.obstacle_r) {
@@ -139,7 +142,8 @@ impl Vehicle {
     /// After the report: one move in search mode, then the position check.
     fn step_off(&mut self, w: &mut World, rules: &Rules) -> bool {
         let len = self.speed / rules.substeps as f64;
-        if w.obstacles.sense(self.x, self.y, (self.heading.x, self.heading.y), rules.obstacle_r).is_some() {
+        if let Some(c) = w.obstacles.sense(self.x, self.y, (self.heading.x, self.heading.y), rules.obstacle_r) {
+            w.mark_point(c.point);
             return false;
         }
         let moved = self.try_move(len, w);
@@ -189,7 +193,8 @@ impl Vehicle {
 
     /// A target in range while circumnavigating. Its last TO or NTO target: if it is ahead
     /// (+-45 deg), turn left 50 deg from it (chk_tg_po) and stop; if not, drive on (corrected:
-    /// the program stopped every second, for ever). Any other target is classified as usual.
+    /// the program stopped every second, for ever; `obstacles.mapping_target_stop = "in-range"`
+    /// keeps its rule). Any other target is classified as usual.
     fn meet_target(&mut self, m: &mut Mapping, w: &mut World, rules: &Rules, rng: &mut Stream) -> bool {
         let ig = Ignore { passing: None, missed: self.missed, known: &self.known };
         let Some(t) = sensor::nearest(w.field, &w.board, rules, self.x, self.y, ig) else {
@@ -201,10 +206,13 @@ impl Vehicle {
         let ahead = dx * self.heading.x + dy * self.heading.y >= d * std::f64::consts::FRAC_1_SQRT_2;
         let turn_away = |v: &mut Vehicle| v.heading = Heading { x: dx / d, y: dy / d }.rotated(LEFT_50);
         if Some(t) == self.last_to || Some(t) == self.last_nto {
-            if !ahead {
-                return false;
+            match rules.mapping_target_stop {
+                MappingTargetStop::Ahead if !ahead => return false,
+                MappingTargetStop::Ahead => turn_away(self),
+                // the program: stop wherever it lies; turn only from the last TO target ahead (chk_tg_po)
+                MappingTargetStop::InRange if ahead && Some(t) == self.last_to => turn_away(self),
+                MappingTargetStop::InRange => {}
             }
-            turn_away(self);
             m.phase = Phase::Clear { waited: 0 };
             return true;
         }
@@ -237,6 +245,7 @@ impl Vehicle {
             w.board.mapped_count += 1;
         }
         set_bit(&mut self.mapped, m.rock);
+        w.mark_box(m.bbox);
         m.phase = Phase::Report { waited: 0 };
     }
 }

@@ -105,6 +105,8 @@ impl Vehicle {
     /// An obstacle in the sector while searching: face it; circumnavigate and map it if it is
     /// unknown, else back off (srh_ob; move_one_sec).
     fn meet_obstacle(&mut self, c: crate::lane::obstacles::Contact, w: &mut World, rules: &Rules) {
+        // the point sensed is marked found (srh_ob; counted with obstacles.mapped_counts = "points")
+        w.mark_point(c.point);
         self.heading = Heading { x: c.dir.0, y: c.dir.1 };
         if self.knows_rock(c.rock, w, rules) {
             self.mode = Mode::Avoid;
