@@ -242,3 +242,32 @@ fn identical_results_for_any_thread_count_and_chunking() {
     let other_seed = model.run_chunk(10, 0, 12, 2).unwrap();
     assert_ne!(one.replications, other_seed.replications);
 }
+
+#[test]
+fn large_fleets_are_zoned_and_released_as_init_veh_does() {
+    // init_veh for a fleet that is a multiple of the 5 zones: zone 5 - (i / (n / 5) + 1),
+    // corner i % 2, clock -3 (i / 2) (II.C: two at a time every 3 s, beachward zones first)
+    for n in [25u32, 50, 75, 100] {
+        let model = Model::new(scenario(json!({"fleet": {"vehicles": n}})));
+        for (i, v) in model.fleet(1, 0, 0).iter().enumerate() {
+            assert_eq!(v.zone, 5 - (i / (n as usize / 5) + 1), "{n} vehicles: vehicle {i}");
+            assert_eq!(v.corner, if i % 2 == 0 { Corner::Left } else { Corner::Right });
+            assert_eq!(v.clock, -3 * (i as i64 / 2));
+        }
+    }
+}
+
+#[test]
+fn avoidance_follows_the_sensor_radius_and_a_waiting_vehicle_still_holds_those_after_it() {
+    // bb_dist = ob_sensor, which the program sets with the target sensor (set_env): the default
+    // distance is the target sensor radius
+    let sc = scenario(json!({"sensor": {"target_radius_ft": 4}}));
+    assert!((Rules::new(&sc).vehicle_distance - 4.0 * 0.3048).abs() < 1e-12);
+    // bug_avoid tests every pair by rank, whether or not the higher-ranked one is waiting itself:
+    // vehicle 2 is 1 m from vehicle 0 but 0.5 m from vehicle 1, which waits for vehicle 0
+    let rules = Rules::new(&scenario(json!({})));
+    let mut fleet = vec![searcher(20.0, 40.0, &rules), searcher(20.5, 40.0, &rules), searcher(21.0, 40.0, &rules)];
+    let mut crowd = swarmsearch_core::lane::avoidance::Crowd::new(rules.vehicle_distance, 3);
+    crowd.apply(&mut fleet);
+    assert_eq!(fleet.iter().map(|v| v.yield_next).collect::<Vec<_>>(), vec![false, true, true]);
+}
