@@ -29,9 +29,9 @@ def case(a: argparse.Namespace, **settings) -> dict[str, tuple[float, float]]:
         sc = sc.set(path.replace("__", "."), value)
     n = a.replications
     res = ss.run(sc, replications=n, seed=a.seed, threads=a.threads)
-    out = {}
     curves = res.curves.pivot(index="replication", columns="minute", values="identified")
     pct = res.mapped_pct()
+    out = {}
     for m in a.at:
         ident = curves[m].to_numpy(float)
         out[f"identified at {m} min"] = (ident.mean(), ident.std(ddof=1) / math.sqrt(n))
@@ -59,18 +59,18 @@ def main(argv=None) -> int:
     ap.add_argument("--threads", type=int, default=0, help="worker threads (0: all cores)")
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="a setting for every case")
     ap.add_argument("--at", type=int, nargs="+", default=[120], metavar="MIN", help="minutes to compare at")
-    ap.add_argument("--only", type=int, nargs="+", default=[1, 2, 3, 4], choices=[1, 2, 3, 4], help="comparisons to run")
+    ap.add_argument("--only", type=int, nargs="+", default=[1, 2, 3, 4], choices=[1, 2, 3, 4],
+                    help="the comparisons to run")
     a = ap.parse_args(argv)
-    extra = "".join(f", {s}" for s in a.set)
-    print(f"{a.replications} replications per case, seed {a.seed}{extra}\n")
+    print(f"{a.replications} replications per case, seed {a.seed}" + "".join(f", {s}" for s in a.set) + "\n")
     print("| comparison | measure | A | B | B - A | se | z |")
     print("|---|---|---|---|---|---|---|")
-    tbhc = {}
+    with_rocks: dict[int, dict] = {}
 
     def rocks(t: int) -> dict:
-        if t not in tbhc:
-            tbhc[t] = case(a, search__tbhc_s=t)
-        return tbhc[t]
+        if t not in with_rocks:
+            with_rocks[t] = case(a, search__tbhc_s=t)
+        return with_rocks[t]
 
     if 1 in a.only:
         compare("1. TBHC 9 -> 17 s", "9 s", rocks(9), "17 s", rocks(17))
@@ -84,7 +84,8 @@ def main(argv=None) -> int:
             bare = case(a, search__tbhc_s=t, obstacles__count=0)
             compare(f"3. no rocks -> 50 rocks, TBHC {t}", "none", bare, "50 rocks", rocks(t))
     if 4 in a.only:
-        sensor = {ft: case(a, sensor__target_radius_m=ft * 0.3048, sensor__obstacle_radius_m=ft * 0.3048) for ft in (2, 4, 5)}
+        sensor = {ft: case(a, sensor__target_radius_m=ft * 0.3048, sensor__obstacle_radius_m=ft * 0.3048)
+                  for ft in (2, 4, 5)}
         compare("4. sensors 2 -> 4 ft", "2 ft", sensor[2], "4 ft", sensor[4])
         compare("4. sensors 4 -> 5 ft", "4 ft", sensor[4], "5 ft", sensor[5])
     return 0
