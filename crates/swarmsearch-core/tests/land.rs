@@ -106,7 +106,7 @@ fn a_detected_target_is_picked_up_and_carried_home_to_the_pile() {
     assert_eq!(w.cleared, 1);
     assert!(matches!(w.state[0], TargetState::Cleared { by: 0, picked_s: 1, .. }));
     assert_eq!(v.mode, Mode::Search);
-    assert_eq!(v.acted, Mode::Drop);
+    assert_eq!(v.acted, Mode::Drop { left_s: 0 });
 }
 
 #[test]
@@ -143,7 +143,7 @@ fn carrying_into_an_obstacle_avoids_right_then_back_then_homes() {
     let targets = [(1.0, 1.0)];
     let mut w = world(&obstacles, &targets);
     let mut v = vehicle((10.0, 15.0), 0.0, &r);
-    v.pick_up(&mut w, 0, 0);
+    v.pick_up(&mut w, 0, 0, &r);
     let mut rng = Stream::new(1, 4);
     v.second(&mut w, &r, 1, &mut rng);
     assert_eq!(v.acted, Mode::Carry);
@@ -176,7 +176,7 @@ fn state_based_back_up_comes_before_the_turn_when_configured() {
     let targets = [(1.0, 1.0)];
     let mut w = world(&obstacles, &targets);
     let mut v = vehicle((10.0, 15.0), 0.0, &r);
-    v.pick_up(&mut w, 0, 0);
+    v.pick_up(&mut w, 0, 0, &r);
     let mut rng = Stream::new(1, 5);
     v.second(&mut w, &r, 1, &mut rng);
     assert_eq!(v.acted, Mode::BackUp { left_m: 0.3, then: swarmsearch_core::land::vehicle::Then::AvoidRight });
@@ -299,7 +299,7 @@ fn check_properties(extra: Value, reps: u64) -> (u32, u32) {
                 if let Some(i) = v.load {
                     assert_eq!(w.state[i as usize], TargetState::Carried { by: v.id, since_s: match w.state[i as usize] { TargetState::Carried { since_s, .. } => since_s, _ => 0 } });
                 }
-                if v.acted == Mode::Drop {
+                if matches!(v.acted, Mode::Drop { left_s: 0 }) {
                     assert!(m.pile.reached(v.x, v.y), "dropped outside the pile area");
                 }
             }
@@ -358,4 +358,105 @@ fn the_thesis_default_is_the_issue_scenario() {
     assert_eq!((sc.search.turn_range_deg, sc.mission.duration_s), (90.0, 10800));
     assert_eq!(sc.sensor.target_radius_m, 0.381);
     assert_eq!(sc.field.side_m, 30.0);
+}
+
+// -- the Table 5.2 readings' options (docs/land.md, "Reading Table 5.2") --------------------------
+
+/// One vehicle carrying target 0 from `at` straight to the pile: (second it was cleared, the
+/// vehicle's positions each second).
+fn deliver(extra: Value, at: (f64, f64)) -> (u32, Vec<(f64, f64)>, Vec<Mode>) {
+    let (_, r) = straight(extra);
+    let targets = [(at.0 + 0.3, at.1)];
+    let mut w = world(&[], &targets);
+    let mut v = vehicle(at, 0.0, &r);
+    let mut rng = Stream::new(1, 7);
+    let (mut path, mut acted) = (vec![], vec![]);
+    for t in 1..2000 {
+        v.second(&mut w, &r, t, &mut rng);
+        path.push((v.x, v.y));
+        acted.push(v.acted);
+        if let TargetState::Cleared { at_s, .. } = w.state[0] {
+            return (at_s, path, acted);
+        }
+    }
+    panic!("never delivered");
+}
+
+#[test]
+fn pick_up_and_drop_off_handling_times_stand_the_vehicle_still() {
+    let (plain, ..) = deliver(json!({}), (10.0, 15.0));
+    let (slow, path, acted) = deliver(json!({"fleet": {"pickup_s": 4, "drop_s": 3}}), (10.0, 15.0));
+    assert_eq!(slow, plain + 7, "4 s standing at pick-up and 3 s at drop-off, nothing else changes");
+    // detected in second 1; seconds 2-5 stand still in PickUp, then homing moves again
+    assert!(acted[1..5].iter().all(|m| matches!(m, Mode::PickUp { .. })), "{:?}", &acted[..6]);
+    assert!(path[1..5].iter().all(|p| *p == path[0]));
+    assert_eq!(acted[5], Mode::Carry);
+    assert!(path[5].0 > path[0].0);
+    // the last 3 seconds before the drop stand in the drop-off area
+    let n = acted.len();
+    assert!(acted[n - 4..n - 1].iter().all(|m| matches!(m, Mode::Drop { left_s } if *left_s > 0)));
+    assert!(path[n - 4..].iter().all(|p| *p == path[n - 1]) && PILE.reached(path[n - 1].0, path[n - 1].1));
+    assert_eq!(acted[n - 1], Mode::Drop { left_s: 0 });
+}
+
+#[test]
+fn carrying_speed_is_its_own_multiple_of_the_search_speed() {
+    let (_, r) = straight(json!({"fleet": {"speed_mps": 0.15, "carry_speed_ratio": 2.0}}));
+    assert!((r.carry_step - 0.3).abs() < 1e-12);
+    let targets = [(10.3, 15.0)];
+    let mut w = world(&[], &targets);
+    let mut v = vehicle((10.0, 15.0), 0.0, &r);
+    let mut rng = Stream::new(1, 8);
+    v.second(&mut w, &r, 1, &mut rng); // a search step at 0.15 m/s, then the pick-up
+    assert!((v.x - 10.15).abs() < 1e-9 && v.load == Some(0));
+    v.second(&mut w, &r, 2, &mut rng); // homing at 0.30 m/s
+    assert!((v.x - 10.45).abs() < 1e-9, "x = {}", v.x);
+    let (plain, ..) = deliver(json!({}), (5.0, 15.0));
+    let (fast, ..) = deliver(json!({"fleet": {"carry_speed_ratio": 2.0}}), (5.0, 15.0));
+    assert!(fast < plain && (plain - fast) as f64 > 0.4 * plain as f64, "{fast} vs {plain}");
+    // the obstacle sensor must still see an obstacle before a carrying step touches it
+    let e = LandScenario::from_value(&json!({"kind": "land-puca", "fleet": {"speed_mps": 0.15, "carry_speed_ratio": 3.0}})).unwrap_err();
+    assert_eq!(e.problems[0].path, "fleet.carry_speed_ratio");
+}
+
+#[test]
+fn a_mirroring_fence_keeps_the_bias_along_the_fence() {
+    for (rule, want) in [("inward", Heading { x: 0.0, y: 1.0 }), ("mirror", Heading::from_angle(FRAC_PI_2 / 2.0))] {
+        let (_, r) = straight(json!({"boundary": {"bias_reset": rule}}));
+        let mut w = world(&[], &[]);
+        let mut v = vehicle((10.0, 0.6), -FRAC_PI_2 / 2.0, &r); // south-east, towards the south fence
+        v.bias = Heading::from_angle(-FRAC_PI_2 / 2.0);
+        v.second(&mut w, &r, 1, &mut Stream::new(1, 1));
+        assert!(close(v.bias, want), "{rule}: bias {:?}", v.bias);
+        assert!(close(v.heading, Heading::from_angle(FRAC_PI_2 / 2.0)), "{rule}: the heading reflects either way");
+    }
+    // a bias that already points in is kept by the mirror
+    let (_, r) = straight(json!({"boundary": {"bias_reset": "mirror"}}));
+    let mut w = world(&[], &[]);
+    let mut v = vehicle((10.0, 0.6), -1.0, &r);
+    v.bias = Heading::from_angle(0.3);
+    v.second(&mut w, &r, 1, &mut Stream::new(1, 1));
+    assert!(close(v.bias, Heading::from_angle(0.3)));
+    assert!(LandScenario::from_value(&json!({"kind": "land-puca", "boundary": {"bias_reset": "bounce"}})).is_err());
+}
+
+#[test]
+fn cleared_is_counted_at_its_own_time_while_the_run_goes_on() {
+    let run = |mission: Value| LandModel::new(land(json!({"mission": mission}))).run_chunk(4, 0, 6, 1).unwrap();
+    let long = run(json!({"duration_s": 7200, "count_cleared_at_s": 1800}));
+    let plain = run(json!({"duration_s": 7200}));
+    let mut later = 0;
+    for (a, b) in long.iter().zip(&plain) {
+        assert_eq!(a.curve, b.curve, "the count's time does not change the run");
+        assert_eq!((a.end_s, a.cleared_end), (b.end_s, b.cleared));
+        assert_eq!(a.cleared, a.curve[30], "cleared at minute 30");
+        assert_eq!(a.all_cleared(), a.cleared_end == a.targets);
+        later += (a.cleared_end > a.cleared) as u32;
+    }
+    assert!(later > 0, "some targets reach the pile after minute 30");
+    // a count time past the run's end counts at the end
+    for r in run(json!({"duration_s": 600, "count_cleared_at_s": 1800})) {
+        assert_eq!(r.cleared, r.cleared_end);
+    }
+    assert!(LandScenario::from_value(&json!({"kind": "land-puca", "mission": {"count_cleared_at": 3}})).is_err(), "unknown key");
 }

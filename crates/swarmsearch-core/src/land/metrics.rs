@@ -19,7 +19,10 @@ pub struct LandReplication {
     pub replication: u64,
     /// The second the last target was dropped at the pile, or the mission end.
     pub end_s: u32,
+    /// Targets at the pile at `mission.count_cleared_at_s` (by default the run's end).
     pub cleared: u32,
+    /// Targets at the pile when the run ended.
+    pub cleared_end: u32,
     pub targets: u32,
     /// Targets picked up (cleared plus those still being carried at the end).
     pub picked: u32,
@@ -32,7 +35,7 @@ pub struct LandReplication {
 
 impl LandReplication {
     pub fn all_cleared(&self) -> bool {
-        self.cleared == self.targets
+        self.cleared_end == self.targets
     }
 }
 

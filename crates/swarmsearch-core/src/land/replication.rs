@@ -57,6 +57,8 @@ impl LandModel {
         let mut curve = vec![0u32; minutes + 1];
         let mut t = 0u32;
         let mut steps = 0u64;
+        let count_at = self.scenario.count_cleared_at_s();
+        let mut counted = 0u32;
         let all = |w: &World| self.scenario.mission.end_when_all_cleared && w.cleared as usize == n;
         while t < duration && !all(&w) {
             t += 1;
@@ -64,6 +66,9 @@ impl LandModel {
                 v.second(&mut w, r, t, &mut rng);
             }
             steps += fleet.len() as u64;
+            if t <= count_at {
+                counted = w.cleared; // `cleared` is counted at count_cleared_at_s, or at an earlier end
+            }
             if t.is_multiple_of(60) && ((t / 60) as usize) <= minutes {
                 curve[(t / 60) as usize] = w.cleared;
             }
@@ -87,7 +92,8 @@ impl LandModel {
         LandReplication {
             replication: rep,
             end_s: t,
-            cleared: w.cleared,
+            cleared: counted,
+            cleared_end: w.cleared,
             targets: n as u32,
             picked: outcomes.iter().filter(|o| o.picked_s >= 0).count() as u32,
             contacts: w.contacts,

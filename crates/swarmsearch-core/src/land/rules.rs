@@ -1,11 +1,15 @@
 //! The land scenario compiled into the constants a vehicle's second reads.
 
-use super::spec::{AvoidancePolicy, BoundaryPolicy, LandScenario};
+use super::spec::{AvoidancePolicy, BiasReset, BoundaryPolicy, LandScenario};
 
 /// The scenario compiled into step constants (radians, metres per second).
 #[derive(Debug, Clone)]
 pub struct Rules {
     pub step: f64,
+    /// Metres per second while carrying (IV.B: transit speed).
+    pub carry_step: f64,
+    pub pickup_s: u32,
+    pub drop_s: u32,
     pub vehicle_radius: f64,
     pub turn_range: f64,
     pub tbhc: u32,
@@ -18,6 +22,7 @@ pub struct Rules {
     pub fence_turn: f64,
     pub fence_forward: f64,
     pub fence_reset_bias: bool,
+    pub bias_reset: BiasReset,
     pub avoidance: AvoidancePolicy,
     pub avoid_turn: f64,
     pub avoid_forward: f64,
@@ -29,6 +34,9 @@ impl Rules {
     pub fn new(sc: &LandScenario) -> Rules {
         Rules {
             step: sc.fleet.speed_mps,
+            carry_step: sc.fleet.speed_mps * sc.fleet.carry_speed_ratio,
+            pickup_s: sc.fleet.pickup_s,
+            drop_s: sc.fleet.drop_s,
             vehicle_radius: sc.fleet.vehicle_radius_m,
             turn_range: sc.search.turn_range_deg.to_radians(),
             tbhc: sc.search.tbhc_s,
@@ -41,6 +49,7 @@ impl Rules {
             fence_turn: sc.boundary.turn_deg.to_radians(),
             fence_forward: sc.boundary.forward_m,
             fence_reset_bias: sc.boundary.reset_bias,
+            bias_reset: sc.boundary.bias_reset,
             avoidance: sc.avoidance.policy,
             avoid_turn: sc.avoidance.turn_deg.to_radians(),
             avoid_forward: sc.avoidance.forward_m,

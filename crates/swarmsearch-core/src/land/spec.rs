@@ -23,6 +23,17 @@ pub enum BoundaryPolicy {
     StateBased,
 }
 
+/// How a fence resets the heading bias under BRSB (II.B: "its bias heading is changed to reflect
+/// the BUGS back into the search area").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum BiasReset {
+    /// The bias is set perpendicular to the fence, pointing in (the reading of Fig. 2.1's placement rule).
+    Inward,
+    /// The bias is mirrored in the fence (its component along the fence is kept), like the heading.
+    Mirror,
+}
+
 /// How a vehicle avoids obstacles (III.A, III.B).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "kebab-case")]
@@ -51,6 +62,13 @@ pub struct LandFleetSpec {
     pub speed_mps: f64,
     /// No obstacle point ever comes closer to a vehicle's centre than this.
     pub vehicle_radius_m: f64,
+    /// Carrying ("in transit") speed as a multiple of `speed_mps` (IV.B: u_max in transit,
+    /// u_search in search); 1: the same speed.
+    pub carry_speed_ratio: f64,
+    /// Seconds standing still to pick a detected target up, before homing (not in the thesis; 0).
+    pub pickup_s: u32,
+    /// Seconds standing still in the drop-off area to put the target down (not in the thesis; 0).
+    pub drop_s: u32,
 }
 
 #[derive(Debug, Clone, Serialize)]
@@ -83,6 +101,8 @@ pub struct LandBoundarySpec {
     /// SBSB only: whether the fence still resets the heading bias (II.B's rule). Off by default:
     /// a state-based boundary treats the fence as an obstacle only (docs/land.md).
     pub reset_bias: bool,
+    /// How the bias is reset at a fence (II.B): `inward` (perpendicular) or `mirror`.
+    pub bias_reset: BiasReset,
 }
 
 #[derive(Debug, Clone, Serialize)]
@@ -108,6 +128,9 @@ pub struct CountSpec {
 pub struct LandMissionSpec {
     pub duration_s: u32,
     pub end_when_all_cleared: bool,
+    /// The second at which `cleared` is counted (a run may go on past it); 0, or a run that ends
+    /// earlier: at the run's end.
+    pub count_cleared_at_s: u32,
 }
 
 /// A whole land scenario, every field resolved.
@@ -153,6 +176,9 @@ impl LandScenario {
             vehicles: s.uint("vehicles", 5, 1, 10_000) as u32,
             speed_mps: s.f64("speed_mps", DEFAULT_SPEED_MPS, 1e-3, 10.0),
             vehicle_radius_m: s.length("vehicle_radius", 0.15, 0.0, 10.0),
+            carry_speed_ratio: s.f64("carry_speed_ratio", 1.0, 0.1, 10.0),
+            pickup_s: s.uint("pickup_s", 0, 0, 3600) as u32,
+            drop_s: s.uint("drop_s", 0, 0, 3600) as u32,
         });
         let search = finished(top.table("search"), |s| LandSearchSpec {
             turn_range_deg: s.f64("turn_range_deg", 90.0, 0.0, 180.0),
@@ -175,6 +201,10 @@ impl LandScenario {
             turn_deg: s.f64("turn_deg", 100.0, 1.0, 180.0),
             forward_m: s.length("forward", 1.0, 0.0, 100.0),
             reset_bias: s.bool("reset_bias", false),
+            bias_reset: match s.choice("bias_reset", "inward", &["inward", "mirror"]).as_str() {
+                "mirror" => BiasReset::Mirror,
+                _ => BiasReset::Inward,
+            },
         });
         let avoidance = finished(top.table("avoidance"), |s| LandAvoidanceSpec {
             policy: match s.choice("policy", "state-based", &["state-based", "behavior-based"]).as_str() {
@@ -189,6 +219,7 @@ impl LandScenario {
         let mission = finished(top.table("mission"), |s| LandMissionSpec {
             duration_s: s.uint("duration_s", 10_800, 1, 30 * 86_400) as u32,
             end_when_all_cleared: s.bool("end_when_all_cleared", true),
+            count_cleared_at_s: s.uint("count_cleared_at_s", 0, 0, 30 * 86_400) as u32,
         });
         top.finish();
         let sc = LandScenario { kind, name, description, field, fleet, search, sensor, targets, obstacles, boundary, avoidance, mission };
@@ -206,6 +237,11 @@ impl LandScenario {
         if v.vehicle_radius_m + v.speed_mps >= s.obstacle_radius_m {
             r.problem("fleet.vehicle_radius_m", v.vehicle_radius_m.to_string(), format!("less than sensor.obstacle_radius_m - fleet.speed_mps = {} (an obstacle must be sensed before it is touched)", s.obstacle_radius_m - v.speed_mps));
         }
+        let carry = v.speed_mps * v.carry_speed_ratio;
+        if v.carry_speed_ratio > 1.0 && v.vehicle_radius_m + carry >= s.obstacle_radius_m {
+            r.problem("fleet.carry_speed_ratio", v.carry_speed_ratio.to_string(), format!("less than (sensor.obstacle_radius_m - fleet.vehicle_radius_m) / fleet.speed_mps = {} (an obstacle must be sensed before it is touched while carrying)", (s.obstacle_radius_m - v.vehicle_radius_m) / v.speed_mps));
+        }
+
         let inner = f.side_m / 2.0 - f.fence_range_m;
         if f.pile_radius_m >= inner * 0.5 {
             r.problem("field.pile_radius_m", f.pile_radius_m.to_string(), format!("less than half of field.side_m / 2 - field.fence_range_m = {}", inner * 0.5));
@@ -233,5 +269,13 @@ impl LandScenario {
 
     pub fn minutes(&self) -> usize {
         (self.mission.duration_s / 60) as usize
+    }
+
+    /// The second at which `cleared` is counted: `mission.count_cleared_at_s`, or the run's end.
+    pub fn count_cleared_at_s(&self) -> u32 {
+        match self.mission.count_cleared_at_s {
+            0 => self.mission.duration_s,
+            t => t,
+        }
     }
 }

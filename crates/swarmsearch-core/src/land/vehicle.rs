@@ -7,7 +7,7 @@ use crate::common::rng::Stream;
 use std::f64::consts::FRAC_PI_2;
 use super::field::{blocks, dot, reflect, Square};
 use super::rules::Rules;
-use super::spec::{AvoidancePolicy, BoundaryPolicy};
+use super::spec::{AvoidancePolicy, BiasReset, BoundaryPolicy};
 use super::world::{TargetState, World};
 
 /// Where a behaviour-based avoidance turns back to when it is done (Fig. 3.3: "head to goal point").
@@ -33,6 +33,8 @@ pub enum Mode {
     Search,
     /// Search-mode obstacle: turn 90 deg right and search on (III.B, Fig. 3.6).
     VeerRight,
+    /// A target detected: stand while picking it up (`fleet.pickup_s`; II.B "detecting and picking up").
+    PickUp { left_s: u32 },
     /// Carrying a target: heading basis switched to the pile (II.B, Fig. 2.2).
     Carry,
     /// Carrying, blocked: turn right and go that way a set distance (III.B, Fig. 3.6).
@@ -47,11 +49,11 @@ pub enum Mode {
     Rotate { goal: Goal, turned_left: bool, dir: i8 },
     /// Behaviour-based: one forward step, then turn right or head to the goal (Fig. 3.3).
     Step { goal: Goal, turned_left: bool },
-    /// At the pile: put the target down (II.B, Fig. 2.2).
-    Drop,
+    /// At the pile: stand `left_s` more seconds (`fleet.drop_s`), then put the target down (II.B, Fig. 2.2).
+    Drop { left_s: u32 },
 }
 
-pub const MODE_NAMES: [&str; 10] = ["search", "veer-right", "carry", "avoid-right", "avoid-back", "back-up", "fence-forward", "rotate", "step", "drop"];
+pub const MODE_NAMES: [&str; 11] = ["search", "veer-right", "carry", "avoid-right", "avoid-back", "back-up", "fence-forward", "rotate", "step", "drop", "pick-up"];
 
 impl Mode {
     pub fn code(&self) -> u8 {
@@ -65,7 +67,8 @@ impl Mode {
             Mode::FenceForward { .. } => 6,
             Mode::Rotate { .. } => 7,
             Mode::Step { .. } => 8,
-            Mode::Drop => 9,
+            Mode::Drop { .. } => 9,
+            Mode::PickUp { .. } => 10,
         }
     }
 }
@@ -122,7 +125,10 @@ impl Vehicle {
                 }
                 if let Some(f) = w.square.approached(self.x, self.y, self.heading) {
                     if r.boundary == BoundaryPolicy::Reflect || r.fence_reset_bias {
-                        self.bias = f.inward(); // II.B: bias reset perpendicular to the fence, inward
+                        self.bias = match r.bias_reset {
+                            BiasReset::Inward => f.inward(), // II.B: bias reset perpendicular to the fence, inward
+                            BiasReset::Mirror => reflect(self.bias, f), // II.B "changed to reflect the BUGS back": mirrored
+                        };
                     }
                     w.contacts += 1;
                     match r.boundary {
@@ -148,9 +154,14 @@ impl Vehicle {
                 self.forward(w, r);
                 Flow::Acted
             }
+            Mode::PickUp { left_s } => {
+                // standing still is this second's action; then home on the pile (II.B, Fig. 2.2)
+                self.mode = if left_s > 1 { Mode::PickUp { left_s: left_s - 1 } } else { Mode::Carry };
+                Flow::Acted
+            }
             Mode::Carry => {
                 if w.pile.reached(self.x, self.y) {
-                    self.mode = Mode::Drop;
+                    self.mode = Mode::Drop { left_s: r.drop_s };
                     return Flow::Next;
                 }
                 self.heading = w.pile.heading_from(self.x, self.y); // II.B: homing on the drop-off area
@@ -168,7 +179,7 @@ impl Vehicle {
                     self.avoid_back(r);
                     return Flow::Acted;
                 }
-                let left_m = left_m - r.step;
+                let left_m = left_m - self.step(r);
                 self.mode = if left_m <= 0.0 { Mode::Carry } else { Mode::AvoidRight { left_m } }; // Fig. 3.6: back to homing
                 Flow::Acted
             }
@@ -177,7 +188,7 @@ impl Vehicle {
                     self.avoid_back(r);
                     return Flow::Acted;
                 }
-                let left_m = left_m - r.step;
+                let left_m = left_m - self.step(r);
                 if left_m <= 0.0 {
                     // Fig. 3.6 / III.B: "try to move right and then return to its original heading"
                     self.heading = w.pile.heading_from(self.x, self.y).rotated(-r.avoid_turn);
@@ -189,8 +200,8 @@ impl Vehicle {
             }
             Mode::BackUp { left_m, then } => {
                 if left_m > 0.0 {
-                    self.backward(w, r, left_m.min(r.step)); // III.A: stop and back up
-                    let left_m = left_m - r.step;
+                    self.backward(w, r, left_m.min(self.step(r))); // III.A: stop and back up
+                    let left_m = left_m - self.step(r);
                     if left_m > 0.0 {
                         self.mode = Mode::BackUp { left_m, then };
                         return Flow::Acted;
@@ -207,7 +218,7 @@ impl Vehicle {
             }
             Mode::FenceForward { left_m, resume } => {
                 let moved = self.obstacle_ahead(w, r).is_none() && self.forward(w, r);
-                let left_m = left_m - r.step;
+                let left_m = left_m - self.step(r);
                 if !moved || left_m <= 0.0 {
                     self.heading = resume; // III.A: turn back to the goal, then test (the next Search second)
                     self.mode = Mode::Search;
@@ -218,7 +229,7 @@ impl Vehicle {
             }
             Mode::Rotate { goal, turned_left, dir } => {
                 if goal == Goal::Pile && w.pile.reached(self.x, self.y) {
-                    self.mode = Mode::Drop; // Fig. 3.3: "Dropping if BUG is within Goal Neighborhood"
+                    self.mode = Mode::Drop { left_s: r.drop_s }; // Fig. 3.3: "Dropping if BUG is within Goal Neighborhood"
                     return Flow::Next;
                 }
                 match self.obstacle_ahead(w, r) {
@@ -250,7 +261,11 @@ impl Vehicle {
                 }
                 Flow::Acted
             }
-            Mode::Drop => {
+            Mode::Drop { left_s } if left_s > 0 => {
+                self.mode = Mode::Drop { left_s: left_s - 1 }; // standing in the drop-off area (fleet.drop_s)
+                Flow::Acted
+            }
+            Mode::Drop { .. } => {
                 if let Some(i) = self.load.take() {
                     if let TargetState::Carried { by, since_s } = w.state[i as usize] {
                         w.state[i as usize] = TargetState::Cleared { by, picked_s: since_s, at_s: t }; // a target is cleared when dropped at the pile
@@ -349,9 +364,15 @@ impl Vehicle {
             && !(0..w.targets.len()).any(|i| self.is_obstacle(w, i) && blocks(w.targets[i], from, to, r.vehicle_radius))
     }
 
+    /// This second's distance: the transit speed while carrying, else the search speed (IV.B).
+    pub fn step(&self, r: &Rules) -> f64 {
+        if self.load.is_some() { r.carry_step } else { r.step }
+    }
+
     /// One second ahead at speed; false (and no move) if the fence or an obstacle blocks it.
     pub fn forward(&mut self, w: &World, r: &Rules) -> bool {
-        let to = (self.x + self.heading.x * r.step, self.y + self.heading.y * r.step);
+        let d = self.step(r);
+        let to = (self.x + self.heading.x * d, self.y + self.heading.y * d);
         self.move_to(w, r, to)
     }
 
@@ -395,16 +416,16 @@ impl Vehicle {
         self.in_range.drain(..before);
         debug_assert_eq!(self.in_range.len(), k);
         if let Some(i) = picked {
-            self.pick_up(w, i, t);
+            self.pick_up(w, i, t, r);
         }
     }
 
-    /// Pick target `i` up and carry it to the pile (II.B, Fig. 2.2).
-    pub fn pick_up(&mut self, w: &mut World, i: usize, t: u32) {
+    /// Pick target `i` up and carry it to the pile (II.B, Fig. 2.2), after `fleet.pickup_s` standing.
+    pub fn pick_up(&mut self, w: &mut World, i: usize, t: u32, r: &Rules) {
         w.state[i] = TargetState::Carried { by: self.id, since_s: t };
         self.load = Some(i as u32);
         self.in_range.clear();
-        self.mode = Mode::Carry;
+        self.mode = if r.pickup_s > 0 { Mode::PickUp { left_s: r.pickup_s } } else { Mode::Carry };
     }
 
     /// Whether the heading points into the field along the nearest fence's normal (a test helper).
