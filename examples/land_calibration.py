@@ -33,16 +33,19 @@ import swarmsearch as ss
 TABLE_5_2 = {10: (125.8, 9.9), 15: (142.6, 14.8), 20: (158.2, 19.8), 25: (175.1, 24.7), 30: (181.6, 29.6), 40: (194.7, 39.5)}
 PCT_AT_50 = 72.0
 MISSION_S = 10_800  # V.B: "The mission time was chosen at 3 hours"
-LONG = {"mission.duration_s": 14_400, "mission.count_cleared_at_s": MISSION_S}  # V.B's 4-hour runs
+# Every reading states its options in full (the bundled scenario's own values do not leak in)
+PLAIN = {"mission.duration_s": MISSION_S, "mission.count_cleared_at_s": 0, "fleet.pickup_s": 0, "fleet.drop_s": 0,
+         "fleet.carry_speed_ratio": 1.0, "boundary.bias_reset": "inward", "field.fence_range_m": 1.0}
+LONG = {**PLAIN, "mission.duration_s": 14_400, "mission.count_cleared_at_s": MISSION_S}  # V.B's 4-hour runs
 
 # name -> (what it reads, fixed options, {own parameter: values} or {}, speeds, time measure)
 READINGS: dict[str, tuple[str, dict[str, Any], dict[str, list[Any]], list[float], str]] = {
     "capped": ("180-min runs; time to clear capped at the mission end (the former default)",
-               {}, {}, [0.14, 0.15, 0.16, 0.17], "all"),
+               PLAIN, {}, [0.14, 0.15, 0.16, 0.17], "all"),
     "long-run": ("runs go on to 4 h (V.B's BRSB runs); cleared counted at 180 min",
                  LONG, {}, [0.15, 0.16, 0.165, 0.17, 0.18], "all"),
     "until-cleared": ("runs go on until cleared (12-h cap); cleared counted at 180 min",
-                      {"mission.duration_s": 43_200, "mission.count_cleared_at_s": MISSION_S}, {},
+                      {**PLAIN, "mission.duration_s": 43_200, "mission.count_cleared_at_s": MISSION_S}, {},
                       [0.17, 0.18, 0.19, 0.20], "all"),
     "cleared-runs": ("4-h runs; time to clear averaged over the runs that clear only; cleared at 180 min",
                      LONG, {}, [0.14, 0.15, 0.16, 0.17], "cleared-runs"),
