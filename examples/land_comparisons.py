@@ -71,14 +71,14 @@ def comparisons(replications: int = 200, seed: int = 1, full: bool = False) -> l
     rows: list[dict[str, Any]] = []
     counts = (10, 15, 20, 25, 30, 40) if full else (20,)
     for n in counts:
-        rows += compare(f"+-90 beats +-120, {n} targets, 180 min", {"targets.count": n},
+        rows += compare(f"+-90 beats +-120, {n} targets, Table 5.2's runs", {"targets.count": n},
                         {"targets.count": n, "search.turn_range_deg": 120}, replications, seed)
     for n in ((10, 20, 30, 40) if full else (20,)):
-        four_h = {"targets.count": n, "mission.duration_s": 14400}
+        four_h = {"targets.count": n, "mission.duration_s": 14400, "mission.count_cleared_at_s": 0}
         rows += compare(f"BRSB beats SBSB, {n} targets, 4 h", four_h, {**four_h, "boundary.policy": "state-based"},
                         replications, seed, measures=("end_min", "cleared"))
     if full:
-        four_h = {"targets.count": 20, "mission.duration_s": 14400}
+        four_h = {"targets.count": 20, "mission.duration_s": 14400, "mission.count_cleared_at_s": 0}
         rows += compare("BRSB beats SBSB with the fence resetting the bias, 20 targets, 4 h", four_h,
                         {**four_h, "boundary.policy": "state-based", "boundary.reset_bias": True},
                         replications, seed, measures=("end_min", "cleared"))

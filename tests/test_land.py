@@ -29,7 +29,8 @@ def test_bundled_scenario_is_the_issue_default():
     sc = ss.Scenario("land-puca-thesis").resolved()
     assert sc.get("kind") == "land-puca"
     assert (sc.get("fleet.vehicles"), sc.get("targets.count"), sc.get("obstacles.count")) == (5, 20, 20)
-    assert sc.get("search.turn_range_deg") == 90 and sc.get("mission.duration_s") == 10800
+    assert sc.get("search.turn_range_deg") == 90 and sc.get("mission.duration_s") == 14400
+    assert sc.get("mission.count_cleared_at_s") == 10800 and sc.get("fleet.speed_mps") == 0.17
     assert sc.get("boundary.policy") == "reflect" and sc.get("avoidance.policy") == "state-based"
     assert "land-puca-thesis" in ss.scenarios.names()
 

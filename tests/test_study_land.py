@@ -192,7 +192,7 @@ def test_bundled_land_study_is_the_thesis_comparison():
         ("boundary.policy", ["reflect", "state-based"]),
     ]
     assert len(study.cells) == 24 and study.group_by == ["targets.count"]
-    assert study.cells[0].scenario.resolved().get("mission.duration_s") == 10800
+    assert study.cells[0].scenario.resolved().get("mission.duration_s") == 14400  # 4-h runs, cleared counted at 180 min (docs/land.md)
 
 
 def test_optimize_refuses_land_scenarios():

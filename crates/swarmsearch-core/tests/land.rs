@@ -21,11 +21,15 @@ fn land(extra: Value) -> LandScenario {
     LandScenario::from_value(&doc).expect("valid land scenario")
 }
 
-/// Rules with no random turns within the test (TBHC far away, zero range).
+/// Rules with no random turns within the test (TBHC far away, zero range) and no handling times
+/// (unless `extra` sets them: its keys are merged per section).
 fn straight(extra: Value) -> (LandScenario, Rules) {
-    let mut e = json!({"search": {"tbhc_s": 86400, "turn_range_deg": 0.0}});
+    let mut e = json!({"search": {"tbhc_s": 86400, "turn_range_deg": 0.0}, "fleet": {"pickup_s": 0, "drop_s": 0}});
     for (k, v) in extra.as_object().unwrap() {
-        e[k] = v.clone();
+        match (e.get_mut(k), v) {
+            (Some(Value::Object(have)), Value::Object(more)) => have.extend(more.clone()),
+            _ => e[k] = v.clone(),
+        }
     }
     let sc = land(e);
     let r = Rules::new(&sc);
@@ -336,14 +340,15 @@ fn every_carried_target_reaches_the_pile_given_time() {
     // no obstacles, 6 h: a target picked up is delivered within the straight-line homing time
     // (plus the detours round targets still lying); the mission ends at the last delivery
     let m = LandModel::new(land(json!({"obstacles": {"count": 0}, "targets": {"count": 10}, "mission": {"duration_s": 21600}})));
-    let homing_bound = (15.0f64 * 2f64.sqrt() / m.rules.step) as i64 + 600;
+    let homing_bound = (15.0f64 * 2f64.sqrt() / m.rules.carry_step) as i64 + 600 + (m.rules.pickup_s + m.rules.drop_s) as i64;
     for r in m.run_chunk(2, 0, 8, 0).unwrap() {
         for o in &r.outcomes {
             if o.picked_s >= 0 && o.picked_s + homing_bound < r.end_s as i64 {
                 assert!(o.cleared_s >= 0 && o.cleared_s - o.picked_s <= homing_bound, "{o:?}");
             }
         }
-        assert_eq!(*r.curve.last().unwrap(), r.cleared);
+        assert_eq!(*r.curve.last().unwrap(), r.cleared_end);
+        assert_eq!(r.curve[180], r.cleared, "cleared is counted at the 180-min mission time");
         if r.all_cleared() {
             let last = r.outcomes.iter().map(|o| o.cleared_s).max().unwrap();
             assert_eq!(last as u32, r.end_s, "the mission ends when the last target reaches the pile");
@@ -355,7 +360,8 @@ fn every_carried_target_reaches_the_pile_given_time() {
 fn the_thesis_default_is_the_issue_scenario() {
     let sc = LandScenario::thesis_default();
     assert_eq!((sc.fleet.vehicles, sc.targets.count, sc.obstacles.count), (5, 20, 20));
-    assert_eq!((sc.search.turn_range_deg, sc.mission.duration_s), (90.0, 10800));
+    assert_eq!((sc.search.turn_range_deg, sc.mission.duration_s, sc.count_cleared_at_s()), (90.0, 14400, 10800));
+    assert_eq!((sc.fleet.speed_mps, sc.fleet.pickup_s, sc.fleet.drop_s), (0.17, 20, 20));
     assert_eq!(sc.sensor.target_radius_m, 0.381);
     assert_eq!(sc.field.side_m, 30.0);
 }

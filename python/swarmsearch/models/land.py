@@ -41,7 +41,8 @@ class Land(base.Model):
     study_found = "target clearance"
     intro = (
         "Land (PUCA) studies: per cell, the mean time to clear all targets (the minute the last target "
-        "reached the pile, or the mission end if some remain), the mean targets cleared, the percent cleared at "
+        "reached the pile, or the run's end if some remain), the mean targets cleared (counted at "
+        "mission.count_cleared_at_s: 180 min in land-puca-thesis, whose runs go on to 4 h), the percent cleared at "
         "50 minutes and the time to 95% cleared (a replication that never gets there counts as the mission's "
         "length), each with its 95% confidence half-width (1.96 s / √n), and P(all cleared); clearance curves "
         "show the mean targets at the pile by each minute with the 95% band of the mean (like Figs 5.1-5.10).")
@@ -67,7 +68,7 @@ class Land(base.Model):
         table.add_column("measure")
         table.add_column("mean", justify="right")
         table.add_column("95% CI", justify="right")
-        table.add_row("time to clear all, or mission end (min)", f"{s['end_min']['mean']:.1f}",
+        table.add_row("time to clear all, or run end (min)", f"{s['end_min']['mean']:.1f}",
                       f"± {s['end_min']['ci95']:.1f}")
         table.add_row(f"targets cleared (of {result.target_count})", f"{s['cleared']['mean']:.2f}",
                       f"± {s['cleared']['ci95']:.2f}")

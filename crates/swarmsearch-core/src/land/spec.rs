@@ -1,9 +1,10 @@
 //! The land UXO field scenario (`kind = "land-puca"`), typed and validated, in SI units.
 //!
 //! Defaults are the thesis's EOD PUCA runs (V.B, Table 5.2): a 30 m square, 5 vehicles,
-//! 20 point obstacles, 20 targets, +-90 deg random headings redrawn every 2 s, 180 min,
-//! boundary reflection with state-based obstacle avoidance (BRSB). The vehicle speed is not in
-//! the thesis: its default is calibrated on Table 5.2 (docs/land.md).
+//! 20 point obstacles, 20 targets, +-90 deg random headings redrawn every 2 s, boundary
+//! reflection with state-based obstacle avoidance (BRSB), runs of 4 h (V.B's BRSB runs) with the
+//! targets cleared counted at the 180-min mission time. The vehicle speed and the pick-up and
+//! drop-off times are not in the thesis: their defaults are fitted on Table 5.2 (docs/land.md).
 
 use crate::common::error::ScenarioError;
 use crate::common::reader::{top_level, Reader, Section};
@@ -11,7 +12,13 @@ use serde::Serialize;
 use serde_json::Value;
 
 /// The bundled default speed, m/s: fitted on Table 5.2 and the 72 % at 50 min (docs/land.md).
-pub const DEFAULT_SPEED_MPS: f64 = 0.15;
+pub const DEFAULT_SPEED_MPS: f64 = 0.17;
+/// The bundled pick-up and drop-off times, s each: fitted with the speed (docs/land.md).
+pub const DEFAULT_HANDLING_S: u64 = 20;
+/// Table 5.2's mission: "The mission time was chosen at 3 hours" (V.B); `cleared` is counted then.
+pub const MISSION_S: u64 = 10_800;
+/// The runs go on to 4 h (V.B's BRSB runs), so a time to clear can pass the mission (Table 5.2).
+pub const RUN_S: u64 = 14_400;
 
 /// What a vehicle does at a fence (V.B).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -65,9 +72,9 @@ pub struct LandFleetSpec {
     /// Carrying ("in transit") speed as a multiple of `speed_mps` (IV.B: u_max in transit,
     /// u_search in search); 1: the same speed.
     pub carry_speed_ratio: f64,
-    /// Seconds standing still to pick a detected target up, before homing (not in the thesis; 0).
+    /// Seconds standing still to pick a detected target up, before homing (not in the thesis; fitted).
     pub pickup_s: u32,
-    /// Seconds standing still in the drop-off area to put the target down (not in the thesis; 0).
+    /// Seconds standing still in the drop-off area to put the target down (not in the thesis; fitted).
     pub drop_s: u32,
 }
 
@@ -177,8 +184,8 @@ impl LandScenario {
             speed_mps: s.f64("speed_mps", DEFAULT_SPEED_MPS, 1e-3, 10.0),
             vehicle_radius_m: s.length("vehicle_radius", 0.15, 0.0, 10.0),
             carry_speed_ratio: s.f64("carry_speed_ratio", 1.0, 0.1, 10.0),
-            pickup_s: s.uint("pickup_s", 0, 0, 3600) as u32,
-            drop_s: s.uint("drop_s", 0, 0, 3600) as u32,
+            pickup_s: s.uint("pickup_s", DEFAULT_HANDLING_S, 0, 3600) as u32,
+            drop_s: s.uint("drop_s", DEFAULT_HANDLING_S, 0, 3600) as u32,
         });
         let search = finished(top.table("search"), |s| LandSearchSpec {
             turn_range_deg: s.f64("turn_range_deg", 90.0, 0.0, 180.0),
@@ -217,9 +224,9 @@ impl LandScenario {
             rotate_deg: s.f64("rotate_deg", 15.0, 1.0, 90.0),
         });
         let mission = finished(top.table("mission"), |s| LandMissionSpec {
-            duration_s: s.uint("duration_s", 10_800, 1, 30 * 86_400) as u32,
+            duration_s: s.uint("duration_s", RUN_S, 1, 30 * 86_400) as u32,
             end_when_all_cleared: s.bool("end_when_all_cleared", true),
-            count_cleared_at_s: s.uint("count_cleared_at_s", 0, 0, 30 * 86_400) as u32,
+            count_cleared_at_s: s.uint("count_cleared_at_s", MISSION_S, 0, 30 * 86_400) as u32,
         });
         top.finish();
         let sc = LandScenario { kind, name, description, field, fleet, search, sensor, targets, obstacles, boundary, avoidance, mission };
