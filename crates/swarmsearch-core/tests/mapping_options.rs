@@ -11,7 +11,6 @@ use swarmsearch_core::common::rng::Stream;
 use swarmsearch_core::lane::obstacles::{point_count, Obstacles};
 use swarmsearch_core::lane::rules::Rules;
 use swarmsearch_core::lane::spec::{Rock, Target};
-use swarmsearch_core::lane::vehicle::coast::Stepping;
 use swarmsearch_core::lane::vehicle::mapping::{Mapping, Phase};
 use swarmsearch_core::lane::vehicle::{Mode, Vehicle};
 use swarmsearch_core::lane::world::{Field, World};
@@ -133,27 +132,4 @@ fn a_last_target_beside_a_mapping_vehicle_stops_it_only_in_range_mode() {
     let (moved, mode) = beside_its_last_target("in-range", 1000);
     assert!(!matches!(mode, Mode::Circumnavigate(_)), "abandoned after max_mapping_s");
     assert!(moved[..900].iter().all(|&d| d == 0.0));
-}
-
-/// Quiet-second skipping gives the plain stepper's results (tests/stepping.rs's check).
-fn same(v: serde_json::Value, seeds: std::ops::Range<u64>, reps: u64) {
-    let sc = scenario(v.clone());
-    let mut quiet = Model::new(sc.clone());
-    quiet.stepping = Stepping::Quiet;
-    let mut plain = Model::new(sc);
-    plain.stepping = Stepping::Plain;
-    for seed in seeds {
-        for rep in 0..reps {
-            let (a, b) = (quiet.replicate(seed, rep), plain.replicate(seed, rep));
-            assert!(format!("{a:?}") == format!("{b:?}"), "differ: scenario {v}, seed {seed}, replication {rep}");
-        }
-    }
-}
-
-#[test]
-fn quiet_stepping_is_exact_under_the_mapping_options() {
-    same(json!({"obstacles": {"count": 50, "mapped_counts": "points", "mapping_target_stop": "in-range"},
-                "sensor": {"target_radius_ft": 4}, "mission": {"duration_s": 5400}}), 1..3, 2);
-    same(json!({"obstacles": {"count": 50, "mapped_counts": "points"}, "avoidance": {"vehicle_distance_ft": 4},
-                "mission": {"duration_s": 3600}}), 3..4, 2);
 }

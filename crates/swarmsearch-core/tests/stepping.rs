@@ -63,3 +63,11 @@ fn long_position_checks_short_classification_no_report() {
     same(json!({"search": {"position_check_s": 3}, "sensor": {"classify_s": 3, "report_s": 0},
                 "boundary": {"edge_band_stop": "always"}, "obstacles": {"count": 20}, "mission": {"duration_s": 5400}}), 1..4, 2);
 }
+
+#[test]
+fn under_the_mapping_options() {
+    same(json!({"obstacles": {"count": 50, "mapped_counts": "points", "mapping_target_stop": "in-range"},
+                "sensor": {"target_radius_ft": 4}, "mission": {"duration_s": 5400}}), 1..3, 2);
+    same(json!({"obstacles": {"count": 50, "mapped_counts": "points"}, "avoidance": {"vehicle_distance_ft": 4},
+                "mission": {"duration_s": 3600}}), 3..4, 2);
+}
