@@ -1,7 +1,7 @@
 //! The obstacle options of issue #14 (part 3): what the mapped count counts
 //! (`obstacles.mapped_counts`) and when a circumnavigating vehicle's last target stops it
-//! (`obstacles.mapping_target_stop`); each rule on a vehicle, and quiet-second stepping
-//! identical to plain stepping under each.
+//! (`obstacles.mapping_target_stop`); each rule on a vehicle (quiet-second stepping under them is
+//! checked in tests/stepping.rs).
 
 use serde_json::json;
 use std::path::Path;
