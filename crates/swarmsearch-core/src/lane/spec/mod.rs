@@ -9,6 +9,7 @@
 //! This module and its sections depend on `common` and plain data only: the runtime modules
 //! read their specs from here, never the other way round.
 
+pub mod limits;
 pub mod motion;
 pub mod obstacles;
 pub mod sections;
@@ -99,6 +100,18 @@ impl Scenario {
         // invalid fields were read as their defaults, so the layout can be checked as well
         sc.target_list = targets::layout(&sc.targets, &sc.lane, &r);
         sc.obstacles.fixed = obstacles::load(&sc.obstacles, &sc.lane, &r);
+        if sc.targets.layout != Layout::File && !sc.targets.file.is_empty() {
+            let layout = if sc.targets.layout == Layout::Bands { "bands" } else { "uniform" };
+            r.problem("targets.file", format!("{:?}", sc.targets.file), format!("no file while targets.layout = {layout} (it would be ignored): set targets.layout = \"file\""));
+        }
+        if sc.obstacles.layout != ObstacleLayout::File && !sc.obstacles.file.is_empty() {
+            r.problem("obstacles.file", format!("{:?}", sc.obstacles.file), "no file while obstacles.layout = random (it would be ignored): set obstacles.layout = \"file\"");
+        }
+        limits::check_lengths(&sc, &r);
+        // the estimate reads the targets and rocks, so only of an otherwise valid scenario
+        if !r.has_problems() {
+            limits::check_memory(&sc, &r);
+        }
         let problems = r.into_problems();
         if problems.is_empty() { Ok(sc) } else { Err(ScenarioError { problems }) }
     }

@@ -21,7 +21,15 @@ pub fn parse_csv(text: &str, r: &Reader) -> Vec<Rock> {
         return out;
     };
     let id = col("diameter_m");
+    // any other column would be ignored (a misspelt diameter_m would make every rock a point)
+    for (i, h) in header.iter().enumerate() {
+        if !["x_m", "y_m", "diameter_m"].contains(&h.as_str()) || col(h) != Some(i) {
+            r.problem("obstacles.file:1", format!("column {h:?} (header {:?})", header.join(",")), "the columns x_m, y_m and optionally diameter_m, each once (no other column)");
+        }
+    }
+    let mut rows = 0;
     for (n, line) in lines {
+        rows += 1;
         let cells: Vec<&str> = line.split(',').map(str::trim).collect();
         let num = |i: usize| cells.get(i).and_then(|c| c.parse::<f64>().ok()).filter(|v| v.is_finite());
         let d = match id {
@@ -32,6 +40,9 @@ pub fn parse_csv(text: &str, r: &Reader) -> Vec<Rock> {
             (Some(x), Some(y), Some(diameter)) => out.push(Rock { x, y, diameter }),
             _ => r.problem(&format!("obstacles.file:{}", n + 1), format!("{line:?}"), "x_m,y_m as numbers and diameter_m >= 0"),
         }
+    }
+    if rows == 0 {
+        r.problem("obstacles.file", "a header and no rows (0 obstacles)", "one row per obstacle (at least one; for none, leave obstacles.layout = \"random\" with count = 0)");
     }
     out
 }
@@ -50,6 +61,11 @@ pub fn load(o: &ObstaclesSpec, lane: &LaneSpec, r: &Reader) -> Vec<Rock> {
     };
     for p in check_inside(&rocks, lane.width_m, lane.length_m) {
         r.problem(&p.path, p.value, p.allowed);
+    }
+    // a rock no wider than the lane (an absurd diameter would also need absurd memory)
+    let most = lane.width_m.min(lane.length_m);
+    for (i, k) in rocks.iter().enumerate().filter(|(_, k)| k.diameter > most) {
+        r.problem(&format!("obstacles[{i}].diameter_m"), format!("{}", k.diameter), format!("a diameter <= the lane's width and length, min({}, {}) m", lane.width_m, lane.length_m));
     }
     rocks
 }

@@ -90,7 +90,15 @@ pub fn parse_csv(text: &str, r: &Reader) -> (Vec<Target>, Vec<usize>) {
         return (out, at);
     };
     let ik = col("kind");
+    // any other column would be ignored: a misspelt "kind" would make every row a threat
+    for (i, h) in header.iter().enumerate() {
+        if !["x_m", "y_m", "kind"].contains(&h.as_str()) || col(h) != Some(i) {
+            r.problem("targets.file:1", format!("column {h:?} (header {:?})", header.join(",")), "the columns x_m, y_m and optionally kind, each once (no other column)");
+        }
+    }
+    let mut rows = 0;
     for (lineno, line) in lines {
+        rows += 1;
         let cells: Vec<&str> = line.split(',').map(str::trim).collect();
         let path = format!("targets.file:{}", lineno + 1);
         let num = |i: usize| cells.get(i).and_then(|c| c.parse::<f64>().ok()).filter(|v| v.is_finite());
@@ -107,6 +115,9 @@ pub fn parse_csv(text: &str, r: &Reader) -> (Vec<Target>, Vec<usize>) {
             }
             _ => r.problem(&path, format!("{line:?}"), "x_m,y_m as numbers and kind \"threat\" or \"non-threat\""),
         }
+    }
+    if rows == 0 {
+        r.problem("targets.file", "a header and no rows (0 targets)", "one row per target (at least one)");
     }
     (out, at)
 }
