@@ -118,8 +118,8 @@ pub fn check_memory(sc: &Scenario, r: &Reader) {
         return;
     }
     let big = needs.iter().max_by(|a, b| a.bytes.total_cmp(&b.bytes)).expect("some need");
-    let value = format!("{}: {} need about {} of {} for one replication", big.fields, big.what, bytes_text(big.bytes), bytes_text(total));
-    r.problem(memory_path(big.fields), value, format!("a scenario whose replication needs at most {} (limit {} GiB, docs/limits.md)", bytes_text(MEMORY_BUDGET as f64), MEMORY_BUDGET >> 30));
+    let value = format!("{}: {} need about {} (one replication about {} in all)", big.fields, big.what, bytes_text(big.bytes), bytes_text(total));
+    r.problem(memory_path(big.fields), value, format!("a scenario one replication of which needs at most {} GiB ({}; docs/limits.md)", MEMORY_BUDGET >> 30, bytes_text(MEMORY_BUDGET as f64)));
 }
 
 /// The first field named in a need's description (the problem's path).
