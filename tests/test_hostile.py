@@ -90,3 +90,130 @@ def test_a_binary_manifest_is_a_clear_error(tmp_path):
     for args in (("report", str(out), "-o", str(tmp_path / "r.html")), ("study", str(TESTS / "studies" / "small.toml"), "--out", str(out))):
         done = cli(*args)
         assert done.returncode == 2 and "Traceback" not in done.stderr and "not a readable study manifest" in done.stderr
+
+
+# -- item 1: the study store's chunks are verified whole before they count as done -------------------
+SMALL = TESTS / "studies" / "small.toml"
+
+
+def _small_study(out):
+    done = cli("study", str(SMALL), "--out", str(out), "--no-progress", "-q")
+    assert done.returncode == 0, done.stderr
+
+
+def _rows(out):
+    import pandas as pd
+
+    return pd.read_parquet(out / "cells.parquet")
+
+
+@pytest.mark.parametrize("table, damage", [
+    ("curves", "truncate"), ("curves", "delete"), ("targets", "truncate"), ("targets", "delete"),
+    ("replications", "truncate"), ("curves", "swap"),
+])
+def test_a_damaged_chunk_is_reported_then_recomputed(tmp_path, table, damage):
+    out = tmp_path / "s"
+    _small_study(out)
+    before = _rows(out)
+    folder = out / "data" / table
+    names = sorted(folder.iterdir())
+    victim = names[1]
+    if damage == "truncate":
+        victim.write_bytes(victim.read_bytes()[:100])
+    elif damage == "delete":
+        victim.unlink()
+    else:  # another chunk's file of other rows under this chunk's name: the row count gives it away
+        victim.write_bytes((out / "data" / "replications" / victim.name).read_bytes())
+    report = cli("report", str(out), "-o", str(tmp_path / "r.html"))
+    assert report.returncode == 2 and "Traceback" not in report.stderr
+    assert "damaged" in report.stderr and victim.name in report.stderr and "recompute" in report.stderr
+    again = cli("study", str(SMALL), "--out", str(out), "--no-progress", "-q")
+    assert again.returncode == 0, again.stderr
+    assert victim.name in again.stderr and "recomputed" in again.stderr and "1 chunks computed" in again.stderr
+    after = _rows(out)
+    assert after.equals(before)  # the same values as the first run
+    assert cli("report", str(out), "-o", str(tmp_path / "r.html")).returncode == 0
+
+
+def test_a_manifest_cut_to_fewer_cells_is_an_error(tmp_path):
+    import json
+
+    out = tmp_path / "s"
+    _small_study(out)
+    manifest = json.loads((out / "manifest.json").read_text(encoding="utf-8"))
+    manifest["cells"] = manifest["cells"][:1]
+    (out / "manifest.json").write_text(json.dumps(manifest), encoding="utf-8")
+    for args in (("report", str(out), "-o", str(tmp_path / "r.html")), ("study", str(SMALL), "--out", str(out), "-q")):
+        done = cli(*args)
+        assert done.returncode == 2 and "Traceback" not in done.stderr, done.stderr
+        assert "lists 1 cells" in done.stderr and "4" in done.stderr
+
+
+# -- item 2: the obstacles file is part of the study hash ----------------------------------------------
+def test_the_obstacles_file_is_part_of_the_study_hash(tmp_path):
+    from swarmsearch.study import load_study
+
+    rocks = tmp_path / "rocks.csv"
+    rocks.write_text("x_m,y_m,diameter_m\n10,20,1.5\n", encoding="utf-8")
+    (tmp_path / "base.toml").write_text(
+        '[mission]\nduration_s = 600\n[obstacles]\nlayout = "file"\nfile = "rocks.csv"\n', encoding="utf-8")
+    spec = tmp_path / "study.toml"
+    spec.write_text('scenario = "base.toml"\nreplications = 2\nseed = 1\n', encoding="utf-8")
+    first = load_study(spec)
+    assert "obstacles_file_sha256" in first.content()
+    before = first.hash
+    rocks.write_text("x_m,y_m,diameter_m\n10,20,2.5\n", encoding="utf-8")
+    assert load_study(spec).hash != before
+    assert "obstacles_file_sha256" not in first.content(format=1)  # folders of format 1 still match
+
+
+# -- item 3: report -o at a folder leaves nothing behind -------------------------------------------------
+def test_report_at_an_existing_folder_leaves_no_temporary_file(tmp_path):
+    out = tmp_path / "s"
+    _small_study(out)
+    target = tmp_path / "a-folder"
+    target.mkdir()
+    done = cli("report", str(out), "-o", str(target))
+    assert done.returncode == 2 and "Traceback" not in done.stderr
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".tmp-")]
+
+
+# -- item 4: view on a damaged trace exits 2 naming the file and what is wrong ------------------------
+@pytest.fixture(scope="module")
+def one_trace(tmp_path_factory):
+    import swarmsearch as ss
+    from swarmsearch import replay
+
+    folder = tmp_path_factory.mktemp("trace")
+    scenario = ss.scenarios.load("surf-zone-thesis").set("mission.duration_s", 300)
+    return replay.save_trace(scenario, 3, 0, folder, every_s=10)
+
+
+@pytest.mark.parametrize("damage, words", [
+    ("t_text", "t is not numeric"),
+    ("x_nan", "x is all NaN"),
+    ("x_short", "x holds"),
+    ("t_empty", "t holds 0 frames"),
+    ("t_back", "t is not increasing"),
+])
+def test_view_of_a_damaged_trace_exits_2_naming_the_file(tmp_path, one_trace, damage, words):
+    import numpy as np
+
+    with np.load(one_trace, allow_pickle=False) as npz:
+        arrays = {key: npz[key] for key in npz.files}
+    if damage == "t_text":
+        arrays["t"] = np.array(["a"] * arrays["t"].size)
+    elif damage == "x_nan":
+        arrays["x"] = np.full(arrays["x"].shape, np.nan, dtype=np.float32)
+    elif damage == "x_short":
+        arrays["x"] = arrays["x"].reshape(-1)[:-3]
+    elif damage == "t_empty":
+        arrays["t"] = arrays["t"][:0]
+    else:
+        arrays["t"] = arrays["t"][::-1].copy()
+    path = tmp_path / "trace_0.npz"
+    np.savez_compressed(path, **arrays)
+    done = cli("view", str(path), "-o", str(tmp_path / "p.html"))
+    assert done.returncode == 2 and "Traceback" not in done.stderr, done.stderr
+    assert str(path) in done.stderr and words in done.stderr
+    assert not (tmp_path / "p.html").exists()

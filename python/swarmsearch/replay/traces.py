@@ -242,10 +242,53 @@ def load_trace(path: str | os.PathLike) -> dict[str, Any]:
         raise
     except (OSError, ValueError, KeyError, TypeError, zipfile.BadZipFile) as err:
         raise TraceError(f"{path} is not a readable swarmsearch trace ({type(err).__name__}: {err})") from None
-    out = _normalise(raw)
+    problem = _damage(raw)
+    if problem is None:
+        try:
+            out = _normalise(raw)
+        except TraceError as err:
+            problem = str(err)
+        except (ValueError, KeyError, TypeError, OverflowError) as err:
+            problem = f"{type(err).__name__}: {err}"
+    if problem is not None:
+        raise TraceError(f"{path} is a damaged swarmsearch trace: {problem}")
     for key in ("seed", "replication", "every_s", "name", "scenario_json"):
         out[key] = meta.get(key)
     return out
+
+
+def _damage(raw: Mapping[str, Any]) -> str | None:
+    """What is wrong with a trace read from a file (None if nothing): its times ``t`` must be
+    whole seconds from 0, increasing; each per-vehicle array one value per frame and vehicle,
+    not all NaN."""
+    try:
+        t = np.asarray(raw["t"])
+        vehicles = int(raw["vehicles"])
+    except (KeyError, TypeError, ValueError) as err:
+        return f"no usable t or vehicles ({type(err).__name__}: {err})"
+    if t.ndim != 1 or t.size == 0:
+        return f"t holds {t.size} frames (expected at least the frame at t = 0)"
+    if not (np.issubdtype(t.dtype, np.integer) or np.issubdtype(t.dtype, np.floating)):
+        return f"t is not numeric (dtype {t.dtype})"
+    if not np.all(np.isfinite(t)) or np.any(t < 0) or np.any(t != np.floor(t)) or np.any(t > np.iinfo(np.uint32).max):
+        return "t holds values that are not whole seconds >= 0"
+    if t.size > 1 and np.any(np.diff(t.astype(np.float64)) <= 0):
+        return "t is not increasing"
+    if vehicles < 1:
+        return f"vehicles = {vehicles}"
+    keys = ["x", "y", "mode"] + (["loaded"] if raw.get("kind") == LAND else ["heading"])
+    for key in keys:
+        try:
+            values = np.asarray(raw[key])
+        except KeyError:
+            return f"no {key} array"
+        if values.size != t.size * vehicles:
+            return f"{key} holds {values.size} values, expected {t.size} frames x {vehicles} vehicles = {t.size * vehicles}"
+        if not (np.issubdtype(values.dtype, np.number) or values.dtype == bool):
+            return f"{key} is not numeric (dtype {values.dtype})"
+        if key in ("x", "y") and np.issubdtype(values.dtype, np.floating) and np.all(np.isnan(values)):
+            return f"{key} is all NaN"
+    return None
 
 
 def _read_lane(npz: Any, meta: Mapping[str, Any]) -> dict[str, Any]:

@@ -36,7 +36,8 @@ def _read(files: list[Path]) -> pd.DataFrame | None:
         folder = files[0].parent
         raise StudyStoreError(
             f"{folder}: cannot read the study's chunk files ({type(err).__name__}: {err}); the folder is "
-            "damaged: remove the broken chunk files (they are recomputed) or rerun with --force"
+            "damaged: remove the broken chunk files and run the same `swarmsearch study` command again (it "
+            "recomputes them), or rerun with --force"
         ) from err
 
 
@@ -70,6 +71,34 @@ def _check_manifest(root: Path, manifest: Mapping[str, Any]) -> None:
             f"{where}: unknown scenario kind {kind!r} (this swarmsearch reads {', '.join(models.KINDS)})")
 
 
+def _check_cells(root: Path, manifest: Mapping[str, Any], chunks: list[tuple[int, int, int]]) -> None:
+    """Refuse a manifest whose cells disagree with its axes or with the chunk files in data/."""
+    where = root / MANIFEST
+    axes = manifest["content"]["axes"]
+    try:
+        expected = 1
+        for _, values in axes:
+            expected *= len(values)
+    except (TypeError, ValueError) as err:
+        raise StudyStoreError(f"{where}: not a usable study manifest (malformed: content.axes)") from err
+    cells = len(manifest["cells"])
+    if cells != expected or [c.get("cell", i) for i, c in enumerate(manifest["cells"])] != list(range(cells)):
+        raise StudyStoreError(
+            f"{where}: the manifest lists {cells} cells but its axes make {expected}; the manifest is damaged "
+            "(rerun the study with --force to start again)")
+    beyond = sorted({c[0] for c in chunks if c[0] >= cells})
+    if beyond:
+        raise StudyStoreError(
+            f"{where}: the manifest lists {cells} cells but data/ holds chunks of cell {beyond[0]}; the manifest "
+            "is damaged (rerun the study with --force to start again)")
+    replications = manifest["content"]["replications"]
+    over = [c for c in chunks if c[1] + c[2] > replications]
+    if over:
+        raise StudyStoreError(
+            f"{where}: the manifest says {replications} replications per cell but data/ holds replications up to "
+            f"{max(c[1] + c[2] for c in over) - 1}; the manifest is damaged (rerun the study with --force)")
+
+
 class StudyData:
     """A study folder read back: cells, per-replication rows, curves and per-target counts.
 
@@ -85,7 +114,14 @@ class StudyData:
             raise StudyStoreError(f"{self.root}: not a study folder (no {MANIFEST}; run `swarmsearch study` first)")
         _check_manifest(self.root, manifest)
         self.manifest = manifest
-        self.chunks = self.store.committed()
+        self.chunks, broken = self.store.check_chunks()
+        if broken:
+            listed = "; ".join(problem for _, problem in sorted(broken.items())[:5])
+            more = f" (and {len(broken) - 5} more)" if len(broken) > 5 else ""
+            raise StudyStoreError(
+                f"{self.root}: {len(broken)} chunk(s) of the study are damaged: {listed}{more}; run the same "
+                "`swarmsearch study STUDY --out DIR` command again to recompute them (or --force to start again)")
+        _check_cells(self.root, manifest, self.store.marked())
         self._cell_scenarios: dict[int, Scenario] = {}
 
     def _frame(self, table: str) -> pd.DataFrame | None:

@@ -185,6 +185,12 @@ def write_report(dirs: Sequence[str | os.PathLike[str]], out: str | os.PathLike[
         path = Path(out)
         path.parent.mkdir(parents=True, exist_ok=True)
         tmp = path.with_name(f".tmp-{path.name}-{os.getpid()}")
-        tmp.write_text(text, encoding="utf-8")
-        os.replace(tmp, path)
+        try:
+            tmp.write_text(text, encoding="utf-8")
+            os.replace(tmp, path)  # a folder at ``out``: IsADirectoryError, and no .tmp-* left beside it
+        finally:
+            try:
+                tmp.unlink()
+            except FileNotFoundError:
+                pass
     return text

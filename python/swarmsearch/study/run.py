@@ -134,6 +134,14 @@ def _prepare(store: StudyStore, study: Study, force: bool) -> tuple[dict[str, An
             ],
             head="",
         )
+    if same and existing is not None:
+        listed = existing.get("cells")
+        if not isinstance(listed, list) or len(listed) != len(study.cells):
+            raise StudyError(
+                [f"{store.root}/manifest.json lists {len(listed) if isinstance(listed, list) else 'no'} cells but "
+                 f"the study file makes {len(study.cells)}; the manifest is damaged: use --force to start again"],
+                head="",
+            )
     if same and existing is not None and not (isinstance(had, int) and study.replications < had):
         if existing.get("engine") != core_version():
             print(
@@ -267,6 +275,9 @@ def run_study(
         topups = len(store_topups(store))
         manifest, resumed = _prepare(store, study, force)
         topped = manifest.get("topups", [])[topups:] if resumed else []
+        broken = store.check_chunks()[1]
+        for problem in sorted(broken.values()):
+            print(f"swarmsearch: warning: {store.root}: {problem}; that chunk is recomputed", file=sys.stderr)
         store.clean()
         done = store.committed()
         size = chunk or default_chunk(study.replications, threads if dask is None else 1)

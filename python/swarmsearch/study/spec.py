@@ -365,14 +365,18 @@ class Study:
             "replications": self.replications,
             "seed": self.seed,
         }
-        targets = resolved.get("targets", {})
-        if isinstance(targets, dict) and targets.get("layout") == "file" and targets.get("file"):
-            path = Path(str(targets["file"]))
-            path = path if path.is_absolute() else self.base.base_dir / path
-            try:
-                out["targets_file_sha256"] = hashlib.sha256(path.read_bytes()).hexdigest()
-            except OSError:
-                pass
+        # the bytes of the files the scenario reads (an edited rocks.csv is a different study); the
+        # obstacles file joined the hash in format 2 (issue #18), so folders of format 1 still match
+        sections = ("targets", "obstacles") if format >= 2 else ("targets",)
+        for section in sections:
+            table = resolved.get(section, {})
+            if isinstance(table, dict) and table.get("layout") == "file" and table.get("file"):
+                path = Path(str(table["file"]))
+                path = path if path.is_absolute() else self.base.base_dir / path
+                try:
+                    out[f"{section}_file_sha256"] = hashlib.sha256(path.read_bytes()).hexdigest()
+                except OSError:
+                    pass
         return out
 
     @property

@@ -28,6 +28,12 @@ hidden temporary name and moved into place with ``os.replace``; the ``replicatio
 written last and is what marks a chunk as done. A run that is killed therefore leaves only
 whole chunks (plus, at worst, a hidden temporary file or an orphan curves / targets file, which
 the next run removes), and the next run computes exactly the replications that are missing.
+
+A chunk counts as done only when it is whole (:meth:`StudyStore.check_chunks`): each of its
+files present with a readable Parquet footer, ``replications`` with one row per replication,
+``curves`` with the same whole number of rows per replication as the cell's other chunks. A
+chunk damaged afterwards (a truncated or deleted file) is refused by the reader, with its file
+named, and removed and recomputed by the next run.
 """
 
 from __future__ import annotations
@@ -184,8 +190,9 @@ class StudyStore:
             return []
         return sorted(entry.name for entry in os.scandir(folder) if _CHUNK_NAME.match(entry.name))
 
-    def committed(self) -> list[tuple[int, int, int]]:
-        """The chunks that are done, as (cell, first, count), sorted."""
+    def marked(self) -> list[tuple[int, int, int]]:
+        """The chunks whose ``replications`` file is in place, as (cell, first, count), sorted
+        (whether their files are whole is :meth:`check_chunks`'s to say)."""
         out = []
         for name in self._names("replications"):
             m = _CHUNK_NAME.match(name)
@@ -193,9 +200,77 @@ class StudyStore:
             out.append((int(m.group(1)), int(m.group(2)), int(m.group(3))))
         return sorted(out)
 
+    def check_chunks(self) -> tuple[list[tuple[int, int, int]], dict[tuple[int, int, int], str]]:
+        """The chunks that are whole, sorted, and the broken ones with what is wrong.
+
+        A chunk is whole when each of its files (``curves``, ``targets``, ``replications`` and,
+        where the cell writes them, ``obstacles``) is there with a readable Parquet footer, its
+        ``replications`` file has one row per replication of the chunk, and its ``curves`` file
+        a whole number of rows per replication, the same number as the cell's other chunks."""
+        whole: list[tuple[int, int, int]] = []
+        broken: dict[tuple[int, int, int], str] = {}
+        names = {table: set(self._names(table)) for table in TABLES}
+        marked = self.marked()
+        with_obstacles = {c[0] for c in marked if chunk_name(*c) in names["obstacles"]}
+        per_rep: dict[tuple[int, int, int], int] = {}
+        for chunk in marked:
+            cell, _, count = chunk
+            name = chunk_name(*chunk)
+            problem = None
+            rows: dict[str, int] = {}
+            for table in TABLES:
+                if table not in names or (table == "obstacles" and cell not in with_obstacles):
+                    continue
+                if name not in names[table]:
+                    problem = f"data/{table}/{name} is missing"
+                    break
+                try:
+                    rows[table] = pq.read_metadata(self.table_dir(table) / name).num_rows
+                except (OSError, pa.ArrowException) as err:
+                    problem = f"data/{table}/{name} is not a readable Parquet file ({type(err).__name__})"
+                    break
+            if problem is None and rows["replications"] != count:
+                problem = f"data/replications/{name} has {rows['replications']} rows, not {count}"
+            if problem is None and (count == 0 or rows["curves"] % count or rows["curves"] == 0):
+                problem = f"data/curves/{name} has {rows['curves']} rows, not a whole number per replication"
+            if problem is None:
+                per_rep[chunk] = rows["curves"] // count
+                whole.append(chunk)
+            else:
+                broken[chunk] = problem
+        # the curves of one cell have the same number of minutes in every chunk: the most common wins
+        by_cell: dict[int, list[int]] = {}
+        for chunk, minutes in per_rep.items():
+            by_cell.setdefault(chunk[0], []).append(minutes)
+        for chunk in list(whole):
+            values = by_cell[chunk[0]]
+            usual = max(set(values), key=values.count)
+            if per_rep[chunk] != usual:
+                broken[chunk] = (f"data/curves/{chunk_name(*chunk)} has {per_rep[chunk]} rows per replication, "
+                                 f"the cell's other chunks {usual}")
+                whole.remove(chunk)
+        return whole, broken
+
+    def committed(self) -> list[tuple[int, int, int]]:
+        """The chunks that are done and whole (see :meth:`check_chunks`), as (cell, first, count), sorted."""
+        return self.check_chunks()[0]
+
+    def remove_chunk(self, chunk: tuple[int, int, int]) -> None:
+        """Remove every file of one chunk (a broken one, to be recomputed); replications first."""
+        name = chunk_name(*chunk)
+        for table in ("replications", "curves", "targets", "obstacles"):
+            try:
+                os.unlink(self.table_dir(table) / name)
+            except FileNotFoundError:
+                pass
+
     def clean(self) -> int:
-        """Remove temporary files and the curves / targets files of chunks that never finished."""
+        """Remove temporary files, the curves / targets files of chunks that never finished, and every
+        file of a chunk that is not whole (:meth:`check_chunks`): the next run recomputes it."""
         removed = 0
+        for chunk in self.check_chunks()[1]:
+            self.remove_chunk(chunk)
+            removed += 1
         done = set(self._names("replications"))
         for table in TABLES:
             folder = self.table_dir(table)
