@@ -217,3 +217,63 @@ def test_view_of_a_damaged_trace_exits_2_naming_the_file(tmp_path, one_trace, da
     assert done.returncode == 2 and "Traceback" not in done.stderr, done.stderr
     assert str(path) in done.stderr and words in done.stderr
     assert not (tmp_path / "p.html").exists()
+
+
+def _limited_cli(*args, gib=3, timeout=60):
+    """``swarmsearch ARGS`` with its address space capped at ``gib`` GiB: a regression that
+    allocates the whole result fails instead of exhausting the machine."""
+    import resource
+    import subprocess
+    import sys
+
+    def cap():
+        resource.setrlimit(resource.RLIMIT_AS, (gib * 1024**3, gib * 1024**3))
+
+    return subprocess.run([sys.executable, "-m", "swarmsearch", *args], capture_output=True, text=True,
+                          stdin=subprocess.DEVNULL, timeout=timeout, preexec_fn=cap)
+
+
+# -- item 5: --threads is capped at 4 x the cores ------------------------------------------------------
+@pytest.mark.parametrize("command", [
+    ("run", "-n", "2", "--no-progress"), ("study", str(SMALL), "--out", "unused-out"), ("optimize", "tbhc", "-n", "2"),
+])
+def test_threads_far_beyond_the_cores_are_refused(tmp_path, command):
+    import os
+
+    started = time.perf_counter()
+    done = _limited_cli(*command, "--threads", "10000")
+    assert done.returncode == 2 and "Traceback" not in done.stderr
+    assert "--threads" in done.stderr and f"at most {4 * (os.cpu_count() or 1)}" in done.stderr
+    assert time.perf_counter() - started < 30 and not (tmp_path / "unused-out").exists()
+
+
+def test_threads_at_the_cap_are_accepted():
+    from swarmsearch.limits import max_threads, threads_problem
+
+    assert threads_problem(max_threads()) is None and threads_problem(0) is None
+    assert "at most" in threads_problem(max_threads() + 1) and threads_problem(-1)
+
+
+# -- item 6: the result's size is estimated before the run -------------------------------------------
+@pytest.mark.parametrize("args", [
+    ("-n", "100000000"),
+    ("-n", "5000", "--set", "mission.duration_s=2592000", "--set", "mission.end_when_all_identified=false"),
+])
+def test_a_result_too_big_for_memory_is_refused_before_the_run(tmp_path, args):
+    started = time.perf_counter()
+    done = _limited_cli("run", *args, "--no-progress", "--out", str(tmp_path / "o"))
+    assert done.returncode == 2 and "Traceback" not in done.stderr, done.stderr[-800:]
+    assert "-n" in done.stderr and "mission.duration_s" in done.stderr and "GiB" in done.stderr
+    assert time.perf_counter() - started < 30
+
+
+def test_the_size_estimate_covers_the_curves():
+    import swarmsearch as ss
+    from swarmsearch.limits import MAX_RESULT_BYTES, result_bytes, result_problem
+
+    resolved = ss.scenarios.load("surf-zone-thesis").resolved().to_dict()
+    size, minutes = result_bytes(resolved, 1000)
+    assert minutes == 241 and size >= 1000 * minutes * 4
+    assert result_problem(resolved, 1000) is None
+    assert result_bytes(resolved, 1000, out=True)[0] > size
+    assert result_problem(resolved, MAX_RESULT_BYTES // (minutes * 4) + 1) is not None

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
+from ..limits import threads_arg
 from .. import scenarios
 from ..scenario import ScenarioError
 from ..stats import GOAL_FRACTION
@@ -84,6 +85,6 @@ def register(commands: argparse._SubParsersAction) -> None:
     cmd.add_argument("--probability", type=float, default=0.9, metavar="P",
                      help="fleet: the probability to reach (default: 0.9)")
     cmd.add_argument("--seed", type=int, default=1, metavar="S", help="random seed (default: 1)")
-    cmd.add_argument("--threads", type=int, default=0, metavar="T", help="engine threads, 0 = all cores")
+    cmd.add_argument("--threads", type=threads_arg, default=0, metavar="T", help="engine threads, 0 = all cores (at most 4 x the cores)")
     cmd.add_argument("--quiet", "-q", action="store_true", help="do not print the rounds / evaluations")
     cmd.set_defaults(func=_optimize_command)

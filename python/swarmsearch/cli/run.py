@@ -10,6 +10,7 @@ import tempfile
 from collections.abc import Sequence
 from pathlib import Path
 
+from ..limits import result_problem, threads_arg
 from .. import models, scenarios
 from ..provenance import cli_overrides
 from ..scenario import Scenario
@@ -36,8 +37,8 @@ def register(commands: argparse._SubParsersAction) -> None:
     run_cmd.add_argument("-n", "--replications", type=int, default=1000, metavar="N",
                          help="number of replications (default: 1000)")
     run_cmd.add_argument("--seed", type=int, default=1, metavar="S", help="random seed (default: 1)")
-    run_cmd.add_argument("--threads", type=int, default=0, metavar="T",
-                         help="worker threads, 0 = all cores (default: 0)")
+    run_cmd.add_argument("--threads", type=threads_arg, default=0, metavar="T",
+                         help="worker threads, 0 = all cores (default: 0; at most 4 x the cores)")
     add_overrides(run_cmd)
     run_cmd.add_argument("--out", metavar="DIR",
                          help="write summary.parquet, curves.parquet, targets.csv, scenario.toml, run.json (seed, "
@@ -84,6 +85,11 @@ def _run(args: argparse.Namespace) -> int:
     if args.trace is not None and not 0 <= args.trace < args.replications:
         raise RunArgumentError(f"--trace K must be a replication of the run, 0 <= K < {args.replications} "
                                f"(got {args.trace})")
+    if isinstance(args.replications, int) and args.replications >= 1:
+        # before the run: a result too big for memory must not abort after computing everything
+        problem = result_problem(scenario.resolved().to_dict(), args.replications, out=bool(args.out))
+        if problem:
+            raise RunArgumentError(problem)
     if args.out:
         check_out_dir(args.out)  # before the run: a bad path must not lose its results
     progress = not args.no_progress and sys.stderr.isatty()

@@ -5,10 +5,11 @@ from __future__ import annotations
 import argparse
 import sys
 
+from ..limits import threads_arg
 from ..study.data import StudyData, open_study
 from ..study.store import StudyStoreError
 from ..study.labels import axis_label, format_value
-from ..study.run import run_study
+from ..study.run import DASK_TIMEOUT_S, run_study
 from ..study.spec import EXIT_FAILED, EXIT_OK, EXIT_USAGE, ChunkFailedError, DaskMissingError, StudyError, load_study, study_names
 
 
@@ -55,7 +56,7 @@ def _study_command(args: argparse.Namespace) -> int:
         study.validate()
         progress = not args.no_progress and sys.stderr.isatty()
         summary = run_study(study, args.out, dask=args.dask, chunk=args.chunk, threads=args.threads,
-                            progress=progress, force=args.force)
+                            progress=progress, force=args.force, dask_timeout=args.dask_timeout)
     except (StudyError, StudyStoreError, DaskMissingError) as err:  # a missing dask: fix the setup, exit 2
         print(f"swarmsearch: {err}", file=sys.stderr)
         return EXIT_USAGE
@@ -90,13 +91,16 @@ def register(commands: argparse._SubParsersAction) -> None:
     cmd.add_argument("--out", "-o", metavar="DIR", help="the study folder to write (and resume)")
     cmd.add_argument("--dask", metavar="ADDRESS",
                      help="run chunks as Dask tasks: a scheduler address (tcp://host:8786) or local:N")
+    cmd.add_argument("--dask-timeout", type=float, default=DASK_TIMEOUT_S, metavar="SECONDS",
+                     help=f"give up (exit 2, keeping the chunks done) after SECONDS with no Dask worker "
+                          f"(default: {DASK_TIMEOUT_S:g})")
     cmd.add_argument("-n", "--replications", type=int, metavar="N",
                      help="replications per cell (overrides the file; a larger count than the folder's tops it up, "
                           "computing only the new replications; a smaller one needs --force)")
     cmd.add_argument("--seed", type=int, metavar="S", help="random seed (overrides the file; part of the hash)")
     cmd.add_argument("--chunk", type=int, metavar="C", help="replications per engine call (default: about 1/10 of a cell, at most 100)")
-    cmd.add_argument("--threads", type=int, default=0, metavar="T",
-                     help="local engine threads, 0 = all cores (default: 0)")
+    cmd.add_argument("--threads", type=threads_arg, default=0, metavar="T",
+                     help="local engine threads, 0 = all cores (default: 0; at most 4 x the cores)")
     cmd.add_argument("--force", action="store_true",
                      help="discard the results of a different study (or of more replications) in DIR")
     cmd.add_argument("--no-progress", action="store_true", help="never draw the progress bar")

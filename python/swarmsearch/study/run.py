@@ -238,6 +238,49 @@ def dask_client(spec: Any) -> Iterator[Any]:
         client.close()
 
 
+DASK_TIMEOUT_S = 600.0  # how long a study waits on a Dask scheduler with no worker (--dask-timeout)
+_POLL_S = 1.0
+
+
+def _worker_count(client: Any) -> int | None:
+    try:
+        return len(client.scheduler_info().get("workers", {}))
+    except Exception:  # a scheduler that went away: the futures' own errors say so
+        return None
+
+
+def _finished(distributed: Any, client: Any, futures: dict[Any, Any], timeout: float, where: Any) -> Iterator[Any]:
+    """The futures as they finish. While the scheduler has no worker, say so on stderr (once per
+    spell) and, after ``timeout`` seconds of that, give up with a StudyError (exit 2); the chunks
+    written so far stay."""
+    finished = distributed.as_completed(list(futures))
+    idle_since: float | None = None
+    checked = time.monotonic()
+    while not finished.is_empty():
+        if finished.has_ready():
+            idle_since = None
+            yield from finished.next_batch(block=False)
+            continue
+        time.sleep(0.02)
+        now = time.monotonic()
+        if now - checked < _POLL_S:
+            continue
+        checked = now
+        if _worker_count(client) == 0:
+            if idle_since is None:
+                idle_since = now
+                print(f"swarmsearch: waiting for a Dask worker: the scheduler {where} has none; "
+                      f"{finished.count()} chunk(s) to go (giving up after {timeout:g} s without a worker, "
+                      "--dask-timeout)", file=sys.stderr, flush=True)
+            elif now - idle_since >= timeout:
+                raise StudyError(
+                    [f"--dask {where}: no Dask worker for {timeout:g} s (--dask-timeout); {finished.count()} "
+                     "chunk(s) were not computed. The chunks done so far are kept: run the same command again "
+                     "(with workers) to resume."], head="")
+        else:
+            idle_since = None
+
+
 def run_study(
     study: Study | str | os.PathLike[str],
     out: str | os.PathLike[str],
@@ -248,11 +291,13 @@ def run_study(
     progress: bool = False,
     force: bool = False,
     on_chunk: Callable[[int, int, int], None] | None = None,
+    dask_timeout: float = DASK_TIMEOUT_S,
 ) -> RunSummary:
     """Run (or resume) ``study`` into the folder ``out``; return what was done.
 
     ``dask`` is None (local: the engine on ``threads`` cores, 0 = all), a ``distributed.Client``,
     ``"local:N"`` or a scheduler address. ``chunk`` sets the replications per engine call.
+    ``dask_timeout``: seconds to wait on a scheduler with no worker before giving up (StudyError).
     Only chunks that are not already in ``out`` are computed. A folder holding a different
     study is refused unless ``force`` (which discards it).
     """
@@ -264,6 +309,9 @@ def run_study(
         raise StudyError([f"--chunk = {chunk!r}: expected a whole number >= 1"], head="")
     if isinstance(threads, bool) or not isinstance(threads, int) or threads < 0:
         raise StudyError([f"--threads = {threads!r}: expected a whole number >= 0"], head="")
+    if isinstance(dask_timeout, bool) or not isinstance(dask_timeout, (int, float)) or not dask_timeout > 0 \
+            or dask_timeout == float("inf"):
+        raise StudyError([f"--dask-timeout = {dask_timeout!r}: expected a number of seconds > 0"], head="")
     if isinstance(dask, str):
         _import_distributed()  # a missing dask is reported before the folder is touched
         tail = dask.partition(":")[2]
@@ -329,7 +377,7 @@ def run_study(
                         futures[fut] = (cell, first, count)
                     try:
                         with progress_bar(len(todo), label, progress, "chunks") as advance:
-                            for fut in distributed.as_completed(list(futures)):
+                            for fut in _finished(distributed, client, futures, dask_timeout, dask):
                                 cell, first, count = futures.pop(fut)
                                 try:
                                     raw = fut.result()

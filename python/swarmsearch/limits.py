@@ -1,0 +1,82 @@
+"""Bounds on what one command may ask of the machine (issue #18), checked before any work.
+
+- ``--threads T`` (run, study, optimize): 0 (all cores) up to :data:`THREADS_PER_CORE` x the
+  machine's cores (``os.cpu_count()``); more threads than that only slow the run down (10000
+  threads did not finish in 120 s).
+- the in-memory result of ``swarmsearch run``: at most :data:`MAX_RESULT_BYTES` (2 GiB), as
+  :func:`result_bytes` estimates it from ``-n`` and ``mission.duration_s`` before the run (the
+  curves alone are n x (minutes + 1) x 4 bytes); a bigger computation is a study
+  (``swarmsearch study``), which writes its results chunk by chunk.
+"""
+
+from __future__ import annotations
+
+import os
+from typing import Any, Mapping
+
+THREADS_PER_CORE = 4
+MAX_RESULT_BYTES = 2 * 1024**3
+GIB = 1024**3
+
+
+def max_threads() -> int:
+    """The largest ``--threads`` accepted: THREADS_PER_CORE x the machine's cores."""
+    return THREADS_PER_CORE * (os.cpu_count() or 1)
+
+
+def threads_problem(value: Any) -> str | None:
+    """Why ``--threads value`` is refused (None if it is fine)."""
+    if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+        return f"expected a whole number >= 0 (0 = all cores), not {value!r}"
+    if value > max_threads():
+        return (f"{value} threads is more than {THREADS_PER_CORE} x the {os.cpu_count() or 1} cores of this "
+                f"machine (at most {max_threads()}); 0 uses all cores")
+    return None
+
+
+def _number(table: Mapping[str, Any], key: str) -> float:
+    value = table.get(key, 0) if isinstance(table, Mapping) else 0
+    return float(value) if isinstance(value, (int, float)) and not isinstance(value, bool) else 0.0
+
+
+def result_bytes(resolved: Mapping[str, Any], replications: int, out: bool = False) -> tuple[int, int]:
+    """(bytes, minutes): an upper estimate of the memory a run's result takes, from the resolved
+    scenario and the replication count: per replication, the curves ((minutes + 1) x 4 bytes, twice
+    with obstacles: the mapped curves), the summary row (~128 bytes), the obstacle rows (lane) or
+    the per-target rows (land); with ``out``, also the long curves table that is written
+    (replication, minute, count: ~24 bytes a minute)."""
+    duration = _number(resolved.get("mission", {}), "duration_s")
+    minutes = int(duration // 60) + 1
+    obstacles = _number(resolved.get("obstacles", {}), "count")
+    targets = _number(resolved.get("targets", {}), "count")
+    land = resolved.get("kind") == "land-puca"
+    per_rep = minutes * 4 * (2 if obstacles and not land else 1) + 128
+    per_rep += int(targets * 48) if land else int(obstacles * 64)
+    if out:
+        per_rep += minutes * 24 * (2 if obstacles and not land else 1)
+    return int(per_rep * max(0, replications)), minutes
+
+
+def result_problem(resolved: Mapping[str, Any], replications: int, out: bool = False) -> str | None:
+    """Why a run of ``replications`` of this scenario is refused for its size (None if it fits)."""
+    size, minutes = result_bytes(resolved, replications, out)
+    if size <= MAX_RESULT_BYTES:
+        return None
+    return (f"-n {replications} replications of a mission.duration_s = {minutes * 60 - 60:g} s mission "
+            f"({minutes} minutes of curves each) would hold about {size / GIB:.1f} GiB of results in memory"
+            f"{' and on the way to --out' if out else ''}; at most {MAX_RESULT_BYTES / GIB:g} GiB: lower -n "
+            "or mission.duration_s, or run it as a study (`swarmsearch study`, written chunk by chunk)")
+
+
+def threads_arg(text: str) -> int:
+    """argparse type of ``--threads`` (run, study, optimize): the one validator."""
+    import argparse
+
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number >= 0 (0 = all cores), not {text!r}") from None
+    problem = threads_problem(value)
+    if problem:
+        raise argparse.ArgumentTypeError(problem)
+    return value
