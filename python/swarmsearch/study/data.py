@@ -119,7 +119,8 @@ class StudyData:
             listed = "; ".join(problem for _, problem in sorted(broken.items())[:5])
             more = f" (and {len(broken) - 5} more)" if len(broken) > 5 else ""
             raise StudyStoreError(
-                f"{self.root}: {len(broken)} chunk(s) of the study are damaged: {listed}{more}; run the same "
+                f"{self.root}: cannot read the study's chunk files: {len(broken)} chunk(s) are damaged: {listed}{more}; "
+                "run the same "
                 "`swarmsearch study STUDY --out DIR` command again to recompute them (or --force to start again)")
         _check_cells(self.root, manifest, self.store.marked())
         self._cell_scenarios: dict[int, Scenario] = {}
