@@ -323,11 +323,10 @@ def run_study(
         topups = len(store_topups(store))
         manifest, resumed = _prepare(store, study, force)
         topped = manifest.get("topups", [])[topups:] if resumed else []
-        broken = store.check_chunks()[1]
+        done, broken = store.check_chunks()  # once: a folder of many chunks takes a while to check
         for problem in sorted(broken.values()):
             print(f"swarmsearch: warning: {store.root}: {problem}; that chunk is recomputed", file=sys.stderr)
-        store.clean()
-        done = store.committed()
+        store.clean(broken)
         size = chunk or default_chunk(study.replications, threads if dask is None else 1)
         todo = plan_chunks(study, done, size)
         cells = study.cells
@@ -347,12 +346,14 @@ def run_study(
             "chunks_before": len(done), "chunks_planned": len(todo), "chunks_computed": 0,
         }
         computed = 0
+        written: list[tuple[int, int, int]] = []
         workers = 1
         label = study.name
 
         def write(cell: int, first: int, count: int, raw: dict[str, Any]) -> None:
             nonlocal computed
             store.write_chunk(cell, first, count, raw, model)
+            written.append((cell, first, count))
             computed += 1
             if on_chunk is not None:
                 on_chunk(cell, first, count)
@@ -395,7 +396,7 @@ def run_study(
         finally:
             wall = time.perf_counter() - started
             run_log.update(chunks_computed=computed, wall_s=round(wall, 3), workers=workers, ended=_now())
-            committed = store.committed()
+            committed = sorted(done + written)  # the whole chunks found, and those written since
             complete = not plan_chunks(study, committed, size)
             run_log["complete"] = complete
             manifest.setdefault("runs", []).append(run_log)

@@ -264,11 +264,12 @@ class StudyStore:
             except FileNotFoundError:
                 pass
 
-    def clean(self) -> int:
+    def clean(self, broken: Mapping[tuple[int, int, int], str] | None = None) -> int:
         """Remove temporary files, the curves / targets files of chunks that never finished, and every
-        file of a chunk that is not whole (:meth:`check_chunks`): the next run recomputes it."""
+        file of a chunk that is not whole (``broken``, by default :meth:`check_chunks`'s): the next
+        run recomputes it."""
         removed = 0
-        for chunk in self.check_chunks()[1]:
+        for chunk in self.check_chunks()[1] if broken is None else broken:
             self.remove_chunk(chunk)
             removed += 1
         done = set(self._names("replications"))
