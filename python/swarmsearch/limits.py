@@ -44,16 +44,20 @@ def result_bytes(resolved: Mapping[str, Any], replications: int, out: bool = Fal
     scenario and the replication count: per replication, the curves ((minutes + 1) x 4 bytes, twice
     with obstacles: the mapped curves), the summary row (~128 bytes), the obstacle rows (lane) or
     the per-target rows (land); with ``out``, also the long curves table that is written
-    (replication, minute, count: ~24 bytes a minute)."""
+    (replication, minute, count and the copies pandas and Parquet make: ~40 bytes a minute, measured:
+    500 replications of a 30-day mission peaked at 1.0 GiB with --out)."""
     duration = _number(resolved.get("mission", {}), "duration_s")
     minutes = int(duration // 60) + 1
     obstacles = _number(resolved.get("obstacles", {}), "count")
     targets = _number(resolved.get("targets", {}), "count")
     land = resolved.get("kind") == "land-puca"
-    per_rep = minutes * 4 * (2 if obstacles and not land else 1) + 128
+    table = resolved.get("obstacles", {})
+    from_file = isinstance(table, Mapping) and table.get("layout") == "file"
+    mapped = 2 if (obstacles or from_file) and not land else 1  # lane obstacles: the mapped curves too
+    per_rep = minutes * 4 * mapped + 128
     per_rep += int(targets * 48) if land else int(obstacles * 64)
     if out:
-        per_rep += minutes * 24 * (2 if obstacles and not land else 1)
+        per_rep += minutes * 40 * mapped
     return int(per_rep * max(0, replications)), minutes
 
 
