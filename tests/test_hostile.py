@@ -277,3 +277,31 @@ def test_the_size_estimate_covers_the_curves():
     assert result_problem(resolved, 1000) is None
     assert result_bytes(resolved, 1000, out=True)[0] > size
     assert result_problem(resolved, MAX_RESULT_BYTES // (minutes * 4) + 1) is not None
+
+
+# -- the core's memory classes (abort 134 "memory allocation of N bytes failed" before), under the cap --
+def _rocks_csv(tmp_path, diameter):
+    path = tmp_path / "rocks.csv"
+    path.write_text(f"x_m,y_m,diameter_m\n20,200,{diameter}\n", encoding="utf-8")
+    return path
+
+
+@pytest.mark.parametrize("case, field", [
+    (["--set", "lane.width_m=100000", "--set", "lane.length_m=100000"], "lane.width_m"),
+    (["--set", "targets.layout=uniform", "--set", "targets.count=1000000", "--set", "fleet.vehicles=100000",
+      "--set", "targets.memory=vehicle"], "targets.memory"),
+    (["--set", "obstacles.count=100000", "--set", "lane.width_m=20000", "--set", "lane.length_m=20000",
+      "--set", "obstacles.diameter_range_m=[9000, 10000]"], "obstacles"),
+])
+def test_scenarios_too_big_for_memory_are_refused_up_front(case, field):
+    done = _limited_cli("run", "-n", "2", "--no-progress", *case)
+    assert done.returncode == 2, done.stderr[-800:]
+    assert "Traceback" not in done.stderr and field in done.stderr and "GiB" in done.stderr
+
+
+@pytest.mark.parametrize("diameter", ["1e9", "1e300"])
+def test_an_absurd_rock_diameter_in_a_file_is_refused(tmp_path, diameter):
+    rocks = _rocks_csv(tmp_path, diameter)
+    done = _limited_cli("run", "-n", "2", "--no-progress", "--set", "obstacles.layout=file",
+                        "--set", f'obstacles.file="{rocks}"')
+    assert done.returncode == 2 and "Traceback" not in done.stderr and "diameter_m" in done.stderr
