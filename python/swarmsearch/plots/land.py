@@ -9,6 +9,7 @@ import numpy as np
 
 from ..simulate import trace
 from .clearance import new_axes
+from .frame import finish_map
 from .lane import path_colours, window
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -67,7 +68,4 @@ def plot_trace(scenario: Scenario, seed: int = 1, replication: int = 0, ax: Axes
     policy = scenario.resolved().get("avoidance.policy")
     shown = f"first {end / 60:g} min" if minutes is not None else f"{tr['end_s'] / 60:.0f} min"
     head = f"{scenario.name}: replication {replication}, {policy} avoidance, {shown}"
-    extra = scenario.overrides_text()
-    ax.set_title(f"{head}\n{extra}" if extra else head, fontsize=9)
-    ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=8, frameon=False)
-    return ax
+    return finish_map(ax, scenario, head, handles)

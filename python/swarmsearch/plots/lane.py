@@ -9,6 +9,7 @@ import numpy as np
 
 from ..simulate import trace
 from .clearance import band_axes, legend, new_axes, title
+from .frame import finish_map
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.axes import Axes
@@ -109,7 +110,4 @@ def plot_trace(scenario: Scenario, seed: int, replication: int = 0, ax: Axes | N
     ax.set_ylabel("y from the sea (m)")
     shown = f"first {end / 60:g} min" if minutes is not None else f"{tr['end_s'] / 60:.0f} min"
     head = f"{scenario.name}: replication {replication}, {shown}"
-    extra = scenario.overrides_text()
-    ax.set_title(f"{head}\n{extra}" if extra else head, fontsize=9)
-    ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=8, frameon=False)
-    return ax
+    return finish_map(ax, scenario, head, handles)
