@@ -9,6 +9,7 @@
 //! make_targets.py's default layout; the bundled scenario uses 3 bands of 19 (at 1/6, 1/2, 5/6
 //! of the lane), which fit the thesis's Tables 5.3, 5.7 and 5.8 better (docs/calibration.md).
 
+use crate::common::csv::read_points;
 use crate::common::reader::Reader;
 use super::sections::{LaneSpec, Layout, TargetsSpec};
 
@@ -74,50 +75,23 @@ pub fn uniform(width: f64, length: f64, count: u32, rng: &mut crate::common::rng
 /// Parse `x_m,y_m[,kind]` rows (a header line first); every bad row is reported.
 /// Returns the targets and the file line of each.
 pub fn parse_csv(text: &str, r: &Reader) -> (Vec<Target>, Vec<usize>) {
-    let mut out = Vec::new();
-    let mut at = Vec::new();
-    let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
-    let header: Vec<String> = match lines.next() {
-        Some((_, h)) => h.split(',').map(|c| c.trim().to_ascii_lowercase()).collect(),
-        None => {
-            r.problem("targets.file", "an empty file", "a header x_m,y_m[,kind] and one row per target");
-            return (out, at);
-        }
-    };
-    let col = |name: &str| header.iter().position(|h| h == name);
-    let (Some(ix), Some(iy)) = (col("x_m"), col("y_m")) else {
-        r.problem("targets.file:1", header.join(","), "a header with columns x_m and y_m (and optionally kind)");
+    let (mut out, mut at) = (Vec::new(), Vec::new());
+    let Some(file) = read_points(text, "targets.file", "kind", "target", "", r) else {
         return (out, at);
     };
-    let ik = col("kind");
-    // any other column would be ignored: a misspelt "kind" would make every row a threat
-    for (i, h) in header.iter().enumerate() {
-        if !["x_m", "y_m", "kind"].contains(&h.as_str()) || col(h) != Some(i) {
-            r.problem("targets.file:1", format!("column {h:?} (header {:?})", header.join(",")), "the columns x_m, y_m and optionally kind, each once (no other column)");
-        }
-    }
-    let mut rows = 0;
-    for (lineno, line) in lines {
-        rows += 1;
-        let cells: Vec<&str> = line.split(',').map(str::trim).collect();
-        let path = format!("targets.file:{}", lineno + 1);
-        let num = |i: usize| cells.get(i).and_then(|c| c.parse::<f64>().ok()).filter(|v| v.is_finite());
-        let kind = ik.map(|i| cells.get(i).copied().unwrap_or(""));
-        let threat = match kind {
+    for (n, line, cells) in &file.rows {
+        let threat = match file.extra.map(|i| cells.get(i).copied().unwrap_or("")) {
             None | Some("threat") | Some("to") => Some(true),
             Some("non-threat") | Some("nto") => Some(false),
             Some(_) => None,
         };
-        match (num(ix), num(iy), threat) {
-            (Some(x), Some(y), Some(threat)) => {
+        match (file.xy(cells), threat) {
+            (Some((x, y)), Some(threat)) => {
                 out.push(Target { x, y, threat });
-                at.push(lineno + 1);
+                at.push(*n);
             }
-            _ => r.problem(&path, format!("{line:?}"), "x_m,y_m as numbers and kind \"threat\" or \"non-threat\""),
+            _ => r.problem(&format!("targets.file:{n}"), format!("{line:?}"), "x_m,y_m as numbers and kind \"threat\" or \"non-threat\""),
         }
-    }
-    if rows == 0 {
-        r.problem("targets.file", "a header and no rows (0 targets)", "one row per target (at least one)");
     }
     (out, at)
 }
