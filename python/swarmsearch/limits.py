@@ -84,3 +84,19 @@ def threads_arg(text: str) -> int:
     if problem:
         raise argparse.ArgumentTypeError(problem)
     return value
+
+
+def at_least(low: int):
+    """An argparse type: a whole number >= ``low`` (``optimize -n 0`` once ran 400 replications)."""
+    import argparse
+
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected a whole number >= {low}, not {text!r}") from None
+        if value < low:
+            raise argparse.ArgumentTypeError(f"expected a whole number >= {low}, not {value}")
+        return value
+
+    return parse

@@ -5,8 +5,8 @@ from __future__ import annotations
 import argparse
 import sys
 
-from ..limits import threads_arg
 from .. import scenarios
+from ..limits import at_least, threads_arg
 from ..scenario import ScenarioError
 from ..stats import GOAL_FRACTION
 from ..study.optimize import _lane_only, optimize_tbhc, smallest_fleet
@@ -52,17 +52,6 @@ def _optimize_command(args: argparse.Namespace) -> int:
     return 0
 
 
-def at_least_one(text: str) -> int:
-    """An argparse type: a whole number >= 1 (``-n 0`` once ran 400 replications)."""
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number >= 1, not {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"expected a whole number >= 1, not {value}")
-    return value
-
-
 def register(commands: argparse._SubParsersAction) -> None:
     """Add ``swarmsearch optimize`` (tbhc | fleet) to the command's sub-parsers."""
     cmd = commands.add_parser(
@@ -78,9 +67,9 @@ def register(commands: argparse._SubParsersAction) -> None:
     add_overrides(cmd, help_text="override a setting (VALUE read as TOML; repeatable)")
     cmd.add_argument("--range", nargs=2, type=int, metavar=("LO", "HI"),
                      help="the values searched (default: tbhc 1 20, fleet 1 200)")
-    cmd.add_argument("-n", "--replications", type=at_least_one, metavar="N",
+    cmd.add_argument("-n", "--replications", type=at_least(1), metavar="N",
                      help="replications at the end (tbhc, default 400) or per fleet size (fleet, default 200)")
-    cmd.add_argument("--first-round", type=at_least_one, default=25, metavar="N",
+    cmd.add_argument("--first-round", type=at_least(1), default=25, metavar="N",
                      help="tbhc: replications per candidate in the first round (default: 25)")
     cmd.add_argument("--probability", type=float, default=0.9, metavar="P",
                      help="fleet: the probability to reach (default: 0.9)")

@@ -7,26 +7,12 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from ..limits import at_least
 from ..replay import PAGE_EVERY_S, TraceError, load_trace, trace_path, write_page
 
 
-def _at_least(low: int):
-    """An argparse type: a whole number >= low."""
-
-    def parse(text: str) -> int:
-        try:
-            value = int(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"must be a whole number, not {text!r}") from None
-        if value < low:
-            raise argparse.ArgumentTypeError(f"must be at least {low}, not {value}")
-        return value
-
-    return parse
-
-
-_positive = _at_least(1)
-_index = _at_least(0)
+_positive = at_least(1)
+_index = at_least(0)
 
 
 def register(commands: Any) -> None:
