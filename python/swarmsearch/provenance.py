@@ -23,7 +23,7 @@ import sys
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from .scenario import Scenario, ScenarioError, parse_override
+from .scenario import Scenario, ScenarioError
 
 if TYPE_CHECKING:  # pragma: no cover
     from .result import Result
@@ -56,15 +56,6 @@ def scenario_hash(scenario: Scenario, resolved: bool = False) -> str:
             pass
     text = json.dumps(content, sort_keys=True, separators=(",", ":"), allow_nan=False, default=str)
     return hashlib.sha256(text.encode("utf-8")).hexdigest()
-
-
-def cli_overrides(texts: list[str]) -> dict[str, Any]:
-    """``--set KEY=VALUE`` texts as {dotted key: value} (values read as TOML, as the command does)."""
-    out: dict[str, Any] = {}
-    for text in texts:
-        key, value = parse_override(text)
-        out[".".join(part.strip() for part in key.split("."))] = value
-    return out
 
 
 def _flat(table: Any, prefix: str = "") -> dict[str, Any]:

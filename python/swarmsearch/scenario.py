@@ -261,8 +261,9 @@ class Scenario:
                 raise ScenarioError([problem(prefix, child, f"a section, to set {dotted}")])
             node = child
         node[parts[-1]] = copy.deepcopy(value)
-        changed._overrides = {k: v for k, v in self._overrides.items() if k != dotted}
-        changed._overrides[dotted] = copy.deepcopy(value)
+        key = ".".join(parts)  # " fleet . vehicles" and "fleet.vehicles" are one override
+        changed._overrides = {k: v for k, v in self._overrides.items() if k != key}
+        changed._overrides[key] = copy.deepcopy(value)
         return changed
 
     def with_overrides(self, overrides: Iterable[str]) -> Scenario:

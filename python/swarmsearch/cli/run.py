@@ -12,7 +12,6 @@ from pathlib import Path
 
 from ..limits import result_problem, threads_arg
 from .. import models, scenarios
-from ..provenance import cli_overrides
 from ..scenario import Scenario
 from ..simulate import RunArgumentError, run
 
@@ -99,7 +98,7 @@ def _run(args: argparse.Namespace) -> int:
     result = run(scenario, replications=args.replications, seed=args.seed, threads=args.threads,
                  progress=progress)
     # provenance (run.json, --json): the --set overrides as given, the command line
-    result.provenance.update(overrides=cli_overrides(args.overrides), command=list(sys.argv))
+    result.provenance.update(overrides=scenario.overrides, command=list(sys.argv))
     if args.out:
         result.save(args.out)
         if result.mapped_pct() is not None:  # with obstacles: the mapping figure beside clearance.png
