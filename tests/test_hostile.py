@@ -257,14 +257,27 @@ def test_threads_at_the_cap_are_accepted():
 # -- item 6: the result's size is estimated before the run -------------------------------------------
 @pytest.mark.parametrize("args", [
     ("-n", "100000000"),
-    ("-n", "5000", "--set", "mission.duration_s=2592000", "--set", "mission.end_when_all_identified=false"),
+    ("-n", "20000", "--set", "mission.duration_s=2592000", "--set", "mission.end_when_all_identified=false"),
 ])
 def test_a_result_too_big_for_memory_is_refused_before_the_run(tmp_path, args):
     started = time.perf_counter()
-    done = _limited_cli("run", *args, "--no-progress", "--out", str(tmp_path / "o"))
+    done = _limited_cli("run", *args, "--no-progress")  # without --out the result is held in memory
     assert done.returncode == 2 and "Traceback" not in done.stderr, done.stderr[-800:]
     assert "-n" in done.stderr and "mission.duration_s" in done.stderr and "GiB" in done.stderr
     assert time.perf_counter() - started < 30
+
+
+def test_a_run_whose_files_would_not_fit_the_disk_is_refused_before_the_run():
+    import swarmsearch as ss
+    from swarmsearch.limits import disk_bytes, disk_problem
+
+    resolved = ss.scenarios.load("surf-zone-thesis").resolved().to_dict()
+    need = disk_bytes(resolved, 200000)
+    # at least the curves' entries (a byte each), at most the long table uncompressed (16 B each)
+    assert 200000 * 241 <= need <= 200000 * 241 * 16
+    assert disk_problem(resolved, 200000, free_bytes=need) is None
+    problem = disk_problem(resolved, 200000, free_bytes=need - 1)
+    assert problem and "-n 200000" in problem and "mission.duration_s" in problem and "--out" in problem
 
 
 def test_the_size_estimate_covers_the_curves():
@@ -275,7 +288,6 @@ def test_the_size_estimate_covers_the_curves():
     size, minutes = result_bytes(resolved, 1000)
     assert minutes == 241 and size >= 1000 * minutes * 4
     assert result_problem(resolved, 1000) is None
-    assert result_bytes(resolved, 1000, out=True)[0] > size
     assert result_problem(resolved, MAX_RESULT_BYTES // (minutes * 4) + 1) is not None
 
 

@@ -13,6 +13,7 @@ import pandas as pd
 
 from .result import Result
 from .scenario import Scenario
+from .stored import StoredColumns, StoredMatrix, column_at, shape_of
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.axes import Axes
@@ -60,7 +61,9 @@ class LandResult(Result):
     def target_stats(self) -> dict[str, float]:
         """Per-target figures over all replications: P(cleared), mean pick-up and clear times,
         mean carry (homing) time of a cleared target, each with its standard error."""
-        t = self.targets
+        # two columns, not the whole table: a stored run's targets can be many
+        t = pd.DataFrame({key: np.asarray(self._targets[key]) for key in ("picked_s", "cleared_s")})
+        t["carry_s"] = np.where(t["cleared_s"] >= 0, t["cleared_s"] - t["picked_s"], -1)
         cleared = t["cleared_s"] >= 0
         out: dict[str, float] = {"p_cleared": float(cleared.mean())}
         for name, col in (("picked_min", t.loc[t["picked_s"] >= 0, "picked_s"] / 60.0),
@@ -78,7 +81,8 @@ class LandResult(Result):
 
     def cleared_pct_at(self, minute: int) -> tuple[float, float]:
         """Mean percent of targets cleared at ``minute`` and its standard error."""
-        col = self._curves[:, min(minute, self._curves.shape[1] - 1)].astype(np.float64) * 100.0 / self.target_count
+        col = column_at(self._curves, min(minute, shape_of(self._curves)[1] - 1)).astype(np.float64) * 100.0
+        col = col / self.target_count
         se = float(col.std(ddof=1) / math.sqrt(col.size)) if col.size > 1 else 0.0
         return float(col.mean()), se
 
@@ -105,6 +109,27 @@ class LandResult(Result):
         targets = {k: t[k].to_numpy() for k in t.columns if k not in ("pile_distance_m", "carry_s")}
         return cls(scenario, record["seed"], record["replications"], float(record.get("wall_s") or 0.0),
                    parts["summary"], parts["curves"], targets, record["minutes"])
+
+    #: the per-replication tables also written as CSV
+    CSV_TABLES = ("targets",)
+
+    def _replication_tables(self) -> dict[str, pd.DataFrame]:
+        """summary, curves and targets (one row per replication and target)."""
+        return {"summary": self.summary, "curves": self.curves, "targets": self.targets}
+
+    def _save_totals(self, out) -> None:
+        """Nothing: the land's targets are per replication."""
+
+    @classmethod
+    def _stored(cls, scenario: Scenario, seed: int, replications: int, wall_s: float, folder, minutes: int,
+                to_find: int, width: int, targets: dict[str, Any] | None) -> LandResult:
+        """The result of a run whose tables were streamed to ``folder`` (:mod:`swarmsearch.stored`)."""
+        result = cls(scenario, seed, replications, wall_s,
+                     StoredColumns(folder / "summary.parquet", ("end_min",)),
+                     StoredMatrix(folder / "curves.parquet", cls.FOUND, replications, width),
+                     StoredColumns(folder / "targets.parquet", ("pile_distance_m", "carry_s")), minutes)
+        result._folder = folder.resolve()
+        return result
 
     @cached_property
     def obstacles(self) -> pd.DataFrame:

@@ -3,10 +3,11 @@
 - ``--threads T`` (run, study, optimize): 0 (all cores) up to :data:`THREADS_PER_CORE` x the
   machine's cores (``os.cpu_count()``); more threads than that only slow the run down (10000
   threads did not finish in 120 s).
-- the in-memory result of ``swarmsearch run``: at most :data:`MAX_RESULT_BYTES` (2 GiB), as
-  :func:`result_bytes` estimates it from ``-n`` and ``mission.duration_s`` before the run (the
-  curves alone are n x (minutes + 1) x 4 bytes); a bigger computation is a study
-  (``swarmsearch study``), which writes its results chunk by chunk.
+- the in-memory result of ``swarmsearch run`` without ``--out``: at most :data:`MAX_RESULT_BYTES`
+  (2 GiB), as :func:`result_bytes` estimates it from ``-n`` and ``mission.duration_s`` before the
+  run (the curves alone are n x (minutes + 1) x 4 bytes). With ``--out`` the chunks stream to
+  the folder's Parquet files (:mod:`swarmsearch.stored`) and memory stays flat in ``-n``; the
+  files must fit the disk (:func:`disk_problem`).
 """
 
 from __future__ import annotations
@@ -39,13 +40,8 @@ def _number(table: Mapping[str, Any], key: str) -> float:
     return float(value) if isinstance(value, (int, float)) and not isinstance(value, bool) else 0.0
 
 
-def result_bytes(resolved: Mapping[str, Any], replications: int, out: bool = False) -> tuple[int, int]:
-    """(bytes, minutes): an upper estimate of the memory a run's result takes, from the resolved
-    scenario and the replication count: per replication, the curves ((minutes + 1) x 4 bytes, twice
-    with obstacles: the mapped curves), the summary row (~128 bytes), the obstacle rows (lane) or
-    the per-target rows (land); with ``out``, also the long curves table that is written
-    (replication, minute, count and the copies pandas and Parquet make: ~40 bytes a minute, measured:
-    500 replications of a 30-day mission peaked at 1.0 GiB with --out)."""
+def _per_replication(resolved: Mapping[str, Any]) -> tuple[int, int, int, int]:
+    """(minutes, curve tables, obstacle rows, target rows) of one replication of the scenario."""
     duration = _number(resolved.get("mission", {}), "duration_s")
     minutes = int(duration // 60) + 1
     obstacles = _number(resolved.get("obstacles", {}), "count")
@@ -54,22 +50,56 @@ def result_bytes(resolved: Mapping[str, Any], replications: int, out: bool = Fal
     table = resolved.get("obstacles", {})
     from_file = isinstance(table, Mapping) and table.get("layout") == "file"
     mapped = 2 if (obstacles or from_file) and not land else 1  # lane obstacles: the mapped curves too
-    per_rep = minutes * 4 * mapped + 128
-    per_rep += int(targets * 48) if land else int(obstacles * 64)
-    if out:
-        per_rep += minutes * 40 * mapped
+    return minutes, mapped, 0 if land else int(obstacles), int(targets) if land else 0
+
+
+def result_bytes(resolved: Mapping[str, Any], replications: int) -> tuple[int, int]:
+    """(bytes, minutes): an upper estimate of the memory a run's result takes, from the resolved
+    scenario and the replication count: per replication, the curves ((minutes + 1) x 4 bytes, twice
+    with obstacles: the mapped curves), the summary row (~128 bytes), the obstacle rows (lane) or
+    the per-target rows (land)."""
+    minutes, mapped, obstacles, targets = _per_replication(resolved)
+    per_rep = minutes * 4 * mapped + 128 + targets * 48 + obstacles * 64
     return int(per_rep * max(0, replications)), minutes
 
 
-def result_problem(resolved: Mapping[str, Any], replications: int, out: bool = False) -> str | None:
-    """Why a run of ``replications`` of this scenario is refused for its size (None if it fits)."""
-    size, minutes = result_bytes(resolved, replications, out)
+def result_problem(resolved: Mapping[str, Any], replications: int) -> str | None:
+    """Why a run of ``replications`` of this scenario, held in memory, is refused for its size
+    (None if it fits)."""
+    size, minutes = result_bytes(resolved, replications)
     if size <= MAX_RESULT_BYTES:
         return None
     return (f"-n {replications} replications of a mission.duration_s = {minutes * 60 - 60:g} s mission "
-            f"({minutes} minutes of curves each) would hold about {size / GIB:.1f} GiB of results in memory"
-            f"{' and on the way to --out' if out else ''}; at most {MAX_RESULT_BYTES / GIB:g} GiB: lower -n "
-            "or mission.duration_s, or run it as a study (`swarmsearch study`, written chunk by chunk)")
+            f"({minutes} minutes of curves each) would hold about {size / GIB:.1f} GiB of results in memory; "
+            f"at most {MAX_RESULT_BYTES / GIB:g} GiB: lower -n or mission.duration_s, or give --out DIR "
+            "(the results stream to disk chunk by chunk)")
+
+
+#: bytes on disk per curve entry (replication x minute) of a run's Parquet files: an upper
+#: bound of what was measured (0.47 B for the default scenario, 2000 replications)
+DISK_BYTES_PER_MINUTE = 1
+#: bytes on disk per summary row, obstacle row (lane) and target row (land), likewise
+DISK_BYTES_PER_ROW = 64
+
+
+def disk_bytes(resolved: Mapping[str, Any], replications: int) -> int:
+    """An estimate of the bytes ``run --out`` writes: the curves (and mapped curves), the summary
+    rows, and the obstacle (lane) or target (land) rows of every replication."""
+    minutes, mapped, obstacles, targets = _per_replication(resolved)
+    per_rep = minutes * mapped * DISK_BYTES_PER_MINUTE + DISK_BYTES_PER_ROW * (1 + obstacles + targets)
+    return int(per_rep * max(0, replications))
+
+
+def disk_problem(resolved: Mapping[str, Any], replications: int, free_bytes: int) -> str | None:
+    """Why ``run -n replications --out DIR`` is refused: its files would not fit the ``free_bytes``
+    left on DIR's disk (None if they fit)."""
+    size = disk_bytes(resolved, replications)
+    if size <= free_bytes:
+        return None
+    minutes = _per_replication(resolved)[0]
+    return (f"-n {replications} replications of a mission.duration_s = {minutes * 60 - 60:g} s mission "
+            f"would write about {size / GIB:.1f} GiB to --out, and its disk has {free_bytes / GIB:.1f} GiB free: "
+            "lower -n or mission.duration_s, or choose a folder on a bigger disk")
 
 
 def threads_arg(text: str) -> int:

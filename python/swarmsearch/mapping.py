@@ -5,12 +5,13 @@ plus what it lacked — how well each obstacle was measured. The figures are in
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Iterator
 from typing import Any
 
 import numpy as np
 import pandas as pd
 
-from .stats import Z95, mean_ci95
+from .stats import Z95, column_moments, mean_ci95, row_blocks
 
 OBSTACLE_COLUMNS = [
     "replication", "obstacle", "x_m", "y_m", "diameter_m", "mapped_s", "by_vehicle",
@@ -29,37 +30,56 @@ def obstacle_table(rows: dict[str, np.ndarray]) -> pd.DataFrame:
     return df
 
 
-def mapped_pct(counts: np.ndarray | None, mapped_curves: np.ndarray | None) -> np.ndarray | None:
+def mapped_pct(counts: np.ndarray | None, mapped_curves: Any) -> np.ndarray | None:
     """Percent of obstacles mapped, replication x minute, from the obstacles of each replication
-    (``counts``) and the obstacles mapped by each minute (``mapped_curves``, replication x minute);
-    None when there are no obstacles."""
+    (``counts``) and the obstacles mapped by each minute (``mapped_curves``, replication x minute,
+    in memory or stored); None when there are no obstacles."""
+    blocks = pct_blocks(counts, mapped_curves)
+    return None if blocks is None else np.concatenate(list(blocks()))
+
+
+def pct_blocks(counts: np.ndarray | None, mapped_curves: Any) -> Callable[[], Iterator[np.ndarray]] | None:
+    """:func:`mapped_pct` in blocks of replications (``blocks()`` yields them in order): what the
+    curves and the JSON summary read, so that a stored run never holds the whole matrix."""
     if mapped_curves is None or counts is None or np.all(np.asarray(counts) == 0):
         return None
     n = np.asarray(counts, dtype=float)[:, None]
-    with np.errstate(invalid="ignore", divide="ignore"):
-        return np.where(n > 0, 100.0 * mapped_curves / np.where(n > 0, n, 1), np.nan)
+
+    def blocks() -> Iterator[np.ndarray]:
+        first = 0
+        for block in row_blocks(mapped_curves):
+            rows = n[first:first + block.shape[0]]
+            first += block.shape[0]
+            with np.errstate(invalid="ignore", divide="ignore"):
+                yield np.where(rows > 0, 100.0 * block / np.where(rows > 0, rows, 1), np.nan)
+
+    return blocks
 
 
-def mapping_curve(pct: np.ndarray | None, minutes: int) -> pd.DataFrame:
-    """Per minute 0 .. ``minutes``: the mean of ``pct`` (from :func:`mapped_pct`) and its 95% band."""
+def mapping_curve(pct: Callable[[], Iterator[np.ndarray]] | None, minutes: int) -> pd.DataFrame:
+    """Per minute 0 .. ``minutes``: the mean of the percent mapped (``pct``, from
+    :func:`pct_blocks`) and its 95% band."""
     minutes = np.arange(minutes + 1)
     if pct is None:
         return pd.DataFrame({"minute": minutes, "mean_mapped_pct": np.nan, "ci95_low": np.nan, "ci95_high": np.nan})
-    mean = np.nanmean(pct, axis=0)
-    n = pct.shape[0]
-    sd = np.nanstd(pct, axis=0, ddof=1) if n > 1 else np.zeros_like(mean)
+    mean, sd, n = column_moments(pct, skip_nan=True)
     half = Z95 * sd / math.sqrt(n)
     return pd.DataFrame({"minute": minutes, "mean_mapped_pct": mean, "ci95_low": mean - half, "ci95_high": mean + half})
 
 
-def mapping_json(pct: np.ndarray | None) -> dict[str, Any]:
-    """`mean_mapped_pct` (at the mission end), its CI, and `mapped_pct_by_minute` of ``pct`` (from
-    :func:`mapped_pct`); null without obstacles."""
+def mapping_json(pct: Callable[[], Iterator[np.ndarray]] | None) -> dict[str, Any]:
+    """`mean_mapped_pct` (at the mission end), its CI, and `mapped_pct_by_minute` of the percent
+    mapped (``pct``, from :func:`pct_blocks`); null without obstacles."""
     if pct is None:
         return {"mean_mapped_pct": None, "ci95_mapped_pct": None, "mapped_pct_by_minute": None}
-    mean, ci = mean_ci95(pct[:, -1])
+    mean, ci = mean_ci95(final_pct(pct))
     return {
         "mean_mapped_pct": mean,
         "ci95_mapped_pct": ci,
-        "mapped_pct_by_minute": [float(v) for v in np.nanmean(pct, axis=0)],
+        "mapped_pct_by_minute": [float(v) for v in column_moments(pct, skip_nan=True)[0]],
     }
+
+
+def final_pct(pct: Callable[[], Iterator[np.ndarray]]) -> np.ndarray:
+    """The percent mapped at the mission end (the last minute), per replication."""
+    return np.concatenate([block[:, -1] for block in pct()])

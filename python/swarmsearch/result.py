@@ -13,9 +13,10 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import pandas as pd
 
-from .mapping import mapped_pct, mapping_curve, mapping_json, obstacle_table
+from .mapping import final_pct, mapped_pct, mapping_curve, mapping_json, obstacle_table, pct_blocks
 from .scenario import Scenario
 from .stats import band95, mean_ci95
+from .stored import StoredColumns, StoredMatrix
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.axes import Axes
@@ -69,7 +70,7 @@ class Result:
     ):
         self._keep(scenario, seed, replications, wall_s, summary, curves, targets, minutes)
         self.threats = int(threats)
-        self._mapped_curves = None if mapped_curves is None else np.asarray(mapped_curves)
+        self._mapped_curves = None if mapped_curves is None else _matrix(mapped_curves)
         self._obstacles = obstacles or {}
 
     def _keep(self, scenario: Scenario, seed: int, replications: int, wall_s: float,
@@ -81,8 +82,11 @@ class Result:
         self.wall_s = float(wall_s)
         self.minutes = int(minutes)
         self._summary = summary
-        self._curves = np.asarray(curves)
+        self._curves = _matrix(curves)
+        self._mapped_curves: Any = None  # the lane's obstacles mapped by each minute
         self._targets = targets
+        #: the folder a stored result reads its tables from (``run(..., out=DIR)``), else None
+        self._folder: Path | None = None
         #: what run.json records beyond the result (``ss.run`` and the command fill it in)
         self.provenance: dict[str, Any] = {}
 
@@ -108,7 +112,7 @@ class Result:
             {
                 "replication": np.repeat(np.asarray(self._summary["replication"]), columns),
                 "minute": np.tile(np.arange(columns, dtype=np.uint32), count),
-                self.FOUND: self._curves.reshape(-1),
+                self.FOUND: np.asarray(self._curves).reshape(-1),
             }
         )
 
@@ -164,9 +168,9 @@ class Result:
         key = f"all_{self.FOUND}"
         out[f"p_{key}"] = float(np.mean(np.asarray(self._summary[key], dtype=bool)))
         out["vehicle_steps"] = int(np.sum(np.asarray(self._summary["vehicle_steps"], dtype=np.uint64)))
-        pct = self.mapped_pct()
+        pct = self._pct()
         if pct is not None:  # with obstacles: the percent mapped at the mission end (as --json's)
-            mean, ci95 = mean_ci95(pct[:, -1])
+            mean, ci95 = mean_ci95(final_pct(pct))
             out["mapped_pct"] = {"mean": mean, "ci95": ci95}
         return out
 
@@ -186,7 +190,7 @@ class Result:
             "minutes": self.minutes,
         }
         out.update(self._headline(stats))
-        out.update(mapping_json(self.mapped_pct()))
+        out.update(mapping_json(self._pct()))
         out.update(self._throughput(stats))
         return out
 
@@ -241,7 +245,9 @@ class Result:
         """Write summary.parquet, curves.parquet, targets.csv (and .parquet), scenario.toml,
         run.json (versions, seed, replications, overrides, the scenario's hash, the command line,
         start and wall times: :mod:`swarmsearch.provenance`), clearance.png, and with obstacles
-        obstacles.parquet and mapped.parquet. :meth:`load` reads the folder back."""
+        obstacles.parquet and mapped.parquet. :meth:`load` reads the folder back. A result
+        stored in ``out_dir`` (``run(..., out=out_dir)``) already has its per-replication tables
+        there: the rest is written."""
         from matplotlib.backends.backend_agg import FigureCanvasAgg
         from matplotlib.figure import Figure
 
@@ -249,24 +255,60 @@ class Result:
 
         out = Path(out_dir)
         out.mkdir(parents=True, exist_ok=True)
-        self.summary.to_parquet(out / "summary.parquet", index=False)
-        self.curves.to_parquet(out / "curves.parquet", index=False)
-        self.targets.to_csv(out / "targets.csv", index=False)
-        self.targets.to_parquet(out / "targets.parquet", index=False)
+        if self._folder != out.resolve():
+            for name, frame in self._replication_tables().items():
+                if name == "mapped" and not self.has_mapping():
+                    continue
+                if name == "obstacles" and not len(frame):
+                    continue
+                frame.to_parquet(out / f"{name}.parquet", index=False)
+                if name in self.CSV_TABLES:
+                    frame.to_csv(out / f"{name}.csv", index=False)
+        self._save_totals(out)
         (out / "scenario.toml").write_text(self.scenario.to_toml(), encoding="utf-8")
         figure = Figure(figsize=(7, 4.5), layout="constrained")
         FigureCanvasAgg(figure)
         self.plot_clearance(ax=figure.add_subplot())
         figure.savefig(out / "clearance.png", dpi=120)
-        if len(self.obstacles):
-            self.obstacles.to_parquet(out / "obstacles.parquet", index=False)
-        if self.mapped_pct() is not None:
-            count, columns = self._mapped_curves.shape
-            pd.DataFrame({"replication": np.repeat(np.asarray(self._summary["replication"]), columns),
-                          "minute": np.tile(np.arange(columns, dtype=np.uint32), count),
-                          "mapped": self._mapped_curves.reshape(-1)}).to_parquet(out / "mapped.parquet", index=False)
         self.provenance = write_run_json(self, out)
         return out
+
+    #: the per-replication tables also written as CSV
+    CSV_TABLES: tuple[str, ...] = ()
+
+    def _replication_tables(self) -> dict[str, pd.DataFrame]:
+        """The tables with rows per replication, as ``save`` writes them (a stored run appends
+        each chunk's): summary, curves, and the obstacles mapped by each minute and per obstacle."""
+        tables = {"summary": self.summary, "curves": self.curves}
+        if self._mapped_curves is not None:
+            count, columns = self._mapped_curves.shape
+            tables["mapped"] = pd.DataFrame({
+                "replication": np.repeat(np.asarray(self._summary["replication"]), columns),
+                "minute": np.tile(np.arange(columns, dtype=np.uint32), count),
+                "mapped": np.asarray(self._mapped_curves).reshape(-1)})
+        tables["obstacles"] = self.obstacles
+        return tables
+
+    def _save_totals(self, out: Path) -> None:
+        """The tables over all replications: the lane's per-target counts (targets.csv and .parquet)."""
+        self.targets.to_csv(out / "targets.csv", index=False)
+        self.targets.to_parquet(out / "targets.parquet", index=False)
+
+    @classmethod
+    def _stored(cls, scenario: Scenario, seed: int, replications: int, wall_s: float, folder: Path,
+                minutes: int, to_find: int, width: int, targets: dict[str, Any] | None) -> Result:
+        """The result of a run whose per-replication tables were streamed to ``folder``
+        (:mod:`swarmsearch.stored`); ``targets`` are the lane's per-target sums."""
+        extra: dict[str, Any] = {}
+        if (folder / "mapped.parquet").exists():
+            extra["mapped_curves"] = StoredMatrix(folder / "mapped.parquet", "mapped", replications, width)
+        if (folder / "obstacles.parquet").exists():
+            extra["obstacles"] = StoredColumns(folder / "obstacles.parquet")
+        result = cls(scenario, seed, replications, wall_s, StoredColumns(folder / "summary.parquet", ("end_min",)),
+                     StoredMatrix(folder / "curves.parquet", cls.FOUND, replications, width), targets, minutes,
+                     to_find, **extra)
+        result._folder = folder.resolve()
+        return result
 
     @classmethod
     def load(cls, folder: str | Path) -> Result:
@@ -321,9 +363,17 @@ class Result:
         """Percent of obstacles mapped, replication x minute (None without obstacles)."""
         return mapped_pct(self._summary.get("obstacles"), self._mapped_curves)
 
+    def has_mapping(self) -> bool:
+        """Whether the run had obstacles to map (then ``mapped_pct`` and ``mapping`` say how well)."""
+        return self._pct() is not None
+
+    def _pct(self):
+        """The percent mapped in blocks of replications (mapping.pct_blocks), None without obstacles."""
+        return pct_blocks(self._summary.get("obstacles"), self._mapped_curves)
+
     def mapping(self) -> pd.DataFrame:
         """Per minute: mean percent of obstacles mapped, with its 95% band."""
-        return mapping_curve(self.mapped_pct(), self.minutes)
+        return mapping_curve(self._pct(), self.minutes)
 
     def plot_mapping(self, ax: Axes | None = None, label: str | None = None, color: str | None = None) -> Axes:
         """Mean percent of obstacles mapped against mission time, with its 95% band (several
@@ -355,3 +405,8 @@ class Result:
             f"identified {found['mean']:.2f} ± {found['ci95']:.2f} of {self.threats}, "
             f"P(all) {s['p_all_identified']:.3f}; {self.wall_s:.2f} s>"
         )
+
+
+def _matrix(values: Any) -> Any:
+    """A (replication x minute) matrix: a stored one as it is, anything else as an array."""
+    return values if isinstance(values, StoredMatrix) else np.asarray(values)

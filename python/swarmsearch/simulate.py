@@ -18,6 +18,7 @@ import os
 import time
 from collections.abc import Iterator, Mapping
 from contextlib import contextmanager
+from pathlib import Path
 from typing import Any, Callable, Union
 
 from . import models, scenarios
@@ -119,16 +120,52 @@ def run_replications(
     studies all call the engine's ``run_chunk`` through here or with the same arguments.
     ``advance(n)`` is called after each chunk (a progress bar).
     """
+    return list(iter_replications(scenario, seed, first, count, threads, size, advance))
+
+
+def iter_replications(
+    scenario: Scenario,
+    seed: int,
+    first: int,
+    count: int,
+    threads: int = 0,
+    size: int | None = None,
+    advance: Callable[[int], None] | None = None,
+) -> Iterator[dict[str, Any]]:
+    """:func:`run_replications` one engine call at a time (a run streamed to disk holds one)."""
     text, base_dir = scenario.to_json(), str(scenario.base_dir)
     engine = core()
     size = count if size is None else size
-    chunks = []
     for start in range(first, first + count, size):
         n = min(size, first + count - start)
-        chunks.append(engine.run_chunk(text, base_dir, seed, start, n, threads))
+        chunk = engine.run_chunk(text, base_dir, seed, start, n, threads)
         if advance is not None:
             advance(n)
-    return chunks
+        yield chunk
+
+
+def _run_stored(model: Any, scenario: Scenario, resolved: Scenario, seed: int, replications: int, threads: int,
+                size: int, advance: Callable[[int], None], out: Path, started: float) -> Result:
+    """Run chunk by chunk, appending each chunk's per-replication tables to ``out``; the lane's
+    per-target counts are summed as they come. The result reads its tables from ``out``."""
+    from .stored import RunFolder
+
+    out.mkdir(parents=True, exist_ok=True)
+    sums: dict[str, Any] | None = None
+    with RunFolder(out) as folder:
+        for raw in iter_replications(scenario, seed, 0, replications, threads, size, advance):
+            part = model.result(resolved, seed, len(raw["summary"]["replication"]), 0.0, [raw])
+            for name, frame in part._replication_tables().items():
+                if len(frame):
+                    folder.append(name, frame, csv=name in part.CSV_TABLES)
+            sums = model.summed_targets(sums, part)
+            minutes, to_find, width = part.minutes, part.to_find, part._curves.shape[1]
+    result = model.result_class._stored(resolved, seed, replications, time.perf_counter() - started, out, minutes,
+                                        to_find, width, sums)
+    if (out / "mapped.parquet").exists() and not result.has_mapping():
+        (out / "mapped.parquet").unlink()  # no obstacles in any replication: as save() writes it
+        result._mapped_curves = None
+    return result
 
 
 def trace(scenario: Scenario, seed: int, replication: int, every_s: int = 1) -> dict[str, Any]:
@@ -145,6 +182,7 @@ def run(
     threads: int = 0,
     progress: bool = False,
     chunk: int | None = None,
+    out: str | os.PathLike | None = None,
 ) -> Result:
     """Run ``replications`` independent missions of ``scenario`` and collect the results.
 
@@ -152,6 +190,11 @@ def run(
     ``threads=0`` uses every core. ``chunk`` sets the replications per engine call (by
     default about 1/20 of the run, at most 256). Raises ScenarioError if the scenario
     is invalid and ValueError for a bad ``replications``, ``seed``, ``threads`` or ``chunk``.
+
+    With ``out``, each chunk's per-replication rows go to that folder's Parquet files as they
+    come (as a study's do) and the result reads them from there: memory stays flat in
+    ``replications``, and every figure is the same, bit for bit. ``result.save(out)`` then
+    writes the rest (targets, scenario.toml, run.json, clearance.png); :mod:`swarmsearch.stored`.
     """
     replications = _whole("replications", replications, 1)
     seed = _whole("seed", seed, 0, MAX_SEED)
@@ -167,9 +210,12 @@ def run(
     started_at = now()
     started = time.perf_counter()
     with progress_bar(replications, label, progress) as advance:
-        chunks = run_replications(scenario, seed, 0, replications, threads, size, advance)
-    wall_s = time.perf_counter() - started
-    result = model.result(resolved, seed, replications, wall_s, chunks)
+        if out is None:
+            chunks = run_replications(scenario, seed, 0, replications, threads, size, advance)
+            result = model.result(resolved, seed, replications, time.perf_counter() - started, chunks)
+        else:
+            result = _run_stored(model, scenario, resolved, seed, replications, threads, size, advance, Path(out),
+                                 started)
     # for run.json: a result's scenario is the resolved one
     result.provenance.update(started=started_at, threads=threads, chunk=size,
                              scenario_hash=scenario_hash(resolved, resolved=True))

@@ -21,6 +21,8 @@ for a mission of, say, 3630 s the study counts 60.5 min and optimize 61 min.
 from __future__ import annotations
 
 import math
+import warnings
+from collections.abc import Callable, Iterable, Iterator
 
 import numpy as np
 
@@ -37,14 +39,83 @@ def mean_ci95(values: np.ndarray) -> tuple[float, float]:
     return mean, Z95 * sd / math.sqrt(n)
 
 
-def band95(matrix: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def band95(matrix) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Per column of a (replication x minute) matrix: mean, sd and the 95% half-width of the mean
-    (sd 0 for a single replication)."""
-    matrix = np.asarray(matrix, dtype=np.float64)
-    n = matrix.shape[0]
-    mean = matrix.mean(axis=0)
-    sd = matrix.std(axis=0, ddof=1) if n > 1 else np.zeros_like(mean)
+    (sd 0 for a single replication). ``matrix`` is an array or a stored one read in row blocks
+    (:func:`row_blocks`): the same bits either way."""
+    mean, sd, n = column_moments(lambda: row_blocks(matrix))
     return mean, sd, Z95 * sd / math.sqrt(n)
+
+
+def row_blocks(matrix) -> Iterator[np.ndarray]:
+    """The rows of a (replication x minute) matrix in order, in blocks: an array is one block; a
+    stored matrix (:class:`swarmsearch.stored.StoredMatrix`) gives its chunks."""
+    blocks = getattr(matrix, "blocks", None)
+    if blocks is not None:
+        yield from blocks()
+    else:
+        yield np.asarray(matrix)
+
+
+def _add_rows(total: np.ndarray | None, block: np.ndarray) -> np.ndarray:
+    """``total`` plus the rows of ``block`` one after another, as numpy's own sum over axis 0 adds them."""
+    if block.shape[0] == 0:
+        return total
+    stacked = block if total is None else np.vstack([total[None, :], block])
+    return np.cumsum(stacked, axis=0)[-1]
+
+
+def _one_column(column: np.ndarray, skip_nan: bool) -> tuple[np.ndarray, np.ndarray, int]:
+    mean, std = (np.nanmean, np.nanstd) if skip_nan else (np.mean, np.std)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        sd = std(column, ddof=1) if column.size > 1 else 0.0
+        return np.array([mean(column)]), np.array([sd], dtype=np.float64), column.size
+
+
+def column_moments(blocks: Callable[[], Iterable[np.ndarray]], skip_nan: bool = False
+                   ) -> tuple[np.ndarray, np.ndarray, int]:
+    """Per column: mean, sd (ddof 1; 0 for one row) and the row count of a matrix given as
+    ``blocks()`` (called twice: one pass for the mean, one for the deviations), bit for bit what
+    ``matrix.mean(axis=0)`` and ``matrix.std(axis=0, ddof=1)`` give (with ``skip_nan``:
+    ``np.nanmean`` and ``np.nanstd``, per column count). Numpy sums the rows of a C-ordered
+    matrix over axis 0 one after another; so does this, a block at a time, so that a result too
+    big for memory streams from disk and reports the same numbers."""
+    total, count, rows = None, None, 0
+    for block in blocks():
+        block = np.array(block, dtype=np.float64, ndmin=2)
+        rows += block.shape[0]
+        if skip_nan:
+            mask = np.isnan(block)
+            block[mask] = 0.0
+            have = (~mask).sum(axis=0, dtype=np.intp)
+            count = have if count is None else count + have
+        total = _add_rows(total, block)
+    if total is None:
+        raise ValueError("no rows")
+    if total.size == 1:  # one column: numpy sums a vector pairwise, so hand it the whole column
+        return _one_column(np.concatenate([np.asarray(b, dtype=np.float64).reshape(-1) for b in blocks()]),
+                           skip_nan)
+    n = count if skip_nan else rows
+    with np.errstate(invalid="ignore", divide="ignore"):
+        mean = total / n
+    if rows < 2:
+        return mean, np.zeros_like(mean), rows
+    squares = None
+    for block in blocks():
+        block = np.array(block, dtype=np.float64, ndmin=2)
+        if skip_nan:
+            mask = np.isnan(block)
+        deviation = block - mean
+        if skip_nan:
+            deviation[mask] = 0.0
+        squares = _add_rows(squares, deviation * deviation)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        dof = n - 1
+        var = squares / dof
+        if skip_nan:
+            var = np.where(dof <= 0, np.nan, var)
+    return mean, np.sqrt(var), rows
 
 
 def wilson_ci95(successes: int, n: int) -> tuple[float, float]:

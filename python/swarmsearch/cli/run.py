@@ -5,12 +5,13 @@ from __future__ import annotations
 
 import argparse
 import json
+import shutil
 import sys
 import tempfile
 from collections.abc import Sequence
 from pathlib import Path
 
-from ..limits import result_problem, threads_arg
+from ..limits import disk_problem, result_problem, threads_arg
 from .. import models, scenarios
 from ..scenario import Scenario
 from ..simulate import RunArgumentError, run
@@ -84,24 +85,27 @@ def _run(args: argparse.Namespace) -> int:
     if args.trace is not None and not 0 <= args.trace < args.replications:
         raise RunArgumentError(f"--trace K must be a replication of the run, 0 <= K < {args.replications} "
                                f"(got {args.trace})")
-    if isinstance(args.replications, int) and args.replications >= 1:
-        # before the run: a result too big for memory must not abort after computing everything
-        problem = result_problem(scenario.resolved().to_dict(), args.replications, out=bool(args.out))
-        if problem:
-            raise RunArgumentError(problem)
     if args.out:
         check_out_dir(args.out)  # before the run: a bad path must not lose its results
+    if isinstance(args.replications, int) and args.replications >= 1:
+        # before the run: results too big for memory (or, streamed to --out, for its disk) must not
+        # fail after computing everything
+        resolved = scenario.resolved().to_dict()
+        problem = (disk_problem(resolved, args.replications, shutil.disk_usage(args.out).free) if args.out
+                   else result_problem(resolved, args.replications))
+        if problem:
+            raise RunArgumentError(problem)
     progress = not args.no_progress and sys.stderr.isatty()
     model = models.of(scenario)
     if not model.replay and args.trace is not None:
         raise RunArgumentError(f"--trace: a {model.kind} scenario has no replay; use Result.plot_trace(K)")
     result = run(scenario, replications=args.replications, seed=args.seed, threads=args.threads,
-                 progress=progress)
+                 progress=progress, out=args.out)
     # provenance (run.json, --json): the --set overrides as given, the command line
     result.provenance.update(overrides=scenario.overrides, command=list(sys.argv))
     if args.out:
         result.save(args.out)
-        if result.mapped_pct() is not None:  # with obstacles: the mapping figure beside clearance.png
+        if result.has_mapping():  # with obstacles: the mapping figure beside clearance.png
             from ..plots.lane import save_mapping
 
             save_mapping(result, f"{args.out}/mapping.png")

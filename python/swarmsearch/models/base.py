@@ -50,6 +50,11 @@ class Model:
         """The engine's chunks (in replication order) as this kind's result."""
         raise NotImplementedError
 
+    def summed_targets(self, total: dict[str, Any] | None, part: Result) -> dict[str, Any] | None:
+        """A run streamed to disk: the per-target totals so far with chunk ``part``'s added; None
+        where the targets are rows per replication (written with the other tables)."""
+        return None
+
     def print_table(self, result: Result) -> None:
         """The ``swarmsearch run`` table of a result."""
         raise NotImplementedError

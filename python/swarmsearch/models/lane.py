@@ -69,6 +69,12 @@ class Lane(base.Model):
             minutes=int(first["minutes"]), threats=self.chunk_to_find(first),
         )
 
+    def summed_targets(self, total: dict[str, Any] | None, part: Result) -> dict[str, Any]:
+        """The per-target counts summed over the chunks so far (positions and kinds as they are)."""
+        if total is None:
+            return dict(part._targets)
+        return {**total, **{key: total[key] + np.asarray(part._targets[key], dtype=np.uint64) for key in TARGET_COUNTS}}
+
     def print_table(self, result: Result) -> None:
         from rich.console import Console
         from rich.table import Table

@@ -1,0 +1,120 @@
+"""A run's tables kept on disk: ``swarmsearch run --out`` (``ss.run(..., out=DIR)``) writes each
+chunk's rows to the folder's Parquet files as it goes, as a study does, and its result reads them
+back a column or a block of rows at a time. So a run's memory is flat in ``-n``: it holds one
+chunk, the per-target sums and one column at a time, never the replication x minute curves.
+
+:class:`RunFolder` writes, :class:`StoredColumns` and :class:`StoredMatrix` read. The figures
+from a stored result are bit for bit those of the same run held in memory
+(:func:`swarmsearch.stats.column_moments` adds rows in numpy's order)."""
+
+from __future__ import annotations
+
+from collections.abc import Iterator, Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+import pyarrow as pa
+import pyarrow.parquet as pq
+
+BLOCK_ROWS = 256  # replications per block read back (a chunk's worth)
+
+
+class RunFolder:
+    """The per-replication tables of a run, appended chunk by chunk: ``NAME.parquet`` (and
+    ``NAME.csv`` where asked) in ``folder``. Close it (or use it as a context manager)."""
+
+    def __init__(self, folder: str | Path):
+        self.folder = Path(folder)
+        self._parquet: dict[str, tuple[pq.ParquetWriter, pa.Schema]] = {}
+        self._csv: set[str] = set()
+
+    def append(self, name: str, frame: pd.DataFrame, csv: bool = False) -> None:
+        """Add ``frame``'s rows to ``NAME.parquet`` (the schema of its first rows; pandas reads
+        the file back as the one frame ``to_parquet`` would have written)."""
+        table = pa.Table.from_pandas(frame, preserve_index=False)
+        if name not in self._parquet:
+            self._parquet[name] = (pq.ParquetWriter(self.folder / f"{name}.parquet", table.schema), table.schema)
+        writer, schema = self._parquet[name]
+        writer.write_table(table.cast(schema))
+        if csv:
+            frame.to_csv(self.folder / f"{name}.csv", index=False, mode="a" if name in self._csv else "w",
+                         header=name not in self._csv)
+            self._csv.add(name)
+
+    def written(self, name: str) -> bool:
+        return name in self._parquet
+
+    def discard(self, name: str) -> None:
+        """Drop ``NAME.parquet`` (a table that turned out to have nothing to say)."""
+        if name in self._parquet:
+            self._parquet.pop(name)[0].close()
+            (self.folder / f"{name}.parquet").unlink(missing_ok=True)
+
+    def close(self) -> None:
+        for writer, _ in self._parquet.values():
+            writer.close()
+
+    def __enter__(self) -> RunFolder:
+        return self
+
+    def __exit__(self, *exc: Any) -> None:
+        self.close()
+
+
+class StoredColumns(Mapping):
+    """A Parquet file's columns as a read-only mapping of name to array, each read on demand
+    (nothing kept): a stored result's ``_summary``, ``_targets`` or ``_obstacles``."""
+
+    def __init__(self, path: str | Path, leave_out: tuple[str, ...] = ()):
+        self.path = Path(path)
+        names = pq.read_schema(self.path).names
+        self._names = [name for name in names if name not in leave_out]
+
+    def __getitem__(self, key: str) -> np.ndarray:
+        if key not in self._names:
+            raise KeyError(key)
+        return pq.read_table(self.path, columns=[key]).column(0).to_numpy()
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._names)
+
+    def __len__(self) -> int:
+        return len(self._names)
+
+
+class StoredMatrix:
+    """A long Parquet table (replication, minute, ``column``) seen as the replication x minute
+    matrix of ``column``, read back in blocks of whole replications (:meth:`blocks`);
+    ``np.asarray`` of it reads it whole."""
+
+    def __init__(self, path: str | Path, column: str, replications: int, minutes: int):
+        self.path = Path(path)
+        self.column = column
+        self.shape = (int(replications), int(minutes))
+
+    def blocks(self) -> Iterator[np.ndarray]:
+        rows, width = self.shape
+        source = pq.ParquetFile(self.path)
+        for batch in source.iter_batches(batch_size=BLOCK_ROWS * width, columns=[self.column]):
+            yield batch.column(0).to_numpy(zero_copy_only=False).reshape(-1, width)
+
+    def column_at(self, minute: int) -> np.ndarray:
+        """One minute's column, every replication."""
+        return np.concatenate([block[:, minute] for block in self.blocks()])
+
+    def __array__(self, dtype: Any = None, copy: Any = None) -> np.ndarray:
+        whole = np.concatenate(list(self.blocks())) if self.shape[0] else np.zeros(self.shape, np.uint32)
+        return whole if dtype is None else whole.astype(dtype)
+
+
+def column_at(matrix: Any, minute: int) -> np.ndarray:
+    """Column ``minute`` of a (replication x minute) matrix, in memory or stored."""
+    if isinstance(matrix, StoredMatrix):
+        return matrix.column_at(minute)
+    return np.asarray(matrix)[:, minute]
+
+
+def shape_of(matrix: Any) -> tuple[int, int]:
+    return matrix.shape if isinstance(matrix, StoredMatrix) else np.asarray(matrix).shape
