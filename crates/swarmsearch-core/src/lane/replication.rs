@@ -16,6 +16,7 @@ use crate::lane::vehicle::coast::Stepping;
 use crate::lane::world::{Board, Field, World};
 use crate::lane::zones::{zone_assignment, Corner};
 use std::borrow::Cow;
+use std::sync::Mutex;
 
 /// Key of the obstacle-layout stream: rocks are drawn from their own stream, so the same
 /// (seed, replication) gives the same rocks whatever the vehicles do (common random numbers).
@@ -231,17 +232,19 @@ impl Model {
 
     /// Run replications `first .. first + count` with `threads` threads (0: all cores).
     pub fn run_chunk(&self, seed: u64, first: u64, count: u64, threads: usize) -> Result<Chunk, String> {
-        let mut replications = montecarlo::run_chunk(first, count, threads, |r| self.replicate(seed, r))?;
-        let mut targets = TargetTotals::new(self.target_slots());
-        for r in &replications {
-            targets.add(&r.board);
-        }
-        // per-target detail is in the sums; keep the per-replication rows light (rock outcomes stay)
-        for r in &mut replications {
-            let rocks = std::mem::take(&mut r.board.rocks);
-            r.board = Board::new(0);
-            r.board.rocks = rocks;
-        }
+        // Each replication's per-target counts go into the sums as soon as it ends (whole-number
+        // sums: the same whatever the order), and its row keeps only its rock outcomes, so that a
+        // chunk holds one board per thread, not one per replication (issue #18).
+        let totals = Mutex::new(TargetTotals::new(self.target_slots()));
+        let replications = montecarlo::run_chunk(first, count, threads, |r| {
+            let mut rep = self.replicate(seed, r);
+            totals.lock().expect("no thread panicked while adding").add(&rep.board);
+            let rocks = std::mem::take(&mut rep.board.rocks);
+            rep.board = Board::new(0);
+            rep.board.rocks = rocks;
+            rep
+        })?;
+        let targets = totals.into_inner().expect("no thread panicked while adding");
         Ok(Chunk { replications, targets })
     }
 
