@@ -317,3 +317,13 @@ def test_an_absurd_rock_diameter_in_a_file_is_refused(tmp_path, diameter):
     done = _limited_cli("run", "-n", "2", "--no-progress", "--set", "obstacles.layout=file",
                         "--set", f'obstacles.file="{rocks}"')
     assert done.returncode == 2 and "Traceback" not in done.stderr and "diameter_m" in done.stderr
+
+
+def test_a_tiny_sensor_at_a_high_speed_is_refused_before_it_seems_to_hang():
+    # 100 m/s and a 0.1 mm sensor: a million sub-steps a second per vehicle (it ran for hours)
+    started = time.perf_counter()
+    done = cli("run", "-n", "1", "--no-progress", "--set", "fleet.search_speed_mps=100",
+               "--set", "sensor.target_radius_m=0.0001")
+    assert done.returncode == 2 and "Traceback" not in done.stderr
+    assert "fleet.search_speed_mps" in done.stderr and "sub-steps" in done.stderr
+    assert time.perf_counter() - started < 30

@@ -150,3 +150,12 @@ fn the_estimate_follows_the_runtime() {
     }
     assert!((std::mem::size_of::<swarmsearch_core::lane::vehicle::Vehicle>() as u64) * 2 <= VEHICLE_BYTES);
 }
+
+#[test]
+fn a_tiny_sensor_at_a_high_speed_is_refused_for_its_sub_steps() {
+    // sub-steps = floor(speed / radius) + 1: 1000 at 99.9 m/s and a 0.1 m sensor, 1001 at 100 m/s
+    assert!(problems(json!({"fleet": {"search_speed_mps": 99.9}, "sensor": {"target_radius_m": 0.1}})).is_empty());
+    let p = problems(json!({"fleet": {"search_speed_mps": 100.0}, "sensor": {"target_radius_m": 0.1}}));
+    assert_eq!(paths(&p), vec!["fleet.search_speed_mps"], "{p:?}");
+    assert!(p[0].1.contains("1001 sub-steps") && p[0].2.contains("1000 x the sensor radius"), "{p:?}");
+}

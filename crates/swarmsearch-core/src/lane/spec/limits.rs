@@ -127,6 +127,24 @@ fn memory_path(fields: &str) -> &str {
     fields.split([' ', ':']).next().unwrap_or(fields)
 }
 
+/// The most sub-steps a second may take: a searching vehicle moves in steps no longer than its
+/// sensor radius (set_env: no_subst = speed / radius + 1), so a tiny sensor at a high speed
+/// multiplies the work of every second; beyond this a run would seem to hang.
+pub const MAX_SUBSTEPS: u32 = 1000;
+
+/// Refuse a search speed so far above the sensor radius that a second needs more than
+/// `MAX_SUBSTEPS` sub-steps.
+pub fn check_substeps(sc: &Scenario, r: &Reader) {
+    let (v, rs) = (sc.fleet.search_speed_mps, sc.sensor.target_radius_m);
+    if sc.substeps() > MAX_SUBSTEPS {
+        r.problem(
+            "fleet.search_speed_mps",
+            format!("{v} m/s with sensor.target_radius_m = {rs} m: {} sub-steps a second", sc.substeps()),
+            format!("a speed at most {MAX_SUBSTEPS} x the sensor radius per second (each sub-step moves at most the radius; docs/limits.md)"),
+        );
+    }
+}
+
 /// Cross-field bounds of lengths against the lane: a sensor, avoidance distance or rock larger
 /// than the lane (or its zones) is a problem.
 pub fn check_lengths(sc: &Scenario, r: &Reader) {

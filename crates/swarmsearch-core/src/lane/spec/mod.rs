@@ -108,6 +108,7 @@ impl Scenario {
             r.problem("obstacles.file", format!("{:?}", sc.obstacles.file), "no file while obstacles.layout = random (it would be ignored): set obstacles.layout = \"file\"");
         }
         limits::check_lengths(&sc, &r);
+        limits::check_substeps(&sc, &r);
         // the estimate reads the targets and rocks, so only of an otherwise valid scenario
         if !r.has_problems() {
             limits::check_memory(&sc, &r);
