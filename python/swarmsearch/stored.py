@@ -10,6 +10,7 @@ from a stored result are bit for bit those of the same run held in memory
 from __future__ import annotations
 
 from collections.abc import Iterator, Mapping
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
@@ -19,41 +20,60 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 
 BLOCK_ROWS = 256  # replications per block read back (a chunk's worth)
+ROW_GROUP_BYTES = 16 << 20  # rows are written in row groups of about this many bytes
+
+
+@contextmanager
+def system_pool() -> Iterator[None]:
+    """Arrow's allocations on the system allocator for a while: its default pool (mimalloc) keeps
+    a little of every chunk written or read, and a stored run's memory grew with ``-n``
+    (220 MB at 20 000 replications, 314 MB at 200 000); the system's gives it back."""
+    before = pa.default_memory_pool()
+    pa.set_memory_pool(pa.system_memory_pool())
+    try:
+        yield
+    finally:
+        pa.set_memory_pool(before)
 
 
 class RunFolder:
     """The per-replication tables of a run, appended chunk by chunk: ``NAME.parquet`` (and
-    ``NAME.csv`` where asked) in ``folder``. Close it (or use it as a context manager)."""
+    ``NAME.csv`` where asked) in ``folder``. Rows are written in row groups of about
+    :data:`ROW_GROUP_BYTES` (a row group per chunk made reading a column back cost some 60 MB
+    at 100 000 replications). Close it (or use it as a context manager)."""
 
     def __init__(self, folder: str | Path):
         self.folder = Path(folder)
         self._parquet: dict[str, tuple[pq.ParquetWriter, pa.Schema]] = {}
+        self._pending: dict[str, list[pa.Table]] = {}
         self._csv: set[str] = set()
 
     def append(self, name: str, frame: pd.DataFrame, csv: bool = False) -> None:
         """Add ``frame``'s rows to ``NAME.parquet`` (the schema of its first rows; pandas reads
         the file back as the one frame ``to_parquet`` would have written)."""
-        table = pa.Table.from_pandas(frame, preserve_index=False)
-        if name not in self._parquet:
-            self._parquet[name] = (pq.ParquetWriter(self.folder / f"{name}.parquet", table.schema), table.schema)
-        writer, schema = self._parquet[name]
-        writer.write_table(table.cast(schema))
+        with system_pool():
+            table = pa.Table.from_pandas(frame, preserve_index=False)
+            if name not in self._parquet:  # (the writer keeps the pool it was made with)
+                self._parquet[name] = (pq.ParquetWriter(self.folder / f"{name}.parquet", table.schema), table.schema)
+            pending = self._pending.setdefault(name, [])
+            pending.append(table.cast(self._parquet[name][1]))
+            if sum(t.nbytes for t in pending) >= ROW_GROUP_BYTES:
+                self._flush(name)
         if csv:
             frame.to_csv(self.folder / f"{name}.csv", index=False, mode="a" if name in self._csv else "w",
                          header=name not in self._csv)
             self._csv.add(name)
 
-    def written(self, name: str) -> bool:
-        return name in self._parquet
-
-    def discard(self, name: str) -> None:
-        """Drop ``NAME.parquet`` (a table that turned out to have nothing to say)."""
-        if name in self._parquet:
-            self._parquet.pop(name)[0].close()
-            (self.folder / f"{name}.parquet").unlink(missing_ok=True)
+    def _flush(self, name: str) -> None:
+        pending = self._pending.get(name)
+        if pending:
+            with system_pool():
+                self._parquet[name][0].write_table(pa.concat_tables(pending), row_group_size=1 << 30)
+            pending.clear()
 
     def close(self) -> None:
-        for writer, _ in self._parquet.values():
+        for name, (writer, _) in self._parquet.items():
+            self._flush(name)
             writer.close()
 
     def __enter__(self) -> RunFolder:
@@ -75,7 +95,8 @@ class StoredColumns(Mapping):
     def __getitem__(self, key: str) -> np.ndarray:
         if key not in self._names:
             raise KeyError(key)
-        return pq.read_table(self.path, columns=[key]).column(0).to_numpy()
+        with system_pool():
+            return pq.read_table(self.path, columns=[key]).column(0).to_numpy()
 
     def __iter__(self) -> Iterator[str]:
         return iter(self._names)
@@ -96,9 +117,15 @@ class StoredMatrix:
 
     def blocks(self) -> Iterator[np.ndarray]:
         rows, width = self.shape
-        source = pq.ParquetFile(self.path)
-        for batch in source.iter_batches(batch_size=BLOCK_ROWS * width, columns=[self.column]):
-            yield batch.column(0).to_numpy(zero_copy_only=False).reshape(-1, width)
+        with system_pool():
+            batches = pq.ParquetFile(self.path).iter_batches(batch_size=BLOCK_ROWS * width, columns=[self.column])
+        while True:
+            with system_pool():
+                batch = next(batches, None)
+                if batch is None:
+                    return
+                block = batch.column(0).to_numpy(zero_copy_only=False).reshape(-1, width)
+            yield block
 
     def column_at(self, minute: int) -> np.ndarray:
         """One minute's column, every replication."""
