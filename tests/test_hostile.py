@@ -236,6 +236,7 @@ def _limited_cli(*args, gib=3, timeout=60):
 # -- item 5: --threads is capped at 4 x the cores ------------------------------------------------------
 @pytest.mark.parametrize("command", [
     ("run", "-n", "2", "--no-progress"), ("study", str(SMALL), "--out", "unused-out"), ("optimize", "tbhc", "-n", "2"),
+    ("atlas", "thesis-atlas", "--out", "unused-out"),
 ])
 def test_threads_far_beyond_the_cores_are_refused(tmp_path, command):
     import os

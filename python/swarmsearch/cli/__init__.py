@@ -1,5 +1,6 @@
 """The ``swarmsearch`` command: run, validate and list scenarios (:mod:`.run`), studies and their
-reports (:mod:`.study`, :mod:`.report`), ``optimize`` (:mod:`.optimize`) and replays (:mod:`.view`).
+reports (:mod:`.study`, :mod:`.report`), ``optimize`` (:mod:`.optimize`), replays (:mod:`.view`)
+and the design atlas (:mod:`.atlas`).
 
 Exit codes: 0 success, 1 the engine is not built or stdout was closed early (``study``: a
 chunk failed), 2 a bad scenario, bad arguments or a missing optional dependency (``--dask``
@@ -16,7 +17,7 @@ from collections.abc import Sequence
 from .._native import EngineMissingError, core_version
 from ..scenario import ScenarioError
 from ..simulate import RunArgumentError
-from . import optimize, report, run, study, view
+from . import atlas, optimize, report, run, study, view
 
 EXIT_ENGINE_MISSING = 1
 EXIT_USAGE = 2
@@ -52,6 +53,7 @@ def build_parser() -> argparse.ArgumentParser:
     study.register(commands)
     report.register(commands)
     optimize.register(commands)
+    atlas.register(commands)
     return parser
 
 

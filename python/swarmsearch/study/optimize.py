@@ -27,7 +27,7 @@ from ..scenario import Scenario
 from ..simulate import run_replications
 from ..stats import mean_ci95, minute_goal_reached, time_to_goal, wilson_ci95
 
-__all__ = ["optimize_tbhc", "smallest_fleet", "TbhcOptimum", "FleetSize", "wilson_ci95"]  # wilson_ci95: swarmsearch.stats
+__all__ = ["optimize_tbhc", "smallest_fleet", "TbhcOptimum", "FleetSize", "Halving", "goal_times", "wilson_ci95"]  # wilson_ci95: swarmsearch.stats
 
 
 def _lane_only(scenario: Scenario) -> None:
@@ -38,6 +38,54 @@ def _lane_only(scenario: Scenario) -> None:
             f"swarmsearch optimize works on the surf-zone lane only; {scenario.name or 'this scenario'} is "
             f"kind = {scenario.get('kind')!r} (the land field). Compare land settings with a study instead: "
             "`swarmsearch study thesis-land --out DIR` (a parameter matrix, docs/studies.md)")
+
+
+def goal_times(raw: dict[str, Any]) -> tuple[np.ndarray, np.ndarray]:
+    """Per replication of one engine chunk: the minutes to 95% identified, a replication that never
+    gets there counted as the curves' last minute column (see swarmsearch.stats), and whether it got there."""
+    curves = np.asarray(raw["curves"])
+    minute = minute_goal_reached(curves, int(raw["threats"]))
+    return time_to_goal(minute, curves.shape[1] - 1), ~np.isnan(minute)
+
+
+class Halving:
+    """Successive halving over a list of candidates: every candidate runs ``first_round``
+    replications; the better half (rounded up, at least two) goes on with twice as many, and so on
+    until one is left or ``replications`` is reached. Who evaluates the candidates is the
+    caller's (replications 0 .. count - 1 of one seed for each: common random numbers)."""
+
+    def __init__(self, candidates: list[Any], first_round: int, replications: int):
+        self.candidates = list(candidates)
+        self.count = first_round
+        self.replications = replications
+        self.rounds: list[dict[str, Any]] = []
+        self.ranked: list[Any] = []
+        self.done = False
+
+    def rank(self, key: Callable[[Any], Any], means: dict[Any, float]) -> list[Any]:
+        """Rank this round's candidates by ``key`` (lowest first), record the round (``means``: the
+        scores shown), and move on to the next round's candidates and count (or finish)."""
+        ranked = sorted(self.candidates, key=key)
+        self.rounds.append({"replications": self.count, "candidates": list(self.candidates), "means": means})
+        self.ranked = ranked
+        if len(self.candidates) == 1 or self.count >= self.replications:
+            self.done = True
+        else:
+            # the better half goes on; the last two both reach the full count, for a paired comparison
+            self.candidates = ranked[: max(2, math.ceil(len(self.candidates) / 2))]
+            self.count = min(self.replications, self.count * 2)
+        return ranked
+
+    @staticmethod
+    def cost(candidates: int, first_round: int, replications: int) -> int:
+        """The replications a halving over ``candidates`` runs in all (it does not depend on the
+        results: each round's number of candidates is fixed)."""
+        total, have, count = 0, 0, first_round
+        while True:
+            total += candidates * (count - have)
+            if candidates == 1 or count >= replications:
+                return total
+            candidates, have, count = max(2, math.ceil(candidates / 2)), count, min(replications, count * 2)
 
 
 class _Runs:
@@ -60,11 +108,7 @@ class _Runs:
         if have.size >= count:
             return
         (raw,) = run_replications(scenario, self.seed, have.size, count - have.size, self.threads)
-        curves = np.asarray(raw["curves"])
-        minute = minute_goal_reached(curves, int(raw["threats"]))
-        reached = ~np.isnan(minute)
-        # censored at the curves' last minute column (see swarmsearch.stats)
-        t95 = time_to_goal(minute, curves.shape[1] - 1)
+        t95, reached = goal_times(raw)
         self._t95[key] = np.concatenate([have, t95])
         self._reached[key] = np.concatenate([self._reached.get(key, np.empty(0, dtype=bool)), reached])
         self.replications_run += count - have.size
@@ -118,23 +162,17 @@ def optimize_tbhc(
     if not (1 <= first_round <= replications):
         raise ValueError(f"need 1 <= first_round <= replications, not {first_round}, {replications}")
     runs = _Runs(scenario, seed, threads)
-    candidates = list(range(lo, hi + 1))
-    count = first_round
-    rounds = []
-    while True:
+    halving = Halving(list(range(lo, hi + 1)), first_round, replications)
+    while not halving.done:
+        candidates, count = halving.candidates, halving.count
         for tbhc in candidates:
             runs.extend(tbhc, runs.variant("search.tbhc_s", tbhc), count)
         means = {t: float(runs.t95(t, count).mean()) for t in candidates}
-        ranked = sorted(candidates, key=lambda t: (means[t], t))
-        rounds.append({"replications": count, "candidates": list(candidates), "means": means})
+        ranked = halving.rank(lambda t: (means[t], t), means)
         if log:
             shown = ", ".join(f"{t} s: {means[t]:.1f}" for t in ranked[:6])
-            log(f"round {len(rounds)}: {len(candidates)} candidates x {count} replications; best {shown}")
-        if len(candidates) == 1 or count >= replications:
-            break
-        # the better half goes on; the last two both reach the full count, for a paired comparison
-        candidates = ranked[: max(2, math.ceil(len(candidates) / 2))]
-        count = min(replications, count * 2)
+            log(f"round {len(halving.rounds)}: {len(candidates)} candidates x {count} replications; best {shown}")
+    rounds = halving.rounds
     best = ranked[0]
     values = runs.t95(best, count)
     mean, ci = mean_ci95(values)

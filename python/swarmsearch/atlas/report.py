@@ -1,0 +1,197 @@
+"""An atlas's outputs: ``atlas.parquet`` (one row per grid point) and ``atlas.html`` (the facts,
+the table and one heatmap per chosen setting and of the objective over the grid; figures
+embedded as base64 PNG like the study report's, nothing fetched).
+
+The table's columns: the grid keys (by dotted path), ``best_<key>`` per optimize key,
+``objective``, ``value`` with ``ci_low`` / ``ci_high`` (95%: mean ± 1.96 SE for ``t95``, Wilson
+for ``p95``), ``mean_t95_min`` with ``t95_ci95_min`` and ``p95`` (both measures, whichever the
+objective), ``replications`` (of the best at the end), ``runner_up_<key>``, ``runner_up_value``,
+``runner_up_gap`` (how much worse, paired) with ``runner_up_gap_ci95``, and ``separated`` (the
+gap's 95% interval excludes 0: the best is better than the runner-up beyond sampling noise).
+"""
+
+from __future__ import annotations
+
+import html
+import itertools
+import math
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+import pandas as pd
+import pyarrow as pa
+
+from ..plots.panels import _png
+from ..study.labels import axis_label, format_value
+from ..study.store import _atomic_write_bytes, _atomic_write_table
+from .spec import OBJECTIVES, Atlas
+
+if TYPE_CHECKING:  # pragma: no cover
+    from .run import AtlasSummary
+
+__all__ = ["atlas_frame", "render_html", "write_outputs"]
+
+
+def atlas_frame(atlas: Atlas, summary: AtlasSummary) -> pd.DataFrame:
+    """One row per grid point (see the module's docstring for the columns)."""
+    rows = []
+    keys = [p for p, _ in atlas.optimize]
+    for r in summary.results:
+        row: dict[str, Any] = dict(r.params)
+        row.update({f"best_{k}": r.best[k] for k in keys})
+        row.update(objective=atlas.objective, value=r.value, ci_low=r.ci_low, ci_high=r.ci_high,
+                   mean_t95_min=r.mean_t95_min, t95_ci95_min=r.t95_ci95_min, p95=r.p95, replications=r.replications)
+        row.update({f"runner_up_{k}": (r.runner_up or {}).get(k) for k in keys})
+        row.update(runner_up_value=r.runner_up_value, runner_up_gap=r.gap, runner_up_gap_ci95=r.gap_ci95,
+                   separated=bool(r.gap is not None and r.gap_ci95 is not None and r.gap > r.gap_ci95))
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def _heatmaps(atlas: Atlas, frame: pd.DataFrame, column: str, title: str, fmt: str) -> str | None:
+    """``column`` over the grid: the first grid key down, the second across, one panel per
+    combination of the others; None for an atlas without a grid."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    grid = atlas.grid
+    if not grid:
+        return None
+    rows_key, rows_values = grid[0]
+    cols_key, cols_values = grid[1] if len(grid) > 1 else (None, (None,))
+    others = grid[2:]
+    panels = list(itertools.product(*(v for _, v in others))) or [()]
+    data = pd.to_numeric(frame[column], errors="coerce")
+    low, high = float(np.nanmin(data)), float(np.nanmax(data))
+    across = min(len(panels), 3)
+    down = math.ceil(len(panels) / across)
+    figure = Figure(figsize=(1.2 + 3.4 * across * max(1, len(cols_values)) / 4, 0.9 + 2.6 * down * len(rows_values) / 4
+                             + 0.6), layout="constrained")
+    FigureCanvasAgg(figure)
+    image = None
+    for index, combo in enumerate(panels):
+        ax = figure.add_subplot(down, across, index + 1)
+        matrix = np.full((len(rows_values), len(cols_values)), np.nan)
+        for i, rv in enumerate(rows_values):
+            for j, cv in enumerate(cols_values):
+                mask = frame[rows_key] == rv
+                if cols_key is not None:
+                    mask &= frame[cols_key] == cv
+                for (path, _), value in zip(others, combo):
+                    mask &= frame[path] == value
+                picked = data[mask]
+                if len(picked):
+                    matrix[i, j] = float(picked.iloc[0])
+        image = ax.imshow(matrix, cmap="viridis", vmin=low, vmax=high if high > low else low + 1, aspect="auto",
+                          origin="lower")
+        for i in range(matrix.shape[0]):
+            for j in range(matrix.shape[1]):
+                if not np.isnan(matrix[i, j]):
+                    shade = (matrix[i, j] - low) / (high - low) if high > low else 0.0
+                    ax.text(j, i, format(matrix[i, j], fmt), ha="center", va="center", fontsize=8,
+                            color="black" if shade > 0.6 else "white")
+        ax.set_yticks(range(len(rows_values)), [format_value(rows_key, v) for v in rows_values], fontsize=8)
+        ax.set_ylabel(axis_label(rows_key), fontsize=8)
+        if cols_key is not None:
+            ax.set_xticks(range(len(cols_values)), [format_value(cols_key, v) for v in cols_values], fontsize=8)
+            ax.set_xlabel(axis_label(cols_key), fontsize=8)
+        else:
+            ax.set_xticks([])
+        if others:
+            ax.set_title(", ".join(f"{axis_label(p)} = {format_value(p, v)}" for (p, _), v in zip(others, combo)),
+                         fontsize=9)
+    if image is not None:
+        figure.colorbar(image, ax=figure.axes, shrink=0.8)
+    figure.suptitle(title, fontsize=10)
+    return _png(figure)
+
+
+def _py(value: Any) -> Any:
+    """A numpy scalar as the Python value (a table cell of a DataFrame row)."""
+    return value.item() if isinstance(value, np.generic) else value
+
+
+def _cell(value: Any, digits: int = 3) -> str:
+    if value is None or (isinstance(value, float) and math.isnan(value)):
+        return "–"
+    if isinstance(value, (bool, np.bool_)):
+        return "yes" if value else "no"
+    if isinstance(value, (float, np.floating)):
+        return f"{value:.{digits}g}" if abs(value) < 1 else f"{value:.{max(1, digits - 2)}f}"
+    return str(value)
+
+
+def render_html(atlas: Atlas, summary: AtlasSummary, frame: pd.DataFrame, manifest: dict[str, Any]) -> str:
+    """The self-contained atlas page."""
+    e = html.escape
+    keys = [p for p, _ in atlas.optimize]
+    unit = "min" if atlas.objective == "t95" else ""
+    runs = manifest.get("runs", [])
+    facts = [
+        ("base scenario", str(manifest["content"]["scenario"].get("name", "")) or "–"),
+        ("objective", f"{atlas.objective}: {OBJECTIVES[atlas.objective]}"),
+        ("grid", " × ".join(f"{axis_label(p)} [{', '.join(format_value(p, v) for v in vs)}]" for p, vs in atlas.grid)
+         or "none"),
+        ("chosen", " × ".join(f"{axis_label(p)} [{', '.join(format_value(p, v) for v in vs)}]"
+                              for p, vs in atlas.optimize)),
+        ("search", f"successive halving over {summary.candidates} candidates per grid point, {atlas.first_round} "
+                   f"to {atlas.replications} replications; the same seed ({atlas.seed}) for every candidate "
+                   "(common random numbers)"),
+        ("replications", f"{summary.replications_planned:,} in all ({summary.points} grid points)"),
+        ("compute time", f"{sum(float(r.get('wall_s', 0)) for r in runs):.1f} s in {len(runs)} run(s)"),
+        ("atlas hash", atlas.hash[:16]),
+        ("engine", str(manifest.get("engine", "?"))),
+    ]
+    head = ([axis_label(p) for p, _ in atlas.grid] + [f"best {axis_label(k)}" for k in keys]
+            + [f"{atlas.objective} {unit} (95% CI)".replace("  ", " "), "mean t95 (min)", "P(95%)", "n"]
+            + [f"runner-up {axis_label(k)}" for k in keys] + ["runner-up worse by (95%)", "separated"])
+    body = []
+    for _, series in frame.iterrows():
+        row = {k: _py(v) for k, v in series.items()}
+        cells = [format_value(p, row[p]) for p, _ in atlas.grid] + [format_value(k, row[f"best_{k}"]) for k in keys]
+        cells += [f"{_cell(row['value'])} ({_cell(row['ci_low'])}–{_cell(row['ci_high'])})",
+                  f"{row['mean_t95_min']:.1f} ± {row['t95_ci95_min']:.1f}", f"{row['p95']:.3f}",
+                  str(int(row["replications"]))]
+        cells += [format_value(k, row[f"runner_up_{k}"]) if not pd.isna(row[f"runner_up_{k}"]) else "–" for k in keys]
+        gap = row["runner_up_gap"]
+        cells += ["–" if gap is None or pd.isna(gap) else f"{gap:.3g} ± {row['runner_up_gap_ci95']:.2g}",
+                  _cell(bool(row["separated"]))]
+        body.append(cells)
+    figures = []
+    for key in keys:
+        png = _heatmaps(atlas, frame, f"best_{key}", f"best {axis_label(key)}", "g")
+        if png:
+            figures.append((f"The best {axis_label(key)} at every grid point.", png))
+    png = _heatmaps(atlas, frame, "value", f"{atlas.objective} of the best", ".3g")
+    if png:
+        figures.append((f"The objective ({OBJECTIVES[atlas.objective]}) at the best setting.", png))
+    parts = [
+        "<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\">",
+        f"<title>{e(atlas.name)}: design atlas</title>",
+        "<style>body{font-family:system-ui,sans-serif;margin:2em;max-width:80em}table{border-collapse:collapse;"
+        "margin:1em 0}td,th{border:1px solid #ccc;padding:.25em .5em;text-align:right;font-size:.9em}"
+        "th{background:#f3f3f3}dt{font-weight:bold}figure{margin:1.5em 0}img{max-width:100%}</style></head><body>",
+        f"<h1>{e(atlas.name)}: design atlas</h1>",
+    ]
+    if atlas.description:
+        parts.append(f"<p>{e(atlas.description)}</p>")
+    parts.append("<dl>" + "".join(f"<dt>{e(k)}</dt><dd>{e(v)}</dd>" for k, v in facts) + "</dl>")
+    parts.append("<table><tr>" + "".join(f"<th>{e(h)}</th>" for h in head) + "</tr>"
+                 + "".join("<tr>" + "".join(f"<td>{e(c)}</td>" for c in cells) + "</tr>" for cells in body)
+                 + "</table>")
+    parts.append("<p>separated: the runner-up's paired difference from the best excludes 0 at 95%; where it "
+                 "does not, the two are equally good within the replications run.</p>")
+    for caption, png in figures:
+        parts.append(f'<figure><img alt="{e(caption)}" src="data:image/png;base64,{png}">'
+                     f"<figcaption>{e(caption)}</figcaption></figure>")
+    parts.append("</body></html>")
+    return "\n".join(parts) + "\n"
+
+
+def write_outputs(root: Path, atlas: Atlas, summary: AtlasSummary, manifest: dict[str, Any]) -> pd.DataFrame:
+    """Write ``atlas.parquet`` and ``atlas.html`` into the atlas folder; return the table."""
+    frame = atlas_frame(atlas, summary)
+    _atomic_write_table(pa.Table.from_pandas(frame, preserve_index=False), root / "atlas.parquet")
+    _atomic_write_bytes(root / "atlas.html", render_html(atlas, summary, frame, manifest).encode("utf-8"))
+    return frame
