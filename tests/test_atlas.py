@@ -197,8 +197,10 @@ def test_the_bundled_atlas_is_the_one_the_issue_asks_for():
     ({"scenario": "land-puca-thesis"}, "surf-zone lane only"),
     ({"grid": [1, 2]}, "grid: expected a table"),
 ])
-def test_a_bad_atlas_file_is_refused_naming_the_field(tmp_path, change, field):
+def test_a_bad_atlas_file_is_refused_naming_the_field(tmp_path, capsys, change, field):
     import tomli_w
+
+    from swarmsearch.cli import main
 
     data = _data(TINY)
     data.update(change)
@@ -206,9 +208,10 @@ def test_a_bad_atlas_file_is_refused_naming_the_field(tmp_path, change, field):
         data["optimize"] = {"search.tbhc_s": [5, 9], **change["optimize"]}
     path = tmp_path / "bad.toml"
     path.write_text(tomli_w.dumps(data), encoding="utf-8")
-    done = cli("atlas", str(path), "--out", str(tmp_path / "out"))
-    assert done.returncode == 2 and field in done.stderr, done.stderr
-    assert "Traceback" not in done.stderr and not (tmp_path / "out").exists()
+    code = main(["atlas", str(path), "--out", str(tmp_path / "out")])  # in process: the CLI's own handler
+    err = capsys.readouterr().err
+    assert code == 2 and field in err, err
+    assert "Traceback" not in err and not (tmp_path / "out").exists()
 
 
 def test_a_folder_of_another_atlas_or_a_study_is_refused(tmp_path):

@@ -1,0 +1,92 @@
+#!/usr/bin/env python3
+"""The bundled design atlas (docs/atlas.md): run or resume it, write its figures into docs/img
+and print the tables docs/atlas.md shows.
+
+    python examples/thesis_atlas.py --out atlas/                 # 124,000 replications
+    python examples/thesis_atlas.py --out atlas/ -n 100          # a quicker, noisier atlas
+
+Running it again on the same folder computes nothing more (it resumes) and prints the same tables.
+"""
+from __future__ import annotations
+
+import argparse
+import base64
+from pathlib import Path
+
+import numpy as np
+
+from swarmsearch.atlas import load_atlas, run_atlas
+from swarmsearch.atlas.report import _heatmaps, atlas_frame
+
+FT = 0.3048
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--out", required=True, help="the atlas folder (resumed if it exists)")
+    parser.add_argument("-n", "--replications", type=int, help="replications at the end of the halving (400)")
+    parser.add_argument("--img", default=str(Path(__file__).resolve().parents[1] / "docs" / "img"),
+                        help="where the figures go (default: docs/img)")
+    parser.add_argument("--threads", type=int, default=0)
+    args = parser.parse_args()
+    atlas = load_atlas("thesis-atlas", replications=args.replications)
+    summary = run_atlas(atlas, args.out, yes=True, threads=args.threads)
+    frame = atlas_frame(atlas, summary)
+    img = Path(args.img)
+    img.mkdir(parents=True, exist_ok=True)
+    for column, name, title, fmt in [("best_search.tbhc_s", "atlas_tbhc.png", "best TBHC (s)", "g"),
+                                     ("best_sensor.target_radius_ft", "atlas_radius.png", "best sensor radius (ft)", "g"),
+                                     ("value", "atlas_t95.png", "mean time to 95% identified at the best (min)", ".0f")]:
+        png = _heatmaps(atlas, frame, column, title, fmt)
+        assert png is not None
+        (img / name).write_bytes(base64.b64decode(png))
+    print(f"{summary.points} grid points x {summary.candidates} candidates, {summary.replications_planned:,} "
+          f"replications ({summary.replications_computed:,} computed now, {summary.wall_s:.0f} s)\n")
+    print("| width (ft) | length (ft) | speed (ft/s) | best TBHC (s) | best radius (ft) | t95 (min, 95% CI) "
+          "| P(95%) | runner-up | worse by (min) | leg = TBHC x speed / zone length |")
+    print("|---:|---:|---:|---:|---:|---|---:|---|---|---:|")
+    for _, row in frame.iterrows():
+        speed = row["fleet.search_speed_mps"] / FT
+        zone = row["lane.length_ft"] / 5
+        leg = row["best_search.tbhc_s"] * speed / zone
+        runner = f"{row['runner_up_search.tbhc_s']} s, {row['runner_up_sensor.target_radius_ft']} ft"
+        gap = f"{row['runner_up_gap']:.1f} ± {row['runner_up_gap_ci95']:.1f}"
+        print(f"| {row['lane.width_ft']} | {row['lane.length_ft']} | {speed:g} | {row['best_search.tbhc_s']} "
+              f"| {row['best_sensor.target_radius_ft']} | {row['value']:.1f} ({row['ci_low']:.1f}–{row['ci_high']:.1f}) "
+              f"| {row['p95']:.2f} | {runner} | {gap} | {leg:.2f} |")
+    print()
+    tbhc = frame["best_search.tbhc_s"].to_numpy()
+    print(f"best TBHC >= 17 s at {np.mean(tbhc >= 17):.0%} of the grid points; median {np.median(tbhc):g} s")
+    for key in ("lane.width_ft", "lane.length_ft", "fleet.search_speed_mps"):
+        means = frame.groupby(key)["best_search.tbhc_s"].mean()
+        print(f"mean best TBHC by {key}: " + ", ".join(f"{k:g}: {v:.1f} s" for k, v in means.items()))
+    radius = frame.groupby("best_sensor.target_radius_ft").size()
+    print("best radius counts: " + ", ".join(f"{k:g} ft: {v}" for k, v in radius.items()))
+    print(f"runner-up separated from the best (95%) at {frame['separated'].mean():.0%} of the grid points")
+    print()
+    no_less_than(atlas, summary)
+
+
+def no_less_than(atlas, summary) -> None:
+    """The thesis's "no-less-than" reading: at every grid point's best sensor radius, the first
+    round's mean time to 95% (every candidate, 25 replications, common random numbers) against
+    TBHC, as the excess over that radius's best TBHC, averaged over the grid points of one speed."""
+    tbhcs = dict(atlas.optimize)["search.tbhc_s"]
+    excess: dict[float, list[list[float]]] = {}
+    for result in summary.results:
+        first = result.rounds[0]
+        radius = result.best["sensor.target_radius_ft"]
+        by_tbhc = {c["search.tbhc_s"]: score for c, score in zip(first["candidates"], first["scores"])
+                   if c["sensor.target_radius_ft"] == radius}
+        low = min(by_tbhc.values())
+        speed = result.params["fleet.search_speed_mps"] / FT
+        excess.setdefault(speed, []).append([100 * (by_tbhc[t] / low - 1) for t in tbhcs])
+    print("| TBHC (s) | " + " | ".join(f"{t}" for t in tbhcs) + " |")
+    print("|---|" + "---:|" * len(tbhcs))
+    for speed, rows in sorted(excess.items()):
+        means = np.mean(rows, axis=0)
+        print(f"| {speed:g} ft/s: t95 over the best TBHC (%) | " + " | ".join(f"{m:.1f}" for m in means) + " |")
+
+
+if __name__ == "__main__":
+    main()
