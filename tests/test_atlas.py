@@ -214,6 +214,17 @@ def test_a_bad_atlas_file_is_refused_naming_the_field(tmp_path, capsys, change, 
     assert "Traceback" not in err and not (tmp_path / "out").exists()
 
 
+def test_a_missing_or_unreadable_atlas_file_is_refused(tmp_path, capsys):
+    from swarmsearch.cli import main
+
+    assert main(["atlas", str(tmp_path / "none.toml"), "--out", str(tmp_path / "out")]) == 2
+    assert "no such file, and not a bundled atlas (thesis-atlas)" in capsys.readouterr().err
+    assert main(["atlas", str(write(tmp_path, "grid = [", "broken.toml")), "--out", str(tmp_path / "out")]) == 2
+    assert "TOML syntax error" in capsys.readouterr().err
+    assert main(["atlas", "thesis-atlas"]) == 2 and "--out DIR is required" in capsys.readouterr().err
+    assert not (tmp_path / "out").exists()
+
+
 def test_a_folder_of_another_atlas_or_a_study_is_refused(tmp_path):
     path = write(tmp_path, TINY)
     run_atlas(path, tmp_path / "out", threads=1)
@@ -226,6 +237,12 @@ def test_a_folder_of_another_atlas_or_a_study_is_refused(tmp_path):
     assert cli("study", str(study), "--out", str(tmp_path / "study"), "-q").returncode == 0
     done = cli("atlas", str(path), "--out", str(tmp_path / "study"), "-q")
     assert done.returncode == 2 and "holds a study" in done.stderr
+
+
+def test_replications_on_the_command_line_cap_the_first_round(tmp_path):
+    atlas = load_atlas(write(tmp_path, TINY), replications=2)
+    assert atlas.check() == [] and atlas.first_round == 2 and atlas.cost() == 2 * 4 * 2
+    assert "replications = 0" in load_atlas(write(tmp_path, TINY), replications=0).check()[0].replace("--", "")
 
 
 def test_halving_cost_is_what_the_halving_runs():

@@ -102,11 +102,15 @@ class _Values:
 
     def get(self, cell: int, count: int) -> tuple[np.ndarray, np.ndarray]:
         """Replications 0 .. count - 1 of one cell."""
-        parts = sorted(self.chunks[cell].items())
-        t95 = np.concatenate([v[0] for _, v in parts])[:count]
-        reached = np.concatenate([v[1] for _, v in parts])[:count]
-        assert t95.size == count and parts[0][0] == 0, "replications missing"
-        return t95, reached
+        parts, have = [], 0
+        for first, values in sorted(self.chunks[cell].items()):
+            if have >= count:
+                break
+            assert first == have, f"cell {cell}: replications {have}..{first - 1} missing"
+            parts.append(values)
+            have += len(values[0])
+        assert have >= count, f"cell {cell}: replications {have}..{count - 1} missing"
+        return (np.concatenate([v[0] for v in parts])[:count], np.concatenate([v[1] for v in parts])[:count])
 
     def load(self, store: StudyStore, chunks: list[tuple[int, int, int]]) -> None:
         """The chunks already in the folder: t95_min (NaN: never) censored at the curves' last minute."""

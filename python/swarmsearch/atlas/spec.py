@@ -131,6 +131,7 @@ class Atlas:
         self.base_dir = Path(base_dir).resolve()
         self.problems: list[str] = []
         self.study: Study | None = None
+        self._checked: list[str] | None = None
         self._parse(dict(data), replications, seed)
 
     def _parse(self, data: dict[str, Any], replications: int | None, seed: int | None) -> None:
@@ -150,6 +151,8 @@ class Atlas:
         problems += found
         self.first_round, found = _whole("first_round", data.get("first_round", DEFAULT_FIRST_ROUND), 1, 10_000_000)
         problems += found
+        if replications is not None and self.replications is not None and self.first_round is not None:
+            self.first_round = min(self.first_round, self.replications)  # -n below the file's first round
         if self.replications is not None and self.first_round is not None and self.first_round > self.replications:
             problems.append(f"first_round = {self.first_round}: expected at most replications = {self.replications}")
         raw_seed = data.get("seed", DEFAULT_SEED) if seed is None else seed
@@ -280,7 +283,9 @@ class Atlas:
         """Every problem of the atlas file and of every scenario it runs, each once."""
         if self.study is None or self.problems:
             return list(self.problems)
-        return [self._translate(p) for p in self.study.check()]
+        if self._checked is None:  # every scenario is checked by the core once
+            self._checked = [self._translate(p) for p in self.study.check()]
+        return list(self._checked)
 
     def validate(self) -> Atlas:
         problems = self.check()

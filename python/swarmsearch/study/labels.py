@@ -21,6 +21,11 @@ _LABELS = {
     "obstacles.shared_map": "shared obstacle map",
     "targets.memory": "target memory",
     "lane.zones": "zones",
+    "lane.width_m": "lane width",
+    "lane.width_ft": "lane width",
+    "lane.length_m": "lane length",
+    "lane.length_ft": "lane length",
+    "fleet.search_speed_mps": "search speed",
     # land (kind = "land-puca")
     "targets.count": "targets",
     "avoidance.policy": "avoidance",
@@ -72,6 +77,8 @@ def format_value(path: str, value: Any) -> str:
         return f"{value:g} m"
     if path.endswith("_ft") and isinstance(value, (int, float)) and not isinstance(value, bool):
         return f"{value:g} ft"
+    if path.endswith("_mps") and isinstance(value, (int, float)) and not isinstance(value, bool):
+        return f"{value:g} m/s"
     return _plain(value)
 
 
