@@ -68,24 +68,30 @@ def main() -> None:
 
 
 def no_less_than(atlas, summary) -> None:
-    """The thesis's "no-less-than" reading: at every grid point's best sensor radius, the first
-    round's mean time to 95% (every candidate, 25 replications, common random numbers) against
-    TBHC, as the excess over that radius's best TBHC, averaged over the grid points of one speed."""
-    tbhcs = dict(atlas.optimize)["search.tbhc_s"]
-    excess: dict[float, list[list[float]]] = {}
-    for result in summary.results:
-        first = result.rounds[0]
-        radius = result.best["sensor.target_radius_ft"]
-        by_tbhc = {c["search.tbhc_s"]: score for c, score in zip(first["candidates"], first["scores"])
-                   if c["sensor.target_radius_ft"] == radius}
-        low = min(by_tbhc.values())
-        speed = result.params["fleet.search_speed_mps"] / FT
-        excess.setdefault(speed, []).append([100 * (by_tbhc[t] / low - 1) for t in tbhcs])
-    print("| TBHC (s) | " + " | ".join(f"{t}" for t in tbhcs) + " |")
-    print("|---|" + "---:|" * len(tbhcs))
-    for speed, rows in sorted(excess.items()):
-        means = np.mean(rows, axis=0)
-        print(f"| {speed:g} ft/s: t95 over the best TBHC (%) | " + " | ".join(f"{m:.1f}" for m in means) + " |")
+    """The thesis's "no-less-than" reading, from the first round (every candidate, 25 replications,
+    common random numbers): the mean time to 95% against one setting, the other held at the grid
+    point's best (or at a given value), as the excess over the best value of that setting, averaged
+    over the grid points of one speed. Tables: TBHC at the best radius, TBHC at the thesis's 2 ft
+    sensor, and the sensor radius at the best TBHC."""
+    for vary, hold, held in [("search.tbhc_s", "sensor.target_radius_ft", None),
+                             ("search.tbhc_s", "sensor.target_radius_ft", 2),
+                             ("sensor.target_radius_ft", "search.tbhc_s", None)]:
+        values = dict(atlas.optimize)[vary]
+        excess: dict[float, list[list[float]]] = {}
+        for result in summary.results:
+            first = result.rounds[0]
+            at = result.best[hold] if held is None else held
+            curve = {c[vary]: score for c, score in zip(first["candidates"], first["scores"]) if c[hold] == at}
+            low = min(curve.values())
+            speed = result.params["fleet.search_speed_mps"] / FT
+            excess.setdefault(speed, []).append([100 * (curve[v] / low - 1) for v in values])
+        where = "the best" if held is None else f"{held:g}"
+        print(f"\n{vary} with {hold} at {where}: first-round t95 over the best {vary} (%), mean over the grid")
+        print(f"| {vary} | " + " | ".join(f"{v}" for v in values) + " |")
+        print("|---|" + "---:|" * len(values))
+        for speed, rows in sorted(excess.items()):
+            means = np.mean(rows, axis=0)
+            print(f"| {speed:g} ft/s | " + " | ".join(f"{m:.1f}" for m in means) + " |")
 
 
 if __name__ == "__main__":
