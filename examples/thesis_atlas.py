@@ -4,6 +4,7 @@ and print the tables docs/atlas.md shows.
 
     python examples/thesis_atlas.py --out atlas/                 # 124,000 replications
     python examples/thesis_atlas.py --out atlas/ -n 100          # a quicker, noisier atlas
+    python examples/thesis_atlas.py --atlas examples/atlas-long-tbhc.toml --out atlas-long/   # its curves only
 
 Running it again on the same folder computes nothing more (it resumes) and prints the same tables.
 """
@@ -28,9 +29,16 @@ def main() -> None:
     parser.add_argument("--img", default=str(Path(__file__).resolve().parents[1] / "docs" / "img"),
                         help="where the figures go (default: docs/img)")
     parser.add_argument("--threads", type=int, default=0)
+    parser.add_argument("--atlas", default="thesis-atlas",
+                        help="another atlas: only the first round's curves are printed")
     args = parser.parse_args()
-    atlas = load_atlas("thesis-atlas", replications=args.replications)
+    atlas = load_atlas(args.atlas, replications=args.replications)
     summary = run_atlas(atlas, args.out, yes=True, threads=args.threads)
+    if args.atlas != "thesis-atlas":
+        for result in summary.results:
+            print(f"{result.params}: best {result.best}, t95 {result.value:.1f} min, P(95%) {result.p95:.2f}")
+        no_less_than(atlas, summary)
+        return
     frame = atlas_frame(atlas, summary)
     img = Path(args.img)
     img.mkdir(parents=True, exist_ok=True)
@@ -43,17 +51,15 @@ def main() -> None:
     print(f"{summary.points} grid points x {summary.candidates} candidates, {summary.replications_planned:,} "
           f"replications ({summary.replications_computed:,} computed now, {summary.wall_s:.0f} s)\n")
     print("| width (ft) | length (ft) | speed (ft/s) | best TBHC (s) | best radius (ft) | t95 (min, 95% CI) "
-          "| P(95%) | runner-up | worse by (min) | leg = TBHC x speed / zone length |")
-    print("|---:|---:|---:|---:|---:|---|---:|---|---|---:|")
+          "| P(95%) | runner-up | worse by (min) |")
+    print("|---:|---:|---:|---:|---:|---|---:|---|---|")
     for _, row in frame.iterrows():
         speed = row["fleet.search_speed_mps"] / FT
-        zone = row["lane.length_ft"] / 5
-        leg = row["best_search.tbhc_s"] * speed / zone
         runner = f"{row['runner_up_search.tbhc_s']} s, {row['runner_up_sensor.target_radius_ft']} ft"
         gap = f"{row['runner_up_gap']:.1f} ± {row['runner_up_gap_ci95']:.1f}"
         print(f"| {row['lane.width_ft']} | {row['lane.length_ft']} | {speed:g} | {row['best_search.tbhc_s']} "
               f"| {row['best_sensor.target_radius_ft']} | {row['value']:.1f} ({row['ci_low']:.1f}–{row['ci_high']:.1f}) "
-              f"| {row['p95']:.2f} | {runner} | {gap} | {leg:.2f} |")
+              f"| {row['p95']:.2f} | {runner} | {gap} |")
     print()
     tbhc = frame["best_search.tbhc_s"].to_numpy()
     print(f"best TBHC >= 17 s at {np.mean(tbhc >= 17):.0%} of the grid points; median {np.median(tbhc):g} s")
@@ -73,15 +79,18 @@ def no_less_than(atlas, summary) -> None:
     point's best (or at a given value), as the excess over the best value of that setting, averaged
     over the grid points of one speed. Tables: TBHC at the best radius, TBHC at the thesis's 2 ft
     sensor, and the sensor radius at the best TBHC."""
-    for vary, hold, held in [("search.tbhc_s", "sensor.target_radius_ft", None),
-                             ("search.tbhc_s", "sensor.target_radius_ft", 2),
-                             ("sensor.target_radius_ft", "search.tbhc_s", None)]:
+    keys = [p for p, _ in atlas.optimize]
+    cases = [(keys[0], None, None)] if len(keys) == 1 else [
+        ("search.tbhc_s", "sensor.target_radius_ft", None), ("search.tbhc_s", "sensor.target_radius_ft", 2),
+        ("sensor.target_radius_ft", "search.tbhc_s", None)]
+    for vary, hold, held in cases:
         values = dict(atlas.optimize)[vary]
         excess: dict[float, list[list[float]]] = {}
         for result in summary.results:
             first = result.rounds[0]
-            at = result.best[hold] if held is None else held
-            curve = {c[vary]: score for c, score in zip(first["candidates"], first["scores"]) if c[hold] == at}
+            at = None if hold is None else result.best[hold] if held is None else held
+            curve = {c[vary]: score for c, score in zip(first["candidates"], first["scores"])
+                     if hold is None or c[hold] == at}
             low = min(curve.values())
             speed = result.params["fleet.search_speed_mps"] / FT
             excess.setdefault(speed, []).append([100 * (curve[v] / low - 1) for v in values])
