@@ -214,6 +214,14 @@ def test_a_bad_atlas_file_is_refused_naming_the_field(tmp_path, capsys, change, 
     assert "Traceback" not in err and not (tmp_path / "out").exists()
 
 
+def test_a_bad_dask_address_is_refused_before_the_folder_is_made(tmp_path, capsys):
+    pytest.importorskip("distributed")
+    from swarmsearch.cli import main
+
+    assert main(["atlas", str(write(tmp_path, TINY)), "--out", str(tmp_path / "out"), "--dask", "local:0"]) == 2
+    assert "--dask local:0: expected local:N" in capsys.readouterr().err and not (tmp_path / "out").exists()
+
+
 def test_a_missing_or_unreadable_atlas_file_is_refused(tmp_path, capsys):
     from swarmsearch.cli import main
 
@@ -243,6 +251,17 @@ def test_replications_on_the_command_line_cap_the_first_round(tmp_path):
     atlas = load_atlas(write(tmp_path, TINY), replications=2)
     assert atlas.check() == [] and atlas.first_round == 2 and atlas.cost() == 2 * 4 * 2
     assert "replications = 0" in load_atlas(write(tmp_path, TINY), replications=0).check()[0].replace("--", "")
+
+
+def test_a_setting_of_words_can_be_chosen(tmp_path):
+    text = TINY.replace("replications = 16", "replications = 4").replace('"search.tbhc_s" = { start = 5, stop = 8, step = 1 }',
+                                                                    '"search.tbhc_clock" = ["zone-entry", "since-turn"]')
+    summary = run_atlas(write(tmp_path, text), tmp_path / "out", threads=1)
+    assert {r.best["search.tbhc_clock"] for r in summary.results} <= {"zone-entry", "since-turn"}
+    frame = pd.read_parquet(tmp_path / "out" / "atlas.parquet")
+    assert frame["best_search.tbhc_clock"].tolist() == [r.best["search.tbhc_clock"] for r in summary.results]
+    page = (tmp_path / "out" / "atlas.html").read_text(encoding="utf-8")
+    assert page.count("data:image/png;base64,") == 1 and "since-turn" in page  # the objective's heatmap only
 
 
 def test_halving_cost_is_what_the_halving_runs():

@@ -63,6 +63,8 @@ def _heatmaps(atlas: Atlas, frame: pd.DataFrame, column: str, title: str, fmt: s
     others = grid[2:]
     panels = list(itertools.product(*(v for _, v in others))) or [()]
     data = pd.to_numeric(frame[column], errors="coerce")
+    if data.isna().all():  # a setting of words (a policy): the table shows it, a colour scale cannot
+        return None
     low, high = float(np.nanmin(data)), float(np.nanmax(data))
     across = min(len(panels), 3)
     down = math.ceil(len(panels) / across)

@@ -236,7 +236,10 @@ def run_atlas(
             "Add --yes to run it, or make it smaller (fewer grid or optimize values, replications, first_round)."],
             head="")
     if isinstance(dask, str):
-        _import_distributed()  # a missing dask is reported before the folder is touched
+        _import_distributed()  # a missing dask, or a bad local:N, is reported before the folder is touched
+        tail = dask.partition(":")[2]
+        if (dask == "local" or dask.startswith("local:")) and tail and (not tail.isdigit() or int(tail) < 1):
+            raise AtlasError([f"--dask {dask}: expected local:N with N >= 1 workers"], head="")
     assert atlas.study is not None and atlas.seed is not None
     store = StudyStore(out)
     started = time.perf_counter()
