@@ -25,6 +25,7 @@ else:  # pragma: no cover - exercised on Python 3.10 only
 
 import tomli_w
 
+from . import area
 from ._native import core
 
 Problem = dict[str, str]
@@ -282,8 +283,9 @@ class Scenario:
         unreadable = document_problems(self._data)
         if unreadable:  # NaN or inf: the core would only see broken JSON
             return unreadable
-        found = core().check(self.to_json(), str(self.base_dir))
-        return [_normalise(p) for p in found]
+        shaped, drawn = area.prepare(self._data, self.base_dir)  # a polygon lane's zones, a GeoJSON's projection
+        found = core().check(json.dumps(shaped, default=str), str(self.base_dir))
+        return drawn + [_normalise(p) for p in found]
 
     def validate(self) -> Scenario:
         """Raise :class:`ScenarioError` listing every problem; return self if valid."""
@@ -350,7 +352,9 @@ class Scenario:
         return tomli_w.dumps(_strip_none(self._data))
 
     def to_json(self) -> str:
-        return json.dumps(self._data, default=str)
+        """The document as the core reads it (a polygon lane with its zone pieces, a GeoJSON
+        lane projected: :mod:`swarmsearch.area`)."""
+        return json.dumps(area.for_core(self._data, self.base_dir), default=str)
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, Scenario):

@@ -10,6 +10,7 @@ pub mod grid;
 pub mod kinematics;
 pub mod montecarlo;
 pub mod navigation;
+pub mod polygon;
 pub mod reader;
 pub mod rng;
 pub mod table;

@@ -7,16 +7,25 @@
 //! lane's x0 = 0, `x0 + band` is exactly `band`), so results are bit-identical.
 
 use crate::common::geometry::{floor, Heading};
+use crate::common::polygon::{mirror_about, Polygon};
 use crate::lane::spec::EdgeBandStop;
+use std::sync::Arc;
 
 /// Safety margin of the quiet-run bounds against rounding, m.
 pub const BOUND_EPS: f64 = 1e-7;
 
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum Area {
     /// The rectangle [x0, x1] x [y0, y1].
     Rect { x0: f64, y0: f64, x1: f64, y1: f64 },
+    /// A polygon (`lane.polygon_m`; a zone: its strip, possibly several pieces). Its edge band
+    /// is every point within `band` of an edge; it reflects off the nearest edge the heading
+    /// points out of, about that edge's normal (V.A: angle in = angle out at any edge).
+    Poly(Arc<Polygon>),
 }
+
+/// A point this close to a polygon's edge counts as on it (inside), m.
+pub const ON_EDGE: f64 = 1e-9;
 
 /// What the boundary check found after a move (chk_bnd_area).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -44,6 +53,7 @@ impl Area {
     pub fn contains(&self, x: f64, y: f64) -> bool {
         match *self {
             Area::Rect { x0, y0, x1, y1 } => (x0..=x1).contains(&x) && (y0..=y1).contains(&y),
+            Area::Poly(ref p) => p.contains(x, y, ON_EDGE),
         }
     }
 
@@ -52,12 +62,14 @@ impl Area {
     pub fn beyond(&self, x: f64, y: f64, margin: f64) -> bool {
         match *self {
             Area::Rect { x0, y0, x1, y1 } => x < x0 - margin || y < y0 - margin || x > x1 + margin || y > y1 + margin,
+            Area::Poly(ref p) => !p.crossing_inside(x, y) && p.edge_distance(x, y) > margin,
         }
     }
 
-    /// A move to (nx, ny) left the area: mirror the heading's components that cross the edge
-    /// there (a corner can need both).
-    pub fn mirror_off(&self, nx: f64, ny: f64, h: &mut Heading) {
+    /// A move from (x, y) to (nx, ny) left the area: mirror the heading's components that cross
+    /// the edge there (a corner can need both); a polygon mirrors the heading about the normal
+    /// of the first edge the move crosses, if it points out of it (V.A).
+    pub fn mirror_off(&self, x: f64, y: f64, nx: f64, ny: f64, h: &mut Heading) {
         match *self {
             Area::Rect { x0, y0, x1, y1 } => {
                 if nx < x0 || nx > x1 {
@@ -67,12 +79,13 @@ impl Area {
                     h.y = -h.y;
                 }
             }
+            Area::Poly(ref p) => mirror_poly(p, x, y, nx, ny, h),
         }
     }
 
     /// As `mirror_off`, but a component that already points inward is kept (with compass error
     /// the error took the vehicle out, not the command).
-    pub fn mirror_outward(&self, nx: f64, ny: f64, h: &mut Heading) {
+    pub fn mirror_outward(&self, x: f64, y: f64, nx: f64, ny: f64, h: &mut Heading) {
         match *self {
             Area::Rect { x0, y0, x1, y1 } => {
                 if (nx < x0 && h.x < 0.0) || (nx > x1 && h.x > 0.0) {
@@ -82,6 +95,8 @@ impl Area {
                     h.y = -h.y;
                 }
             }
+            // mirror_poly keeps a heading that already points inward
+            Area::Poly(ref p) => mirror_poly(p, x, y, nx, ny, h),
         }
     }
 
@@ -110,6 +125,7 @@ impl Area {
                 };
                 Edge::Band { reflected }
             }
+            Area::Poly(ref p) => reflect_poly(p, x, y, band, h),
         }
     }
 
@@ -118,6 +134,8 @@ impl Area {
     pub fn reaches_band(&self, x: f64, y: f64, reach: f64, band: f64) -> bool {
         match *self {
             Area::Rect { x0, y0, x1, y1 } => x - reach <= x0 + band || x + reach >= x1 - band || y - reach <= y0 + band || y + reach >= y1 - band,
+            // every point within reach is at least (distance - reach) from every edge
+            Area::Poly(ref p) => p.edge_distance(x, y) - reach <= band + BOUND_EPS,
         }
     }
 
@@ -127,6 +145,49 @@ impl Area {
     pub fn moves_clear_of_band(&self, x: f64, y: f64, dx: f64, dy: f64, band: f64) -> f64 {
         match *self {
             Area::Rect { x0, y0, x1, y1 } => moves_inside(x, dx, x0 + band, x1 - band).min(moves_inside(y, dy, y0 + band, y1 - band)),
+            // conservative: j moves of |d| stay (distance - j |d|) or more from every edge
+            Area::Poly(ref p) => {
+                let step = (dx * dx + dy * dy).sqrt();
+                if step == 0.0 { f64::INFINITY } else { floor((p.edge_distance(x, y) - band - BOUND_EPS) / step).max(0.0) }
+            }
+        }
+    }
+}
+
+/// Reflect off the nearest edge in the band the heading points out of (parallel counts, as the
+/// rectangle's walls), then off any other it still points out of (a corner: up to three more),
+/// so that the next move cannot leave the area (V.A).
+fn reflect_poly(p: &Polygon, x: f64, y: f64, band: f64, h: &mut Heading) -> Edge {
+    let (mut reflected, mut within) = (false, false);
+    if !p.crossing_inside(x, y) {
+        // outside (a move after a turn in the band): off the nearest edge, as the rectangle's
+        // coordinate test reflects anything beyond a wall
+        within = true;
+        let nearest = p.edges.iter().min_by(|a, b| a.distance(x, y).total_cmp(&b.distance(x, y)));
+        if let Some(e) = nearest.filter(|e| h.x * e.n.0 + h.y * e.n.1 >= 0.0) {
+            let (hx, hy) = mirror_about(e, (h.x, h.y));
+            *h = Heading { x: hx, y: hy };
+            reflected = true;
+        }
+    }
+    for k in 0..4 {
+        let (edge, any) = p.outward_edge_within(x, y, band, h.x, h.y, if k == 0 { 0.0 } else { 1e-12 });
+        within |= any;
+        let Some(e) = edge else { break };
+        let (hx, hy) = mirror_about(e, (h.x, h.y));
+        *h = Heading { x: hx, y: hy };
+        reflected = true;
+    }
+    if reflected || within { Edge::Band { reflected } } else { Edge::Clear }
+}
+
+/// Mirror the heading about the normal of the edge the move (x, y) -> (nx, ny) crossed, if it
+/// points out of it (a heading already pointing inward is kept).
+fn mirror_poly(p: &Polygon, x: f64, y: f64, nx: f64, ny: f64, h: &mut Heading) {
+    if let Some(e) = p.crossed_edge(x, y, nx, ny) {
+        if h.x * e.n.0 + h.y * e.n.1 > 0.0 {
+            let (hx, hy) = mirror_about(e, (h.x, h.y));
+            *h = Heading { x: hx, y: hy };
         }
     }
 }

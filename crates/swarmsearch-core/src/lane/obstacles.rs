@@ -81,8 +81,10 @@ impl Obstacles {
 
     /// `count` rocks of diameter uniform in [lo, hi], centres uniform in the lane, each redrawn
     /// until no target lies in its box widened by one foot (init_ob) — nor, a correction, any of
-    /// the points in `keep_clear` (the release corners: the program could bury them).
-    pub fn random(width: f64, length: f64, count: u32, diameter: [f64; 2], targets: &[Target], keep_clear: &[(f64, f64)], rng: &mut Stream) -> Obstacles {
+    /// the points in `keep_clear` (the release corners: the program could bury them); in a
+    /// polygon lane, also until the centre is `inside` it.
+    #[allow(clippy::too_many_arguments)]
+    pub fn random(width: f64, length: f64, count: u32, diameter: [f64; 2], targets: &[Target], keep_clear: &[(f64, f64)], inside: &dyn Fn(f64, f64) -> bool, rng: &mut Stream) -> Obstacles {
         let mut rocks = Vec::with_capacity(count as usize);
         for _ in 0..count {
             let d = rng.range(diameter[0], diameter[1]);
@@ -93,7 +95,7 @@ impl Obstacles {
                 tries += 1;
                 let covers = targets.iter().any(|t| (t.x - x).abs() < reach && (t.y - y).abs() < reach)
                     || keep_clear.iter().any(|p| (p.0 - x).abs() < reach && (p.1 - y).abs() < reach);
-                if !covers || tries > 10_000 {
+                if (!covers || tries > 10_000) && inside(x, y) {
                     rocks.push(Rock { x, y, diameter: d });
                     break;
                 }
@@ -221,7 +223,7 @@ mod tests {
     fn random_rocks_never_cover_a_target() {
         let targets = crate::lane::spec::targets::bands(45.72, 384.048, 3, 57, 3, 2.7432);
         let mut rng = Stream::new(1, 0);
-        let o = Obstacles::random(45.72, 384.048, 500, [FT, 10.0 * FT], &targets, &[(0.0, 0.0)], &mut rng);
+        let o = Obstacles::random(45.72, 384.048, 500, [FT, 10.0 * FT], &targets, &[(0.0, 0.0)], &|_, _| true, &mut rng);
         assert_eq!(o.rocks.len(), 500);
         for k in &o.rocks {
             assert!((FT..=10.0 * FT).contains(&k.diameter));

@@ -65,13 +65,18 @@ impl Model {
             .enumerate()
             .map(|(i, &z)| match sc.fleet.start {
                 Start::Corners => {
-                    let corner = if i % 2 == 0 { Corner::Left } else { Corner::Right };
-                    let start = lane.release_point(corner);
+                    let (start, corner) = lane.release_of(i);
                     Vehicle::new(i, z, sc.fleet.release_interval_s, start, corner, n_targets, &self.rules)
                 }
                 Start::Uniform => {
                     let (lo, hi) = lane.zone(z);
-                    let at = (rng.range(0.0, lane.width), rng.range(lo, hi));
+                    // a polygon's zone: drawn again until inside (the rectangle's first draw is)
+                    let at = loop {
+                        let at = (rng.range(0.0, lane.width), rng.range(lo, hi));
+                        if lane.zone_areas[z].contains(at.0, at.1) {
+                            break at;
+                        }
+                    };
                     let heading = Heading::from_angle(rng.range(-std::f64::consts::PI, std::f64::consts::PI));
                     Vehicle::searching(i, z, at, heading, n_targets, n_rocks, &self.rules)
                 }
@@ -104,7 +109,8 @@ impl Model {
         }
         let mut rng = Stream::new(seed ^ TARGETS, rep);
         let lane = &self.field.lane;
-        let targets = crate::lane::spec::targets::uniform(lane.width, lane.length, self.scenario.targets.count, &mut rng);
+        let inside = |x: f64, y: f64| lane.area.contains(x, y);
+        let targets = crate::lane::spec::targets::uniform(lane.width, lane.length, self.scenario.targets.count, &inside, &mut rng);
         Cow::Owned(Field::new(lane.clone(), targets, self.rules.sensor_r))
     }
 
@@ -124,8 +130,9 @@ impl Model {
             ObstacleLayout::Random if o.count == 0 => Obstacles::none(lane.width, lane.length),
             ObstacleLayout::Random => {
                 let mut rng = Stream::new(seed ^ ROCKS, rep);
-                let corners = [lane.release_point(Corner::Left), lane.release_point(Corner::Right)];
-                Obstacles::random(lane.width, lane.length, o.count, o.diameter_range_m, &field.targets, &corners, &mut rng)
+                let corners: Vec<(f64, f64)> = lane.release.iter().map(|r| r.0).collect();
+                let inside = |x: f64, y: f64| lane.area.contains(x, y);
+                Obstacles::random(lane.width, lane.length, o.count, o.diameter_range_m, &field.targets, &corners, &inside, &mut rng)
             }
         }
     }

@@ -1,8 +1,10 @@
 //! The approach lane split into zones, its release points and its boundaries.
 
 use crate::common::geometry::Heading;
+use crate::common::polygon::Polygon;
 use crate::lane::area::{Area, Edge};
-use crate::lane::spec::{LaneSpec, Scenario};
+use crate::lane::spec::{shape, LaneSpec, Scenario};
+use std::sync::Arc;
 
 /// Which release corner a vehicle starts from (the two buoys of II.C).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -24,6 +26,10 @@ pub struct Lane {
     pub zone_bounds: Vec<f64>,
     /// Width of the edge band in which the boundary reflects a vehicle (one second at search speed).
     pub band: f64,
+    /// The release points (vehicle i: point i mod n) and the corner each counts as.
+    pub release: Vec<((f64, f64), Corner)>,
+    /// Each zone's seaward x span, where a random-heading transit aims.
+    pub zone_entry: Vec<(f64, f64)>,
 }
 
 impl Lane {
@@ -35,13 +41,39 @@ impl Lane {
         zone_bounds.push(spec.length_m);
         let (width, length) = (spec.width_m, spec.length_m);
         let rect = |y0: f64, y1: f64| Area::Rect { x0: 0.0, y0, x1: width, y1 };
-        let zone_areas = zone_bounds.windows(2).map(|b| rect(b[0], b[1])).collect();
-        Lane { width, length, area: rect(0.0, length), zone_areas, zone_bounds, band }
+        let Some(polygon) = &spec.polygon_m else {
+            let zone_areas = zone_bounds.windows(2).map(|b| rect(b[0], b[1])).collect();
+            let release = vec![((0.0, 0.0), Corner::Left), ((width, 0.0), Corner::Right)];
+            let zone_entry = vec![(0.0, width); z];
+            return Lane { width, length, area: rect(0.0, length), zone_areas, zone_bounds, band, release, zone_entry };
+        };
+        let lane_poly = shape::lane_polygon(Some(polygon)).expect("a polygon");
+        let zone_polys: Vec<Polygon> = (0..z).map(|k| Polygon::new(&shape::zone_rings(polygon, spec.zone_polygons_m.as_ref(), k))).collect();
+        // a random-heading transit aims at the zone's seaward side (just inside it)
+        let zone_entry = zone_polys
+            .iter()
+            .zip(zone_bounds.windows(2))
+            .map(|(p, b)| p.x_span_at(b[0] + (b[1] - b[0]) * 1e-6).unwrap_or((0.0, width)))
+            .collect();
+        let release = shape::seaward_corners(polygon).iter().zip([Corner::Left, Corner::Right]).map(|(&p, c)| (p, c)).collect();
+        let zone_areas = zone_polys.into_iter().map(|p| Area::Poly(Arc::new(p))).collect();
+        Lane { width, length, area: Area::Poly(Arc::new(lane_poly)), zone_areas, zone_bounds, band, release, zone_entry }
     }
 
-    /// The lane of scenario `sc`.
+    /// The lane of scenario `sc`, released from `fleet.release_points_m` if given (a point in the
+    /// lane's left half disperses as from the left corner, II.C).
     pub fn of(sc: &Scenario) -> Lane {
-        Lane::new(&sc.lane, sc.fleet.search_speed_mps)
+        let mut lane = Lane::new(&sc.lane, sc.fleet.search_speed_mps);
+        if let Some(points) = &sc.fleet.release_points_m {
+            let side = |x: f64| if x <= lane.width / 2.0 { Corner::Left } else { Corner::Right };
+            lane.release = points.iter().map(|p| ((p[0], p[1]), side(p[0]))).collect();
+        }
+        lane
+    }
+
+    /// Whether the lane is a polygon (not the rectangle).
+    pub fn shaped(&self) -> bool {
+        matches!(self.area, Area::Poly(_))
     }
 
     pub fn zones(&self) -> usize {
@@ -53,11 +85,9 @@ impl Lane {
         (self.zone_bounds[z], self.zone_bounds[z + 1])
     }
 
-    pub fn release_point(&self, c: Corner) -> (f64, f64) {
-        match c {
-            Corner::Left => (0.0, 0.0),
-            Corner::Right => (self.width, 0.0),
-        }
+    /// Where vehicle `i` is released, and the corner it counts as (init_veh: alternate corners).
+    pub fn release_of(&self, i: usize) -> ((f64, f64), Corner) {
+        self.release[i % self.release.len()]
     }
 
     /// Reflect at the angle of incidence when in the edge band of zone `z` (V.A; chk_bnd_area).

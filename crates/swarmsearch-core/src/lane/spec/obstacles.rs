@@ -42,6 +42,15 @@ pub fn load(o: &ObstaclesSpec, lane: &LaneSpec, r: &Reader) -> Vec<Rock> {
     for p in check_inside(&rocks, lane.width_m, lane.length_m) {
         r.problem(&p.path, p.value, p.allowed);
     }
+    // a polygon lane: every centre inside the polygon too
+    if let Some(poly) = super::shape::lane_polygon(lane.polygon_m.as_ref()) {
+        for (i, k) in rocks.iter().enumerate() {
+            let in_box = (0.0..=lane.width_m).contains(&k.x) && (0.0..=lane.length_m).contains(&k.y);
+            if in_box && !poly.contains(k.x, k.y, super::shape::RELEASE_TOL) {
+                r.problem(&format!("obstacles[{i}]"), format!("({}, {})", k.x, k.y), "a centre inside the lane's polygon (lane.polygon_m)");
+            }
+        }
+    }
     // a rock no wider than the lane (an absurd diameter would also need absurd memory)
     let most = lane.width_m.min(lane.length_m);
     for (i, k) in rocks.iter().enumerate().filter(|(_, k)| k.diameter > most) {

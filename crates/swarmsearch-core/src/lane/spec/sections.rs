@@ -12,6 +12,13 @@ pub struct LaneSpec {
     pub length_m: f64,
     /// Equal zones parallel to the beach, each searched by its own share of the fleet.
     pub zones: u32,
+    /// The lane as a simple polygon (lane frame, m; spec/shape.rs); absent: the rectangle.
+    /// Its bounding box sets `width_m` and `length_m`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub polygon_m: Option<Vec<[f64; 2]>>,
+    /// Each zone's pieces: the strip [z L / zones, (z + 1) L / zones] clipped to the polygon.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub zone_polygons_m: Option<Vec<Vec<Vec<[f64; 2]>>>>,
 }
 
 /// How a vehicle travels from its release corner to its zone.
@@ -45,6 +52,9 @@ pub struct FleetSpec {
     pub search_speed_mps: f64,
     pub transit: Transit,
     pub start: Start,
+    /// Where vehicle i is released: point i mod n (absent: the two seaward corners).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub release_points_m: Option<Vec<[f64; 2]>>,
 }
 
 /// When the periodic heading change falls due.
@@ -257,11 +267,33 @@ pub struct MissionSpec {
 }
 
 pub(super) fn read_lane(s: &Section) -> LaneSpec {
-    LaneSpec {
+    let given = |base: &str| ["m", "ft", "yd"].iter().any(|u| s.has(&format!("{base}_{u}")));
+    let (width_given, length_given) = (given("width"), given("length"));
+    let mut lane = LaneSpec {
         width_m: s.length("width", 45.72, 1e-3, 1e5),
         length_m: s.length("length", 384.048, 1e-3, 1e5),
         zones: s.uint("zones", 5, 1, 1000) as u32,
+        polygon_m: super::shape::read_polygon(s),
+        zone_polygons_m: None,
+    };
+    if s.has("polygon_m") && lane.polygon_m.is_none() {
+        return lane;
     }
+    lane.zone_polygons_m = super::shape::read_zone_polygons(s, lane.zones, lane.polygon_m.is_some());
+    if let Some(p) = &lane.polygon_m {
+        // the polygon's bounding box is the lane's: a width or length given must agree
+        let b = super::shape::lane_polygon(Some(p)).expect("a polygon").bbox();
+        for (given, key, v, extent) in [(width_given, "width_m", lane.width_m, b[2]), (length_given, "length_m", lane.length_m, b[3])] {
+            if given && (v - extent).abs() > 1e-9 * extent.max(1.0) {
+                s.reader().problem(&s.path(key), format!("{v}"), format!("the polygon's extent {extent} m, or no {key} (lane.polygon_m sets the lane's bounding box)"));
+            }
+        }
+        (lane.width_m, lane.length_m) = (b[2], b[3]);
+        if lane.zones > 1 && lane.zone_polygons_m.is_none() && !s.has("zone_polygons_m") {
+            s.reader().problem(&s.path("zone_polygons_m"), "(absent)", "the zones' pieces with lane.polygon_m and lane.zones > 1 (the Python package computes them; or set lane.zones = 1)");
+        }
+    }
+    lane
 }
 
 pub(super) fn read_fleet(s: &Section) -> FleetSpec {
@@ -278,6 +310,7 @@ pub(super) fn read_fleet(s: &Section) -> FleetSpec {
             "uniform" => Start::Uniform,
             _ => Start::Corners,
         },
+        release_points_m: super::shape::read_release_points(s),
     }
 }
 

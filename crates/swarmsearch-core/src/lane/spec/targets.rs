@@ -23,8 +23,14 @@ pub struct Target {
 
 /// The scenario's targets, or problems recorded in `r`.
 pub fn layout(t: &TargetsSpec, lane: &LaneSpec, r: &Reader) -> Vec<Target> {
+    let poly = super::shape::lane_polygon(lane.polygon_m.as_ref());
+    let inside = |x: f64, y: f64| super::shape::in_lane(poly.as_ref(), lane.width_m, lane.length_m, x, y);
     let (list, lines) = match t.layout {
-        Layout::Bands => (bands(lane.width_m, lane.length_m, t.bands, t.count, t.rows, t.row_spacing_m), Vec::new()),
+        // a polygon lane: the bands over its bounding box, clipped to it
+        Layout::Bands => {
+            let all = bands(lane.width_m, lane.length_m, t.bands, t.count, t.rows, t.row_spacing_m);
+            (if poly.is_some() { all.into_iter().filter(|tg| inside(tg.x, tg.y)).collect() } else { all }, Vec::new())
+        }
         // placed anew in every replication (`uniform`)
         Layout::Uniform => (Vec::new(), Vec::new()),
         Layout::File => match std::fs::read_to_string(&t.file) {
@@ -36,7 +42,7 @@ pub fn layout(t: &TargetsSpec, lane: &LaneSpec, r: &Reader) -> Vec<Target> {
         },
     };
     for (i, tg) in list.iter().enumerate() {
-        if !(0.0..=lane.width_m).contains(&tg.x) || !(0.0..=lane.length_m).contains(&tg.y) {
+        if !inside(tg.x, tg.y) {
             let path = match lines.get(i) {
                 Some(line) => format!("targets.file:{line}"),
                 None => format!("targets[{i}]"),
@@ -44,7 +50,10 @@ pub fn layout(t: &TargetsSpec, lane: &LaneSpec, r: &Reader) -> Vec<Target> {
             r.problem(
                 &path,
                 format!("({}, {})", tg.x, tg.y),
-                format!("a point inside the lane, 0 <= x_m <= {} and 0 <= y_m <= {}", lane.width_m, lane.length_m),
+                match poly {
+                    Some(_) => "a point inside the lane's polygon (lane.polygon_m)".to_string(),
+                    None => format!("a point inside the lane, 0 <= x_m <= {} and 0 <= y_m <= {}", lane.width_m, lane.length_m),
+                },
             );
         }
     }
@@ -67,9 +76,17 @@ pub fn bands(width: f64, length: f64, bands: u32, count: u32, rows: u32, row_dy:
     out
 }
 
-/// `count` threats at independent uniform points of the `width` x `length` lane.
-pub fn uniform(width: f64, length: f64, count: u32, rng: &mut crate::common::rng::Stream) -> Vec<Target> {
-    (0..count).map(|_| Target { x: rng.range(0.0, width), y: rng.range(0.0, length), threat: true }).collect()
+/// `count` threats at independent uniform points of the `width` x `length` lane where `inside`
+/// (a polygon lane: drawn again until inside; the rectangle's first draw always is).
+pub fn uniform(width: f64, length: f64, count: u32, inside: &dyn Fn(f64, f64) -> bool, rng: &mut crate::common::rng::Stream) -> Vec<Target> {
+    (0..count)
+        .map(|_| loop {
+            let (x, y) = (rng.range(0.0, width), rng.range(0.0, length));
+            if inside(x, y) {
+                break Target { x, y, threat: true };
+            }
+        })
+        .collect()
 }
 
 /// Parse `x_m,y_m[,kind]` rows (a header line first); every bad row is reported.

@@ -65,9 +65,9 @@ impl Vehicle {
                             let area = &w.field.lane.area;
                             if self.dynamics.is_some() {
                                 // with compass error the command may already point inward
-                                area.mirror_outward(nx, ny, &mut self.heading);
+                                area.mirror_outward(self.x, self.y, nx, ny, &mut self.heading);
                             } else {
-                                area.mirror_off(nx, ny, &mut self.heading);
+                                area.mirror_off(self.x, self.y, nx, ny, &mut self.heading);
                             }
                             self.mode = Mode::EdgeStop { waited: 0 };
                         }

@@ -16,7 +16,8 @@ impl Vehicle {
         if rules.transit == Transit::RandomHeading {
             // aim at a uniform point of the zone's seaward boundary (II.C text)
             let (lo, _) = w.field.lane.zone(self.zone);
-            let tx = rng.range(0.0, w.field.lane.width);
+            let (x0, x1) = w.field.lane.zone_entry[self.zone];
+            let tx = rng.range(x0, x1);
             let (dx, dy) = (tx - self.x, lo - self.y);
             if dx != 0.0 || dy != 0.0 {
                 self.heading = Heading::from_angle(dy.atan2(dx));
@@ -34,7 +35,8 @@ impl Vehicle {
         let len = self.speed / rules.substeps as f64;
         let mut moved = false;
         for _ in 0..rules.substeps {
-            if !w.obstacles.is_empty() {
+            // a polygon's edges are slid along as rocks are (the rectangle's side is straight up)
+            if !w.obstacles.is_empty() || w.field.lane.shaped() {
                 self.heading = self.transit_detour(len, w);
             }
             if !self.try_move(self.move_len(len), w) {

@@ -1,0 +1,216 @@
+//! Polygon lanes (issue #16): reflection at any edge mirrors the heading about the edge's normal
+//! (V.A: angle in = angle out), and no vehicle ever leaves an L-shaped or a trapezoid lane, over
+//! many seeds, whatever the policy's options; every vehicle reaches its zone and searches it.
+
+use serde_json::{json, Value};
+use std::path::Path;
+use swarmsearch_core::common::geometry::Heading;
+use swarmsearch_core::common::polygon::Polygon;
+use swarmsearch_core::lane::area::{Area, Edge};
+use swarmsearch_core::lane::vehicle::coast::Stepping;
+use swarmsearch_core::lane::vehicle::Mode;
+use swarmsearch_core::{Model, Scenario};
+use std::sync::Arc;
+
+const L: [[f64; 2]; 6] = [[0.0, 0.0], [40.0, 0.0], [40.0, 100.0], [20.0, 100.0], [20.0, 200.0], [0.0, 200.0]];
+const TRAPEZOID: [[f64; 2]; 4] = [[0.0, 0.0], [60.0, 0.0], [45.0, 150.0], [15.0, 150.0]];
+
+fn poly(points: &[[f64; 2]]) -> Area {
+    Area::Poly(Arc::new(Polygon::new(&[points.iter().map(|p| (p[0], p[1])).collect()])))
+}
+
+/// The angle between a heading and an edge's direction, unsigned, in [0, pi/2].
+fn angle_to(h: Heading, dir: (f64, f64)) -> f64 {
+    let n = (dir.0 * dir.0 + dir.1 * dir.1).sqrt();
+    let c = (h.x * dir.0 + h.y * dir.1) / n;
+    let a = c.clamp(-1.0, 1.0).acos();
+    a.min(std::f64::consts::PI - a)
+}
+
+#[test]
+fn an_oblique_edge_reflects_at_the_angle_of_incidence() {
+    // the trapezoid's right side runs from (60, 0) to (45, 150); its outward normal points right-up
+    let area = poly(&TRAPEZOID);
+    let dir = (-15.0, 150.0);
+    let (x, y) = (52.5 - 0.1, 75.0); // just inside the midpoint of that side
+    for deg in [0.0f64, 20.0, 45.0, 80.0, -30.0, -60.0] {
+        let h0 = Heading::from_angle(deg.to_radians());
+        let mut h = h0;
+        assert_eq!(area.reflect(x, y, 0.3, &mut h), Edge::Band { reflected: true }, "heading {deg}");
+        // angle in = angle out, on the other side of the normal, and now pointing inward
+        assert!((angle_to(h0, dir) - angle_to(h, dir)).abs() < 1e-12, "heading {deg}");
+        let n = (150.0, 15.0);
+        assert!(h.x * n.0 + h.y * n.1 < 0.0 && h0.x * n.0 + h0.y * n.1 > 0.0);
+        assert!(((h.x * h.x + h.y * h.y) - 1.0).abs() < 1e-12);
+    }
+    // heading inward in the band: kept, but in the band
+    let mut h = Heading::from_angle(170f64.to_radians());
+    assert_eq!(area.reflect(x, y, 0.3, &mut h), Edge::Band { reflected: false });
+    assert_eq!(h, Heading::from_angle(170f64.to_radians()));
+    assert_eq!(area.reflect(30.0, 75.0, 0.3, &mut h), Edge::Clear);
+}
+
+#[test]
+fn a_concave_corner_reflects_off_the_edge_it_is_heading_into() {
+    let area = poly(&L);
+    // near the concave corner (20, 100): under the foot's top edge y = 100 (x > 20) heading up-right
+    let mut h = Heading::from_angle(60f64.to_radians());
+    assert_eq!(area.reflect(20.2, 99.9, 0.3, &mut h), Edge::Band { reflected: true });
+    assert!((h.angle() - 300f64.to_radians()).abs() < 1e-12); // angle in = angle out off y = 100
+    // beside the arm's right side x = 20 (y > 100) heading right and up: off x = 20
+    let mut h = Heading::from_angle(30f64.to_radians());
+    assert_eq!(area.reflect(19.9, 100.2, 0.3, &mut h), Edge::Band { reflected: true });
+    assert!((h.angle() - 150f64.to_radians()).abs() < 1e-12);
+    // in the open quadrant below the corner, heading down-right: the arm's side x = 20 ends at
+    // the corner and is not met (its foot is off the segment); y = 100 is heading-inward
+    let mut h = Heading::from_angle(-45f64.to_radians());
+    assert_eq!(area.reflect(20.1, 99.9, 0.3, &mut h), Edge::Band { reflected: false });
+    // in the convex corner (40, 100) heading out through both edges: both components mirrored
+    let mut h = Heading::from_angle(45f64.to_radians());
+    assert_eq!(area.reflect(39.9, 99.9, 0.3, &mut h), Edge::Band { reflected: true });
+    assert!((h.angle() - 225f64.to_radians()).abs() < 1e-12);
+    // a move out through the arm's side is mirrored about that side's normal (first edge crossed)
+    let mut h = Heading::from_angle(20f64.to_radians());
+    area.mirror_off(19.9, 120.0, 20.3, 120.1, &mut h);
+    assert!((h.angle() - 160f64.to_radians()).abs() < 1e-12);
+    // the quiet-run bound is the distance to the nearest edge: from (25, 95) the corner's arms are 5 away
+    assert!(area.reaches_band(25.0, 95.0, 4.8, 0.3) && !area.reaches_band(25.0, 95.0, 4.6, 0.3));
+    assert_eq!(area.moves_clear_of_band(25.0, 95.0, 0.0, 1.0, 0.3), 4.0);
+}
+
+/// `points` with zones: the strips [z L / n, (z + 1) L / n] clipped by hand.
+fn scenario(points: &[[f64; 2]], zones: Value, extra: Value) -> Value {
+    let mut v = json!({
+        "lane": {"polygon_m": points, "zones": 1},
+        "fleet": {"vehicles": 10},
+        "mission": {"duration_s": 1800},
+    });
+    if !zones.is_null() {
+        v["lane"]["zones"] = json!(zones.as_array().unwrap().len());
+        v["lane"]["zone_polygons_m"] = zones;
+    }
+    merge(&mut v, extra);
+    v
+}
+
+fn merge(a: &mut Value, b: Value) {
+    if let (Value::Object(a), Value::Object(b)) = (a, b) {
+        for (k, v) in b {
+            match (a.get_mut(&k), v) {
+                (Some(x @ Value::Object(_)), v @ Value::Object(_)) => merge(x, v),
+                (_, v) => {
+                    a.insert(k, v);
+                }
+            }
+        }
+    }
+}
+
+/// Over seeds and replications (both steppers): every vehicle always inside the lane, and once
+/// searching always in its zone, or out of it by at most one move (a turn in the band is
+/// followed by a move before the boundary check, and the step back after a TO call returns to
+/// the last position, which may be the last transit move: as in the rectangle); all reach their zones.
+fn never_outside(v: Value, seeds: std::ops::Range<u64>) {
+    never_outside_by(v, seeds, true)
+}
+
+/// As `never_outside`; `zone_checked` false: the lane only (non-ideal motion turns over a distance,
+/// so it overshoots its zone's bounds, which only the lane's edge refuses).
+fn never_outside_by(v: Value, seeds: std::ops::Range<u64>, zone_checked: bool) {
+    let sc = Scenario::from_value(&v, Path::new(".")).expect("valid scenario");
+    for stepping in [Stepping::Quiet, Stepping::Plain] {
+        let mut model = Model::new(sc.clone());
+        model.stepping = stepping;
+        let lane = &model.field.lane;
+        let one_move = sc.fleet.transit_speed_mps.max(sc.fleet.search_speed_mps);
+        for seed in seeds.clone() {
+            let mut searched = vec![false; sc.fleet.vehicles as usize];
+            model.replicate_with(seed, 0, |t, fleet, _| {
+                for (i, veh) in fleet.iter().enumerate() {
+                    assert!(!lane.area.beyond(veh.x, veh.y, 1e-9), "seed {seed} t {t}: vehicle {i} outside at ({}, {})", veh.x, veh.y);
+                    if !matches!(veh.mode, Mode::Queued | Mode::Transit) {
+                        searched[i] = true;
+                        assert!(!zone_checked || !lane.zone_areas[veh.zone].beyond(veh.x, veh.y, one_move), "seed {seed} t {t}: vehicle {i} out of zone {} at ({}, {}) {:?} h {:?}", veh.zone, veh.x, veh.y, veh.mode, veh.heading);
+                    }
+                }
+            });
+            assert!(searched.iter().all(|&s| s), "seed {seed} {stepping:?} {v}: a vehicle never reached its zone: {searched:?}");
+        }
+    }
+}
+
+#[test]
+fn no_vehicle_leaves_an_l_shaped_lane() {
+    // three zones: the middle one is L-shaped itself (the concave corner (20, 100) inside it)
+    let (a, b) = (200.0 / 3.0, 2.0 * (200.0 / 3.0));
+    let zones = json!([
+        [[[0.0, 0.0], [40.0, 0.0], [40.0, a], [0.0, a]]],
+        [[[0.0, a], [40.0, a], [40.0, 100.0], [20.0, 100.0], [20.0, b], [0.0, b]]],
+        [[[0.0, b], [20.0, b], [20.0, 200.0], [0.0, 200.0]]],
+    ]);
+    never_outside(scenario(&L, zones.clone(), json!({})), 1..6);
+    // wide turns and the text's transit, rocks and uniform targets
+    never_outside(scenario(&L, zones.clone(), json!({"search": {"turn_range_deg": 180, "tbhc_s": 3}, "fleet": {"transit": "random-heading"}})), 1..4);
+    never_outside(scenario(&L, zones, json!({"targets": {"layout": "uniform", "count": 30}})), 1..4);
+    // one zone: the whole L, its concave corner inside; with rocks (a rock against the foot's top
+    // edge can pocket a transit sliding along it to the arm: not with one zone, see docs/model.md)
+    never_outside(scenario(&L, Value::Null, json!({})), 1..4);
+    never_outside(scenario(&L, Value::Null, json!({"obstacles": {"count": 15}})), 1..4);
+}
+
+#[test]
+fn no_vehicle_leaves_a_trapezoid_lane() {
+    let zones = json!([
+        [[[0.0, 0.0], [60.0, 0.0], [52.5, 75.0], [7.5, 75.0]]],
+        [[[7.5, 75.0], [52.5, 75.0], [45.0, 150.0], [15.0, 150.0]]],
+    ]);
+    never_outside(scenario(&TRAPEZOID, zones.clone(), json!({})), 1..6);
+    never_outside(scenario(&TRAPEZOID, zones.clone(), json!({"fleet": {"start": "uniform"}, "search": {"tbhc_s": 30}})), 1..4);
+    never_outside_by(scenario(&TRAPEZOID, zones.clone(), json!({"kinematics": {"model": "tracked"}, "navigation": {"compass_noise_deg": 5}})), 1..3, false);
+    never_outside(scenario(&TRAPEZOID, zones, json!({"obstacles": {"count": 15}, "targets": {"layout": "uniform", "count": 30}})), 1..4);
+}
+
+#[test]
+fn quiet_stepping_is_identical_to_plain_in_a_polygon() {
+    let sc = Scenario::from_value(&scenario(&L, Value::Null, json!({"obstacles": {"count": 10}})), Path::new(".")).unwrap();
+    let mut quiet = Model::new(sc.clone());
+    quiet.stepping = Stepping::Quiet;
+    let mut plain = Model::new(sc);
+    plain.stepping = Stepping::Plain;
+    for seed in 1..4 {
+        assert!(format!("{:?}", quiet.replicate(seed, 0)) == format!("{:?}", plain.replicate(seed, 0)), "seed {seed}");
+    }
+}
+
+#[test]
+fn bad_polygons_are_refused_naming_the_field() {
+    let bad = |lane: Value, wanted: &str, words: &str| {
+        let err = Scenario::from_value(&json!({"lane": lane}), Path::new(".")).expect_err("refused");
+        assert!(err.problems.iter().any(|p| p.path == wanted && p.allowed.contains(words)), "{wanted}: {:?}", err.problems);
+    };
+    bad(json!({"polygon_m": [[0, 0], [10, 10], [10, 0], [0, 10]], "zones": 1}), "lane.polygon_m", "self-intersecting");
+    bad(json!({"polygon_m": [[0, 0], [5, 0], [10, 0]], "zones": 1}), "lane.polygon_m", "degenerate");
+    bad(json!({"polygon_m": [[0, 0], [0.5, 0], [0.5, 0.5]], "zones": 1}), "lane.polygon_m", "too small");
+    bad(json!({"polygon_m": [[0, 0], [1]], "zones": 1}), "lane.polygon_m", "[x, y] points");
+    bad(json!({"polygon_m": L, "zones": 3}), "lane.zone_polygons_m", "Python package");
+    bad(json!({"polygon_m": L, "zones": 1, "width_m": 45.72}), "lane.width_m", "extent 40");
+    let err = Scenario::from_value(&json!({"lane": {"polygon_m": L, "zones": 1}, "fleet": {"release_points_m": [[0, 0], [30, 150]]}}), Path::new(".")).unwrap_err();
+    assert_eq!(err.problems.len(), 1);
+    assert_eq!(err.problems[0].path, "fleet.release_points_m[1]");
+    let err = Scenario::from_value(&json!({"lane": {"polygon_m": L, "zones": 1}, "search": {"policy": "lawnmower"}}), Path::new(".")).unwrap_err();
+    assert_eq!(err.problems[0].path, "search.policy");
+}
+
+#[test]
+fn the_rectangle_as_a_polygon_releases_from_its_corners_and_clips_nothing() {
+    let rect = [[0.0, 0.0], [45.72, 0.0], [45.72, 384.048], [0.0, 384.048]];
+    let sc = Scenario::from_value(&json!({"lane": {"polygon_m": rect, "zones": 1}}), Path::new(".")).unwrap();
+    let d = Scenario::thesis_default();
+    assert_eq!(sc.target_list, d.target_list);
+    let m = Model::new(sc);
+    assert_eq!(m.field.lane.release_of(0).0, (0.0, 0.0));
+    assert_eq!(m.field.lane.release_of(1).0, (45.72, 0.0));
+    // the L's bands are clipped to it: none in the cut-out corner
+    let sc = Scenario::from_value(&json!({"lane": {"polygon_m": L, "zones": 1}}), Path::new(".")).unwrap();
+    assert!(!sc.target_list.is_empty() && sc.target_list.iter().all(|t| !(t.x > 20.0 && t.y > 100.0)));
+}

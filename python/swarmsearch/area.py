@@ -1,0 +1,158 @@
+"""Polygon lanes (issue #16): the lane's shape as the core reads it.
+
+A lane given as ``lane.polygon_m`` (a simple polygon in metres, in the lane's frame: x across,
+y from the sea to the beach) or as ``lane.geojson`` (a file holding one GeoJSON Polygon in
+longitude/latitude, projected with pyproj to a local transverse Mercator at its centroid and
+turned so that ``lane.approach_deg``, the compass bearing from the sea to the beach, is +y) is
+handed to the core as plain polygons: ``lane.polygon_m`` and, with several zones,
+``lane.zone_polygons_m`` (the strips across the approach axis, z L / n <= y <= (z + 1) L / n,
+clipped to the polygon with shapely; a strip of a non-convex lane may be several pieces).
+
+:func:`for_core` is what every call into the core sees; :func:`problems` what it refused.
+A document without a polygon is passed through untouched (the rectangle).
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+import math
+from pathlib import Path
+from typing import Any
+
+Problem = dict[str, str]
+
+# The core's default lane.zones (lane/spec/sections.rs read_lane), for a polygon without one.
+DEFAULT_ZONES = 5
+
+
+def _problem(path: str, value: Any, allowed: str) -> Problem:
+    value = str(value)
+    return {"path": path, "value": value, "allowed": allowed, "message": f"{path} = {value}: expected {allowed}"}
+
+
+def shaped(data: Any) -> bool:
+    """Whether the document's lane is given as a polygon or a GeoJSON file."""
+    lane = data.get("lane") if isinstance(data, dict) else None
+    return isinstance(lane, dict) and any(k in lane for k in ("polygon_m", "geojson", "approach_deg", "zone_polygons_m"))
+
+
+def read_geojson(value: Any, approach_deg: Any, base_dir: Path) -> tuple[list[list[float]] | None, list[Problem]]:
+    """The polygon of a GeoJSON file in the lane frame (metres, lowest x and y 0), or problems."""
+    if not isinstance(value, str) or not value:
+        return None, [_problem("lane.geojson", json.dumps(value), "a path to a GeoJSON file (a string)")]
+    if isinstance(approach_deg, bool) or not isinstance(approach_deg, (int, float)) or not math.isfinite(approach_deg) \
+            or not 0 <= approach_deg < 360:
+        shown = "(absent)" if approach_deg is None else json.dumps(approach_deg)
+        return None, [_problem("lane.approach_deg", shown,
+                               "the compass bearing from the sea to the beach in [0, 360) degrees, required with lane.geojson")]
+    path = Path(value) if Path(value).is_absolute() else base_dir / value
+    try:
+        doc = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, ValueError) as err:
+        return None, [_problem("lane.geojson", json.dumps(value), f"a readable GeoJSON file ({err})")]
+    geometry = doc
+    if isinstance(doc, dict) and doc.get("type") == "FeatureCollection":
+        features = doc.get("features")
+        geometry = features[0] if isinstance(features, list) and len(features) == 1 else None
+    if isinstance(geometry, dict) and geometry.get("type") == "Feature":
+        geometry = geometry.get("geometry")
+    kind = geometry.get("type") if isinstance(geometry, dict) else None
+    rings = geometry.get("coordinates") if kind == "Polygon" else None
+    if not (isinstance(rings, list) and len(rings) == 1 and isinstance(rings[0], list) and len(rings[0]) >= 4):
+        what = f"a {kind}" if kind else "no single geometry"
+        if kind == "Polygon" and isinstance(rings, list) and len(rings) > 1:
+            what = "a Polygon with holes"
+        return None, [_problem("lane.geojson", json.dumps(value),
+                               f"a GeoJSON file of exactly one Polygon without holes (a Polygon, a Feature or a "
+                               f"FeatureCollection of one Feature), in longitude/latitude; this one holds {what}")]
+    try:
+        lonlat = [(float(p[0]), float(p[1])) for p in rings[0]]
+    except (TypeError, ValueError, IndexError):
+        return None, [_problem("lane.geojson", json.dumps(value), "a Polygon whose positions are [longitude, latitude] numbers")]
+    if not all(-180 <= lon <= 180 and -90 <= lat <= 90 for lon, lat in lonlat):
+        return None, [_problem("lane.geojson", json.dumps(value), "positions in longitude/latitude degrees (WGS 84)")]
+    return project(lonlat, float(approach_deg)), []
+
+
+def project(lonlat: list[tuple[float, float]], approach_deg: float) -> list[list[float]]:
+    """Longitude/latitude points to the lane frame: a transverse Mercator centred on their
+    centroid (pyproj), turned so that the bearing ``approach_deg`` is +y (x to its right), then
+    shifted so that the lowest x and y are 0."""
+    from pyproj import Transformer
+    from shapely.geometry import Polygon
+
+    c = Polygon(lonlat).centroid
+    tm = f"+proj=tmerc +lat_0={c.y!r} +lon_0={c.x!r} +k=1 +x_0=0 +y_0=0 +ellps=WGS84 +units=m +no_defs"
+    to_tm = Transformer.from_crs("EPSG:4326", tm, always_xy=True)
+    east, north = to_tm.transform([p[0] for p in lonlat], [p[1] for p in lonlat])
+    a = math.radians(approach_deg)
+    s, k = math.sin(a), math.cos(a)
+    # +y along the bearing (sin a, cos a) in (east, north); +x along the bearing a + 90 deg
+    pts = [(e * k - n * s, e * s + n * k) for e, n in zip(east, north)]
+    if len(pts) > 1 and pts[0] == pts[-1]:
+        pts.pop()
+    x0, y0 = min(p[0] for p in pts), min(p[1] for p in pts)
+    return [[x - x0, y - y0] for x, y in pts]
+
+
+def zone_polygons(points: list[list[float]], zones: int) -> list[list[list[list[float]]]] | None:
+    """Each zone's pieces: the strip [z L / n, (z + 1) L / n] (L the polygon's length, n zones,
+    the core's zone bounds) clipped to the polygon; None if the polygon is not valid (the core
+    then says why)."""
+    from shapely.geometry import Polygon, box
+
+    try:
+        poly = Polygon([(float(p[0]), float(p[1])) for p in points])
+    except (TypeError, ValueError, IndexError):
+        return None
+    if not poly.is_valid or poly.area <= 0:
+        return None
+    x0, y0, x1, length = poly.bounds
+    dz = length / zones
+    bounds = [j * dz for j in range(zones)] + [length]  # as lane/zones.rs: j * (L / n)
+    out = []
+    for lo, hi in zip(bounds, bounds[1:]):
+        piece = poly.intersection(box(x0 - 1.0, lo, x1 + 1.0, hi))
+        parts = [g for g in getattr(piece, "geoms", [piece]) if g.geom_type == "Polygon" and g.area > 0]
+        out.append([[[float(x), float(y)] for x, y in g.exterior.coords[:-1]] for g in parts])
+    return out
+
+
+def _prepare(data: dict[str, Any], base_dir: Path) -> tuple[dict[str, Any], list[Problem]]:
+    data = copy.deepcopy(data)
+    lane = data["lane"]
+    found: list[Problem] = []
+    if "geojson" in lane:
+        if "polygon_m" in lane:
+            return data, [_problem("lane.geojson", json.dumps(lane["geojson"]), "only one of lane.geojson, lane.polygon_m")]
+        ring, found = read_geojson(lane.pop("geojson"), lane.pop("approach_deg", None), base_dir)
+        if ring is None:
+            return data, found
+        lane["polygon_m"] = ring
+    elif "approach_deg" in lane:
+        return data, [_problem("lane.approach_deg", json.dumps(lane["approach_deg"]), "no approach bearing without lane.geojson")]
+    zones = lane.get("zones", DEFAULT_ZONES)
+    if "polygon_m" not in lane or isinstance(zones, bool) or not isinstance(zones, int) or not 2 <= zones <= 1000:
+        return data, found  # one zone is the polygon itself; the core reports a bad count
+    computed = zone_polygons(lane["polygon_m"], zones)
+    given = lane.get("zone_polygons_m")
+    if computed is not None and given is not None and given != computed:
+        found.append(_problem("lane.zone_polygons_m", "(given)",
+                              "no zone polygons, or the ones computed from lane.polygon_m (they are derived from it)"))
+    elif computed is not None:
+        lane["zone_polygons_m"] = computed
+    return data, found
+
+
+def prepare(data: Any, base_dir: str | Path) -> tuple[Any, list[Problem]]:
+    """The document as the core reads it, and the problems found on the way (the GeoJSON file,
+    the approach bearing). An unshaped document is returned as it is."""
+    if not shaped(data):
+        return data, []
+    return _prepare(data, Path(base_dir))
+
+
+def for_core(data: Any, base_dir: str | Path) -> Any:
+    """The document as the core reads it (problems are the core's, or :func:`prepare`'s)."""
+    return prepare(data, base_dir)[0]
