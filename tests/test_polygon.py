@@ -1,0 +1,141 @@
+"""Polygon lanes (issue #16, item 1): a lane given as a polygon in metres or as a GeoJSON Polygon in
+longitude/latitude, its zones clipped with shapely, release points; the rectangle given as a
+polygon behaves as the default rectangle."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+import swarmsearch as ss
+from conftest import SHORT_MISSION_S, cli
+from swarmsearch import area
+from swarmsearch.simulate import trace
+
+RECT = [[0.0, 0.0], [45.72, 0.0], [45.72, 384.048], [0.0, 384.048]]
+L_SHAPE = [[0, 0], [40, 0], [40, 100], [20, 100], [20, 200], [0, 200]]
+
+
+def test_zone_strips_are_clipped_to_the_polygon():
+    zones = area.zone_polygons(L_SHAPE, 3)
+    assert len(zones) == 3 and all(len(z) == 1 for z in zones)
+    from shapely.geometry import Polygon
+
+    pieces = [Polygon(z[0]) for z in zones]
+    # the strips tile the L: 40 x 100 + 20 x 100 m^2, the middle one L-shaped (6 vertices)
+    assert sum(p.area for p in pieces) == pytest.approx(6000.0)
+    assert pieces[1].area == pytest.approx(40 * (100 - 200 / 3) + 20 * (400 / 3 - 100))
+    assert len(zones[1][0]) == 6
+    # a U: the beachward strip is two pieces
+    u = [[0, 0], [30, 0], [30, 100], [20, 100], [20, 50], [10, 50], [10, 100], [0, 100]]
+    assert len(area.zone_polygons(u, 2)[1]) == 2
+
+
+def test_a_polygon_scenario_resolves_with_its_bounding_box_and_zones():
+    sc = ss.Scenario({"lane": {"polygon_m": L_SHAPE, "zones": 3}}).resolved()
+    lane = sc.get("lane")
+    assert lane["width_m"] == 40 and lane["length_m"] == 200
+    assert len(lane["zone_polygons_m"]) == 3
+    # a resolved scenario resolves to itself (the derived zones agree)
+    assert sc.resolved().get("lane") == lane
+
+
+def test_given_zone_polygons_that_disagree_are_refused():
+    sc = ss.Scenario({"lane": {"polygon_m": L_SHAPE, "zones": 2, "zone_polygons_m": [[[[0, 0], [1, 0], [1, 1]]]] * 2}})
+    assert "lane.zone_polygons_m" in [p["path"] for p in sc.check()]
+
+
+def _geojson_rectangle(tmp_path, bearing_deg: float, width: float, length: float):
+    """A width x length rectangle on the ground whose length runs along `bearing_deg`, in lon/lat
+    (geodesic corners from the WGS 84 ellipsoid, pyproj.Geod)."""
+    from pyproj import Geod
+
+    g = Geod(ellps="WGS84")
+    lon0, lat0 = -85.75, 30.15  # off Panama City, FL (the thesis's test field)
+    right = bearing_deg + 90.0
+    lon1, lat1, _ = g.fwd(lon0, lat0, right, width)
+    lon2, lat2, _ = g.fwd(lon1, lat1, bearing_deg, length)
+    lon3, lat3, _ = g.fwd(lon0, lat0, bearing_deg, length)
+    ring = [[lon0, lat0], [lon1, lat1], [lon2, lat2], [lon3, lat3], [lon0, lat0]]
+    path = tmp_path / "lane.geojson"
+    path.write_text(json.dumps({"type": "FeatureCollection", "features": [
+        {"type": "Feature", "properties": {}, "geometry": {"type": "Polygon", "coordinates": [ring]}}]}))
+    return path
+
+
+@pytest.mark.parametrize("bearing", [0.0, 37.0, 250.0])
+def test_a_geojson_rectangle_becomes_the_expected_metres(tmp_path, bearing):
+    path = _geojson_rectangle(tmp_path, bearing, 45.72, 384.048)
+    sc = ss.Scenario({"lane": {"geojson": path.name, "approach_deg": bearing, "zones": 5}}, base_dir=tmp_path).resolved()
+    lane = sc.get("lane")
+    pts = np.array(lane["polygon_m"])
+    # the local transverse Mercator at the centroid distorts 400 m by < 1e-6; the geodesic
+    # corners are not exactly a plane rectangle: 1 cm is far above both
+    assert lane["width_m"] == pytest.approx(45.72, abs=0.01)
+    assert lane["length_m"] == pytest.approx(384.048, abs=0.01)
+    corners = sorted(map(tuple, np.round(pts, 1)))
+    assert corners == sorted([(0.0, 0.0), (45.7, 0.0), (45.7, 384.0), (0.0, 384.0)])
+    assert "geojson" not in lane and "approach_deg" not in lane
+
+
+def test_the_geojson_lane_runs(tmp_path):
+    path = _geojson_rectangle(tmp_path, 120.0, 45.72, 384.048)
+    sc = ss.Scenario({"lane": {"geojson": str(path), "approach_deg": 120}, "mission": {"duration_s": 600}})
+    r = ss.run(sc, replications=4, seed=1)
+    assert r.stats()["encounters"]["mean"] > 0
+
+
+def test_the_rectangle_as_a_polygon_matches_the_default():
+    # Statistical check, fixed seed, 1000 replications each: the two differ only in how a corner
+    # reflects (the rectangle: one wall a step; the polygon: every wall the heading points out of),
+    # so their means must agree within 3 standard errors of the difference,
+    # 3 sqrt(se_a^2 + se_b^2) with se = sd / sqrt(n) (a false failure ~0.3% per measure).
+    base = ss.scenarios.load("surf-zone-thesis").set("mission.duration_s", SHORT_MISSION_S)
+    poly = base.set("lane", {"polygon_m": RECT, "zones": 5})
+    a, b = ss.run(base, replications=1000, seed=11), ss.run(poly, replications=1000, seed=11)
+    assert b.scenario.get("lane.width_m") == 45.72 and b.threats == a.threats == 57
+    for measure in ("identified", "encounters"):
+        x, y = a.summary[measure].to_numpy(float), b.summary[measure].to_numpy(float)
+        se = math.sqrt(x.var(ddof=1) / len(x) + y.var(ddof=1) / len(y))
+        assert abs(x.mean() - y.mean()) < 3 * se, (measure, x.mean(), y.mean(), se)
+    # not the same replications: the paths differ (a corner reflects otherwise)
+    assert not np.array_equal(a.summary["encounters"], b.summary["encounters"])
+
+
+def test_the_bundled_l_shaped_lane_runs_and_clips_its_targets():
+    r = ss.run(ss.scenarios.load("surf-zone-l-shaped").set("mission.duration_s", SHORT_MISSION_S), replications=20, seed=3)
+    t = r.targets
+    assert r.threats == len(t) == 45
+    # no target in the cut-out corner (x > 22.86 beyond y = 192.024)
+    assert not ((t["x_m"] > 22.86 + 1e-9) & (t["y_m"] > 192.024 + 1e-9)).any()
+    assert r.stats()["identified"]["mean"] > 0
+
+
+def test_release_points_are_used_and_checked():
+    sc = ss.Scenario({"lane": {"polygon_m": L_SHAPE, "zones": 1}, "fleet": {"vehicles": 4, "release_points_m": [[10, 0]]},
+                      "mission": {"duration_s": 60}})
+    tr = trace(sc.resolved(), 1, 0)
+    x, y = np.asarray(tr["x"]), np.asarray(tr["y"])
+    assert np.allclose(x[0], 10.0) and np.allclose(y[0], 0.0)  # every vehicle from the one point
+    assert (y[-1] > 0).all()
+
+
+@pytest.mark.parametrize("setting, path", [
+    ('lane.polygon_m=[[0,0],[40,100],[40,0],[0,100]]', "lane.polygon_m"),      # self-intersecting
+    ('lane.polygon_m=[[0,0],[10,0],[20,0]]', "lane.polygon_m"),                # degenerate
+    ('lane.polygon_m=[[0,0],[0.5,0],[0.5,0.5]]', "lane.polygon_m"),            # too small
+    ('fleet.release_points_m=[[0,0],[100,0]]', "fleet.release_points_m"),      # outside
+    ('lane.approach_deg=90', "lane.approach_deg"),                             # without a GeoJSON
+])
+def test_bad_polygon_settings_exit_2_naming_the_field(setting, path):
+    done = cli("validate", "surf-zone-l-shaped", "--set", setting)
+    assert done.returncode == 2, done.stdout + done.stderr
+    assert path in done.stderr and "Traceback" not in done.stderr
+
+
+def test_the_lawnmower_is_refused_in_a_polygon():
+    done = cli("validate", "surf-zone-l-shaped", "--set", "search.policy=lawnmower")
+    assert done.returncode == 2 and "search.policy" in done.stderr and "rectangle" in done.stderr
