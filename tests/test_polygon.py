@@ -139,3 +139,16 @@ def test_bad_polygon_settings_exit_2_naming_the_field(setting, path):
 def test_the_lawnmower_is_refused_in_a_polygon():
     done = cli("validate", "surf-zone-l-shaped", "--set", "search.policy=lawnmower")
     assert done.returncode == 2 and "search.policy" in done.stderr and "rectangle" in done.stderr
+
+
+def test_the_trace_plot_draws_the_polygon_outline():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from swarmsearch.plots.lane import plot_trace
+
+    sc = ss.Scenario({"lane": {"polygon_m": L_SHAPE, "zones": 3}, "fleet": {"vehicles": 4}, "mission": {"duration_s": 120}})
+    ax = plot_trace(sc, 1, 0, every_s=10)
+    drawn = [list(zip(*line.get_data())) for line in ax.get_lines()]
+    outline = [tuple(map(float, p)) for p in L_SHAPE + L_SHAPE[:1]]
+    assert any([tuple(map(float, p)) for p in d] == outline for d in drawn)

@@ -119,6 +119,16 @@ def zone_polygons(points: list[list[float]], zones: int) -> list[list[list[list[
     return out
 
 
+def _close(a: Any, b: Any) -> bool:
+    """Nested lists equal in shape with numbers equal to 1e-9 relative (a resolved scenario's
+    numbers have been through the core's text form)."""
+    if isinstance(a, list) and isinstance(b, list):
+        return len(a) == len(b) and all(_close(x, y) for x, y in zip(a, b))
+    if isinstance(a, (int, float)) and isinstance(b, (int, float)) and not isinstance(a, bool):
+        return math.isclose(a, b, rel_tol=1e-9, abs_tol=1e-9)
+    return False
+
+
 def _prepare(data: dict[str, Any], base_dir: Path) -> tuple[dict[str, Any], list[Problem]]:
     data = copy.deepcopy(data)
     lane = data["lane"]
@@ -137,7 +147,7 @@ def _prepare(data: dict[str, Any], base_dir: Path) -> tuple[dict[str, Any], list
         return data, found  # one zone is the polygon itself; the core reports a bad count
     computed = zone_polygons(lane["polygon_m"], zones)
     given = lane.get("zone_polygons_m")
-    if computed is not None and given is not None and given != computed:
+    if computed is not None and given is not None and not _close(given, computed):
         found.append(_problem("lane.zone_polygons_m", "(given)",
                               "no zone polygons, or the ones computed from lane.polygon_m (they are derived from it)"))
     elif computed is not None:

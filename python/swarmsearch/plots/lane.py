@@ -3,6 +3,7 @@ every vehicle's path) and the obstacle-mapping curve."""
 
 from __future__ import annotations
 
+import json
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -76,9 +77,17 @@ def plot_trace(scenario: Scenario, seed: int, replication: int = 0, ax: Axes | N
     lane = tr["lane"]
     ax = new_axes((6.2, 9)) if ax is None else ax
     w, length = lane["width_m"], lane["length_m"]
-    ax.plot([0, w, w, 0, 0], [0, 0, length, length, 0], color="k", linewidth=1)
-    for y in lane["zone_bounds_m"][1:-1]:
-        ax.axhline(y, color="0.6", linewidth=0.8, linestyle="--")
+    shape = json.loads(scenario.to_json()).get("lane", {})  # a polygon lane: its outline and zone pieces
+    if "polygon_m" in shape:
+        for piece in [ring for zone in shape.get("zone_polygons_m", []) for ring in zone]:
+            px, py = zip(*(piece + piece[:1]))
+            ax.plot(px, py, color="0.6", linewidth=0.8, linestyle="--")
+        outline = shape["polygon_m"] + shape["polygon_m"][:1]
+        ax.plot([p[0] for p in outline], [p[1] for p in outline], color="k", linewidth=1)
+    else:
+        ax.plot([0, w, w, 0, 0], [0, 0, length, length, 0], color="k", linewidth=1)
+        for y in lane["zone_bounds_m"][1:-1]:
+            ax.axhline(y, color="0.6", linewidth=0.8, linestyle="--")
     x, y = np.asarray(tr["x"])[keep], np.asarray(tr["y"])[keep]
     colours = path_colours(tr["vehicles"])
     for v in range(tr["vehicles"]):
