@@ -72,7 +72,12 @@ def read_geojson(value: Any, approach_deg: Any, base_dir: Path) -> tuple[list[li
         return None, [_problem("lane.geojson", json.dumps(value), "a Polygon whose positions are [longitude, latitude] numbers")]
     if not all(-180 <= lon <= 180 and -90 <= lat <= 90 for lon, lat in lonlat):
         return None, [_problem("lane.geojson", json.dumps(value), "positions in longitude/latitude degrees (WGS 84)")]
-    return project(lonlat, float(approach_deg)), []
+    from shapely.geometry import Polygon
+
+    ring = project(lonlat, float(approach_deg))
+    if len(ring) < 3 or not Polygon(ring).is_valid or Polygon(ring).area <= 0:
+        return None, [_problem("lane.geojson", json.dumps(value), "a simple Polygon with an area (this one is self-intersecting or degenerate)")]
+    return ring, []
 
 
 def project(lonlat: list[tuple[float, float]], approach_deg: float) -> list[list[float]]:
@@ -104,7 +109,7 @@ def zone_polygons(points: list[list[float]], zones: int) -> list[list[list[list[
 
     try:
         poly = Polygon([(float(p[0]), float(p[1])) for p in points])
-    except (TypeError, ValueError, IndexError):
+    except Exception:  # noqa: BLE001 - not a list of [x, y] numbers: the core says why
         return None
     if not poly.is_valid or poly.area <= 0:
         return None
@@ -143,6 +148,8 @@ def _prepare(data: dict[str, Any], base_dir: Path) -> tuple[dict[str, Any], list
     elif "approach_deg" in lane:
         return data, [_problem("lane.approach_deg", json.dumps(lane["approach_deg"]), "no approach bearing without lane.geojson")]
     zones = lane.get("zones", DEFAULT_ZONES)
+    if isinstance(zones, float) and zones.is_integer():
+        zones = int(zones)  # as the core reads a whole number
     if "polygon_m" not in lane or isinstance(zones, bool) or not isinstance(zones, int) or not 2 <= zones <= 1000:
         return data, found  # one zone is the polygon itself; the core reports a bad count
     computed = zone_polygons(lane["polygon_m"], zones)

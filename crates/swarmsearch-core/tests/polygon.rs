@@ -172,13 +172,22 @@ fn no_vehicle_leaves_a_trapezoid_lane() {
 
 #[test]
 fn quiet_stepping_is_identical_to_plain_in_a_polygon() {
-    let sc = Scenario::from_value(&scenario(&L, Value::Null, json!({"obstacles": {"count": 10}})), Path::new(".")).unwrap();
-    let mut quiet = Model::new(sc.clone());
-    quiet.stepping = Stepping::Quiet;
-    let mut plain = Model::new(sc);
-    plain.stepping = Stepping::Plain;
-    for seed in 1..4 {
-        assert!(format!("{:?}", quiet.replicate(seed, 0)) == format!("{:?}", plain.replicate(seed, 0)), "seed {seed}");
+    // the quiet-run bounds (distance to each edge, or to its line along the move) must never let
+    // a coasting vehicle skip a second in which the plain stepper would reflect it
+    let cases = [
+        scenario(&L, Value::Null, json!({"obstacles": {"count": 10}})),
+        scenario(&TRAPEZOID, Value::Null, json!({"search": {"tbhc_s": 30}, "fleet": {"vehicles": 6}, "mission": {"duration_s": 3600}})),
+        scenario(&TRAPEZOID, Value::Null, json!({"targets": {"layout": "uniform", "count": 20}, "search": {"tbhc_clock": "since-turn"}})),
+    ];
+    for v in cases {
+        let sc = Scenario::from_value(&v, Path::new(".")).unwrap();
+        let mut quiet = Model::new(sc.clone());
+        quiet.stepping = Stepping::Quiet;
+        let mut plain = Model::new(sc);
+        plain.stepping = Stepping::Plain;
+        for seed in 1..6 {
+            assert!(format!("{:?}", quiet.replicate(seed, 0)) == format!("{:?}", plain.replicate(seed, 0)), "seed {seed}: {v}");
+        }
     }
 }
 

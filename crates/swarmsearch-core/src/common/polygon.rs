@@ -10,26 +10,46 @@ pub struct Edge {
     pub b: (f64, f64),
     /// The outward unit normal (to the right of a -> b).
     pub n: (f64, f64),
+    /// b - a, and 1 / |b - a|^2.
+    pub d: (f64, f64),
+    pub inv_len2: f64,
 }
 
 impl Edge {
+    fn new(a: (f64, f64), b: (f64, f64)) -> Edge {
+        let d = (b.0 - a.0, b.1 - a.1);
+        let len2 = d.0 * d.0 + d.1 * d.1;
+        let len = len2.sqrt();
+        Edge { a, b, n: (d.1 / len, -d.0 / len), d, inv_len2: 1.0 / len2 }
+    }
+
+    /// The squared distance from (x, y) to the segment.
+    #[inline]
+    pub fn distance2(&self, x: f64, y: f64) -> f64 {
+        let (px, py) = (x - self.a.0, y - self.a.1);
+        let t = ((px * self.d.0 + py * self.d.1) * self.inv_len2).clamp(0.0, 1.0);
+        let (dx, dy) = (px - t * self.d.0, py - t * self.d.1);
+        dx * dx + dy * dy
+    }
+
     /// The distance from (x, y) to the segment.
     #[inline]
     pub fn distance(&self, x: f64, y: f64) -> f64 {
-        let (ex, ey) = (self.b.0 - self.a.0, self.b.1 - self.a.1);
-        let (px, py) = (x - self.a.0, y - self.a.1);
-        let t = ((px * ex + py * ey) / (ex * ex + ey * ey)).clamp(0.0, 1.0);
-        let (dx, dy) = (px - t * ex, py - t * ey);
-        (dx * dx + dy * dy).sqrt()
+        self.distance2(x, y).sqrt()
     }
 
     /// The distance from (x, y) to the edge's line, if its foot lies on the segment.
     #[inline]
     pub fn beside(&self, x: f64, y: f64) -> Option<f64> {
-        let (ex, ey) = (self.b.0 - self.a.0, self.b.1 - self.a.1);
         let (px, py) = (x - self.a.0, y - self.a.1);
-        let t = (px * ex + py * ey) / (ex * ex + ey * ey);
+        let t = (px * self.d.0 + py * self.d.1) * self.inv_len2;
         (0.0..=1.0).contains(&t).then(|| (px * self.n.0 + py * self.n.1).abs())
+    }
+
+    /// The signed distance from (x, y) to the edge's line (negative on the area's side).
+    #[inline]
+    pub fn side(&self, x: f64, y: f64) -> f64 {
+        (x - self.a.0) * self.n.0 + (y - self.a.1) * self.n.1
     }
 }
 
@@ -118,9 +138,8 @@ impl Polygon {
             }
             for i in 0..r.len() {
                 let (a, b) = (r[i], r[(i + 1) % r.len()]);
-                let len = ((b.0 - a.0).powi(2) + (b.1 - a.1).powi(2)).sqrt();
-                if len > 0.0 {
-                    edges.push(Edge { a, b, n: ((b.1 - a.1) / len, -(b.0 - a.0) / len) });
+                if a != b {
+                    edges.push(Edge::new(a, b));
                 }
             }
             out.push(r);
@@ -149,7 +168,37 @@ impl Polygon {
     /// The distance from (x, y) to the nearest edge.
     #[inline]
     pub fn edge_distance(&self, x: f64, y: f64) -> f64 {
-        self.edges.iter().fold(f64::INFINITY, |d, e| d.min(e.distance(x, y)))
+        self.edges.iter().fold(f64::INFINITY, |d, e| d.min(e.distance2(x, y))).sqrt()
+    }
+
+    /// Moves j = 1, 2, ... of (dx, dy) from (x, y) whose end stays more than `band` (+ `eps`)
+    /// from every edge, a lower bound: per edge the better of two sure bounds, the distance to
+    /// the segment over the step's length, and (from the area's side of its line) the distance
+    /// to the line over the step's component toward it (none if the step does not approach it).
+    pub fn moves_clear(&self, x: f64, y: f64, dx: f64, dy: f64, band: f64, eps: f64) -> f64 {
+        let step = (dx * dx + dy * dy).sqrt();
+        if step == 0.0 {
+            return f64::INFINITY;
+        }
+        let mut j = f64::INFINITY;
+        for e in &self.edges {
+            let sphere = crate::common::geometry::floor((e.distance(x, y) - band - eps) / step);
+            let s = e.side(x, y);
+            let line = if s >= 0.0 {
+                sphere
+            } else {
+                let toward = dx * e.n.0 + dy * e.n.1;
+                if toward > 0.0 {
+                    crate::common::geometry::floor((-s - band - eps) / toward)
+                } else if -s > band + eps {
+                    f64::INFINITY
+                } else {
+                    sphere
+                }
+            };
+            j = j.min(sphere.max(line));
+        }
+        j.max(0.0)
     }
 
     /// Whether (x, y) lies inside or within `tol` of an edge.

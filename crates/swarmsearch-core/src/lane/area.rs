@@ -145,11 +145,8 @@ impl Area {
     pub fn moves_clear_of_band(&self, x: f64, y: f64, dx: f64, dy: f64, band: f64) -> f64 {
         match *self {
             Area::Rect { x0, y0, x1, y1 } => moves_inside(x, dx, x0 + band, x1 - band).min(moves_inside(y, dy, y0 + band, y1 - band)),
-            // conservative: j moves of |d| stay (distance - j |d|) or more from every edge
-            Area::Poly(ref p) => {
-                let step = (dx * dx + dy * dy).sqrt();
-                if step == 0.0 { f64::INFINITY } else { floor((p.edge_distance(x, y) - band - BOUND_EPS) / step).max(0.0) }
-            }
+            // conservative, per edge: by the distance to it, or to its line along the move
+            Area::Poly(ref p) => p.moves_clear(x, y, dx, dy, band, BOUND_EPS),
         }
     }
 }
