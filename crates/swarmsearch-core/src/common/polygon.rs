@@ -201,6 +201,26 @@ impl Polygon {
         j.max(0.0)
     }
 
+    /// The squared distance from (x, y) to the nearest edge, and whether the point is inside
+    /// when that can be told from the nearest edge alone (its nearest point inside the edge, not
+    /// at a vertex: then inside is the area's side of it), else None.
+    #[inline]
+    pub fn nearest_side(&self, x: f64, y: f64) -> (f64, Option<bool>) {
+        let (mut best, mut inside) = (f64::INFINITY, None);
+        for e in &self.edges {
+            let (px, py) = (x - e.a.0, y - e.a.1);
+            let t = (px * e.d.0 + py * e.d.1) * e.inv_len2;
+            let tc = t.clamp(0.0, 1.0);
+            let (dx, dy) = (px - tc * e.d.0, py - tc * e.d.1);
+            let d2 = dx * dx + dy * dy;
+            if d2 < best {
+                best = d2;
+                inside = (t > 0.0 && t < 1.0).then(|| px * e.n.0 + py * e.n.1 < 0.0);
+            }
+        }
+        (best, inside)
+    }
+
     /// Whether (x, y) lies inside or within `tol` of an edge.
     #[inline]
     pub fn contains(&self, x: f64, y: f64, tol: f64) -> bool {

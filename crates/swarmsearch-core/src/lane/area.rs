@@ -155,8 +155,13 @@ impl Area {
 /// rectangle's walls), then off any other it still points out of (a corner: up to three more),
 /// so that the next move cannot leave the area (V.A).
 fn reflect_poly(p: &Polygon, x: f64, y: f64, band: f64, h: &mut Heading) -> Edge {
+    // most calls: inside and clear of every edge's band, told in one pass
+    let (d2, inside) = p.nearest_side(x, y);
+    if inside == Some(true) && d2 > band * band {
+        return Edge::Clear;
+    }
     let (mut reflected, mut within) = (false, false);
-    if !p.crossing_inside(x, y) {
+    if !inside.unwrap_or_else(|| p.crossing_inside(x, y)) {
         // outside (a move after a turn in the band): off the nearest edge, as the rectangle's
         // coordinate test reflects anything beyond a wall
         within = true;
