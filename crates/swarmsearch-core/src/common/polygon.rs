@@ -215,7 +215,7 @@ impl Polygon {
             let d2 = dx * dx + dy * dy;
             if d2 < best {
                 best = d2;
-                inside = (t > 0.0 && t < 1.0).then(|| px * e.n.0 + py * e.n.1 < 0.0);
+                inside = (t > 0.0 && t < 1.0).then_some(px * e.n.0 + py * e.n.1 < 0.0);
             }
         }
         (best, inside)
