@@ -152,3 +152,14 @@ def test_the_trace_plot_draws_the_polygon_outline():
     drawn = [list(zip(*line.get_data())) for line in ax.get_lines()]
     outline = [tuple(map(float, p)) for p in L_SHAPE + L_SHAPE[:1]]
     assert any([tuple(map(float, p)) for p in d] == outline for d in drawn)
+
+
+@pytest.mark.parametrize("value", [
+    "not a list",
+    [[0, 0], [1, "a"], [2, 2]],
+    [[0, 0], [10, 0]],
+    [[math.cos(k / 3000), math.sin(k / 3000)] for k in range(20000)],  # over 10 000 vertices
+])
+def test_hostile_polygons_are_problems_naming_the_field(value):
+    found = ss.Scenario({"lane": {"polygon_m": value, "zones": 3}}).check()
+    assert "lane.polygon_m" in [p["path"] for p in found]
