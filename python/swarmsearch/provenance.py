@@ -111,6 +111,8 @@ def run_record(result: Result) -> dict[str, Any]:
         "to_find": result.to_find,
         "base_dir": str(result.scenario.base_dir),
     }
+    if "coverage" in prov:  # a run with coverage maps: cell, times, threat density
+        record["coverage"] = prov["coverage"]
     return record
 
 

@@ -52,6 +52,10 @@ class Result:
     THEORY = True
     #: per-replication measures reported with a mean and a 95% confidence half-width
     MEASURES = MEASURES
+    #: the coverage maps of a run with ``coverage=CELL_M`` (:mod:`swarmsearch.coverage`), else None
+    coverage_maps = None
+    #: the threat density (per m²) of the residual map; None: the scenario's threats ÷ the lane's area
+    threat_density = None
 
     def __init__(
         self,
@@ -187,6 +191,8 @@ class Result:
         }
         out.update(self._headline(stats))
         out.update(mapping_json(self.mapped_pct()))
+        if self.coverage_maps is not None:  # run with coverage: mean_swept_pct, swept_pct_by_minute
+            out.update(self.coverage_maps.json_dict())
         out.update(self._throughput(stats))
         return out
 
@@ -265,6 +271,10 @@ class Result:
             pd.DataFrame({"replication": np.repeat(np.asarray(self._summary["replication"]), columns),
                           "minute": np.tile(np.arange(columns, dtype=np.uint32), count),
                           "mapped": self._mapped_curves.reshape(-1)}).to_parquet(out / "mapped.parquet", index=False)
+        if self.coverage_maps is not None:  # coverage.parquet, swept.parquet, coverage.png
+            from .coverage import save
+
+            save(self, out)
         self.provenance = write_run_json(self, out)
         return out
 
@@ -289,6 +299,10 @@ class Result:
         }
         result = model.result_class._loaded(scenario, record, parts, folder)
         result.provenance = record
+        if (folder / "coverage.parquet").exists():
+            from .coverage import load
+
+            load(result, folder, record)
         return result
 
     @classmethod
@@ -309,6 +323,16 @@ class Result:
             extra["obstacles"] = {k: rows[k].to_numpy() for k in OBSTACLE_COLUMNS}
         return cls(scenario, record["seed"], n, float(record.get("wall_s") or 0.0), parts["summary"],
                    parts["curves"], targets, record["minutes"], int(record["to_find"]), **extra)
+
+    # -- coverage (see coverage.py) ----------------------------------------------------------
+    def coverage(self, density: float | None = None) -> pd.DataFrame:
+        """Per map time and cell of a run with ``coverage=CELL_M``: x_m, y_m (the cell's centre),
+        time_min, p_swept, p_identified (uniform targets; else NaN) and residual, the expected
+        threats left in the cell at ``density`` per m² (default :attr:`threat_density`, else the
+        scenario's threats ÷ the lane's area). Raises ValueError for a run without coverage."""
+        from .coverage import table
+
+        return table(self, density)
 
     # -- obstacles (see mapping.py) ---------------------------------------------------------
     @cached_property

@@ -16,7 +16,7 @@ import math
 import numbers
 import os
 import time
-from collections.abc import Iterator, Mapping
+from collections.abc import Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from typing import Any, Callable, Union
 
@@ -30,6 +30,7 @@ ScenarioLike = Union[Scenario, str, os.PathLike, Mapping[str, Any]]
 TARGET_CHUNKS = 20
 MAX_CHUNK = 256
 MAX_SEED = 2**64 - 1
+MAX_COVERAGE_CELLS = 4_000_000  # the engine's lane/coverage.rs MAX_CELLS
 
 
 class RunArgumentError(ValueError):
@@ -111,13 +112,15 @@ def run_replications(
     threads: int = 0,
     size: int | None = None,
     advance: Callable[[int], None] | None = None,
+    coverage: tuple[float, list[int]] | None = None,
 ) -> list[dict[str, Any]]:
     """The engine's results for replications ``first .. first + count - 1`` of ``scenario``, one
     dict per engine call of at most ``size`` replications (default: all in one call), in order.
 
     The one chunk loop of the package: :func:`run`, ``swarmsearch optimize`` and (per chunk)
     studies all call the engine's ``run_chunk`` through here or with the same arguments.
-    ``advance(n)`` is called after each chunk (a progress bar).
+    ``advance(n)`` is called after each chunk (a progress bar). ``coverage`` = (cell size in m,
+    times in s) also records the coverage maps (a lane; :mod:`swarmsearch.coverage`).
     """
     text, base_dir = scenario.to_json(), str(scenario.base_dir)
     engine = core()
@@ -125,10 +128,35 @@ def run_replications(
     chunks = []
     for start in range(first, first + count, size):
         n = min(size, first + count - start)
-        chunks.append(engine.run_chunk(text, base_dir, seed, start, n, threads))
+        if coverage is None:
+            chunks.append(engine.run_chunk(text, base_dir, seed, start, n, threads))
+        else:
+            chunks.append(engine.run_chunk(text, base_dir, seed, start, n, threads, coverage[0], coverage[1]))
         if advance is not None:
             advance(n)
     return chunks
+
+
+def coverage_request(model: Any, resolved: Scenario, cell_m: Any, times_min: Sequence[float] | None,
+                     density: Any) -> tuple[float, list[int]]:
+    """(cell size, times in s) for the engine, checked; a CoverageArgumentError naming the argument."""
+    from .coverage import CoverageArgumentError, cell_problem, density_problem, times_s
+
+    if cell_m is None:
+        raise CoverageArgumentError("coverage_times and threat_density need coverage=CELL_M")
+    if not model.coverage:
+        raise CoverageArgumentError(f"coverage: a {model.kind} scenario has no coverage maps (a lane has)")
+    problem = cell_problem(cell_m)
+    if problem:
+        raise CoverageArgumentError(f"coverage: {problem}")
+    if density is not None and density_problem(density):
+        raise CoverageArgumentError(f"threat density: {density_problem(density)}")
+    lane = resolved.get("lane", {})
+    cells = math.ceil(float(lane["width_m"]) / cell_m) * math.ceil(float(lane["length_m"]) / cell_m)
+    if cells > MAX_COVERAGE_CELLS:
+        raise CoverageArgumentError(f"coverage: {cell_m:g} m cells give {cells:,} cells over the lane, more than "
+                                    f"{MAX_COVERAGE_CELLS:,}; use larger cells")
+    return float(cell_m), times_s(times_min, int(resolved.get("mission", {})["duration_s"]))
 
 
 def trace(scenario: Scenario, seed: int, replication: int, every_s: int = 1) -> dict[str, Any]:
@@ -145,6 +173,9 @@ def run(
     threads: int = 0,
     progress: bool = False,
     chunk: int | None = None,
+    coverage: float | None = None,
+    coverage_times: Sequence[float] | None = None,
+    threat_density: float | None = None,
 ) -> Result:
     """Run ``replications`` independent missions of ``scenario`` and collect the results.
 
@@ -152,6 +183,11 @@ def run(
     ``threads=0`` uses every core. ``chunk`` sets the replications per engine call (by
     default about 1/20 of the run, at most 256). Raises ScenarioError if the scenario
     is invalid and ValueError for a bad ``replications``, ``seed``, ``threads`` or ``chunk``.
+
+    ``coverage=CELL_M`` (a lane) also records the coverage maps on a grid of CELL_M-metre cells,
+    at ``coverage_times`` (minutes; default every 30 min and the mission's end), with the residual
+    map at ``threat_density`` threats per m² (default the scenario's threats ÷ the lane's area):
+    ``Result.coverage()``. Off by default: a run without it does no coverage work.
     """
     replications = _whole("replications", replications, 1)
     seed = _whole("seed", seed, 0, MAX_SEED)
@@ -164,12 +200,20 @@ def run(
     label = resolved.name or model.label
     from .provenance import now, scenario_hash
 
+    maps = None
+    if coverage is not None or coverage_times is not None or threat_density is not None:
+        maps = coverage_request(model, resolved, coverage, coverage_times, threat_density)
     started_at = now()
     started = time.perf_counter()
     with progress_bar(replications, label, progress) as advance:
-        chunks = run_replications(scenario, seed, 0, replications, threads, size, advance)
+        chunks = run_replications(scenario, seed, 0, replications, threads, size, advance, maps)
     wall_s = time.perf_counter() - started
     result = model.result(resolved, seed, replications, wall_s, chunks)
+    if maps is not None:
+        from .coverage import Coverage
+
+        result.coverage_maps = Coverage.from_chunks(chunks, replications)
+        result.threat_density = threat_density
     # for run.json: a result's scenario is the resolved one
     result.provenance.update(started=started_at, threads=threads, chunk=size,
                              scenario_hash=scenario_hash(resolved, resolved=True))

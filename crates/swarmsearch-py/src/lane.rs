@@ -1,15 +1,26 @@
 //! The lane model's entry points: a chunk of replications and one replication's trace.
 
 use crate::convert::{dict, engine};
-use pyo3::exceptions::PyRuntimeError;
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use swarmsearch_core::lane::coverage::CoverageSpec;
 use swarmsearch_core::{Model, Scenario};
 
 /// Replications first .. first + count: the core's chunk tables (lane/metrics.rs).
 pub fn run_chunk(py: Python<'_>, sc: Scenario, seed: u64, first: u64, count: u64, threads: usize) -> PyResult<Bound<'_, PyDict>> {
     let model = Model::new(sc);
     let table = engine(py, || model.chunk_table(seed, first, count, threads))?.map_err(PyRuntimeError::new_err)?;
+    dict(py, table)
+}
+
+/// As `run_chunk`, with the coverage maps of `spec` (lane/coverage.rs); a bad spec is a ValueError.
+pub fn run_chunk_covered<'py>(py: Python<'py>, sc: Scenario, seed: u64, first: u64, count: u64, threads: usize, spec: &CoverageSpec) -> PyResult<Bound<'py, PyDict>> {
+    let model = Model::new(sc);
+    if let Some(p) = spec.problem(&model) {
+        return Err(PyValueError::new_err(p));
+    }
+    let table = engine(py, || model.chunk_table_covered(seed, first, count, threads, spec))?.map_err(PyRuntimeError::new_err)?;
     dict(py, table)
 }
 

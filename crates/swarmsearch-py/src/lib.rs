@@ -13,6 +13,7 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use std::path::Path;
+use swarmsearch_core::lane::coverage::CoverageSpec;
 use swarmsearch_core::lane::metrics::target_table;
 use swarmsearch_core::{AnyScenario, Scenario, ScenarioError};
 
@@ -52,9 +53,11 @@ fn targets<'py>(py: Python<'py>, scenario_json: &str, base_dir: &str) -> PyResul
 }
 
 /// Run replications first .. first + count (threads = 0: all cores) of a scenario of either
-/// kind and return numpy arrays (the lane's or the land's tables).
+/// kind and return numpy arrays (the lane's or the land's tables). With `coverage_cell_m`
+/// (a lane only), also the coverage maps at `coverage_times_s` (lane/coverage.rs).
 #[pyfunction]
-#[pyo3(signature = (scenario_json, base_dir, seed, first, count, threads=0))]
+#[pyo3(signature = (scenario_json, base_dir, seed, first, count, threads=0, coverage_cell_m=None, coverage_times_s=None))]
+#[allow(clippy::too_many_arguments)]
 fn run_chunk<'py>(
     py: Python<'py>,
     scenario_json: &str,
@@ -63,13 +66,18 @@ fn run_chunk<'py>(
     first: u64,
     count: u64,
     threads: usize,
+    coverage_cell_m: Option<f64>,
+    coverage_times_s: Option<Vec<u32>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     if count == 0 {
         return Err(PyValueError::new_err("count must be at least 1"));
     }
-    match AnyScenario::from_json_str(scenario_json, Path::new(base_dir)).map_err(invalid)? {
-        AnyScenario::Lane(sc) => lane::run_chunk(py, *sc, seed, first, count, threads),
-        AnyScenario::Land(sc) => land::run_chunk(py, *sc, seed, first, count, threads),
+    let coverage = coverage_cell_m.map(|cell_m| CoverageSpec { cell_m, times_s: coverage_times_s.unwrap_or_default() });
+    match (AnyScenario::from_json_str(scenario_json, Path::new(base_dir)).map_err(invalid)?, coverage) {
+        (AnyScenario::Lane(sc), None) => lane::run_chunk(py, *sc, seed, first, count, threads),
+        (AnyScenario::Lane(sc), Some(c)) => lane::run_chunk_covered(py, *sc, seed, first, count, threads, &c),
+        (AnyScenario::Land(sc), None) => land::run_chunk(py, *sc, seed, first, count, threads),
+        (AnyScenario::Land(_), Some(_)) => Err(PyValueError::new_err("coverage: only a lane scenario has coverage maps")),
     }
 }
 

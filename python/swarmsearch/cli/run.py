@@ -50,6 +50,17 @@ def register(commands: argparse._SubParsersAction) -> None:
                          help="also write DIR/trace_K.npz, the full trace of replication K (needs --out; "
                               "see `swarmsearch view`)")
 
+    run_cmd.add_argument("--coverage", type=float, metavar="CELL_M",
+                         help="also record coverage maps on a grid of CELL_M-metre cells: per cell, the fraction "
+                              "of replications whose target sensor swept it (with uniform targets also P(identified) "
+                              "and the residual threats); --out writes coverage.parquet, swept.parquet and "
+                              "coverage.png, --json adds mean_swept_pct and swept_pct_by_minute (a lane only; "
+                              "off by default: it slows the run, see docs/model.md)")
+    run_cmd.add_argument("--coverage-times", type=str, metavar="MIN,MIN,...",
+                         help="the maps' times in minutes (default: every 30 min and the mission's end)")
+    run_cmd.add_argument("--threat-density", type=float, metavar="PER_M2",
+                         help="threats per m² of the residual map (default: the scenario's threats / the lane's area)")
+
     validate_cmd = commands.add_parser("validate", help="check a scenario and list every problem")
     validate_cmd.add_argument("scenario", metavar="SCENARIO", help="a bundled scenario name or a .toml path")
     add_overrides(validate_cmd)
@@ -95,8 +106,13 @@ def _run(args: argparse.Namespace) -> int:
     model = models.of(scenario)
     if not model.replay and args.trace is not None:
         raise RunArgumentError(f"--trace: a {model.kind} scenario has no replay; use Result.plot_trace(K)")
+    times = None
+    if args.coverage_times is not None:
+        from ..coverage import parse_times
+
+        times = parse_times(args.coverage_times)
     result = run(scenario, replications=args.replications, seed=args.seed, threads=args.threads,
-                 progress=progress)
+                 progress=progress, coverage=args.coverage, coverage_times=times, threat_density=args.threat_density)
     # provenance (run.json, --json): the --set overrides as given, the command line
     result.provenance.update(overrides=scenario.overrides, command=list(sys.argv))
     if args.out:
@@ -116,6 +132,10 @@ def _run(args: argparse.Namespace) -> int:
         sys.stdout.write("\n")
     else:
         model.print_table(result)
+        if result.coverage_maps is not None:
+            cov = result.coverage_maps.json_dict()
+            print(f"coverage: {cov['coverage_cells']:,} cells of {cov['coverage_cell_m']:g} m, "
+                  f"{cov['mean_swept_pct']:.1f} ± {cov['ci95_swept_pct']:.1f} % swept by the mission end")
     if args.out:
         print(f"results written to {args.out}", file=sys.stderr)
     return 0

@@ -35,6 +35,7 @@ class Model:
     result_class: type = object  #: the result a run gives (``Result``, ``LandResult``): ``Result.load`` builds it
     replay: bool = False     #: whether a run can keep a trace for the HTML replay (``--trace``)
     optimizable: bool = False  #: whether ``swarmsearch optimize`` searches it
+    coverage: bool = False   #: whether a run can record coverage maps (``--coverage``)
     targets_per_replication: bool = False  #: a study's targets table: one row per (replication, target)
     study_found: str = ""    #: the report's words for a study's results ("target identification")
     intro: str = ""          #: the report's paragraph on this kind's tables and figures

@@ -36,6 +36,7 @@ class Lane(base.Model):
     replay = True
     result_class = Result
     optimizable = True
+    coverage = True
     targets_per_replication = False  # per-target counts summed over replications (target_sums)
     study_found = "target identification"
     intro = ("Mean mission end time (minutes) and mean threats identified per cell, each with its 95% "

@@ -5,10 +5,11 @@
 //! `spec` reads the scenario (it depends on `common` only); `area` and `zones` are the lane's
 //! geometry; `world`, `obstacles`, `sensor` and `avoidance` the replication's shared state and
 //! the rules that read it; `policy` the search plans; `vehicle` one vehicle's mode machine;
-//! `replication` the main loop; `metrics` and `trace` the output tables.
+//! `replication` the main loop; `metrics` and `trace` the output tables; `coverage` the swept-cell maps.
 
 pub mod area;
 pub mod avoidance;
+pub mod coverage;
 pub mod metrics;
 pub mod obstacles;
 pub mod policy;

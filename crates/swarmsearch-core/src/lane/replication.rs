@@ -231,7 +231,12 @@ impl Model {
 
     /// Run replications `first .. first + count` with `threads` threads (0: all cores).
     pub fn run_chunk(&self, seed: u64, first: u64, count: u64, threads: usize) -> Result<Chunk, String> {
-        let mut replications = montecarlo::run_chunk(first, count, threads, |r| self.replicate(seed, r))?;
+        let replications = montecarlo::run_chunk(first, count, threads, |r| self.replicate(seed, r))?;
+        Ok(self.chunk_of(replications))
+    }
+
+    /// A chunk of `replications` (in order): their per-target sums, the rows kept light.
+    pub fn chunk_of(&self, mut replications: Vec<Replication>) -> Chunk {
         let mut targets = TargetTotals::new(self.target_slots());
         for r in &replications {
             targets.add(&r.board);
@@ -242,7 +247,7 @@ impl Model {
             r.board = Board::new(0);
             r.board.rocks = rocks;
         }
-        Ok(Chunk { replications, targets })
+        Chunk { replications, targets }
     }
 
     /// `run_chunk`'s output tables (metrics.rs).

@@ -1,0 +1,233 @@
+"""Coverage and residual-risk maps of a lane run (issue #16; the engine's ``lane/coverage.rs``).
+
+The engine records, per replication, the second each cell of a square grid was first swept by
+a vehicle's target-sensor footprint and, with ``targets.layout = "uniform"``, the second each
+threat was identified; it sums them over replications into integer counts. :class:`Coverage`
+turns those counts into the per-cell table of :meth:`Result.coverage`:
+
+- ``p_swept``: the fraction of replications that had swept the cell's centre by ``time_min``;
+- ``p_identified`` (uniform targets only, else NaN): of the threats that fell in the cell,
+  pooled over replications, the fraction identified by ``time_min`` (NaN where none fell);
+- ``residual``: the expected number of threats left in the cell, density x the cell's area
+  inside the lane x (1 - p_identified).
+
+See docs/model.md, "Coverage", for the method and its assumptions.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from .simulate import RunArgumentError
+
+#: the default times of the maps: every DEFAULT_STEP_MIN minutes, and the mission's end
+DEFAULT_STEP_MIN = 30
+COLUMNS = ("x_m", "y_m", "time_min", "p_swept", "p_identified", "residual")
+
+
+class CoverageArgumentError(RunArgumentError):
+    """A bad ``coverage``, ``coverage_times`` or ``threat_density`` argument (exit 2 on the command line)."""
+
+
+def cell_problem(cell_m: Any) -> str | None:
+    """Why ``cell_m`` is refused as a coverage cell size (None if it is fine)."""
+    if isinstance(cell_m, bool) or not isinstance(cell_m, (int, float)) or not math.isfinite(cell_m) or cell_m <= 0:
+        return f"expected a cell size in metres > 0, not {cell_m!r}"
+    return None
+
+
+def times_s(times_min: Sequence[float] | None, duration_s: int) -> list[int]:
+    """The maps' times in whole seconds: ``times_min`` (minutes, each in (0, the mission's
+    duration]) or by default every 30 min and the end; sorted, without repeats."""
+    if times_min is None:
+        out = list(range(DEFAULT_STEP_MIN * 60, duration_s, DEFAULT_STEP_MIN * 60)) + [duration_s]
+        return sorted(set(out))
+    out = []
+    for t in times_min:
+        if isinstance(t, bool) or not isinstance(t, (int, float)) or not math.isfinite(t) or t <= 0:
+            raise CoverageArgumentError(f"coverage times: expected minutes > 0, not {t!r}")
+        s = int(round(t * 60))
+        if s > duration_s:
+            raise CoverageArgumentError(f"coverage times: {t} min is after the mission's end "
+                                        f"({duration_s / 60:g} min)")
+        out.append(max(1, s))
+    if not out:
+        raise CoverageArgumentError("coverage times: at least one time is needed")
+    return sorted(set(out))
+
+
+def parse_times(text: str) -> list[float]:
+    """``--coverage-times 30,60,240`` as minutes."""
+    try:
+        return [float(part) for part in text.split(",") if part.strip()]
+    except ValueError as err:
+        raise CoverageArgumentError(f"--coverage-times: expected minutes separated by commas, not {text!r}") from err
+
+
+def cell_areas(outline: Any, x: np.ndarray, y: np.ndarray, cell_m: float) -> np.ndarray:
+    """Area (m²) inside the lane ``outline`` (a shapely polygon) of each cell of the grid, the
+    cells given by their centres (cells are clipped to the lane's bounding box)."""
+    import shapely
+
+    x0 = np.floor(x / cell_m) * cell_m
+    y0 = np.floor(y / cell_m) * cell_m
+    boxes = shapely.box(x0, y0, x0 + cell_m, y0 + cell_m)
+    return np.asarray(shapely.area(shapely.intersection(boxes, outline)), dtype=np.float64)
+
+
+class Coverage:
+    """A run's coverage maps: per time and cell, the fractions; per replication, swept cells by minute.
+
+    ``p_swept`` and ``p_identified`` are (times x cells) arrays; ``swept_curves`` is
+    (replications x minutes + 1) of swept cell counts; ``cells`` the cells counted (centres
+    inside the lane); ``threats`` (uniform targets, from a run: None when read back) the threats
+    that fell in each cell, summed over replications."""
+
+    def __init__(self, cell_m: float, x: np.ndarray, y: np.ndarray, times_s: Sequence[int], p_swept: np.ndarray,
+                 p_identified: np.ndarray, swept_curves: np.ndarray, cells: int):
+        self.cell_m = float(cell_m)
+        self.x = np.asarray(x, dtype=np.float64)
+        self.y = np.asarray(y, dtype=np.float64)
+        self.times_s = [int(t) for t in times_s]
+        self.p_swept = np.asarray(p_swept, dtype=np.float64)
+        self.p_identified = np.asarray(p_identified, dtype=np.float64)
+        self.swept_curves = np.asarray(swept_curves)
+        self.cells = int(cells)
+        self.threats: np.ndarray | None = None
+
+    @classmethod
+    def from_chunks(cls, chunks: list[dict[str, Any]], replications: int) -> Coverage:
+        """Sum the engine's per-chunk counts (integers: the same for any chunking)."""
+        parts = [c["coverage"] for c in chunks]
+        first = parts[0]
+        swept = np.sum([np.asarray(p["swept"], dtype=np.uint64) for p in parts], axis=0)
+        if "threats" in first:
+            threats = np.sum([np.asarray(p["threats"], dtype=np.uint64) for p in parts], axis=0)
+            found = np.sum([np.asarray(p["identified"], dtype=np.uint64) for p in parts], axis=0)
+            with np.errstate(invalid="ignore", divide="ignore"):
+                p_identified = np.where(threats > 0, found / np.where(threats > 0, threats, 1), np.nan)
+        else:
+            p_identified = np.full(swept.shape, np.nan)
+        curves = np.concatenate([np.asarray(p["swept_curves"], dtype=np.uint32) for p in parts], axis=0)
+        maps = cls(float(first["cell_m"]), first["x_m"], first["y_m"], list(first["times_s"]),
+                   swept / replications, p_identified, curves, int(first["cells"]))
+        if "threats" in first:
+            maps.threats = threats
+        return maps
+
+    def frame(self, areas: np.ndarray, density: float) -> pd.DataFrame:
+        """The long table, one row per (time, cell): x_m, y_m, time_min, p_swept, p_identified,
+        residual (density x area x (1 - p_identified))."""
+        k, n = self.p_swept.shape
+        return pd.DataFrame({
+            "x_m": np.tile(self.x, k),
+            "y_m": np.tile(self.y, k),
+            "time_min": np.repeat(np.asarray(self.times_s, dtype=np.float64) / 60.0, n),
+            "p_swept": self.p_swept.reshape(-1),
+            "p_identified": self.p_identified.reshape(-1),
+            "residual": (density * areas[None, :] * (1.0 - self.p_identified)).reshape(-1),
+        })
+
+    @classmethod
+    def from_frame(cls, frame: pd.DataFrame, cell_m: float, curves: np.ndarray) -> Coverage:
+        """A saved coverage.parquet (and the swept curves) read back."""
+        times = sorted(frame["time_min"].unique())
+        k = len(times)
+        n = len(frame) // k
+        first = frame.iloc[:n]
+        return cls(cell_m, first["x_m"].to_numpy(), first["y_m"].to_numpy(), [int(round(t * 60)) for t in times],
+                   frame["p_swept"].to_numpy().reshape(k, n), frame["p_identified"].to_numpy().reshape(k, n),
+                   curves, n)
+
+    def swept_pct(self) -> np.ndarray:
+        """Per replication and minute: the percent of the lane's cells swept."""
+        return 100.0 * self.swept_curves.astype(np.float64) / max(self.cells, 1)
+
+    def json_dict(self) -> dict[str, Any]:
+        """``--json``'s keys: the mean percent swept at the end and by each minute (over replications)."""
+        from .stats import mean_ci95
+
+        pct = self.swept_pct()
+        mean, ci95 = mean_ci95(pct[:, -1])
+        return {
+            "coverage_cell_m": self.cell_m,
+            "coverage_cells": self.cells,
+            "mean_swept_pct": mean,
+            "ci95_swept_pct": ci95,
+            "swept_pct_by_minute": [float(v) for v in pct.mean(axis=0)],
+        }
+
+
+def lane_area(result: Any) -> float:
+    """The searched area's size (m²), from its outline."""
+    from .plots.coverage import lane_outline
+
+    return float(lane_outline(result.scenario).area)
+
+
+def default_density(result: Any) -> float:
+    """The threat density of the residual map: the run's own, its threats ÷ the lane's area (per m²)."""
+    area = lane_area(result)
+    return result.threats / area if area > 0 else 0.0
+
+
+def density_problem(density: Any) -> str | None:
+    """Why ``density`` is refused as a threat density (None if it is fine)."""
+    if isinstance(density, bool) or not isinstance(density, (int, float)) or not math.isfinite(density) or density < 0:
+        return f"expected threats per m² >= 0, not {density!r}"
+    return None
+
+
+def table(result: Any, density: float | None = None) -> pd.DataFrame:
+    """``Result.coverage``: the long per-(time, cell) table at ``density`` threats per m²."""
+    from .plots.coverage import lane_outline
+
+    maps = result.coverage_maps
+    if maps is None:
+        raise ValueError("this result has no coverage maps: run it with coverage=CELL_M (--coverage CELL_M)")
+    if density is None:
+        density = result.threat_density if result.threat_density is not None else default_density(result)
+    problem = density_problem(density)
+    if problem:
+        raise CoverageArgumentError(f"threat density: {problem}")
+    areas = cell_areas(lane_outline(result.scenario), maps.x, maps.y, maps.cell_m)
+    return maps.frame(areas, float(density))
+
+
+def record(result: Any) -> dict[str, Any]:
+    """What run.json records of the maps: cell, times, density."""
+    maps = result.coverage_maps
+    density = result.threat_density if result.threat_density is not None else default_density(result)
+    return {"cell_m": maps.cell_m, "times_min": [t / 60 for t in maps.times_s], "threat_density_per_m2": density,
+            "cells": maps.cells}
+
+
+def save(result: Any, out: Any) -> None:
+    """Write coverage.parquet (:data:`COLUMNS`), swept.parquet (replication, minute, swept cells)
+    and coverage.png into ``out``; note the maps in the result's provenance (run.json)."""
+    from .plots.coverage import save_coverage
+
+    table(result).to_parquet(out / "coverage.parquet", index=False)
+    curves = result.coverage_maps.swept_curves
+    count, columns = curves.shape
+    pd.DataFrame({"replication": np.repeat(np.asarray(result.summary["replication"]), columns),
+                  "minute": np.tile(np.arange(columns, dtype=np.uint32), count),
+                  "swept": curves.reshape(-1)}).to_parquet(out / "swept.parquet", index=False)
+    save_coverage(result, str(out / "coverage.png"))
+    result.provenance["coverage"] = record(result)
+
+
+def load(result: Any, folder: Any, run_record: dict[str, Any]) -> None:
+    """Read a saved folder's maps back into ``result`` (the saved density is kept)."""
+    saved = run_record.get("coverage") or {}
+    frame = pd.read_parquet(folder / "coverage.parquet")
+    swept = pd.read_parquet(folder / "swept.parquet")["swept"].to_numpy().reshape(result.replications, -1)
+    maps = Coverage.from_frame(frame, float(saved.get("cell_m", 0.0)), swept)
+    maps.cells = int(saved.get("cells", maps.cells))
+    result.coverage_maps = maps
+    result.threat_density = saved.get("threat_density_per_m2")
