@@ -41,7 +41,7 @@ fn a_straight_run_sweeps_the_hand_computed_cells_at_the_hand_computed_seconds() 
     let grid = CellGrid::new(&m.field.lane, 1.0);
     let (rep, cov) = m.replicate_covered(1, 0, &grid);
     assert_eq!(rep, m.replicate(1, 0), "recording coverage changes nothing in the replication");
-    let swept: Vec<((f64, f64), u32)> = (0..grid.centres.len()).filter(|&k| cov.first_s[k] != u32::MAX).map(|k| (grid.centres[k], cov.first_s[k])).collect();
+    let swept: Vec<((f64, f64), u32)> = (0..grid.centres.len()).filter(|&k| cov.first_s[k] < u32::MAX - 1).map(|k| (grid.centres[k], cov.first_s[k])).collect();
     let on = |i: usize, j: usize, t: u32| ((i as f64 + 0.5, j as f64 + 0.5), t);
     let mut want: Vec<((f64, f64), u32)> = [1, 3, 4, 6, 7, 8, 10].iter().enumerate().map(|(i, &t)| on(i, i, t)).collect();
     want.extend([2, 3, 5, 6, 8, 9].iter().enumerate().map(|(i, &t)| on(i, i + 1, t)));
@@ -124,3 +124,4 @@ fn bad_options_are_refused_naming_them() {
     let e = m.chunk_table_covered(1, 0, 1, 1, &CoverageSpec { cell_m: 1.0, times_s: vec![11] }).unwrap_err();
     assert!(e.contains("coverage times"), "{e}");
 }
+

@@ -21,6 +21,9 @@ use crate::lane::zones::Lane;
 
 /// Never swept / never identified.
 const NEVER: u32 = u32::MAX;
+/// The first-swept second of a cell that is not counted (its centre outside the lane): never
+/// swept, and later than any time asked for.
+const OUTSIDE: u32 = u32::MAX - 1;
 /// Replications run at once in a coverage chunk (bounds the per-replication grids held).
 const BATCH: u64 = 64;
 /// Most cells a coverage grid may have.
@@ -69,6 +72,8 @@ pub struct CellGrid {
     /// Whether the centre lies inside the lane (only those cells count).
     pub inside: Vec<bool>,
     pub inside_count: u32,
+    /// 1 / cell.
+    pub per_m: f64,
 }
 
 impl CellGrid {
@@ -79,7 +84,7 @@ impl CellGrid {
         let centres: Vec<(f64, f64)> = (0..ny).flat_map(|j| (0..nx).map(move |i| (mid(i, lane.width), mid(j, lane.length)))).collect();
         let inside: Vec<bool> = centres.iter().map(|&(x, y)| lane.area.contains(x, y)).collect();
         let inside_count = inside.iter().filter(|&&b| b).count() as u32;
-        CellGrid { cell, nx, ny, centres, inside, inside_count }
+        CellGrid { cell, nx, ny, centres, inside, inside_count, per_m: 1.0 / cell }
     }
 
     /// The cell holding (x, y) (clamped to the grid).
@@ -109,31 +114,34 @@ pub struct RepCoverage {
 
 impl RepCoverage {
     fn new(grid: &CellGrid, minutes: usize, targets: usize) -> Self {
-        RepCoverage { first_s: vec![NEVER; grid.centres.len()], swept: 0, curve: vec![0; minutes + 1], identified_s: vec![NEVER; targets], threat_cell: Vec::new() }
+        let first_s = grid.inside.iter().map(|&inside| if inside { NEVER } else { OUTSIDE }).collect();
+        RepCoverage { first_s, swept: 0, curve: vec![0; minutes + 1], identified_s: vec![NEVER; targets], threat_cell: Vec::new() }
     }
 
     /// Mark at second `t` every counted cell whose centre is within `r` of the segment a-b.
+    #[inline]
     pub fn sweep(&mut self, grid: &CellGrid, a: (f64, f64), b: (f64, f64), r: f64, t: u32) {
-        let c = grid.cell;
-        // the cells of the capsule's bounding box
-        let idx = |v: f64, n: usize| ((v / c).floor().max(0.0) as usize).min(n - 1);
+        // the cells of the capsule's bounding box (truncation of a value >= 0 is its floor)
+        let idx = |v: f64, n: usize| ((v * grid.per_m).max(0.0) as usize).min(n - 1);
         let (i0, i1) = (idx(a.0.min(b.0) - r, grid.nx), idx(a.0.max(b.0) + r, grid.nx));
         let (j0, j1) = (idx(a.1.min(b.1) - r, grid.ny), idx(a.1.max(b.1) + r, grid.ny));
         let (dx, dy) = (b.0 - a.0, b.1 - a.1);
         let len2 = dx * dx + dy * dy;
+        let inv = if len2 > 0.0 { 1.0 / len2 } else { 0.0 };
         let r2 = r * r;
         for j in j0..=j1 {
-            for i in i0..=i1 {
-                let k = j * grid.nx + i;
-                if self.first_s[k] != NEVER || !grid.inside[k] {
+            let row = j * grid.nx;
+            let cells = self.first_s[row + i0..=row + i1].iter_mut().zip(&grid.centres[row + i0..=row + i1]);
+            for (first, &(px, py)) in cells {
+                // unswept cells only (a cell outside the lane is never NEVER)
+                if *first != NEVER {
                     continue;
                 }
-                let (px, py) = grid.centres[k];
                 // the distance from the centre to the segment (its nearest point)
-                let s = if len2 > 0.0 { (((px - a.0) * dx + (py - a.1) * dy) / len2).clamp(0.0, 1.0) } else { 0.0 };
+                let s = (((px - a.0) * dx + (py - a.1) * dy) * inv).clamp(0.0, 1.0);
                 let (qx, qy) = (a.0 + s * dx - px, a.1 + s * dy - py);
                 if qx * qx + qy * qy <= r2 {
-                    self.first_s[k] = t;
+                    *first = t;
                     self.swept += 1;
                 }
             }

@@ -1,0 +1,46 @@
+#!/usr/bin/env python3
+"""The cost of coverage maps (issue #16): the same run with and without ``coverage=CELL_M``,
+alternately, best of ``--repeat`` each, single-threaded; the ratio of their wall times.
+
+    python benches/coverage.py                       # the thesis lane, 100 replications
+    python benches/coverage.py -n 40 --cells 1,5     # quicker
+
+Ratios are measured in this run; absolute times depend on the machine and on what else it runs.
+"""
+from __future__ import annotations
+
+import argparse
+import time
+
+import swarmsearch as ss
+
+
+def timed(scenario, n: int, seed: int, **kw) -> float:
+    started = time.perf_counter()
+    ss.run(scenario, replications=n, seed=seed, threads=1, **kw)
+    return time.perf_counter() - started
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("scenario", nargs="?", default="surf-zone-thesis")
+    parser.add_argument("-n", type=int, default=100, help="replications per run (default 100)")
+    parser.add_argument("--cells", default="0.5,1,2,5", help="cell sizes in m (default 0.5,1,2,5)")
+    parser.add_argument("--repeat", type=int, default=3, help="runs of each, best taken (default 3)")
+    parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE")
+    args = parser.parse_args(argv)
+    scenario = ss.scenarios.load(args.scenario).with_overrides(args.overrides)
+    print(f"| {scenario.name}, {args.n} replications, 1 thread | wall s | ratio |")
+    print("|---|---|---|")
+    for cell in [float(c) for c in args.cells.split(",")]:
+        plain, covered = float("inf"), float("inf")
+        for _ in range(args.repeat):
+            plain = min(plain, timed(scenario, args.n, 1))
+            covered = min(covered, timed(scenario, args.n, 1, coverage=cell))
+        print(f"| without coverage | {plain:.2f} | |")
+        print(f"| --coverage {cell:g} | {covered:.2f} | {covered / plain:.2f}x |", flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
