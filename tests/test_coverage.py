@@ -132,11 +132,12 @@ def test_no_coverage_by_default():
 @pytest.mark.parametrize("args, message", [
     (["--coverage", "0"], "coverage: expected a cell size"),
     (["--coverage", "nan"], "coverage: expected a cell size"),
-    (["--coverage", "0.001"], "more than 4,000,000"),
+    (["--coverage", "0.001"], "more than 1,000,000"),
     (["--coverage", "5", "--coverage-times", "31"], "coverage times: 31.0 min is after the mission's end"),
     (["--coverage", "5", "--coverage-times", "10,x"], "--coverage-times"),
     (["--coverage", "5", "--coverage-times", "0"], "coverage times: expected minutes > 0"),
     (["--coverage", "5", "--threat-density", "-2"], "threat density"),
+    (["--coverage", "0.15", "--coverage-times", ",".join(str(t) for t in range(1, 31))], "map values"),
     (["--coverage-times", "10"], "need coverage=CELL_M"),
 ])
 def test_bad_coverage_options_exit_2_naming_the_option(args, message):

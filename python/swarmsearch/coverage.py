@@ -231,3 +231,49 @@ def load(result: Any, folder: Any, run_record: dict[str, Any]) -> None:
     maps.cells = int(saved.get("cells", maps.cells))
     result.coverage_maps = maps
     result.threat_density = saved.get("threat_density_per_m2")
+
+
+# -- a study's chunk files and their reading back ---------------------------------------------
+def chunk_table(cell: int, first: int, count: int, raw: dict[str, Any]) -> Any:
+    """One study chunk's maps (``data/coverage``): per map time and grid cell, the chunk's
+    replications that swept it (``swept``) and, with uniform targets, the threats that fell in it
+    (``threats``) and those identified by that time (``identified``); integer sums, merged by adding."""
+    import pyarrow as pa
+
+    times = np.asarray(raw["times_s"], dtype=np.uint32)
+    x, y = np.asarray(raw["x_m"], dtype=np.float64), np.asarray(raw["y_m"], dtype=np.float64)
+    k, n = len(times), len(x)
+    columns: dict[str, Any] = {
+        "cell": np.full(k * n, cell, dtype=np.uint32),
+        "first": np.full(k * n, first, dtype=np.uint64),
+        "count": np.full(k * n, count, dtype=np.uint64),
+        "time_s": np.repeat(times, n),
+        "x_m": np.tile(x, k),
+        "y_m": np.tile(y, k),
+        "swept": np.asarray(raw["swept"], dtype=np.uint64).reshape(-1),
+    }
+    if "threats" in raw:
+        columns["threats"] = np.tile(np.asarray(raw["threats"], dtype=np.uint64), k)
+        columns["identified"] = np.asarray(raw["identified"], dtype=np.uint64).reshape(-1)
+    return pa.table(columns)
+
+
+def from_study(rows: pd.DataFrame, cell_m: float, curves: np.ndarray) -> Coverage:
+    """One study cell's maps from its ``data/coverage`` rows (every chunk) and swept curves."""
+    rows = rows.drop_duplicates(["first", "time_s", "y_m", "x_m"])
+    n = int(rows.drop_duplicates("first")["count"].sum())
+    sums = rows.groupby(["time_s", "y_m", "x_m"], sort=True).sum(numeric_only=True).reset_index()
+    times = sorted(sums["time_s"].unique())
+    k = len(times)
+    cells = len(sums) // k
+    swept = sums["swept"].to_numpy(np.float64).reshape(k, cells) / n
+    if "threats" in sums.columns:
+        threats = sums["threats"].to_numpy(np.float64).reshape(k, cells)
+        found = sums["identified"].to_numpy(np.float64).reshape(k, cells)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            p_identified = np.where(threats > 0, found / np.where(threats > 0, threats, 1), np.nan)
+    else:
+        p_identified = np.full(swept.shape, np.nan)
+    first = sums.iloc[:cells]
+    return Coverage(cell_m, first["x_m"].to_numpy(), first["y_m"].to_numpy(), [int(t) for t in times], swept,
+                    p_identified, curves, cells)

@@ -30,7 +30,8 @@ ScenarioLike = Union[Scenario, str, os.PathLike, Mapping[str, Any]]
 TARGET_CHUNKS = 20
 MAX_CHUNK = 256
 MAX_SEED = 2**64 - 1
-MAX_COVERAGE_CELLS = 4_000_000  # the engine's lane/coverage.rs MAX_CELLS
+MAX_COVERAGE_CELLS = 1_000_000  # the engine's lane/coverage.rs MAX_CELLS
+MAX_COVERAGE_VALUES = 20_000_000  # and MAX_VALUES (times x cells)
 
 
 class RunArgumentError(ValueError):
@@ -156,7 +157,11 @@ def coverage_request(model: Any, resolved: Scenario, cell_m: Any, times_min: Seq
     if cells > MAX_COVERAGE_CELLS:
         raise CoverageArgumentError(f"coverage: {cell_m:g} m cells give {cells:,} cells over the lane, more than "
                                     f"{MAX_COVERAGE_CELLS:,}; use larger cells")
-    return float(cell_m), times_s(times_min, int(resolved.get("mission", {})["duration_s"]))
+    times = times_s(times_min, int(resolved.get("mission", {})["duration_s"]))
+    if len(times) * cells > MAX_COVERAGE_VALUES:
+        raise CoverageArgumentError(f"coverage times: {len(times)} times x {cells:,} cells is more than "
+                                    f"{MAX_COVERAGE_VALUES:,} map values; ask for fewer times or larger cells")
+    return float(cell_m), times
 
 
 def trace(scenario: Scenario, seed: int, replication: int, every_s: int = 1) -> dict[str, Any]:

@@ -123,5 +123,7 @@ fn bad_options_are_refused_naming_them() {
     assert!(e.contains("more than"), "{e}");
     let e = m.chunk_table_covered(1, 0, 1, 1, &CoverageSpec { cell_m: 1.0, times_s: vec![11] }).unwrap_err();
     assert!(e.contains("coverage times"), "{e}");
+    let e = m.chunk_table_covered(1, 0, 1, 1, &CoverageSpec { cell_m: 1.0, times_s: vec![5, 5] }).unwrap_err();
+    assert!(e.contains("increasing"), "{e}");
 }
 

@@ -130,7 +130,13 @@ class Lane(base.Model):
                 **{key: np.asarray(t[key], dtype=np.uint64) for key in TARGET_COUNTS},
             }
         )
+        if raw.get("coverage") is not None:  # [coverage]: swept cells by each minute
+            curve_cols["swept"] = np.asarray(raw["coverage"]["swept_curves"], dtype=np.uint32).reshape(-1)
         out = {"replications": replications, "curves": pa.table(curve_cols), "targets": targets}
+        if raw.get("coverage") is not None:
+            from ..coverage import chunk_table
+
+            out["coverage"] = chunk_table(cell, first, n, raw["coverage"])
         obstacles = raw.get("obstacles")
         if obstacles is not None:
             out["obstacles"] = pa.table(base.with_cell(cell, obstacles))
@@ -154,11 +160,14 @@ class Lane(base.Model):
             obstacles = data.obstacle_rows
             obstacles = obstacles[obstacles["cell"] == cell] if len(obstacles) else obstacles
             extra["obstacles"] = {k: obstacles[k].to_numpy() for k in obstacles.columns if k != "cell"}
-        return Result(
+        result = Result(
             scenario=data.cell_scenario(cell), seed=data.seed, replications=n, wall_s=0.0,
             summary=base.cell_summary(rows), curves=matrix, targets=target_dict,
             minutes=matrix.shape[1] - 1, threats=int(rows[self.total].iloc[0]), **extra,
         )
+        if data.has_coverage:  # [coverage]: the cell's maps
+            result.coverage_maps = data.coverage_maps(cell, curves)
+        return result
 
     def cell_record(self, data: StudyData, cell: int, frame: pd.DataFrame, record: dict[str, Any]) -> None:
         """``threats``, each of Result's measures, P(all identified), P(95% identified within the
@@ -176,6 +185,8 @@ class Lane(base.Model):
         record["p_all_identified"] = float(frame["all_identified"].astype(bool).mean())
         record["p_95_identified"] = float((frame["identified"].to_numpy() >= goal(threats)).mean())
         base.put_t95(record, data, cell, frame)
+        if data.has_coverage:  # [coverage]: percent of the lane swept at the mission end
+            base.put_mean(record, "swept_pct", data.coverage_maps(cell).swept_pct()[:, -1])
         if "obstacles" in frame.columns and (frame["obstacles"] > 0).any():
             count = frame["obstacles"].to_numpy(np.float64)
             pct = 100.0 * frame["mapped"].to_numpy(np.float64) / np.where(count > 0, count, 1)
@@ -249,6 +260,10 @@ class Lane(base.Model):
                 pictures.append((caption, curves_panel(f"{data.name}: {group.title}, obstacles mapped", lines, None,
                                                        column="mean_mapped_pct",
                                                        ylabel="obstacles mapped (%, mean, 95% band)", ymax=105)))
+        if data.has_coverage:  # [coverage]: each cell's maps
+            from ..plots.coverage import study_panels
+
+            pictures += study_panels(data, number, len(pictures))
         if len(grouped) > 1:
             best = [(f"{g.title}: {line_label(data, c)}", curves[c])
                     for g, c in best_cells(stats, grouped, "mean_identified", curves)]

@@ -35,6 +35,19 @@ def _grid(x: np.ndarray, y: np.ndarray, values: np.ndarray, cell: float) -> tupl
     return np.arange(nx + 1) * cell, np.arange(ny + 1) * cell, grid
 
 
+def _mesh(ax: Axes, outline: Any, x: np.ndarray, y: np.ndarray, values: np.ndarray, cell: float, cmap: str,
+          vmax: float | None) -> Any:
+    """``values`` at the cell centres (x, y) as a heatmap, the lane's outline over it."""
+    xe, ye, grid = _grid(x, y, values, cell)
+    _, _, x1, y1 = outline.bounds
+    mesh = ax.pcolormesh(np.minimum(xe, x1), np.minimum(ye, y1), grid, cmap=cmap, vmin=0.0, vmax=vmax,
+                         shading="flat")
+    ox, oy = outline.exterior.xy
+    ax.plot(ox, oy, color="black", linewidth=1.0)
+    ax.set_aspect("equal")
+    return mesh
+
+
 def draw_map(ax: Axes, result: Result, column: str, time_min: float | None = None, cmap: str = "viridis",
              vmax: float | None = 1.0, label: str | None = None) -> Any:
     """One heatmap of ``result.coverage()[column]`` at ``time_min`` (default: the last time),
@@ -43,19 +56,69 @@ def draw_map(ax: Axes, result: Result, column: str, time_min: float | None = Non
     times = sorted(frame["time_min"].unique())
     time_min = times[-1] if time_min is None else time_min
     rows = frame[np.isclose(frame["time_min"], time_min)]
-    cell = result.coverage_maps.cell_m
-    outline = lane_outline(result.scenario)
-    xe, ye, grid = _grid(rows["x_m"].to_numpy(), rows["y_m"].to_numpy(), rows[column].to_numpy(), cell)
-    x0, y0, x1, y1 = outline.bounds
-    xe, ye = np.minimum(xe, x1), np.minimum(ye, y1)
-    mesh = ax.pcolormesh(xe, ye, grid, cmap=cmap, vmin=0.0, vmax=vmax, shading="flat")
-    ox, oy = outline.exterior.xy
-    ax.plot(ox, oy, color="black", linewidth=1.0)
-    ax.set_aspect("equal")
+    mesh = _mesh(ax, lane_outline(result.scenario), rows["x_m"].to_numpy(), rows["y_m"].to_numpy(),
+                 rows[column].to_numpy(), result.coverage_maps.cell_m, cmap, vmax)
     ax.set_xlabel("across the lane (m)")
     ax.set_ylabel("from the sea (m)")
     ax.set_title(f"{label or column} at {time_min:g} min", fontsize=9)
     return mesh
+
+
+def study_panels(data: Any, number: int, before: int) -> list[tuple[str, str]]:
+    """The study report's maps (base64 PNG): P(swept) of every cell at the first map time and at
+    the last; with uniform targets also the residual threats per cell at the last; captions
+    numbered after ``before`` figures of section ``number``."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    from ..study.labels import describe
+    from .panels import _png
+
+    def cell_label(c: int) -> str:
+        return ", ".join(describe(p, data.params[c][p]) for p in data.axis_paths) or data.name
+
+    cells = sorted(int(c) for c in data.coverage_rows["cell"].unique())
+    if not cells:
+        return []
+    maps = {c: data.coverage_maps(c) for c in cells}
+    times = maps[cells[0]].times_s
+    kinds = [("P(swept)", 0, "viridis"), ("P(swept)", len(times) - 1, "viridis")] if len(times) > 1 else \
+        [("P(swept)", 0, "viridis")]
+    uniform = any(np.isfinite(m.p_identified).any() for m in maps.values())
+    if uniform:
+        kinds.append(("residual threats per cell", len(times) - 1, "magma_r"))
+    out = []
+    columns = min(len(cells), 8)
+    rows = -(-len(cells) // columns)
+    for label, k, cmap in kinds:
+        figure = Figure(figsize=(1.6 * columns + 1.2, 4.2 * rows), layout="constrained")
+        FigureCanvasAgg(figure)
+        mesh = None
+        values = {}
+        for c in cells:
+            m = maps[c]
+            if label.startswith("residual"):
+                from ..coverage import cell_areas
+
+                scenario = data.cell_scenario(c)
+                outline = lane_outline(scenario)
+                density = data.result(c).threats / outline.area
+                values[c] = density * cell_areas(outline, m.x, m.y, m.cell_m) * (1 - m.p_identified[k])
+            else:
+                values[c] = m.p_swept[k]
+        top = 1.0 if label == "P(swept)" else float(np.nanmax([np.nanmax(v) for v in values.values()]) or 1.0)
+        for index, c in enumerate(cells):
+            ax = figure.add_subplot(rows, columns, index + 1)
+            m = maps[c]
+            mesh = _mesh(ax, lane_outline(data.cell_scenario(c)), m.x, m.y, values[c], m.cell_m, cmap, top)
+            ax.set_title(cell_label(c), fontsize=7)
+            ax.tick_params(labelsize=6)
+        figure.colorbar(mesh, ax=figure.axes, shrink=0.6, label=label)
+        t = times[k] / 60
+        caption = (f"Figure {number}.{before + len(out) + 1}. Coverage: {label} at {t:g} min, one map per study "
+                   f"cell ({maps[cells[0]].cell_m:g} m grid cells; x across the lane, y from the sea)")
+        out.append((caption, _png(figure)))
+    return out
 
 
 def coverage_figure(result: Result, time_min: float | None = None) -> Figure:

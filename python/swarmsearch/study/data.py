@@ -246,6 +246,29 @@ class StudyData:
         frame = frame.sort_values(["cell", "replication", "obstacle"], kind="stable")
         return frame.drop_duplicates(["cell", "replication", "obstacle"]).reset_index(drop=True)
 
+    @cached_property
+    def coverage_rows(self) -> pd.DataFrame:
+        """With ``[coverage]``: per (cell, chunk, map time, grid cell) the summed counts (empty otherwise)."""
+        frame = self._frame("coverage")
+        return pd.DataFrame(columns=["cell", "first", "count", "time_s", "x_m", "y_m", "swept"]) \
+            if frame is None else frame
+
+    @property
+    def has_coverage(self) -> bool:
+        """Whether the study records coverage maps (``[coverage]`` in its file)."""
+        return isinstance(self.manifest["content"].get("coverage"), Mapping)
+
+    def coverage_maps(self, cell: int, curves: pd.DataFrame | None = None) -> Any:
+        """One cell's coverage maps (:class:`swarmsearch.coverage.Coverage`): the sums of its chunks."""
+        from ..coverage import from_study
+
+        if curves is None:
+            curves = self.curves[self.curves["cell"] == cell]
+        rows = self.coverage_rows[self.coverage_rows["cell"] == cell]
+        n = curves["replication"].nunique()
+        swept = curves["swept"].to_numpy(dtype=np.uint32).reshape(n, -1)
+        return from_study(rows, float(self.manifest["content"]["coverage"]["cell_m"]), swept)
+
     @property
     def has_obstacles(self) -> bool:
         rows = self.replication_rows

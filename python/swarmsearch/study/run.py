@@ -184,11 +184,14 @@ def store_topups(store: StudyStore) -> list[dict[str, Any]]:
     return list((manifest or {}).get("topups", []))
 
 
-def _chunk_task(scenario_json: str, base_dir: str, seed: int, first: int, count: int) -> dict[str, Any]:
-    """One chunk on a Dask worker: the engine, single-threaded."""
+def _chunk_task(scenario_json: str, base_dir: str, seed: int, first: int, count: int,
+                coverage: tuple[float, list[int]] | None = None) -> dict[str, Any]:
+    """One chunk on a Dask worker: the engine, single-threaded (with ``coverage``: its maps too)."""
     from swarmsearch._native import core as _core
 
-    return _core().run_chunk(scenario_json, base_dir, seed, first, count, 1)
+    if coverage is None:
+        return _core().run_chunk(scenario_json, base_dir, seed, first, count, 1)
+    return _core().run_chunk(scenario_json, base_dir, seed, first, count, 1, coverage[0], coverage[1])
 
 
 def _import_distributed():
@@ -334,12 +337,14 @@ def run_study(
         texts = [c.scenario.to_json() for c in cells]
         dirs = [str(c.scenario.base_dir) for c in cells]
         seed = study.seed
+        maps = [study.coverage_request(c.scenario) for c in cells]  # [coverage]: per cell, else None
 
         def local_chunk(cell: int, first: int, count: int) -> dict[str, Any]:
-            return run_replications(cells[cell].scenario, seed, first, count, threads)[0]
+            return run_replications(cells[cell].scenario, seed, first, count, threads, coverage=maps[cell])[0]
 
         def submit(client: Any, cell: int, first: int, count: int, key: str) -> Any:
-            return client.submit(_chunk_task, texts[cell], dirs[cell], seed, first, count, key=key, retries=2)
+            return client.submit(_chunk_task, texts[cell], dirs[cell], seed, first, count, maps[cell], key=key,
+                                 retries=2)
         run_log: dict[str, Any] = {
             "started": _now(), "mode": "local" if dask is None else "dask", "chunk": size,
             "replications": study.replications,

@@ -59,7 +59,7 @@ else:  # pragma: no cover - exercised on Python 3.10 only
 
 __all__ = ["Axis", "Cell", "Study", "StudyError", "DaskMissingError", "load_study", "study_names"]
 
-STUDY_KEYS = ("name", "description", "scenario", "replications", "seed", "set", "axes", "report")
+STUDY_KEYS = ("name", "description", "scenario", "replications", "seed", "set", "axes", "report", "coverage")
 MAX_SEED = 2**64 - 1
 DEFAULT_REPLICATIONS = 1000
 DEFAULT_SEED = 1
@@ -234,6 +234,12 @@ class Study:
         if cells > MAX_CELLS:
             problems.append(f"axes: {cells} cells; at most {MAX_CELLS} are allowed")
 
+        # coverage maps per cell (part of the hash: they are computed)
+        self.coverage_m: float | None = None
+        self.coverage_times: list[float] | None = None
+        if "coverage" in data:
+            problems += self._parse_coverage(data["coverage"])
+
         # report options (not part of the hash: they change how results are shown, not what they are)
         report = data.get("report", {})
         self.group_by: list[str] = []
@@ -341,7 +347,22 @@ class Study:
                 if key not in seen:
                     seen.add(key)
                     problems.append(text)
+        if self.coverage_m is not None and not problems:
+            problems += self._coverage_problems()
         return problems
+
+    def _coverage_problems(self) -> list[str]:
+        """The ``[coverage]`` maps each cell cannot have (times after its mission, too many cells)."""
+        from ..coverage import CoverageArgumentError
+
+        found: list[str] = []
+        for cell in self.cells:
+            try:
+                self.coverage_request(cell.scenario)
+            except CoverageArgumentError as err:
+                if str(err) not in found:
+                    found.append(str(err))
+        return found
 
     def validate(self) -> Study:
         """Raise :class:`StudyError` listing every problem; return self if the study can run."""
@@ -351,6 +372,40 @@ class Study:
         return self
 
     # -- identity -------------------------------------------------------------------------
+    def _parse_coverage(self, table: Any) -> list[str]:
+        """``[coverage]``: ``cell_m`` (required) and ``times_min`` (optional), a lane's maps per cell
+        (docs/model.md, "Coverage")."""
+        from ..coverage import cell_problem
+
+        if not isinstance(table, Mapping):
+            return ["coverage: expected a table with cell_m (and optionally times_min)"]
+        found = [f"coverage.{k}: unknown key (coverage has cell_m, times_min)" for k in table
+                 if k not in ("cell_m", "times_min")]
+        problem = cell_problem(table.get("cell_m"))
+        if problem:
+            found.append(f"coverage.cell_m = {_show(table.get('cell_m'))}: {problem}")
+        else:
+            self.coverage_m = float(table["cell_m"])
+        times = table.get("times_min")
+        if times is not None:
+            if not isinstance(times, list) or not times or not all(
+                    isinstance(t, (int, float)) and not isinstance(t, bool) and t > 0 for t in times):
+                found.append(f"coverage.times_min = {_show(times)}: expected a list of minutes > 0")
+            else:
+                self.coverage_times = [float(t) for t in times]
+        if self.base is not None and not models.of(self.base).coverage:
+            found.append(f"coverage: a {models.of(self.base).kind} study has no coverage maps (a lane has)")
+        return found
+
+    def coverage_request(self, scenario: Scenario) -> tuple[float, list[int]] | None:
+        """(cell size, times in s) of one cell's coverage maps, or None for a study without them."""
+        if self.coverage_m is None:
+            return None
+        from ..simulate import coverage_request
+
+        resolved = scenario.resolved()
+        return coverage_request(models.of(resolved), resolved, self.coverage_m, self.coverage_times, None)
+
     def content(self, format: int = HASH_FORMAT) -> dict[str, Any]:
         """What the study computes: base scenario resolved, axes (expanded), replications, seed.
 
@@ -365,6 +420,8 @@ class Study:
             "replications": self.replications,
             "seed": self.seed,
         }
+        if self.coverage_m is not None:  # only then: studies without maps keep their hash
+            out["coverage"] = {"cell_m": self.coverage_m, "times_min": self.coverage_times}
         # the bytes of the files the scenario reads (an edited rocks.csv is a different study); the
         # obstacles file joined the hash in format 2 (issue #18), so folders of format 1 still match
         sections = ("targets", "obstacles") if format >= 2 else ("targets",)

@@ -10,6 +10,7 @@ Layout of a study folder::
     data/curves/*.parquet         (cell, replication, minute, identified)
     data/targets/*.parquet        per chunk and target: summed encounters, TO / NTO, identified
     data/obstacles/*.parquet      per (cell, replication, obstacle): truth, estimate, when mapped
+    data/coverage/*.parquet       with [coverage]: per chunk, map time and grid cell: swept, threats, identified
 
 A land study (``kind = "land-puca"`` base scenario; the manifest's ``scenario_kind``) has the
 same layout and chunk files with the land engine's columns (see :mod:`swarmsearch.models.land`)::
@@ -59,7 +60,8 @@ if TYPE_CHECKING:  # pragma: no cover
 
 MANIFEST = "manifest.json"
 FORMAT = 1
-TABLES = ("curves", "targets", "obstacles", "replications")  # replications last: it marks the chunk done
+TABLES = ("curves", "targets", "obstacles", "coverage", "replications")  # replications last: it marks the chunk done
+OPTIONAL = ("obstacles", "coverage")  # written only by the cells that have them
 _CHUNK_NAME = re.compile(r"^c(\d+)_r(\d+)_n(\d+)\.parquet$")
 
 
@@ -204,14 +206,14 @@ class StudyStore:
         """The chunks that are whole, sorted, and the broken ones with what is wrong.
 
         A chunk is whole when each of its files (``curves``, ``targets``, ``replications`` and,
-        where the cell writes them, ``obstacles``) is there with a readable Parquet footer, its
+        where the cell writes them, ``obstacles`` and ``coverage``) is there with a readable Parquet footer, its
         ``replications`` file has one row per replication of the chunk, and its ``curves`` file
         a whole number of rows per replication, the same number as the cell's other chunks."""
         whole: list[tuple[int, int, int]] = []
         broken: dict[tuple[int, int, int], str] = {}
         names = {table: set(self._names(table)) for table in TABLES}
         marked = self.marked()
-        with_obstacles = {c[0] for c in marked if chunk_name(*c) in names["obstacles"]}
+        having = {t: {c[0] for c in marked if chunk_name(*c) in names[t]} for t in OPTIONAL}
         per_rep: dict[tuple[int, int, int], int] = {}
         for chunk in marked:
             cell, _, count = chunk
@@ -219,7 +221,7 @@ class StudyStore:
             problem = None
             rows: dict[str, int] = {}
             for table in TABLES:
-                if table not in names or (table == "obstacles" and cell not in with_obstacles):
+                if table not in names or (table in OPTIONAL and cell not in having[table]):
                     continue
                 if name not in names[table]:
                     problem = f"data/{table}/{name} is missing"
@@ -258,7 +260,7 @@ class StudyStore:
     def remove_chunk(self, chunk: tuple[int, int, int]) -> None:
         """Remove every file of one chunk (a broken one, to be recomputed); replications first."""
         name = chunk_name(*chunk)
-        for table in ("replications", "curves", "targets", "obstacles"):
+        for table in ("replications", "curves", "targets", "obstacles", "coverage"):
             try:
                 os.unlink(self.table_dir(table) / name)
             except FileNotFoundError:
@@ -311,7 +313,7 @@ class StudyStore:
         chunks = self.committed() if chunks is None else chunks
         folder = self.table_dir(table)
         paths = [folder / chunk_name(*c) for c in chunks]
-        return [p for p in paths if p.exists()] if table == "obstacles" else paths
+        return [p for p in paths if p.exists()] if table in OPTIONAL else paths
 
 
 def missing_ranges(done: list[tuple[int, int]], replications: int) -> list[tuple[int, int]]:

@@ -24,10 +24,13 @@ const NEVER: u32 = u32::MAX;
 /// The first-swept second of a cell that is not counted (its centre outside the lane): never
 /// swept, and later than any time asked for.
 const OUTSIDE: u32 = u32::MAX - 1;
-/// Replications run at once in a coverage chunk (bounds the per-replication grids held).
+/// Replications run at once in a coverage chunk: at most 64, and at most BATCH_BYTES of
+/// per-replication grids held (4 B a cell).
 const BATCH: u64 = 64;
-/// Most cells a coverage grid may have.
-pub const MAX_CELLS: usize = 4_000_000;
+const BATCH_BYTES: usize = 128 << 20;
+/// Most cells a coverage grid may have, and most map values (times x cells) a chunk returns.
+pub const MAX_CELLS: usize = 1_000_000;
+pub const MAX_VALUES: usize = 20_000_000;
 
 /// What to record: the cell size and the times (s) at which the per-cell fractions are taken.
 #[derive(Debug, Clone, PartialEq)]
@@ -50,9 +53,19 @@ impl CoverageSpec {
                 self.cell_m
             ));
         }
+        if self.times_s.len() as f64 * nx * ny > MAX_VALUES as f64 {
+            return Some(format!(
+                "coverage times: {} times x {} cells is more than {MAX_VALUES} map values; ask for fewer times or larger cells",
+                self.times_s.len(),
+                nx * ny
+            ));
+        }
         let duration = model.scenario.mission.duration_s;
         if self.times_s.is_empty() {
             return Some("coverage times: at least one time is needed".into());
+        }
+        if self.times_s.windows(2).any(|w| w[0] >= w[1]) {
+            return Some("coverage times: must be increasing".into());
         }
         if let Some(t) = self.times_s.iter().find(|&&t| t > duration) {
             return Some(format!("coverage times: {t} s is after the mission's end ({duration} s)"));
@@ -152,26 +165,38 @@ impl RepCoverage {
 /// A coverage chunk's sums over replications (integers: exact in any order).
 #[derive(Debug, Clone, PartialEq)]
 pub struct CoverageTotals {
-    /// Per time and cell: replications that had swept the cell by that time.
+    /// Per cell and time k (cell-major): replications that first swept the cell after time k - 1
+    /// and by time k (`cumulative` turns them into "by time k").
     pub swept: Vec<u64>,
-    /// Per cell: threats that lay in it; per time and cell: those identified by that time.
+    /// Per cell: threats that lay in it; per cell and time k: those first identified after time
+    /// k - 1 and by time k.
     pub threats: Vec<u64>,
     pub identified: Vec<u64>,
     /// Per replication, swept cells by minute 0 ..= minutes (replication-major).
     pub curves: Vec<u32>,
+    times: Vec<u32>,
 }
 
 impl CoverageTotals {
-    fn new(cells: usize, times: usize) -> Self {
-        CoverageTotals { swept: vec![0; cells * times], threats: vec![0; cells], identified: vec![0; cells * times], curves: Vec::new() }
+    fn new(cells: usize, times: &[u32]) -> Self {
+        let k = times.len();
+        CoverageTotals { swept: vec![0; cells * k], threats: vec![0; cells], identified: vec![0; cells * k], curves: Vec::new(), times: times.to_vec() }
     }
 
-    fn add(&mut self, c: &RepCoverage, times: &[u32]) {
-        let cells = self.threats.len();
-        for (k, &t) in times.iter().enumerate() {
-            let row = &mut self.swept[k * cells..(k + 1) * cells];
-            for (n, &f) in row.iter_mut().zip(&c.first_s) {
-                *n += u64::from(f <= t);
+    /// The index of the first time at or after second `s` (times.len(): none).
+    #[inline]
+    fn bucket(&self, s: u32) -> usize {
+        self.times.partition_point(|&t| t < s)
+    }
+
+    fn add(&mut self, c: &RepCoverage) {
+        let k = self.times.len();
+        for (cell, &f) in c.first_s.iter().enumerate() {
+            if f < OUTSIDE {
+                let b = self.bucket(f);
+                if b < k {
+                    self.swept[cell * k + b] += 1;
+                }
             }
         }
         for (slot, &cell) in c.threat_cell.iter().enumerate() {
@@ -179,11 +204,26 @@ impl CoverageTotals {
                 continue;
             }
             self.threats[cell as usize] += 1;
-            for (k, &t) in times.iter().enumerate() {
-                self.identified[k * cells + cell as usize] += u64::from(c.identified_s[slot] <= t);
+            let b = self.bucket(c.identified_s[slot]);
+            if b < k {
+                self.identified[cell as usize * k + b] += 1;
             }
         }
         self.curves.extend_from_slice(&c.curve);
+    }
+
+    /// Per time and cell (time-major), of the cells `keep`: the counts by that time.
+    fn cumulative(&self, v: &[u64], keep: &[usize]) -> Vec<u64> {
+        let k = self.times.len();
+        let mut out = vec![0u64; k * keep.len()];
+        for (j, &cell) in keep.iter().enumerate() {
+            let mut sum = 0;
+            for b in 0..k {
+                sum += v[cell * k + b];
+                out[b * keep.len() + j] = sum;
+            }
+        }
+        out
     }
 }
 
@@ -248,13 +288,14 @@ impl Model {
         }
         let grid = CellGrid::new(&self.field.lane, spec.cell_m);
         let times = &spec.times_s;
-        let mut totals = CoverageTotals::new(grid.centres.len(), times.len());
+        let mut totals = CoverageTotals::new(grid.centres.len(), times);
         let mut replications = Vec::with_capacity(count as usize);
         let mut start = first;
+        let batch = BATCH.min((BATCH_BYTES / (4 * grid.centres.len())).max(1) as u64);
         while start < first + count {
-            let n = BATCH.min(first + count - start);
+            let n = batch.min(first + count - start);
             for (r, c) in montecarlo::run_chunk(start, n, threads, |r| self.replicate_covered(seed, r, &grid))? {
-                totals.add(&c, times);
+                totals.add(&c);
                 replications.push(r);
             }
             start += n;
@@ -269,23 +310,19 @@ impl Model {
 /// The coverage entry of a chunk's table: only the counted cells.
 fn coverage_table(grid: &CellGrid, times: &[u32], t: CoverageTotals, minutes: usize, uniform: bool) -> Table {
     let keep: Vec<usize> = (0..grid.centres.len()).filter(|&k| grid.inside[k]).collect();
-    let per_time = |v: &[u64]| -> Vec<u64> {
-        let cells = grid.centres.len();
-        (0..times.len()).flat_map(|k| keep.iter().map(move |&c| v[k * cells + c])).collect()
-    };
     let reps = t.curves.len() / (minutes + 1);
     let mut out = Table::new()
         .with("x_m", keep.iter().map(|&k| grid.centres[k].0).collect::<Vec<f64>>())
         .with("y_m", keep.iter().map(|&k| grid.centres[k].1).collect::<Vec<f64>>())
         .with("times_s", times.to_vec())
-        .with("swept", Matrix::from_rows(times.len(), keep.len(), per_time(&t.swept)))
+        .with("swept", Matrix::from_rows(times.len(), keep.len(), t.cumulative(&t.swept, &keep)))
         .with("swept_curves", Matrix::from_rows(reps, minutes + 1, t.curves.clone()))
         .with("cells", Entry::Int(keep.len() as i64))
         .with("cell_m", Entry::Float(grid.cell));
     if uniform {
         out = out
             .with("threats", keep.iter().map(|&k| t.threats[k]).collect::<Vec<u64>>())
-            .with("identified", Matrix::from_rows(times.len(), keep.len(), per_time(&t.identified)));
+            .with("identified", Matrix::from_rows(times.len(), keep.len(), t.cumulative(&t.identified, &keep)));
     }
     out
 }
