@@ -9,6 +9,7 @@ from typing import Any
 
 from ..limits import at_least
 from ..replay import PAGE_EVERY_S, TraceError, load_trace, trace_path, write_page
+from ..replay.page import folder_overlay
 
 
 _positive = at_least(1)
@@ -47,7 +48,8 @@ def _view(args: argparse.Namespace) -> int:
         if out.is_dir():
             raise TraceError(f"{out} is a folder; give the page's file name with -o")
         try:
-            write_page(data, out, every_s=args.every, compress=not args.no_compress)
+            folder = path.parent  # a run with --coverage: its maps as an optional overlay
+            write_page(data, out, every_s=args.every, compress=not args.no_compress, coverage=folder_overlay(folder))
         except OSError as err:
             raise TraceError(f"cannot write {out}: {err.strerror or err}") from None
     except TraceError as err:

@@ -171,13 +171,48 @@ def _lane_meta(data: Mapping[str, Any]) -> dict[str, Any]:
     return page
 
 
+def coverage_overlay(frame: Any, cell_m: float) -> dict[str, Any]:
+    """The page's optional coverage overlay: P(swept) of each grid cell at each map time of a run
+    with ``--coverage`` (its ``coverage.parquet`` table), as 1/255 steps, base64."""
+    times = sorted(float(t) for t in frame["time_min"].unique())
+    first = frame[np.isclose(frame["time_min"], times[0])]
+    p = np.concatenate([frame[np.isclose(frame["time_min"], t)]["p_swept"].to_numpy() for t in times])
+    return {
+        "cell_m": float(cell_m),
+        "times_s": [int(round(t * 60)) for t in times],
+        "x_m": [round(float(v), 3) for v in first["x_m"]],
+        "y_m": [round(float(v), 3) for v in first["y_m"]],
+        "p_swept": base64.b64encode(np.round(np.clip(p, 0, 1) * 255).astype("u1").tobytes()).decode("ascii"),
+    }
+
+
+def folder_overlay(folder: str | os.PathLike) -> dict[str, Any] | None:
+    """The coverage overlay of a run folder written with ``--coverage`` (None without one)."""
+    folder = Path(folder)
+    path = folder / "coverage.parquet"
+    if not path.is_file():
+        return None
+    import pandas as pd
+
+    try:
+        record = json.loads((folder / "run.json").read_text(encoding="utf-8"))
+        cell_m = float(record["coverage"]["cell_m"])
+        return coverage_overlay(pd.read_parquet(path), cell_m)
+    except (OSError, ValueError, KeyError, TypeError) as err:
+        raise TraceError(f"{path}: cannot read the coverage maps for the overlay ({err})") from None
+
+
 def _template() -> str:
     return resources.files("swarmsearch.replay").joinpath("replay_template.html").read_text(encoding="utf-8")
 
 
-def render(data: Mapping[str, Any], every_s: int = PAGE_EVERY_S, compress: bool = True) -> str:
-    """The self-contained HTML page of a trace."""
+def render(data: Mapping[str, Any], every_s: int = PAGE_EVERY_S, compress: bool = True,
+           coverage: Mapping[str, Any] | None = None) -> str:
+    """The self-contained HTML page of a trace (with ``coverage``, :func:`coverage_overlay`'s
+    maps, which a checkbox draws under the vehicles)."""
     page = encode(data, every_s=every_s, compress=compress)
+    if coverage is not None and page["kind"] == "lane":
+        page["coverage"] = dict(coverage)
     payload = json.dumps(page, separators=(",", ":"), allow_nan=False).replace("<", "\\u003c")
     title = f"swarmsearch replay: {page['title']}, seed {page['seed']}, replication {page['replication']}"
     text = _template()
@@ -185,11 +220,11 @@ def render(data: Mapping[str, Any], every_s: int = PAGE_EVERY_S, compress: bool 
 
 
 def write_page(data: Mapping[str, Any], path: str | os.PathLike, every_s: int = PAGE_EVERY_S,
-               compress: bool = True) -> Path:
+               compress: bool = True, coverage: Mapping[str, Any] | None = None) -> Path:
     """Write the replay page of a trace to ``path`` (folders made as needed)."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(render(data, every_s=every_s, compress=compress), encoding="utf-8")
+    path.write_text(render(data, every_s=every_s, compress=compress, coverage=coverage), encoding="utf-8")
     return path
 
 
@@ -234,15 +269,20 @@ def replay(result_or_dir: Any, replication: int = 0, every_s: int = PAGE_EVERY_S
     from ..result import Result
 
     replication = _whole("replication", replication, 0)
+    overlay = None
     if isinstance(result_or_dir, Result):
         if replication >= result_or_dir.replications:
             raise TraceError(
                 f"replication must be in [0, {result_or_dir.replications - 1}], not {replication}"
             )
         data = trace(result_or_dir.scenario, result_or_dir.seed, replication, every_s)
+        maps = result_or_dir.coverage_maps
+        if maps is not None:  # a run with coverage: its maps as an overlay
+            overlay = coverage_overlay(result_or_dir.coverage(), maps.cell_m)
     elif isinstance(result_or_dir, Mapping):
         data = dict(result_or_dir)
     else:
         location = Path(result_or_dir)
         data = load_trace(trace_path(location, replication if location.is_dir() else None))
-    return Replay(render(data, every_s=every_s, compress=compress), data)
+        overlay = folder_overlay(location if location.is_dir() else location.parent)
+    return Replay(render(data, every_s=every_s, compress=compress, coverage=overlay), data)
