@@ -122,25 +122,27 @@ def study_panels(data: Any, number: int, before: int) -> list[tuple[str, str]]:
 
 
 def coverage_figure(result: Result, time_min: float | None = None) -> Figure:
-    """P(swept) at ``time_min`` (default the end); with uniform targets also P(identified) and
-    the residual threats per cell, side by side."""
+    """P(swept) at the first map time and at ``time_min`` (default the last); with uniform
+    targets also P(identified) and the residual threats per cell at ``time_min``, side by side."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
     frame = result.coverage()
-    panels = [("p_swept", "P(swept)", "viridis", 1.0)]
+    times = sorted(frame["time_min"].unique())
+    at = times[-1] if time_min is None else time_min
+    panels = [("p_swept", "P(swept)", "viridis", 1.0, t) for t in ([times[0]] if times[0] < at else []) + [at]]
     if frame["p_identified"].notna().any():
         top = float(np.nanmax(frame["residual"])) if frame["residual"].notna().any() else 1.0
-        panels += [("p_identified", "P(identified)", "viridis", 1.0),
-                   ("residual", "residual threats per cell", "magma_r", top or 1.0)]
+        panels += [("p_identified", "P(identified)", "viridis", 1.0, at),
+                   ("residual", "residual threats per cell", "magma_r", top or 1.0, at)]
     lane = result.scenario.get("lane", {})
     aspect = float(lane["length_m"]) / max(float(lane["width_m"]), 1e-9)
     height = 6.5 if aspect > 2 else 4.5
     figure = Figure(figsize=(2.6 * len(panels) + 1.5, height), layout="constrained")
     FigureCanvasAgg(figure)
-    for k, (column, label, cmap, vmax) in enumerate(panels):
+    for k, (column, label, cmap, vmax, t) in enumerate(panels):
         ax = figure.add_subplot(1, len(panels), k + 1)
-        mesh = draw_map(ax, result, column, time_min, cmap, vmax, label)
+        mesh = draw_map(ax, result, column, t, cmap, vmax, label)
         figure.colorbar(mesh, ax=ax, shrink=0.8)
     name = result.scenario.name or "scenario"
     figure.suptitle(f"{name}: coverage, {result.replications} replications, "

@@ -236,7 +236,7 @@ impl Model {
         // where each vehicle stood after the last second, if it was sweeping
         let mut last: Vec<Option<(f64, f64)>> = Vec::new();
         let mut known = 0u32;
-        let rep_result = self.replicate_with(seed, rep, |t, fleet: &[Vehicle], board| {
+        let rep_result = self.replicate_on(&field, seed, rep, |t, fleet: &[Vehicle], board| {
             last.resize(fleet.len(), None);
             for (v, prev) in fleet.iter().zip(last.iter_mut()) {
                 let now = (v.x, v.y);
@@ -357,6 +357,28 @@ mod tests {
         // a second sweep keeps the first time
         c.sweep(&grid, (2.0, 5.0), (2.0, 5.0), 0.6, 9);
         assert_eq!(c.swept, 8);
+    }
+
+    #[test]
+    fn cells_outside_the_lane_are_never_swept() {
+        // a grid whose left half is marked outside the lane (as a polygon's cells would be):
+        // a footprint across both halves marks only the inside ones, and none counts outside
+        let mut sc = Scenario::thesis_default();
+        sc.lane.width_m = 10.0;
+        sc.lane.length_m = 10.0;
+        let mut grid = CellGrid::new(&Lane::of(&sc), 1.0);
+        for k in 0..grid.inside.len() {
+            grid.inside[k] = grid.centres[k].0 > 5.0;
+        }
+        let mut c = RepCoverage::new(&grid, 1, 0);
+        c.sweep(&grid, (0.0, 5.0), (10.0, 5.0), 0.6, 3);
+        let swept: Vec<usize> = (0..100).filter(|&k| c.first_s[k] == 3).collect();
+        assert_eq!(swept.len(), 10, "the 5 inside cells of the rows y = 4.5 and 5.5");
+        assert!(swept.iter().all(|&k| grid.inside[k]));
+        let mut totals = CoverageTotals::new(100, &[3]);
+        totals.add(&c);
+        assert!((0..100).all(|k| grid.inside[k] || totals.swept[k] == 0));
+        assert_eq!(totals.swept.iter().sum::<u64>(), 10);
     }
 
     #[test]

@@ -131,12 +131,17 @@ impl Model {
     }
 
     /// Run replication `rep` of the stream `seed`; `watch` sees the fleet after every second.
-    pub fn replicate_with(&self, seed: u64, rep: u64, mut watch: impl FnMut(u32, &[Vehicle], &Board)) -> Replication {
+    pub fn replicate_with(&self, seed: u64, rep: u64, watch: impl FnMut(u32, &[Vehicle], &Board)) -> Replication {
+        self.replicate_on(&self.field_of(seed, rep), seed, rep, watch)
+    }
+
+    /// As `replicate_with`, on `field`, which must be `field_of(seed, rep)` (a caller that needs
+    /// the field too builds it once).
+    pub fn replicate_on(&self, field: &Field, seed: u64, rep: u64, mut watch: impl FnMut(u32, &[Vehicle], &Board)) -> Replication {
         let mut rng = Stream::new(seed, rep);
-        let field = self.field_of(seed, rep);
-        let obstacles = self.obstacles(&field, seed, rep);
+        let obstacles = self.obstacles(field, seed, rep);
         let fleet = self.fleet(seed, rep, obstacles.rocks.len());
-        self.replicate_in(&field, &obstacles, fleet, &mut rng, rep, &mut watch)
+        self.replicate_in(field, &obstacles, fleet, &mut rng, rep, &mut watch)
     }
 
     /// Run one replication of `fleet` on `field` among the given obstacles.
