@@ -73,3 +73,18 @@ def test_the_checkbox_draws_the_swept_cells(browser, covered):  # noqa: F811
     view.page.locator("#time").fill("300")
     assert view.page.evaluate("document.getElementById('map').dataset.coverageTime") == ""
     view.close()
+
+
+def test_the_replay_of_a_result_with_coverage_carries_its_maps():
+    import swarmsearch as ss
+    from conftest import SHORT_MISSION_S
+
+    scenario = ss.scenarios.load("surf-zone-thesis").with_overrides([f"mission.duration_s={SHORT_MISSION_S}"])
+    result = ss.run(scenario, replications=3, seed=5, coverage=4.0, coverage_times=[15, 30])
+    page = result.replay(1).html
+    data = json.loads(re.search(r'<script type="application/json" id="replay-data">(.*?)</script>', page, re.S)[1])
+    assert data["coverage"]["times_s"] == [900, 1800] and data["coverage"]["cell_m"] == 4.0
+    assert len(data["coverage"]["x_m"]) == result.coverage_maps.cells
+    assert "coverage" not in json.loads(re.search(
+        r'<script type="application/json" id="replay-data">(.*?)</script>',
+        ss.run(scenario, replications=1).replay(0).html, re.S)[1])

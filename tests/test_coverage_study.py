@@ -85,3 +85,13 @@ def test_a_land_study_has_no_coverage_maps():
     text = 'scenario = "land-puca-thesis"\nreplications = 2\n[axes]\n"fleet.vehicles" = [2, 4]\n[coverage]\ncell_m = 5\n'
     with pytest.raises(StudyError, match="a land-puca study has no coverage maps"):
         Study_of(text).validate()
+
+
+def test_a_coverage_study_on_dask_gives_the_local_maps(tmp_path):
+    pytest.importorskip("distributed")
+    study = load_study(write(tmp_path / "s.toml", STUDY + "[coverage]\ncell_m = 6\n"))
+    run_study(study, tmp_path / "local", chunk=3, threads=1)
+    run_study(study, tmp_path / "dask", chunk=2, dask="local:1")
+    a, b = open_study(tmp_path / "local"), open_study(tmp_path / "dask")
+    for cell in (0, 1):
+        pd.testing.assert_frame_equal(a.result(cell).coverage(), b.result(cell).coverage())
