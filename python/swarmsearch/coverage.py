@@ -17,7 +17,7 @@ See docs/model.md, "Coverage", for the method and its assumptions.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
@@ -277,3 +277,31 @@ def from_study(rows: pd.DataFrame, cell_m: float, curves: np.ndarray) -> Coverag
     first = sums.iloc[:cells]
     return Coverage(cell_m, first["x_m"].to_numpy(), first["y_m"].to_numpy(), [int(t) for t in times], swept,
                     p_identified, curves, cells)
+
+
+def study_table(table: Any, base: Any) -> tuple[float | None, list[float] | None, list[str]]:
+    """A study file's ``[coverage]``: (cell_m, times_min or None, problems); ``cell_m`` is
+    required, ``times_min`` optional; a lane study only (``base``: the base scenario)."""
+    from . import models
+    from .study.axes import _show
+
+    if not isinstance(table, Mapping):
+        return None, None, ["coverage: expected a table with cell_m (and optionally times_min)"]
+    found = [f"coverage.{k}: unknown key (coverage has cell_m, times_min)" for k in table
+             if k not in ("cell_m", "times_min")]
+    cell_m = times = None
+    problem = cell_problem(table.get("cell_m"))
+    if problem:
+        found.append(f"coverage.cell_m = {_show(table.get('cell_m'))}: {problem}")
+    else:
+        cell_m = float(table["cell_m"])
+    given = table.get("times_min")
+    if given is not None:
+        if not isinstance(given, list) or not given or not all(
+                isinstance(t, (int, float)) and not isinstance(t, bool) and t > 0 for t in given):
+            found.append(f"coverage.times_min = {_show(given)}: expected a list of minutes > 0")
+        else:
+            times = [float(t) for t in given]
+    if base is not None and not models.of(base).coverage:
+        found.append(f"coverage: a {models.of(base).kind} study has no coverage maps (a lane has)")
+    return cell_m, times, found

@@ -238,7 +238,10 @@ class Study:
         self.coverage_m: float | None = None
         self.coverage_times: list[float] | None = None
         if "coverage" in data:
-            problems += self._parse_coverage(data["coverage"])
+            from ..coverage import study_table
+
+            self.coverage_m, self.coverage_times, found = study_table(data["coverage"], self.base)
+            problems += found
 
         # report options (not part of the hash: they change how results are shown, not what they are)
         report = data.get("report", {})
@@ -372,31 +375,6 @@ class Study:
         return self
 
     # -- identity -------------------------------------------------------------------------
-    def _parse_coverage(self, table: Any) -> list[str]:
-        """``[coverage]``: ``cell_m`` (required) and ``times_min`` (optional), a lane's maps per cell
-        (docs/model.md, "Coverage")."""
-        from ..coverage import cell_problem
-
-        if not isinstance(table, Mapping):
-            return ["coverage: expected a table with cell_m (and optionally times_min)"]
-        found = [f"coverage.{k}: unknown key (coverage has cell_m, times_min)" for k in table
-                 if k not in ("cell_m", "times_min")]
-        problem = cell_problem(table.get("cell_m"))
-        if problem:
-            found.append(f"coverage.cell_m = {_show(table.get('cell_m'))}: {problem}")
-        else:
-            self.coverage_m = float(table["cell_m"])
-        times = table.get("times_min")
-        if times is not None:
-            if not isinstance(times, list) or not times or not all(
-                    isinstance(t, (int, float)) and not isinstance(t, bool) and t > 0 for t in times):
-                found.append(f"coverage.times_min = {_show(times)}: expected a list of minutes > 0")
-            else:
-                self.coverage_times = [float(t) for t in times]
-        if self.base is not None and not models.of(self.base).coverage:
-            found.append(f"coverage: a {models.of(self.base).kind} study has no coverage maps (a lane has)")
-        return found
-
     def coverage_request(self, scenario: Scenario) -> tuple[float, list[int]] | None:
         """(cell size, times in s) of one cell's coverage maps, or None for a study without them."""
         if self.coverage_m is None:
