@@ -149,3 +149,11 @@ def test_bad_coverage_options_exit_2_naming_the_option(args, message):
 def test_a_land_scenario_has_no_coverage_maps():
     done = cli("run", "land-puca-thesis", "-n", "2", "--coverage", "3", "--no-progress")
     assert done.returncode == 2 and "a land-puca scenario has no coverage maps" in done.stderr, done.stderr
+
+
+def test_the_memory_bound_counts_the_swept_curves():
+    from swarmsearch.limits import result_problem
+
+    resolved = ss.scenarios.load("surf-zone-thesis").resolved().to_dict()
+    assert result_problem(resolved, 1_500_000) is None  # fits without coverage ...
+    assert "GiB" in result_problem(resolved, 1_500_000, coverage=True)  # ... not with its curves too

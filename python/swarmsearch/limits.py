@@ -61,9 +61,13 @@ def result_bytes(resolved: Mapping[str, Any], replications: int, out: bool = Fal
     return int(per_rep * max(0, replications)), minutes
 
 
-def result_problem(resolved: Mapping[str, Any], replications: int, out: bool = False) -> str | None:
-    """Why a run of ``replications`` of this scenario is refused for its size (None if it fits)."""
+def result_problem(resolved: Mapping[str, Any], replications: int, out: bool = False,
+                   coverage: bool = False) -> str | None:
+    """Why a run of ``replications`` of this scenario is refused for its size (None if it fits);
+    with ``coverage``, the swept-cell curves count too (as many as the clearance curves)."""
     size, minutes = result_bytes(resolved, replications, out)
+    if coverage:
+        size += int(minutes * (4 + (40 if out else 0)) * max(0, replications))
     if size <= MAX_RESULT_BYTES:
         return None
     return (f"-n {replications} replications of a mission.duration_s = {minutes * 60 - 60:g} s mission "

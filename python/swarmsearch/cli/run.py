@@ -97,7 +97,8 @@ def _run(args: argparse.Namespace) -> int:
                                f"(got {args.trace})")
     if isinstance(args.replications, int) and args.replications >= 1:
         # before the run: a result too big for memory must not abort after computing everything
-        problem = result_problem(scenario.resolved().to_dict(), args.replications, out=bool(args.out))
+        problem = result_problem(scenario.resolved().to_dict(), args.replications, out=bool(args.out),
+                                 coverage=args.coverage is not None)
         if problem:
             raise RunArgumentError(problem)
     if args.out:
