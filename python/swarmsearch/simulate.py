@@ -16,7 +16,7 @@ import math
 import numbers
 import os
 import time
-from collections.abc import Iterator, Mapping
+from collections.abc import Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from pathlib import Path
 from typing import Any, Callable, Union
@@ -31,6 +31,8 @@ ScenarioLike = Union[Scenario, str, os.PathLike, Mapping[str, Any]]
 TARGET_CHUNKS = 20
 MAX_CHUNK = 256
 MAX_SEED = 2**64 - 1
+MAX_COVERAGE_CELLS = 1_000_000  # the engine's lane/coverage.rs MAX_CELLS
+MAX_COVERAGE_VALUES = 20_000_000  # and MAX_VALUES (times x cells)
 
 
 class RunArgumentError(ValueError):
@@ -112,15 +114,17 @@ def run_replications(
     threads: int = 0,
     size: int | None = None,
     advance: Callable[[int], None] | None = None,
+    coverage: tuple[float, list[int]] | None = None,
 ) -> list[dict[str, Any]]:
     """The engine's results for replications ``first .. first + count - 1`` of ``scenario``, one
     dict per engine call of at most ``size`` replications (default: all in one call), in order.
 
     The one chunk loop of the package: :func:`run`, ``swarmsearch optimize`` and (per chunk)
     studies all call the engine's ``run_chunk`` through here or with the same arguments.
-    ``advance(n)`` is called after each chunk (a progress bar).
+    ``advance(n)`` is called after each chunk (a progress bar). ``coverage`` = (cell size in m,
+    times in s) also records the coverage maps (a lane; :mod:`swarmsearch.coverage`).
     """
-    return list(iter_replications(scenario, seed, first, count, threads, size, advance))
+    return list(iter_replications(scenario, seed, first, count, threads, size, advance, coverage))
 
 
 def iter_replications(
@@ -131,6 +135,7 @@ def iter_replications(
     threads: int = 0,
     size: int | None = None,
     advance: Callable[[int], None] | None = None,
+    coverage: tuple[float, list[int]] | None = None,
 ) -> Iterator[dict[str, Any]]:
     """:func:`run_replications` one engine call at a time (a run streamed to disk holds one)."""
     text, base_dir = scenario.to_json(), str(scenario.base_dir)
@@ -138,7 +143,10 @@ def iter_replications(
     size = count if size is None else size
     for start in range(first, first + count, size):
         n = min(size, first + count - start)
-        chunk = engine.run_chunk(text, base_dir, seed, start, n, threads)
+        if coverage is None:
+            chunk = engine.run_chunk(text, base_dir, seed, start, n, threads)
+        else:
+            chunk = engine.run_chunk(text, base_dir, seed, start, n, threads, coverage[0], coverage[1])
         if advance is not None:
             advance(n)
         yield chunk
@@ -168,6 +176,32 @@ def _run_stored(model: Any, scenario: Scenario, resolved: Scenario, seed: int, r
     return result
 
 
+def coverage_request(model: Any, resolved: Scenario, cell_m: Any, times_min: Sequence[float] | None,
+                     density: Any) -> tuple[float, list[int]]:
+    """(cell size, times in s) for the engine, checked; a CoverageArgumentError naming the argument."""
+    from .coverage import CoverageArgumentError, cell_problem, density_problem, times_s
+
+    if cell_m is None:
+        raise CoverageArgumentError("coverage_times and threat_density need coverage=CELL_M")
+    if not model.coverage:
+        raise CoverageArgumentError(f"coverage: a {model.kind} scenario has no coverage maps (a lane has)")
+    problem = cell_problem(cell_m)
+    if problem:
+        raise CoverageArgumentError(f"coverage: {problem}")
+    if density is not None and density_problem(density):
+        raise CoverageArgumentError(f"threat density: {density_problem(density)}")
+    lane = resolved.get("lane", {})
+    cells = math.ceil(float(lane["width_m"]) / cell_m) * math.ceil(float(lane["length_m"]) / cell_m)
+    if cells > MAX_COVERAGE_CELLS:
+        raise CoverageArgumentError(f"coverage: {cell_m:g} m cells give {cells:,} cells over the lane, more than "
+                                    f"{MAX_COVERAGE_CELLS:,}; use larger cells")
+    times = times_s(times_min, int(resolved.get("mission", {})["duration_s"]))
+    if len(times) * cells > MAX_COVERAGE_VALUES:
+        raise CoverageArgumentError(f"coverage times: {len(times)} times x {cells:,} cells is more than "
+                                    f"{MAX_COVERAGE_VALUES:,} map values; ask for fewer times or larger cells")
+    return float(cell_m), times
+
+
 def trace(scenario: Scenario, seed: int, replication: int, every_s: int = 1) -> dict[str, Any]:
     """The engine's trace of one replication (either kind), straight from the engine: frames of
     poses and modes every ``every_s`` seconds, the layout, the targets. Validates ``scenario``."""
@@ -183,6 +217,9 @@ def run(
     progress: bool = False,
     chunk: int | None = None,
     out: str | os.PathLike | None = None,
+    coverage: float | None = None,
+    coverage_times: Sequence[float] | None = None,
+    threat_density: float | None = None,
 ) -> Result:
     """Run ``replications`` independent missions of ``scenario`` and collect the results.
 
@@ -195,6 +232,13 @@ def run(
     come (as a study's do) and the result reads them from there: memory stays flat in
     ``replications``, and every figure is the same, bit for bit. ``result.save(out)`` then
     writes the rest (targets, scenario.toml, run.json, clearance.png); :mod:`swarmsearch.stored`.
+    A run with coverage maps is held in memory all the same (its per-replication swept curves
+    are not streamed).
+
+    ``coverage=CELL_M`` (a lane) also records the coverage maps on a grid of CELL_M-metre cells,
+    at ``coverage_times`` (minutes; default every 30 min and the mission's end), with the residual
+    map at ``threat_density`` threats per m² (default the scenario's threats ÷ the lane's area):
+    ``Result.coverage()``. Off by default: a run without it does no coverage work.
     """
     replications = _whole("replications", replications, 1)
     seed = _whole("seed", seed, 0, MAX_SEED)
@@ -207,15 +251,23 @@ def run(
     label = resolved.name or model.label
     from .provenance import now, scenario_hash
 
+    maps = None
+    if coverage is not None or coverage_times is not None or threat_density is not None:
+        maps = coverage_request(model, resolved, coverage, coverage_times, threat_density)
     started_at = now()
     started = time.perf_counter()
     with progress_bar(replications, label, progress) as advance:
-        if out is None:
-            chunks = run_replications(scenario, seed, 0, replications, threads, size, advance)
+        if out is None or maps is not None:
+            chunks = run_replications(scenario, seed, 0, replications, threads, size, advance, maps)
             result = model.result(resolved, seed, replications, time.perf_counter() - started, chunks)
         else:
             result = _run_stored(model, scenario, resolved, seed, replications, threads, size, advance, Path(out),
                                  started)
+    if maps is not None:
+        from .coverage import Coverage
+
+        result.coverage_maps = Coverage.from_chunks(chunks, replications)
+        result.threat_density = threat_density
     # for run.json: a result's scenario is the resolved one
     result.provenance.update(started=started_at, threads=threads, chunk=size,
                              scenario_hash=scenario_hash(resolved, resolved=True))

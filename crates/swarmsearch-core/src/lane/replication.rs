@@ -139,12 +139,17 @@ impl Model {
     }
 
     /// Run replication `rep` of the stream `seed`; `watch` sees the fleet after every second.
-    pub fn replicate_with(&self, seed: u64, rep: u64, mut watch: impl FnMut(u32, &[Vehicle], &Board)) -> Replication {
+    pub fn replicate_with(&self, seed: u64, rep: u64, watch: impl FnMut(u32, &[Vehicle], &Board)) -> Replication {
+        self.replicate_on(&self.field_of(seed, rep), seed, rep, watch)
+    }
+
+    /// As `replicate_with`, on `field`, which must be `field_of(seed, rep)` (a caller that needs
+    /// the field too builds it once).
+    pub fn replicate_on(&self, field: &Field, seed: u64, rep: u64, mut watch: impl FnMut(u32, &[Vehicle], &Board)) -> Replication {
         let mut rng = Stream::new(seed, rep);
-        let field = self.field_of(seed, rep);
-        let obstacles = self.obstacles(&field, seed, rep);
+        let obstacles = self.obstacles(field, seed, rep);
         let fleet = self.fleet(seed, rep, obstacles.rocks.len());
-        self.replicate_in(&field, &obstacles, fleet, &mut rng, rep, &mut watch)
+        self.replicate_in(field, &obstacles, fleet, &mut rng, rep, &mut watch)
     }
 
     /// Run one replication of `fleet` on `field` among the given obstacles.
@@ -239,20 +244,20 @@ impl Model {
 
     /// Run replications `first .. first + count` with `threads` threads (0: all cores).
     pub fn run_chunk(&self, seed: u64, first: u64, count: u64, threads: usize) -> Result<Chunk, String> {
-        // Each replication's per-target counts go into the sums as soon as it ends (whole-number
-        // sums: the same whatever the order), and its row keeps only its rock outcomes, so that a
-        // chunk holds one board per thread, not one per replication (issue #18).
         let totals = Mutex::new(TargetTotals::new(self.target_slots()));
-        let replications = montecarlo::run_chunk(first, count, threads, |r| {
-            let mut rep = self.replicate(seed, r);
-            totals.lock().expect("no thread panicked while adding").add(&rep.board);
-            let rocks = std::mem::take(&mut rep.board.rocks);
-            rep.board = Board::new(0);
-            rep.board.rocks = rocks;
-            rep
-        })?;
-        let targets = totals.into_inner().expect("no thread panicked while adding");
-        Ok(Chunk { replications, targets })
+        let replications = montecarlo::run_chunk(first, count, threads, |r| self.summed(self.replicate(seed, r), &totals))?;
+        Ok(Chunk { replications, targets: totals.into_inner().expect("no thread panicked while adding") })
+    }
+
+    /// A finished replication's per-target counts added to `totals` (whole-number sums: the
+    /// same whatever the order) and its row kept light (its rock outcomes stay), so that a chunk
+    /// holds one board per running thread, not one per replication (issue #18).
+    pub fn summed(&self, mut rep: Replication, totals: &Mutex<TargetTotals>) -> Replication {
+        totals.lock().expect("no thread panicked while adding").add(&rep.board);
+        let rocks = std::mem::take(&mut rep.board.rocks);
+        rep.board = Board::new(0);
+        rep.board.rocks = rocks;
+        rep
     }
 
     /// `run_chunk`'s output tables (metrics.rs).
