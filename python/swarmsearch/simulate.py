@@ -156,7 +156,7 @@ def _run_stored(model: Any, scenario: Scenario, resolved: Scenario, seed: int, r
                 size: int, advance: Callable[[int], None], out: Path, started: float) -> Result:
     """Run chunk by chunk, appending each chunk's per-replication tables to ``out``; the lane's
     per-target counts are summed as they come. The result reads its tables from ``out``."""
-    from .stored import RunFolder
+    from .stored import RunFolder, give_back
 
     out.mkdir(parents=True, exist_ok=True)
     sums: dict[str, Any] | None = None
@@ -168,6 +168,8 @@ def _run_stored(model: Any, scenario: Scenario, resolved: Scenario, seed: int, r
                     folder.append(name, frame, csv=name in part.CSV_TABLES)
             sums = model.summed_targets(sums, part)
             minutes, to_find, width = part.minutes, part.to_find, part._curves.shape[1]
+            del part, raw
+            give_back()
     result = model.result_class._stored(resolved, seed, replications, time.perf_counter() - started, out, minutes,
                                         to_find, width, sums)
     if (out / "mapped.parquet").exists() and not result.has_mapping():

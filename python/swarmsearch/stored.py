@@ -36,6 +36,27 @@ def system_pool() -> Iterator[None]:
         pa.set_memory_pool(before)
 
 
+def _libc_trim() -> Any:
+    """glibc's ``malloc_trim`` (None elsewhere)."""
+    try:
+        import ctypes
+
+        return ctypes.CDLL("libc.so.6").malloc_trim
+    except (OSError, AttributeError):
+        return None
+
+
+_TRIM = _libc_trim()
+
+
+def give_back() -> None:
+    """Return the memory freed since the last chunk to the system: glibc keeps it in its heap
+    (a chunk's arrays of a few MB are freed and made again, and its mmap threshold rises with
+    them), and a stored run's peak memory grew by about 300 bytes a replication."""
+    if _TRIM is not None:
+        _TRIM(0)
+
+
 class RunFolder:
     """The per-replication tables of a run, appended chunk by chunk: ``NAME.parquet`` (and
     ``NAME.csv`` where asked) in ``folder``. Rows are written in row groups of about
