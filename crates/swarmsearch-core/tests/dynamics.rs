@@ -187,7 +187,7 @@ fn defaults_are_bit_identical_to_before_dynamics() {
             m.stepping = st;
             for rep in 0..3u64 {
                 let r = m.replicate(7, rep);
-                got.push(format!("{name} {st:?} {rep} {} {} {} {:016x}", r.end_s, r.identified, r.encounters, fnv(&format!("{r:?}"))));
+                got.push(format!("{name} {st:?} {rep} {} {} {} {:016x}", r.end_s, r.identified, r.encounters, fnv(&before_shapes(&format!("{r:?}")))));
             }
         }
     }
@@ -196,6 +196,18 @@ fn defaults_are_bit_identical_to_before_dynamics() {
 }
 
 const BASELINE: &str = include_str!("dynamics_baseline.txt");
+
+/// The Debug text as it was before issue #15 added fields (all empty or NaN without shapes):
+/// the obstacle outcomes' iou, covered and est_len, the board's hulls, the replication's shapes.
+fn before_shapes(text: &str) -> String {
+    let mut t = text.replace(", iou: NaN, covered: NaN, est_len: NaN", "").replace("shapes: [], ", "");
+    if let Some(a) = t.find("hulls: [") {
+        let b = a + t[a..].find("], mapped_count").expect("hulls precede mapped_count");
+        assert!(t[a + 8..b].chars().all(|c| "[], ".contains(c)), "a hull without shapes");
+        t.replace_range(a..b + 3, "");
+    }
+    t
+}
 
 #[test]
 fn error_settings_use_the_plain_stepper_and_both_agree() {

@@ -12,4 +12,5 @@ pub mod montecarlo;
 pub mod navigation;
 pub mod reader;
 pub mod rng;
+pub mod segment;
 pub mod table;

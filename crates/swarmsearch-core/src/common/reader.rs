@@ -77,6 +77,11 @@ impl<'a> Section<'a> {
         self.path_of(key)
     }
 
+    /// The raw value of `key`, if given (marked read).
+    pub fn value(&self, key: &str) -> Option<&'a Value> {
+        self.get(key)
+    }
+
     pub fn has(&self, key: &str) -> bool {
         self.map.is_some_and(|m| m.contains_key(key))
     }

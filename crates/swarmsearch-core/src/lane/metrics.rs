@@ -28,6 +28,8 @@ pub struct Replication {
     pub mapped_curve: Vec<u32>,
     /// This replication's obstacles (their outcomes are in `board.rocks`).
     pub rocks: Vec<Rock>,
+    /// Its shaped obstacles, numbered after the rocks (issue #15).
+    pub shapes: Vec<crate::lane::spec::shapes::Shape>,
     /// Obstacles mapped: rocks, or point obstacles found (obstacles.mapped_counts = "points").
     pub mapped: u32,
     pub circumnavigations: u32,
@@ -51,6 +53,7 @@ impl Replication {
             curve,
             mapped_curve: Vec::new(),
             rocks: Vec::new(),
+            shapes: Vec::new(),
             board,
         }
     }
@@ -110,27 +113,34 @@ impl Chunk {
             .with("to_classifications", col(&|r| r.to_classifications))
             .with("nto_classifications", col(&|r| r.nto_classifications))
             .with("vehicle_steps", reps.iter().map(|r| r.vehicle_steps).collect::<Vec<u64>>())
-            .with("obstacles", col(&|r| if points { point_count(&r.rocks) } else { r.rocks.len() } as u32))
+            .with("obstacles", col(&|r| if points { point_count(&r.rocks) } else { r.rocks.len() + r.shapes.len() } as u32))
             .with("mapped", col(&|r| r.mapped))
             .with("circumnavigations", col(&|r| r.circumnavigations));
         let curve = |f: &dyn Fn(&Replication) -> &[u32]| Matrix::from_rows(reps.len(), minutes + 1, reps.iter().flat_map(|r| f(r).iter().copied()).collect());
         let curves = curve(&|r| &r.curve);
         let mapped_curves = curve(&|r| &r.mapped_curve);
         // one row per replication and obstacle: truth, estimate, when and by whom it was mapped
-        let rows_of = || reps.iter().flat_map(|r| r.rocks.iter().zip(r.board.rocks.iter()).enumerate().map(move |(i, (k, o))| (r.replication, i, k, o)));
+        // (rocks first, then shapes: kind, reference point, size; issue #15)
+        let rows_of = || reps.iter().flat_map(|r| truth(r).zip(r.board.rocks.iter()).enumerate().map(move |(i, (k, o))| (r.replication, i, k, o)));
+        let hull_wkt = |r: &Replication, i: usize| r.board.hulls.get(i).map(|h| wkt_polygon(h)).unwrap_or_default();
         let obstacles = Table::new()
             .with("replication", rows_of().map(|(r, ..)| r).collect::<Vec<u64>>())
             .with("obstacle", rows_of().map(|(_, i, ..)| i as u32).collect::<Vec<u32>>())
-            .with("x_m", rows_of().map(|(_, _, k, _)| k.x).collect::<Vec<f64>>())
-            .with("y_m", rows_of().map(|(_, _, k, _)| k.y).collect::<Vec<f64>>())
-            .with("diameter_m", rows_of().map(|(_, _, k, _)| k.diameter).collect::<Vec<f64>>())
+            .with("kind", Entry::Names(rows_of().map(|(_, _, k, _)| k.0.to_string()).collect()))
+            .with("x_m", rows_of().map(|(_, _, k, _)| k.1).collect::<Vec<f64>>())
+            .with("y_m", rows_of().map(|(_, _, k, _)| k.2).collect::<Vec<f64>>())
+            .with("diameter_m", rows_of().map(|(_, _, k, _)| k.3).collect::<Vec<f64>>())
             .with("mapped_s", rows_of().map(|(.., o)| o.mapped_s).collect::<Vec<i64>>())
             .with("by_vehicle", rows_of().map(|(.., o)| o.by).collect::<Vec<i64>>())
             .with("est_x_m", rows_of().map(|(.., o)| o.est_x).collect::<Vec<f64>>())
             .with("est_y_m", rows_of().map(|(.., o)| o.est_y).collect::<Vec<f64>>())
             .with("est_diameter_m", rows_of().map(|(.., o)| o.est_d).collect::<Vec<f64>>())
             .with("operational", rows_of().map(|(.., o)| o.operational).collect::<Vec<bool>>())
-            .with("partial", rows_of().map(|(.., o)| o.partial).collect::<Vec<bool>>());
+            .with("partial", rows_of().map(|(.., o)| o.partial).collect::<Vec<bool>>())
+            .with("iou", rows_of().map(|(.., o)| o.iou).collect::<Vec<f64>>())
+            .with("covered", rows_of().map(|(.., o)| o.covered).collect::<Vec<f64>>())
+            .with("est_length_m", rows_of().map(|(.., o)| o.est_len).collect::<Vec<f64>>())
+            .with("est_hull_wkt", Entry::Names(reps.iter().flat_map(|r| (0..r.board.rocks.len()).map(move |i| hull_wkt(r, i))).collect()));
         let t = self.targets;
         let targets = target_table(rows).with("encounters", t.encounters).with("to", t.to).with("nto", t.nto).with("identified", t.identified);
         Table::new()
@@ -142,6 +152,21 @@ impl Chunk {
             .with("minutes", Entry::Int(minutes as i64))
             .with("threats", Entry::Int(threats as i64))
     }
+}
+
+/// Each obstacle of a replication: kind, reference point and size (rocks, then shapes).
+fn truth(r: &Replication) -> impl Iterator<Item = (&'static str, f64, f64, f64)> + '_ {
+    let rocks = r.rocks.iter().map(|k| ("rock", k.x, k.y, k.diameter));
+    rocks.chain(r.shapes.iter().map(|s| (s.kind.name(), s.centre.0, s.centre.1, s.size)))
+}
+
+/// A hull as WKT (`POLYGON ((x y, ...))`, closed); empty for none.
+pub fn wkt_polygon(h: &[(f64, f64)]) -> String {
+    if h.len() < 3 {
+        return String::new();
+    }
+    let pts: Vec<String> = h.iter().chain(h.first()).map(|p| format!("{} {}", p.0, p.1)).collect();
+    format!("POLYGON (({}))", pts.join(", "))
 }
 
 /// Targets as a table: x_m, y_m, kind ("threat" or "non-threat").

@@ -9,12 +9,14 @@
 
 pub mod area;
 pub mod avoidance;
+pub mod estimate;
 pub mod metrics;
 pub mod obstacles;
 pub mod policy;
 pub mod replication;
 pub mod rules;
 pub mod sensor;
+pub mod shapes;
 pub mod spec;
 pub mod trace;
 pub mod vehicle;

@@ -1,12 +1,16 @@
 //! Obstacles: rocks drawn as rings of point obstacles, as the thesis's init_ob does, so the
 //! obstacle sensor sees points (III.C, V.C.1). A grid over the points keeps a sensor query
 //! O(points nearby); a grid over the rock circles answers "would this move enter a rock".
+//! Shaped obstacles (hedgehogs, wire, polygons: lane/shapes.rs) come after the rocks in the
+//! obstacle numbering; with none, every query is the rocks' own.
 
 use crate::common::grid::{Clearance, Grid};
 use crate::common::reader::FT;
 use crate::common::rng::Stream;
 use crate::lane::spec::Rock;
 use crate::lane::spec::Target;
+use crate::lane::spec::shapes::Shape;
+use crate::lane::shapes::ShapeSet;
 
 /// The obstacles of one replication.
 #[derive(Debug, Clone)]
@@ -20,16 +24,24 @@ pub struct Obstacles {
     max_radius: f64,
     /// Lower bounds on the distance to the nearest rock's circle (for quiet runs, lane/vehicle/coast.rs).
     pub clearance: Clearance,
+    /// The shaped obstacles, numbered after the rocks.
+    pub shapes: ShapeSet,
 }
 
-/// Where an obstacle was sensed: the point, its rock, the unit direction to it and its distance.
+/// Where an obstacle was sensed: the point, its obstacle (a rock, or a shape numbered after the
+/// rocks), the unit direction to it, its distance and the point's position.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Contact {
+    /// The rock's point obstacle (`NO_POINT` for a shape).
     pub point: u32,
     pub rock: u32,
+    pub at: (f64, f64),
     pub dir: (f64, f64),
     pub dist: f64,
 }
+
+/// `Contact::point` of a shape (no point obstacle).
+pub const NO_POINT: u32 = u32::MAX;
 
 const COS45: f64 = std::f64::consts::FRAC_1_SQRT_2;
 
@@ -54,6 +66,11 @@ impl Obstacles {
 
     /// Rings of point obstacles: floor(pi x diameter_ft) + 1 points on each circle (init_ob).
     pub fn from_rocks(width: f64, length: f64, rocks: Vec<Rock>) -> Obstacles {
+        Obstacles::with_shapes(width, length, rocks, Vec::new())
+    }
+
+    /// Rocks (as rings of points) and shapes; the clearance map covers both.
+    pub fn with_shapes(width: f64, length: f64, rocks: Vec<Rock>, shapes: Vec<Shape>) -> Obstacles {
         let mut points = Vec::new();
         let mut point_rock = Vec::new();
         for (i, r) in rocks.iter().enumerate() {
@@ -71,9 +88,11 @@ impl Obstacles {
         let point_grid = Grid::new(width, length, point_cell, &points);
         let centres: Vec<(f64, f64)> = rocks.iter().map(|r| (r.x, r.y)).collect();
         let centre_grid = Grid::new(width, length, centre_cell, &centres);
-        let mut o = Obstacles { rocks, points, point_rock, point_grid, centre_grid, max_radius, clearance: Clearance::none() };
-        if !o.rocks.is_empty() {
-            let circles: Vec<(f64, f64, f64)> = o.rocks.iter().map(|r| (r.x, r.y, r.diameter / 2.0)).collect();
+        let shapes = ShapeSet::new(width, length, shapes);
+        let mut o = Obstacles { rocks, points, point_rock, point_grid, centre_grid, max_radius, clearance: Clearance::none(), shapes };
+        if !o.rocks.is_empty() || !o.shapes.is_empty() {
+            let mut circles: Vec<(f64, f64, f64)> = o.rocks.iter().map(|r| (r.x, r.y, r.diameter / 2.0)).collect();
+            circles.extend(o.shapes.covering_circles());
             o.clearance = Clearance::around(width, length, 1.0, 6.0, &circles);
         }
         o
@@ -103,12 +122,97 @@ impl Obstacles {
     }
 
     pub fn is_empty(&self) -> bool {
-        self.rocks.is_empty()
+        self.rocks.is_empty() && self.shapes.is_empty()
+    }
+
+    /// Obstacles in all: rocks, then shapes.
+    pub fn count(&self) -> usize {
+        self.rocks.len() + self.shapes.len()
+    }
+
+    /// The shape of obstacle `ob`, if it is one.
+    pub fn shape_of(&self, ob: u32) -> Option<u32> {
+        (ob as usize).checked_sub(self.rocks.len()).map(|i| i as u32)
+    }
+
+    /// The kind of obstacle `ob`: "rock", "hedgehog", "wire" or "polygon".
+    pub fn kind_name(&self, ob: u32) -> &'static str {
+        match self.shape_of(ob) {
+            None => "rock",
+            Some(i) => self.shapes.shapes[i as usize].kind.name(),
+        }
+    }
+
+    /// The nearest point of obstacle `ob`'s outline to (x, y) and its distance (exact: a rock's
+    /// circle, a shape's widened segments).
+    pub fn nearest_on(&self, ob: u32, x: f64, y: f64) -> ((f64, f64), f64) {
+        match self.shape_of(ob) {
+            Some(i) => self.shapes.nearest_on(i, x, y),
+            None => {
+                let r = &self.rocks[ob as usize];
+                let (dx, dy) = (x - r.x, y - r.y);
+                let d = dx.hypot(dy);
+                let k = if d > 0.0 { r.diameter / 2.0 / d } else { 0.0 };
+                ((r.x + dx * k, r.y + dy * k), d - r.diameter / 2.0)
+            }
+        }
+    }
+
+    /// The obstacle (rock or shape) whose outline is nearest to (x, y) within `r`.
+    pub fn nearest_obstacle(&self, x: f64, y: f64, r: f64) -> Option<u32> {
+        let mut best: Option<(u32, f64)> = None;
+        self.centre_grid.for_near(x, y, r + self.max_radius, |id, d2| {
+            let d = d2.sqrt() - self.rocks[id as usize].diameter / 2.0;
+            if d <= r && best.is_none_or(|(b, bd)| d < bd || (d == bd && id < b)) {
+                best = Some((id, d));
+            }
+        });
+        if let Some((i, d)) = self.shapes.nearest_within(x, y, r) {
+            if best.is_none_or(|(_, bd)| d < bd) {
+                best = Some((i + self.rocks.len() as u32, d));
+            }
+        }
+        best.map(|(i, _)| i)
+    }
+
+    /// Whether a straight move from (x, y) to (nx, ny) is stopped by an obstacle: its end in a
+    /// rock's circle, or its path touching a shape (a thin beam cannot be jumped).
+    #[inline(always)]
+    pub fn blocks(&self, x: f64, y: f64, nx: f64, ny: f64) -> bool {
+        self.inside(nx, ny) || (!self.shapes.is_empty() && self.clearance.at(nx, ny) <= (nx - x).hypot(ny - y) + MARGIN && self.shapes.blocking((x, y), (nx, ny)).is_some())
+    }
+
+    /// The obstacle that stops the move from (x, y) to (nx, ny), if any (a rock first).
+    pub fn blocker(&self, x: f64, y: f64, nx: f64, ny: f64) -> Option<u32> {
+        let rock = self.rock_at(nx, ny);
+        if rock.is_some() || self.shapes.is_empty() {
+            return rock;
+        }
+        self.shapes.blocking((x, y), (nx, ny)).map(|i| i + self.rocks.len() as u32)
     }
 
     /// The nearest point obstacle within `r` in the +-45 deg sector ahead of `heading` (srh_ob).
     #[inline]
     pub fn sense(&self, x: f64, y: f64, heading: (f64, f64), r: f64) -> Option<Contact> {
+        let rock = self.sense_points(x, y, heading, r);
+        if self.shapes.is_empty() || self.clearance.at(x, y) > r + MARGIN {
+            return rock;
+        }
+        // the nearer of the rock point and the shape's surface point (the rock on a tie)
+        match self.shapes.sense(x, y, heading, r) {
+            Some((i, q, d)) if rock.is_none_or(|c| d < c.dist) => {
+                let dir = if d > 0.0 { ((q.0 - x) / d.max(1e-12), (q.1 - y) / d.max(1e-12)) } else { heading };
+                let n = dir.0.hypot(dir.1);
+                let dir = if n > 0.0 { (dir.0 / n, dir.1 / n) } else { heading };
+                Some(Contact { point: NO_POINT, rock: i + self.rocks.len() as u32, at: q, dir, dist: d })
+            }
+            _ => rock,
+        }
+    }
+
+    /// The nearest rock point in the sector (srh_ob).
+    #[inline]
+    fn sense_points(&self, x: f64, y: f64, heading: (f64, f64), r: f64) -> Option<Contact> {
         // nothing within r where the clearance bound says so (O(1); most calls)
         if self.points.is_empty() || self.clearance.at(x, y) > r + MARGIN {
             return None;
@@ -128,7 +232,7 @@ impl Obstacles {
             let (px, py) = self.points[id as usize];
             let dist = d2.sqrt();
             let dir = if dist > 0.0 { ((px - x) / dist, (py - y) / dist) } else { heading };
-            Contact { point: id, rock: self.point_rock[id as usize], dir, dist }
+            Contact { point: id, rock: self.point_rock[id as usize], at: (px, py), dir, dist }
         })
     }
 
@@ -146,11 +250,16 @@ impl Obstacles {
 
     /// A contact from (x, y) with the nearest point of `rock`.
     pub fn contact_with(&self, rock: u32, x: f64, y: f64) -> Contact {
+        if self.shape_of(rock).is_some() {
+            let (q, d) = self.nearest_on(rock, x, y);
+            let n = (q.0 - x).hypot(q.1 - y).max(1e-12);
+            return Contact { point: NO_POINT, rock, at: q, dir: ((q.0 - x) / n, (q.1 - y) / n), dist: d.max(0.0) };
+        }
         let dist = |i: usize| (self.points[i].0 - x).hypot(self.points[i].1 - y);
         let point = self.points_of(rock).min_by(|&a, &b| dist(a).total_cmp(&dist(b))).expect("a rock has points");
         let d = dist(point).max(1e-12);
         let (px, py) = self.points[point];
-        Contact { point: point as u32, rock, dir: ((px - x) / d, (py - y) / d), dist: d }
+        Contact { point: point as u32, rock, at: (px, py), dir: ((px - x) / d, (py - y) / d), dist: d }
     }
 
     /// Indices of a rock's points.
@@ -176,7 +285,10 @@ impl Obstacles {
     /// clearance bound says the point is clear).
     #[inline(always)]
     pub fn inside(&self, x: f64, y: f64) -> bool {
-        !self.rocks.is_empty() && self.clearance.at(x, y) <= MARGIN && self.inside_near(x, y)
+        if self.shapes.is_empty() {
+            return !self.rocks.is_empty() && self.clearance.at(x, y) <= MARGIN && self.inside_near(x, y);
+        }
+        self.clearance.at(x, y) <= MARGIN && (self.inside_near(x, y) || self.shapes.shape_at(x, y).is_some())
     }
 
     /// The rocks near (x, y): whether one's circle holds it.

@@ -23,6 +23,8 @@ const ROCKS: u64 = 0x005E_ED0F_0B57_AC1E;
 /// Keys of the streams of uniform target placement and uniform starts (their own, likewise).
 const TARGETS: u64 = 0x7A26_E75E_ED00_0001;
 const STARTS: u64 = 0x57A2_75EE_D000_0002;
+/// Key of the shapes' stream (hedgehogs and wire, issue #15): their own, so rocks stay as drawn.
+const SHAPES: u64 = 0x5A4E_5000_0000_0015;
 
 /// Key of the navigation-error streams (one per vehicle, forked from the replication's stream
 /// without advancing it), so that error-free scenarios draw exactly what they always drew.
@@ -119,7 +121,7 @@ impl Model {
     pub fn obstacles(&self, field: &Field, seed: u64, rep: u64) -> Obstacles {
         let o = &self.scenario.obstacles;
         let lane = &self.field.lane;
-        match o.layout {
+        let rocks = match o.layout {
             ObstacleLayout::File => Obstacles::from_rocks(lane.width, lane.length, o.fixed.clone()),
             ObstacleLayout::Random if o.count == 0 => Obstacles::none(lane.width, lane.length),
             ObstacleLayout::Random => {
@@ -127,7 +129,17 @@ impl Model {
                 let corners = [lane.release_point(Corner::Left), lane.release_point(Corner::Right)];
                 Obstacles::random(lane.width, lane.length, o.count, o.diameter_range_m, &field.targets, &corners, &mut rng)
             }
+        };
+        if !o.has_shapes() {
+            return rocks;
         }
+        let mut shapes = o.fixed_shapes.clone();
+        if o.hedgehogs + o.wires > 0 {
+            let mut rng = Stream::new(seed ^ SHAPES, rep);
+            let corners = [lane.release_point(Corner::Left), lane.release_point(Corner::Right)];
+            shapes.extend(crate::lane::spec::shapes::random(lane.width, lane.length, o.hedgehogs, o.hedgehog_size_m, o.wires, o.wire_length_m, &field.targets, &corners, &mut rng));
+        }
+        Obstacles::with_shapes(lane.width, lane.length, rocks.rocks, shapes)
     }
 
     /// Run replication `rep` of the stream `seed`; `watch` sees the fleet after every second.
@@ -135,7 +147,7 @@ impl Model {
         let mut rng = Stream::new(seed, rep);
         let field = self.field_of(seed, rep);
         let obstacles = self.obstacles(&field, seed, rep);
-        let fleet = self.fleet(seed, rep, obstacles.rocks.len());
+        let fleet = self.fleet(seed, rep, obstacles.count());
         self.replicate_in(&field, &obstacles, fleet, &mut rng, rep, &mut watch)
     }
 
@@ -200,6 +212,7 @@ impl Model {
         r.mapped = units;
         r.mapped_curve = mapped;
         r.rocks = obstacles.rocks.clone();
+        r.shapes = obstacles.shapes.shapes.clone();
         r
     }
 
@@ -239,8 +252,10 @@ impl Model {
         // per-target detail is in the sums; keep the per-replication rows light (rock outcomes stay)
         for r in &mut replications {
             let rocks = std::mem::take(&mut r.board.rocks);
+            let hulls = std::mem::take(&mut r.board.hulls);
             r.board = Board::new(0);
             r.board.rocks = rocks;
+            r.board.hulls = hulls;
         }
         Ok(Chunk { replications, targets })
     }

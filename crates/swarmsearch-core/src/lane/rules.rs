@@ -45,6 +45,12 @@ pub struct Rules {
     pub policy: crate::lane::spec::Policy,
     /// Non-ideal kinematics or any navigation error: vehicles carry `Dynamics`.
     pub dynamic: bool,
+    /// Rocks are mapped by wall following (shapes always are; issue #15).
+    pub wall_follow_rocks: bool,
+    /// Escape from pockets: on, its disc radius and its time (issue #15).
+    pub escape: bool,
+    pub escape_r: f64,
+    pub escape_s: u32,
 }
 
 impl Rules {
@@ -81,6 +87,10 @@ impl Rules {
             kinematics: crate::common::kinematics::Kinematics::new(&sc.kinematics),
             policy: sc.search.policy,
             dynamic: sc.kinematics.model != crate::common::kinematics::KinModel::Ideal || sc.navigation.any_error(),
+            wall_follow_rocks: sc.obstacles.mapping == crate::lane::spec::RockMapping::WallFollow,
+            escape: sc.obstacles.escape_on(),
+            escape_r: sc.obstacles.escape_radius_m,
+            escape_s: sc.obstacles.escape_after_s,
         }
     }
 

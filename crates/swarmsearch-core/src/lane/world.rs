@@ -21,11 +21,16 @@ pub struct RockOutcome {
     pub operational: bool,
     /// Mapped from one side only: the rock lies against the lane's edge.
     pub partial: bool,
+    /// Wall-followed obstacles (issue #15): the estimate's area overlap with the truth, the
+    /// fraction of the true outline sensed, and a wire's estimated length (NaN otherwise).
+    pub iou: f64,
+    pub covered: f64,
+    pub est_len: f64,
 }
 
 impl Default for RockOutcome {
     fn default() -> Self {
-        RockOutcome { mapped_s: -1, by: -1, est_x: f64::NAN, est_y: f64::NAN, est_d: f64::NAN, operational: false, partial: false }
+        RockOutcome { mapped_s: -1, by: -1, est_x: f64::NAN, est_y: f64::NAN, est_d: f64::NAN, operational: false, partial: false, iou: f64::NAN, covered: f64::NAN, est_len: f64::NAN }
     }
 }
 
@@ -45,6 +50,8 @@ pub struct Board {
     /// A vehicle is circumnavigating the rock, or has (what a shared map would tell others).
     pub rock_claimed: Vec<bool>,
     pub rocks: Vec<RockOutcome>,
+    /// The estimated hull of each wall-followed obstacle (empty otherwise).
+    pub hulls: Vec<Vec<(f64, f64)>>,
     pub mapped_count: u32,
     /// Circumnavigations begun (a rock may be circumnavigated more than once without a shared map).
     pub circumnavigations: u32,
@@ -61,6 +68,7 @@ impl Board {
         Board {
             rock_claimed: vec![false; rocks],
             rocks: vec![RockOutcome::default(); rocks],
+            hulls: vec![Vec::new(); rocks],
             mapped_count: 0,
             circumnavigations: 0,
             now: 0,
@@ -110,7 +118,7 @@ pub struct World<'a> {
 
 impl<'a> World<'a> {
     pub fn new(field: &'a Field, obstacles: &'a Obstacles) -> World<'a> {
-        let board = Board::with_rocks(field.targets.len(), obstacles.rocks.len());
+        let board = Board::with_rocks(field.targets.len(), obstacles.count());
         World { field, obstacles, board, point_found: Vec::new(), points_found: 0 }
     }
 

@@ -13,6 +13,7 @@ pub mod limits;
 pub mod motion;
 pub mod obstacles;
 pub mod sections;
+pub mod shapes;
 pub mod targets;
 
 pub use crate::common::kinematics::{KinModel, KinematicsSpec};
@@ -100,6 +101,11 @@ impl Scenario {
         // invalid fields were read as their defaults, so the layout can be checked as well
         sc.target_list = targets::layout(&sc.targets, &sc.lane, &r);
         sc.obstacles.fixed = obstacles::load(&sc.obstacles, &sc.lane, &r);
+        if let Some(rows) = &sc.obstacles.rows {
+            let (rocks, shapes) = shapes::read_rows(rows, sc.lane.width_m, sc.lane.length_m, &r);
+            sc.obstacles.fixed = rocks;
+            sc.obstacles.fixed_shapes = shapes;
+        }
         if sc.targets.layout != Layout::File && !sc.targets.file.is_empty() {
             let layout = if sc.targets.layout == Layout::Bands { "bands" } else { "uniform" };
             r.problem("targets.file", format!("{:?}", sc.targets.file), format!("no file while targets.layout = {layout} (it would be ignored): set targets.layout = \"file\""));

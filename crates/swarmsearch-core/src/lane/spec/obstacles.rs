@@ -29,7 +29,7 @@ pub fn parse_csv(text: &str, r: &Reader) -> Vec<Rock> {
 
 /// The scenario-given obstacles (layout = "file"), or problems recorded in `r`.
 pub fn load(o: &ObstaclesSpec, lane: &LaneSpec, r: &Reader) -> Vec<Rock> {
-    if o.layout != ObstacleLayout::File || o.file.is_empty() {
+    if o.layout != ObstacleLayout::File || o.file.is_empty() || o.rows.is_some() {
         return Vec::new();
     }
     let rocks = match std::fs::read_to_string(&o.file) {

@@ -239,9 +239,64 @@ pub struct ObstaclesSpec {
     pub max_mapping_s: u32,
     pub mapped_counts: MappedCounts,
     pub mapping_target_stop: MappingTargetStop,
+    /// Random hedgehogs per replication (their own stream; the rocks' placement rule), and
+    /// their span range (issue #15).
+    pub hedgehogs: u32,
+    pub hedgehog_size_m: [f64; 2],
+    /// Random straight runs of concertina wire per replication, and their length range.
+    pub wires: u32,
+    pub wire_length_m: [f64; 2],
+    /// How rocks are mapped: the thesis's circumnavigation, or wall following (shapes always are).
+    pub mapping: RockMapping,
+    /// Escape from pockets (no net progress): "auto" is on when a shape is in the scenario.
+    pub escape: Escape,
+    pub escape_radius_m: f64,
+    pub escape_after_s: u32,
     /// The file's rocks, once read (not written to scenario files).
     #[serde(skip)]
     pub fixed: Vec<Rock>,
+    /// The file's shapes, once read (not written to scenario files).
+    #[serde(skip)]
+    pub fixed_shapes: Vec<super::shapes::Shape>,
+    /// A `kind` file's rows as the Python package hands them over (`obstacles.rows`).
+    #[serde(skip)]
+    pub rows: Option<serde_json::Value>,
+}
+
+/// How a rock is mapped (issue #15).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum RockMapping {
+    /// The thesis's circumnavigation (III.C, Fig. 3.8): the default.
+    Thesis,
+    /// Wall following, as for shapes (lane/vehicle/follow.rs).
+    WallFollow,
+}
+
+/// Escape from pockets (issue #15).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Escape {
+    /// On when the scenario has a hedgehog, wire or polygon; off for rocks alone.
+    Auto,
+    On,
+    Off,
+}
+
+impl ObstaclesSpec {
+    /// Whether a shaped obstacle (hedgehog, wire, polygon) can appear.
+    pub fn has_shapes(&self) -> bool {
+        self.hedgehogs > 0 || self.wires > 0 || !self.fixed_shapes.is_empty()
+    }
+
+    /// Whether escape from pockets is on.
+    pub fn escape_on(&self) -> bool {
+        match self.escape {
+            Escape::Auto => self.has_shapes(),
+            Escape::On => true,
+            Escape::Off => false,
+        }
+    }
 }
 
 #[derive(Debug, Clone, Serialize)]
@@ -385,7 +440,24 @@ pub(super) fn read_obstacles(s: &Section, base_dir: &Path) -> ObstaclesSpec {
             "in-range" => MappingTargetStop::InRange,
             _ => MappingTargetStop::Ahead,
         },
+        hedgehogs: s.uint("hedgehogs", 0, 0, 100_000) as u32,
+        hedgehog_size_m: s.length_pair("hedgehog_size", [1.2, 2.0], 0.01, 1e4),
+        wires: s.uint("wires", 0, 0, 10_000) as u32,
+        wire_length_m: s.length_pair("wire_length", [10.0, 30.0], 0.1, 1e5),
+        mapping: match s.choice("mapping", "thesis", &["thesis", "wall-follow"]).as_str() {
+            "wall-follow" => RockMapping::WallFollow,
+            _ => RockMapping::Thesis,
+        },
+        escape: match s.choice("escape", "auto", &["auto", "on", "off"]).as_str() {
+            "on" => Escape::On,
+            "off" => Escape::Off,
+            _ => Escape::Auto,
+        },
+        escape_radius_m: s.length("escape_radius", 2.0, 0.01, 1e3),
+        escape_after_s: s.uint("escape_after_s", 120, 1, 86_400) as u32,
         fixed: Vec::new(),
+        fixed_shapes: Vec::new(),
+        rows: s.value("rows").cloned(),
     }
 }
 

@@ -87,7 +87,7 @@ impl Vehicle {
                 (p.x, p.y)
             }
         };
-        if w.field.lane.area.beyond(nx, ny, MOVE_EPS) || w.obstacles.inside(nx, ny) {
+        if w.field.lane.area.beyond(nx, ny, MOVE_EPS) || w.obstacles.blocks(self.x, self.y, nx, ny) {
             return Err((nx, ny));
         }
         self.px = self.x;

@@ -168,7 +168,7 @@ impl Vehicle {
             }
             if !self.try_move(len, w) {
                 let (nx, ny) = self.ahead(self.heading, len);
-                if w.obstacles.inside(nx, ny) {
+                if w.obstacles.blocks(self.x, self.y, nx, ny) {
                     // corrected: a rock the sector missed is cleared like any obstacle
                     self.heading = self.heading.rotated(LEFT_50);
                     m.phase = Phase::Clear { waited: 0 };
@@ -241,6 +241,7 @@ impl Vehicle {
                 est_d,
                 operational: est_d >= rules.operational_d,
                 partial,
+                ..RockOutcome::default()
             };
             w.board.mapped_count += 1;
         }

@@ -12,6 +12,7 @@
 
 pub mod coast;
 pub mod dynamics;
+pub mod follow;
 pub mod mapping;
 pub mod search;
 pub mod transit;
@@ -26,6 +27,7 @@ use crate::lane::sensor::{self, Call};
 use crate::lane::spec::{Memory, NtoPass, TbhcClock};
 use crate::lane::world::World;
 use crate::lane::zones::Corner;
+use follow::{Follow, NO_ANCHOR};
 use mapping::Mapping;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -51,11 +53,14 @@ pub enum Mode {
     Avoid,
     /// Circumnavigating and mapping an obstacle (hm_fl 4; III.C, Fig. 3.8): see mapping.rs.
     Circumnavigate(Mapping),
+    /// Following an obstacle's wall: mapping a shape (or a rock, obstacles.mapping =
+    /// "wall-follow"), or escaping a pocket (issue #15): see follow.rs.
+    Follow(Follow),
 }
 
 /// Names of the mode codes (`Mode::code`), for traces and viewers.
-pub const MODE_NAMES: [&str; 10] =
-    ["queued", "transit", "disperse", "search", "position-check", "edge-stop", "classify", "pass", "avoid", "circumnavigate"];
+pub const MODE_NAMES: [&str; 12] =
+    ["queued", "transit", "disperse", "search", "position-check", "edge-stop", "classify", "pass", "avoid", "circumnavigate", "wall-follow", "escape"];
 
 impl Mode {
     pub fn code(&self) -> u8 {
@@ -70,6 +75,8 @@ impl Mode {
             Mode::Pass { .. } => 7,
             Mode::Avoid => 8,
             Mode::Circumnavigate(_) => 9,
+            Mode::Follow(f) if !f.escape => 10,
+            Mode::Follow(_) => 11,
         }
     }
 }
@@ -113,6 +120,10 @@ pub struct Vehicle {
     pub plan: SearchPlan,
     /// Bookkeeping of the quiet run it is in (coast.rs): no model state.
     pub quiet: Quiet,
+    /// Points sensed on the obstacle it is wall-following (follow.rs).
+    pub trail: Vec<(f64, f64)>,
+    /// The pocket check's anchor: a point and the second it was set (follow.rs).
+    pub anchor: (f64, f64, u32),
 }
 
 impl Vehicle {
@@ -143,6 +154,8 @@ impl Vehicle {
             dynamics: None,
             plan: SearchPlan::Random,
             quiet: Quiet::default(),
+            trail: Vec::new(),
+            anchor: (start.0, start.1, NO_ANCHOR),
         }
     }
 
@@ -210,6 +223,10 @@ impl Vehicle {
                 let m = *m;
                 return self.serve_mapping(m, w, rules, rng);
             }
+            Mode::Follow(f) => {
+                let f = *f;
+                return self.serve_follow(f, w, rules);
+            }
             Mode::Avoid => {
                 self.back_off();
                 if let Some(turn) = self.plan.blocked() {
@@ -221,6 +238,10 @@ impl Vehicle {
                 *waited += 1;
                 if *waited <= rules.position_check_s {
                     return false;
+                }
+                // stuck in a pocket: follow a wall out (issue #15)
+                if self.pocket_check(w, rules) {
+                    return self.serve(w, rules, rng);
                 }
                 // the plan's heading, or a random turn (II.C: ch_dir)
                 self.heading = match self.plan.track_heading() {
@@ -236,6 +257,9 @@ impl Vehicle {
                     return false;
                 }
                 self.mode = Mode::Search;
+                if self.pocket_check(w, rules) {
+                    return self.serve(w, rules, rng);
+                }
             }
             Mode::Classify { target, call, waited, wait } => {
                 *waited += 1;

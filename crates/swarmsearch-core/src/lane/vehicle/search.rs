@@ -24,7 +24,7 @@ impl Vehicle {
     /// (the program lets vehicles do both); returns whether it moved.
     pub(crate) fn try_move(&mut self, len: f64, w: &World) -> bool {
         let (nx, ny) = self.ahead(self.heading, len);
-        if w.field.lane.area.beyond(nx, ny, MOVE_EPS) || w.obstacles.inside(nx, ny) {
+        if w.field.lane.area.beyond(nx, ny, MOVE_EPS) || w.obstacles.blocks(self.x, self.y, nx, ny) {
             return false;
         }
         self.px = self.x;
@@ -53,7 +53,7 @@ impl Vehicle {
             }
             if let Err((nx, ny)) = self.try_drive(self.move_len(len), w, rules) {
                 // a rock the sector did not see (a glancing approach), or the lane's edge
-                match w.obstacles.rock_at(nx, ny) {
+                match w.obstacles.blocker(self.x, self.y, nx, ny) {
                     Some(rock) => self.meet_obstacle(w.obstacles.contact_with(rock, self.x, self.y), w, rules),
                     None => match self.plan.blocked() {
                         // the lawnmower ends its leg or step-over
@@ -110,6 +110,8 @@ impl Vehicle {
         self.heading = Heading { x: c.dir.0, y: c.dir.1 };
         if self.knows_rock(c.rock, w, rules) {
             self.mode = Mode::Avoid;
+        } else if rules.wall_follow_rocks || w.obstacles.shape_of(c.rock).is_some() {
+            self.start_follow(c.rock, w);
         } else {
             self.start_mapping(c, w, rules);
         }

@@ -24,7 +24,7 @@ impl Vehicle {
         }
         self.transit_heading = self.heading;
         if !rules.shared_map {
-            self.mapped = vec![0; w.obstacles.rocks.len().div_ceil(64)];
+            self.mapped = vec![0; w.obstacles.count().div_ceil(64)];
         }
     }
 
@@ -59,7 +59,7 @@ impl Vehicle {
         let (x, y) = (self.x, self.y);
         let free = |h: Heading| {
             let (nx, ny) = (x + h.x * len, y + h.y * len);
-            area.contains(nx, ny) && !w.obstacles.inside(nx, ny)
+            area.contains(nx, ny) && !w.obstacles.blocks(x, y, nx, ny)
         };
         if self.backout > 0 {
             if free(self.heading) {

@@ -1,0 +1,147 @@
+//! Shaped obstacles (issue #15): a lone hedgehog and a lone wire run are wall-followed and
+//! measured; over many seeds with every kind mixed, no vehicle enters an obstacle or leaves the
+//! lane, and with escape on no searching vehicle stays in a 2 m disc for more than 300 s.
+
+use serde_json::json;
+use std::path::Path;
+use swarmsearch_core::common::geometry::Heading;
+use swarmsearch_core::common::rng::Stream;
+use swarmsearch_core::lane::obstacles::Obstacles;
+use swarmsearch_core::lane::rules::Rules;
+use swarmsearch_core::lane::spec::shapes::Shape;
+use swarmsearch_core::lane::vehicle::{Mode, Vehicle};
+use swarmsearch_core::lane::world::{Field, World};
+use swarmsearch_core::lane::zones::{Corner, Lane};
+use swarmsearch_core::{Model, Scenario};
+
+fn scenario(v: serde_json::Value) -> Scenario {
+    Scenario::from_value(&v, Path::new(".")).expect("valid scenario")
+}
+
+/// One vehicle searching straight at `shape` from (x, y) heading `psi`: the outcome once mapped.
+fn map_alone(shape: Shape, at: (f64, f64), psi: f64) -> swarmsearch_core::lane::world::RockOutcome {
+    let sc = scenario(json!({"search": {"tbhc_s": 86400, "turn_range_deg": 0.0}}));
+    let rules = Rules::new(&sc);
+    let field = Field::new(Lane::of(&sc), vec![], rules.sensor_r);
+    let obs = Obstacles::with_shapes(45.72, 384.048, vec![], vec![shape]);
+    let mut w = World::new(&field, &obs);
+    let mut v = Vehicle::new(0, 0, 3, at, Corner::Left, 0, &rules);
+    v.mode = Mode::Search;
+    v.speed = rules.search_speed;
+    v.clock = 1;
+    v.heading = Heading::from_angle(psi);
+    let mut rng = Stream::new(1, 0);
+    for t in 1..=3600 {
+        w.board.now = t;
+        v.second(&mut w, &rules, &mut rng);
+        assert!(!obs.inside(v.x, v.y), "inside the shape at {t} s ({}, {})", v.x, v.y);
+        if w.board.rocks[0].mapped_s >= 0 {
+            break;
+        }
+    }
+    w.board.rocks[0]
+}
+
+#[test]
+fn a_lone_hedgehog_is_mapped_with_iou_above_0_6() {
+    for (k, size) in [1.2, 1.5, 1.8, 2.0].iter().enumerate() {
+        for (j, psi) in [0.0f64, 0.7, 2.0].iter().enumerate() {
+            let (cx, cy) = (22.0, 60.0);
+            let at = (cx - 4.0 * psi.cos(), cy - 4.0 * psi.sin() + 0.2 * j as f64);
+            let out = map_alone(Shape::hedgehog(cx, cy, *size, 0.3 * k as f64), at, *psi);
+            assert!(out.mapped_s > 0, "hedgehog {size} m never mapped");
+            assert!(!out.partial);
+            assert!(out.iou > 0.6, "hedgehog {size} m from {psi}: IoU {:.3}", out.iou);
+            assert!(out.covered > 0.3, "covered {:.3}", out.covered);
+            assert_eq!(out.operational, out.est_d >= 3.0 * 0.3048);
+        }
+    }
+}
+
+#[test]
+fn a_lone_wire_run_is_mapped_with_its_length_within_15_pct() {
+    for (k, len) in [8.0, 15.0, 25.0].iter().enumerate() {
+        let a = 0.4 + 0.5 * k as f64;
+        let (cx, cy) = (22.0, 100.0);
+        let (dx, dy) = (len / 2.0 * a.cos(), len / 2.0 * a.sin());
+        let wire = Shape::wire(&[(cx - dx, cy - dy), (cx + dx, cy + dy)]);
+        // approach square to the run, towards its middle
+        let psi: f64 = a - std::f64::consts::FRAC_PI_2;
+        let out = map_alone(wire, (cx - 5.0 * psi.cos(), cy - 5.0 * psi.sin()), psi);
+        assert!(out.mapped_s > 0, "wire {len} m never mapped");
+        assert!((out.est_len - len).abs() <= 0.15 * len, "wire {len} m: estimated {:.2} m", out.est_len);
+        assert!(out.iou > 0.6, "wire {len} m: IoU {:.3}", out.iou);
+        assert!(out.covered > 0.9, "wire {len} m: covered {:.3}", out.covered);
+    }
+}
+
+/// Watch replications with every kind mixed; returns the longest dwell of a searching vehicle
+/// in a 2 m disc and the mean mapped count.
+fn invariants(seed: u64, reps: u64, doc: serde_json::Value) -> (u32, f64) {
+    let model = Model::new(scenario(doc));
+    let lane = model.field.lane.clone();
+    let mut longest = 0;
+    let mut mapped = 0.0;
+    for rep in 0..reps {
+        let obs = model.obstacles(&model.field, seed, rep);
+        let mut anchor: Vec<(f64, f64, u32)> = Vec::new();
+        let r = model.replicate_with(seed, rep, |t, fleet, _| {
+            if anchor.is_empty() {
+                anchor = fleet.iter().map(|v| (v.x, v.y, t)).collect();
+            }
+            for (i, v) in fleet.iter().enumerate() {
+                assert!(!obs.inside(v.x, v.y), "seed {seed} rep {rep} t {t}: vehicle {i} inside an obstacle at ({}, {})", v.x, v.y);
+                assert!((0.0..=lane.width).contains(&v.x) && (0.0..=lane.length).contains(&v.y), "vehicle {i} left the lane");
+                let searching = matches!(v.mode, Mode::Search | Mode::PositionCheck { .. } | Mode::EdgeStop { .. } | Mode::Avoid | Mode::Disperse);
+                let a = &mut anchor[i];
+                if !searching || (v.x - a.0).hypot(v.y - a.1) > 2.0 {
+                    *a = (v.x, v.y, t);
+                }
+                longest = longest.max(t - a.2);
+            }
+        });
+        mapped += r.mapped as f64 / reps as f64;
+    }
+    (longest, mapped)
+}
+
+#[test]
+fn with_every_kind_mixed_vehicles_stay_out_of_obstacles_and_free() {
+    let poly = json!([{"line": 2, "kind": "polygon", "points": [[10.0, 150.0], [16.0, 150.0], [16.0, 154.0], [12.0, 158.0]]},
+                      {"line": 3, "kind": "wire", "points": [[30.0, 200.0], [40.0, 205.0], [44.0, 215.0]]},
+                      {"line": 4, "kind": "hedgehog", "x_m": 5.0, "y_m": 120.0, "size_m": 1.6, "rotation_deg": 10.0}]);
+    for seed in 1..=6u64 {
+        let doc = json!({"obstacles": {"count": 30, "hedgehogs": 10, "wires": 2, "rows": poly}, "mission": {"duration_s": 5400}});
+        let (dwell, mapped) = invariants(seed, 2, doc);
+        assert!(dwell <= 300, "seed {seed}: a searching vehicle stayed {dwell} s in a 2 m disc");
+        assert!(mapped > 10.0, "seed {seed}: only {mapped} of 45 mapped");
+    }
+}
+
+#[test]
+fn shapes_leave_rocks_as_they_were_drawn() {
+    // the shapes have their own stream: the rocks of a replication are the same with or without them
+    let a = Model::new(scenario(json!({"obstacles": {"count": 40}})));
+    let b = Model::new(scenario(json!({"obstacles": {"count": 40, "hedgehogs": 5, "wires": 1}})));
+    let (oa, ob) = (a.obstacles(&a.field, 3, 7), b.obstacles(&b.field, 3, 7));
+    assert_eq!(oa.rocks, ob.rocks);
+    assert_eq!(ob.shapes.len(), 6);
+    assert_eq!(ob.count(), 46);
+}
+
+#[test]
+fn quiet_seconds_stay_exact_with_shapes_and_escape() {
+    // coasting (Stepping::Quiet) is bit-identical to the reference with shapes, and with escape on for rocks
+    use swarmsearch_core::lane::vehicle::coast::Stepping;
+    for doc in [
+        json!({"obstacles": {"count": 20, "hedgehogs": 10, "wires": 2}, "mission": {"duration_s": 3600}}),
+        json!({"obstacles": {"count": 150, "escape": "on", "mapping": "wall-follow"}, "mission": {"duration_s": 3600}}),
+    ] {
+        let run = |st: Stepping| {
+            let mut m = Model::new(scenario(doc.clone()));
+            m.stepping = st;
+            (0..3).map(|r| format!("{:?}", m.replicate(21, r))).collect::<Vec<_>>()
+        };
+        assert_eq!(run(Stepping::Plain), run(Stepping::Quiet));
+    }
+}
