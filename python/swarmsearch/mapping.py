@@ -16,6 +16,9 @@ OBSTACLE_COLUMNS = [
     "replication", "obstacle", "x_m", "y_m", "diameter_m", "mapped_s", "by_vehicle",
     "est_x_m", "est_y_m", "est_diameter_m", "operational", "partial",
 ]
+# issue #15: the obstacle's kind and, for wall-followed ones, how good the estimate is (older
+# saved results lack them: a rock each, NaN, no hull)
+SHAPE_COLUMNS = {"kind": "rock", "iou": np.nan, "covered": np.nan, "est_length_m": np.nan, "est_hull_wkt": ""}
 
 
 def obstacle_table(rows: dict[str, np.ndarray]) -> pd.DataFrame:
@@ -23,6 +26,10 @@ def obstacle_table(rows: dict[str, np.ndarray]) -> pd.DataFrame:
     if not rows:
         return pd.DataFrame(columns=OBSTACLE_COLUMNS)
     df = pd.DataFrame({k: np.asarray(rows[k]) for k in OBSTACLE_COLUMNS})
+    for k, default in SHAPE_COLUMNS.items():
+        df[k] = np.asarray(rows[k]) if k in rows else default
+    if len(df) == 0:
+        df["kind"] = df["kind"].astype(object)
     df["mapped"] = df["mapped_s"] >= 0
     df["centre_error_m"] = np.hypot(df["est_x_m"] - df["x_m"], df["est_y_m"] - df["y_m"])
     df["diameter_error_m"] = df["est_diameter_m"] - df["diameter_m"]
@@ -38,6 +45,15 @@ def mapped_pct(counts: np.ndarray | None, mapped_curves: np.ndarray | None) -> n
     n = np.asarray(counts, dtype=float)[:, None]
     with np.errstate(invalid="ignore", divide="ignore"):
         return np.where(n > 0, 100.0 * mapped_curves / np.where(n > 0, n, 1), np.nan)
+
+
+def mapped_pct_by_kind(obstacles: pd.DataFrame) -> dict[str, float]:
+    """Per obstacle kind: the mean over replications (those that have the kind) of the percent of
+    that kind's obstacles mapped by the mission end."""
+    if len(obstacles) == 0:
+        return {}
+    per_rep = obstacles.groupby(["kind", "replication"])["mapped"].mean() * 100.0
+    return {str(k): float(v) for k, v in per_rep.groupby(level=0).mean().items()}
 
 
 def mapping_curve(pct: np.ndarray | None, minutes: int) -> pd.DataFrame:

@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import pandas as pd
 
-from .mapping import mapped_pct, mapping_curve, mapping_json, obstacle_table
+from .mapping import SHAPE_COLUMNS, mapped_pct, mapped_pct_by_kind, mapping_curve, mapping_json, obstacle_table
 from .scenario import Scenario
 from .stats import band95, mean_ci95
 
@@ -187,6 +187,9 @@ class Result:
         }
         out.update(self._headline(stats))
         out.update(mapping_json(self.mapped_pct()))
+        by_kind = mapped_pct_by_kind(self.obstacles)
+        if set(by_kind) - {"rock"}:  # with a hedgehog, wire or polygon (rocks alone: as before)
+            out["mapped_pct_by_kind"] = by_kind
         out.update(self._throughput(stats))
         return out
 
@@ -306,7 +309,7 @@ class Result:
             extra["mapped_curves"] = mapped.reshape(n, -1)
         if (folder / "obstacles.parquet").exists():
             rows = pd.read_parquet(folder / "obstacles.parquet")
-            extra["obstacles"] = {k: rows[k].to_numpy() for k in OBSTACLE_COLUMNS}
+            extra["obstacles"] = {k: rows[k].to_numpy() for k in [*OBSTACLE_COLUMNS, *SHAPE_COLUMNS] if k in rows}
         return cls(scenario, record["seed"], n, float(record.get("wall_s") or 0.0), parts["summary"],
                    parts["curves"], targets, record["minutes"], int(record["to_find"]), **extra)
 

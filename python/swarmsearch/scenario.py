@@ -350,7 +350,9 @@ class Scenario:
         return tomli_w.dumps(_strip_none(self._data))
 
     def to_json(self) -> str:
-        return json.dumps(self._data, default=str)
+        from .obstacle_file import inline  # a kind obstacle file's shapes, parsed here (issue #15)
+
+        return json.dumps(inline(self._data, self.base_dir), default=str)
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, Scenario):

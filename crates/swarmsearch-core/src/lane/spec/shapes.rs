@@ -180,6 +180,12 @@ pub fn read_rows(v: &Value, width: f64, length: f64, r: &Reader) -> (Vec<Rock>, 
                     }
                 }
             }
+            "invalid" => {
+                // a row the Python package could not read (its text and why)
+                let text = row.get("text").and_then(Value::as_str).unwrap_or("");
+                r.problem(&path, text, row.get("why").and_then(Value::as_str).unwrap_or("a valid row"));
+                None
+            }
             _ => {
                 r.problem(&path, format!("{kind:?}"), "kind one of \"rock\", \"hedgehog\", \"wire\", \"polygon\"");
                 None

@@ -1,0 +1,100 @@
+"""Obstacle files with a ``kind`` column (issue #15): rocks, hedgehogs, concertina wire and
+polygons in one CSV. The engine reads plain numbers only, so the WKT shapes are parsed here
+with shapely and handed to it as ``obstacles.rows`` (points as plain lists); a bad row goes as
+an ``invalid`` row, which the engine reports as ``obstacles.file:<line>`` with every other
+problem of the scenario.
+
+Columns: ``kind`` (``rock``, ``hedgehog``, ``wire``, ``polygon``), and by kind ``x_m, y_m,
+diameter_m`` (rock), ``x_m, y_m, size_m, rotation_deg`` (hedgehog), ``wkt`` (wire: a
+``LINESTRING``; polygon: a ``POLYGON``, its outer ring). A file without a ``kind`` column is a
+rock file, read by the engine as before.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from pathlib import Path
+from typing import Any, Mapping
+
+COLUMNS = {"kind", "x_m", "y_m", "diameter_m", "size_m", "rotation_deg", "wkt"}
+NUMBERS = {"rock": ("x_m", "y_m", "diameter_m"), "hedgehog": ("x_m", "y_m", "size_m", "rotation_deg")}
+WKT = {"wire": "LineString", "polygon": "Polygon"}
+
+
+def has_kind_column(path: Path) -> bool:
+    try:
+        with open(path, newline="", encoding="utf-8") as f:
+            header = next(csv.reader(f), [])
+    except (OSError, UnicodeDecodeError):
+        return False  # the engine reports an unreadable file
+    return "kind" in [h.strip() for h in header]
+
+
+def _invalid(line: int, text: str, why: str) -> dict[str, Any]:
+    return {"line": line, "kind": "invalid", "text": text, "why": why}
+
+
+def read_rows(path: Path) -> list[dict[str, Any]]:
+    """The file's rows for the engine (see the module's text); bad rows as ``invalid`` rows."""
+    import shapely.wkt
+    from shapely.errors import ShapelyError
+
+    with open(path, newline="", encoding="utf-8") as f:
+        reader = csv.reader(f)
+        header = [h.strip() for h in next(reader)]
+        rows: list[dict[str, Any]] = []
+        unknown = [h for h in header if h not in COLUMNS]
+        if unknown or len(set(header)) != len(header):
+            return [_invalid(1, ",".join(header), f"a header of distinct columns among {', '.join(sorted(COLUMNS))}")]
+        for line, cells in enumerate(reader, start=2):
+            if not any(c.strip() for c in cells):
+                continue
+            text = ",".join(cells)
+            if len(cells) != len(header):
+                rows.append(_invalid(line, text, f"{len(header)} cells, as the header"))
+                continue
+            row = {h: c.strip() for h, c in zip(header, cells)}
+            kind = row.get("kind", "")
+            if kind in NUMBERS:
+                out: dict[str, Any] = {"line": line, "kind": kind}
+                try:
+                    for k in NUMBERS[kind]:
+                        if row.get(k, "") != "":
+                            out[k] = float(row[k])
+                    if not all(math.isfinite(v) for k, v in out.items() if k not in ("line", "kind")):
+                        raise ValueError
+                except ValueError:
+                    rows.append(_invalid(line, text, f"a {kind}: {', '.join(NUMBERS[kind])} as numbers"))
+                    continue
+                rows.append(out)
+            elif kind in WKT:
+                try:
+                    geom = shapely.wkt.loads(row.get("wkt", ""))
+                except (ShapelyError, ValueError, TypeError):
+                    geom = None
+                if geom is None or geom.geom_type != WKT[kind] or geom.is_empty:
+                    rows.append(_invalid(line, text, f"a {kind}: wkt a WKT {WKT[kind].upper()}"))
+                    continue
+                coords = geom.coords if kind == "wire" else geom.exterior.coords
+                points = [[float(x), float(y)] for x, y, *_ in coords]
+                if kind == "polygon" and len(points) > 1 and points[0] == points[-1]:
+                    points = points[:-1]
+                rows.append({"line": line, "kind": kind, "points": points})
+            else:
+                rows.append(_invalid(line, repr(kind), 'kind one of "rock", "hedgehog", "wire", "polygon"'))
+    return rows
+
+
+def inline(data: Mapping[str, Any], base_dir: Path) -> Mapping[str, Any]:
+    """``data`` with a ``kind`` obstacle file's rows as ``obstacles.rows``; unchanged otherwise."""
+    obs = data.get("obstacles")
+    if not isinstance(obs, Mapping) or obs.get("layout") != "file" or "rows" in obs:
+        return data
+    name = obs.get("file")
+    if not isinstance(name, str) or not name:
+        return data
+    path = Path(name) if Path(name).is_absolute() else base_dir / name
+    if not path.is_file() or not has_kind_column(path):
+        return data
+    return {**data, "obstacles": {**obs, "rows": read_rows(path)}}
