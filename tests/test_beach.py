@@ -81,3 +81,22 @@ def test_bad_keys_name_the_field(key, value):
     done = cli("validate", "surf-zone-thesis", "--set", f"{key}={value}")
     assert done.returncode == 2
     assert key in done.stderr and "Traceback" not in done.stderr
+
+
+def test_plot_trace_draws_shapes_and_their_estimates():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from matplotlib.patches import Polygon
+
+    from swarmsearch.plots.lane import plot_trace
+
+    sc = ss.Scenario("surf-zone-thesis").set("obstacles.hedgehogs", 4).set("obstacles.wires", 1)
+    ax = plot_trace(sc, seed=2, every_s=30)
+    polys = [p for p in ax.patches if isinstance(p, Polygon)]
+    filled = [p for p in polys if p.get_fill()]
+    # every shape's footprint (a hedgehog's three beams buffered into one star), and a dashed hull per mapped shape
+    assert len(filled) >= 5
+    assert len(polys) - len(filled) >= 1
+    labels = [h.get_label() for h in ax.get_legend().legend_handles]
+    assert "hedgehog" in labels and "wire" in labels

@@ -71,6 +71,8 @@ def plot_trace(scenario: Scenario, seed: int, replication: int = 0, ax: Axes | N
     from matplotlib.lines import Line2D
     from matplotlib.patches import Circle
 
+    from .shapes import draw_shapes
+
     tr = trace(scenario, seed, replication, every_s)
     keep, end = window(tr, minutes)
     lane = tr["lane"]
@@ -90,6 +92,7 @@ def plot_trace(scenario: Scenario, seed: int, replication: int = 0, ax: Axes | N
         if 0 <= rocks["mapped_s"][i] <= end:
             ax.add_patch(Circle((rocks["est_x_m"][i], rocks["est_y_m"][i]), rocks["est_diameter_m"][i] / 2,
                                 fill=False, color="#1f6fd1", linewidth=0.8, linestyle="--"))
+    shape_handles = draw_shapes(ax, tr.get("shapes", {}), end)
     tg = tr["targets"]
     ident_s, met_s = np.asarray(tg["identified_s"]), np.asarray(tg["first_encounter_s"])
     ident = (ident_s >= 0) & (ident_s <= end)
@@ -105,6 +108,7 @@ def plot_trace(scenario: Scenario, seed: int, replication: int = 0, ax: Axes | N
     if len(rocks.get("x_m", [])):
         handles.append(Circle((0, 0), 1, color="0.45", label="rock"))
         handles.append(Circle((0, 0), 1, fill=False, color="#1f6fd1", linestyle="--", label="rock, as mapped"))
+    handles.extend(shape_handles)
     ax.set_aspect("equal")
     ax.set_xlabel("x across the lane (m)")
     ax.set_ylabel("y from the sea (m)")

@@ -2,7 +2,7 @@
 //! `every` seconds), and when each target was first met and identified — for plots and replays.
 
 use crate::common::table::{Entry, Matrix, Table};
-use crate::lane::metrics::target_table;
+use crate::lane::metrics::{target_table, wkt_polygon};
 use crate::lane::replication::Model;
 use crate::lane::vehicle::MODE_NAMES;
 
@@ -29,6 +29,9 @@ pub struct Trace {
     pub rock_outcomes: Vec<crate::lane::world::RockOutcome>,
     /// Obstacles mapped at each frame.
     pub mapped: Vec<u32>,
+    /// The replication's shapes (numbered after the rocks) and every obstacle's estimated hull.
+    pub shapes: Vec<crate::lane::spec::shapes::Shape>,
+    pub hulls: Vec<Vec<(f64, f64)>>,
 }
 
 impl Model {
@@ -68,6 +71,8 @@ impl Model {
         tr.end_s = rep_result.end_s;
         tr.rocks = rep_result.rocks.clone();
         tr.rock_outcomes = rep_result.board.rocks.clone();
+        tr.shapes = rep_result.shapes.clone();
+        tr.hulls = rep_result.board.hulls.clone();
         tr
     }
 
@@ -84,6 +89,17 @@ impl Model {
             .with("est_x_m", tr.rock_outcomes.iter().map(|o| o.est_x).collect::<Vec<f64>>())
             .with("est_y_m", tr.rock_outcomes.iter().map(|o| o.est_y).collect::<Vec<f64>>())
             .with("est_diameter_m", tr.rock_outcomes.iter().map(|o| o.est_d).collect::<Vec<f64>>());
+        // shapes (issue #15): kind, the true footprint as WKT lines (widened by half_width_m) or
+        // polygon, when mapped and the estimated hull as WKT
+        let nr = tr.rocks.len();
+        let outcome = |i: usize| tr.rock_outcomes.get(nr + i).copied().unwrap_or_default();
+        let shapes = Table::new()
+            .with("kind", Entry::Names(tr.shapes.iter().map(|s| s.kind.name().to_string()).collect()))
+            .with("wkt", Entry::Names(tr.shapes.iter().map(shape_wkt).collect()))
+            .with("half_width_m", tr.shapes.iter().map(|s| s.half_width).collect::<Vec<f64>>())
+            .with("mapped_s", (0..tr.shapes.len()).map(|i| outcome(i).mapped_s).collect::<Vec<i64>>())
+            .with("iou", (0..tr.shapes.len()).map(|i| outcome(i).iou).collect::<Vec<f64>>())
+            .with("est_hull_wkt", Entry::Names((0..tr.shapes.len()).map(|i| tr.hulls.get(nr + i).map(|h| wkt_polygon(h)).unwrap_or_default()).collect()));
         let targets = target_table(&tr.targets).with("first_encounter_s", tr.first_encounter_s).with("identified_s", tr.identified_s);
         let lane = &self.field.lane;
         let lane = Table::new()
@@ -101,9 +117,19 @@ impl Model {
             .with("identified", tr.identified)
             .with("mapped", tr.mapped)
             .with("rocks", rocks)
+            .with("shapes", shapes)
             .with("end_s", Entry::Int(tr.end_s as i64))
             .with("threats", Entry::Int(self.field.threats as i64))
             .with("targets", targets)
             .with("lane", lane)
     }
+}
+
+/// A shape's true footprint as WKT: a polygon's ring, else its segments as lines.
+fn shape_wkt(s: &crate::lane::spec::shapes::Shape) -> String {
+    if !s.ring.is_empty() {
+        return wkt_polygon(&s.ring);
+    }
+    let lines: Vec<String> = s.segs.iter().map(|(a, b)| format!("({} {}, {} {})", a.0, a.1, b.0, b.1)).collect();
+    format!("MULTILINESTRING ({})", lines.join(", "))
 }
