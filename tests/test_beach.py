@@ -5,11 +5,13 @@ from __future__ import annotations
 
 import json
 
+import numpy as np
 import pandas as pd
 import pytest
 
 import swarmsearch as ss
 from conftest import SHORT, cli
+from replay_browser import Page, browser  # noqa: F401
 
 BEACH = """kind,x_m,y_m,diameter_m,size_m,rotation_deg,wkt
 rock,10,50,1.0,,,
@@ -100,3 +102,39 @@ def test_plot_trace_draws_shapes_and_their_estimates():
     assert len(polys) - len(filled) >= 1
     labels = [h.get_label() for h in ax.get_legend().legend_handles]
     assert "hedgehog" in labels and "wire" in labels
+
+
+def test_replay_keeps_shapes_and_draws_them(tmp_path):
+    from swarmsearch import replay
+
+    sc = ss.Scenario("surf-zone-thesis").set("obstacles.hedgehogs", 3).set("obstacles.wires", 1).set("mission.duration_s", 3600)
+    path = replay.save_trace(sc, 5, 0, tmp_path)
+    back = replay.load_trace(path)
+    shapes = back["shapes"]
+    assert shapes["kind"] == ["hedgehog", "hedgehog", "hedgehog", "wire"]
+    # each footprint is one closed ring (a hedgehog's beams buffered into one star: 6 arms' worth of vertices)
+    assert all(len(f) == 1 and f[0][0] == f[0][-1] and len(f[0]) > 12 for f in shapes["footprint"])
+    mapped = [i for i, s in enumerate(shapes["mapped_s"]) if s >= 0]
+    assert all(shapes["hull"][i] for i in mapped)
+    page = replay.encode(back)
+    assert page["shapes"]["kind"] == shapes["kind"]
+    assert "drawShapes(t)" in replay.render(back)
+
+
+def test_replay_page_draws_a_wire_run_without_errors(browser, tmp_path):  # noqa: F811
+    from swarmsearch import replay
+
+    sc = ss.Scenario("surf-zone-thesis").set("obstacles.wires", 1).set("mission.duration_s", 600)
+    back = replay.load_trace(replay.save_trace(sc, 5, 0, tmp_path))
+    page_file = tmp_path / "page.html"
+    page_file.write_text(replay.render(back))
+    view = Page(browser, url=page_file.as_uri())
+    view.ready()
+    # the middle of the wire's footprint is drawn in the obstacle colour, not the lane's
+    ring = np.asarray(back["shapes"]["footprint"][0][0])
+    mid = ring.mean(axis=0)
+    pixels = view.rgb(float(mid[0]), float(mid[1]))
+    plain = view.rgb(1.0, 30.0, spread=0)
+    assert any(p != plain[0] for p in pixels)
+    assert view.errors == []
+    view.close()

@@ -168,6 +168,8 @@ def _lane_meta(data: Mapping[str, Any]) -> dict[str, Any]:
             else [round(float(v), 3) if math.isfinite(v) else None for v in value]
             for key, value in rocks.items()
         }
+    if data.get("shapes"):
+        page["shapes"] = data["shapes"]  # plain rings already (traces.shape_rings)
     return page
 
 

@@ -111,9 +111,35 @@ def _normalise(raw: Mapping[str, Any]) -> dict[str, Any]:
             for key in ROCK_KEYS
             if key in rocks
         }
+    shapes = raw.get("shapes")
+    if shapes is not None and len(shapes.get("kind", ())) > 0:
+        out["shapes"] = shape_rings(shapes)
     if frames == 0 or out["t"][0] != 0:
         raise TraceError("a trace must start with a frame at t = 0")
     return out
+
+
+def shape_rings(shapes: Mapping[str, Any]) -> dict[str, Any]:
+    """The trace's shapes (issue #15) as plain rings for the page: each footprint (the engine's WKT
+    widened by its half-width, with shapely) and its estimated hull; already plain: unchanged."""
+    if "footprint" in shapes:
+        return dict(shapes)
+    import shapely.wkt
+
+    def rings(text: str, hw: float = 0.0) -> list[list[list[float]]]:
+        if not text:
+            return []
+        geom = shapely.wkt.loads(text)
+        geom = geom.buffer(hw) if hw > 0 else geom
+        return [[[round(x, 3), round(y, 3)] for x, y in p.exterior.coords] for p in getattr(geom, "geoms", [geom])]
+
+    kinds = [str(k) for k in shapes["kind"]]
+    return {
+        "kind": kinds,
+        "footprint": [rings(str(shapes["wkt"][i]), float(shapes["half_width_m"][i])) for i in range(len(kinds))],
+        "hull": [rings(str(shapes["est_hull_wkt"][i])) for i in range(len(kinds))],
+        "mapped_s": [int(v) for v in shapes["mapped_s"]],
+    }
 
 
 def _normalise_land(raw: Mapping[str, Any]) -> dict[str, Any]:
@@ -179,6 +205,7 @@ def write_trace(data: Mapping[str, Any], path: str | os.PathLike) -> Path:
         "name": data.get("name", ""),
         "scenario_json": data.get("scenario_json"),
         "rocks": "rocks" in data,
+        "shapes": data.get("shapes"),
     }
     arrays = {key: np.asarray(data[key]) for key in FRAME_KEYS + OPTIONAL_FRAME_KEYS if key in data}
     for key in TARGET_KEYS:
@@ -298,6 +325,8 @@ def _read_lane(npz: Any, meta: Mapping[str, Any]) -> dict[str, Any]:
     raw["targets"]["kind"] = meta["target_kind"]
     if meta.get("rocks"):
         raw["rocks"] = {key: npz[f"rock_{key}"] for key in ROCK_KEYS if f"rock_{key}" in npz}
+    if meta.get("shapes"):
+        raw["shapes"] = meta["shapes"]
     for key in ("vehicles", "mode_names", "end_s", "threats", "lane"):
         raw[key] = meta[key]
     return raw
