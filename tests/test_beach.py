@@ -138,3 +138,13 @@ def test_replay_page_draws_a_wire_run_without_errors(browser, tmp_path):  # noqa
     assert any(p != plain[0] for p in pixels)
     assert view.errors == []
     view.close()
+
+
+def test_bundled_beach_studies_validate():
+    from swarmsearch.study import load_study
+
+    beach, rocks = load_study("beach-obstacles").validate(), load_study("beach-rocks").validate()
+    assert len(beach.cells) == len(rocks.cells) == 20 and beach.replications == rocks.replications == 100
+    assert beach.base.get("obstacles.hedgehogs") == 20 and beach.base.get("obstacles.wires") == 4
+    assert rocks.base.get("obstacles.count") == 50
+    assert [a.values for a in beach.axes] == [a.values for a in rocks.axes]
