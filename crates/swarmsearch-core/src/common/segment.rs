@@ -19,7 +19,14 @@ fn cross(o: P, a: P, b: P) -> f64 {
 }
 
 fn dist(a: P, b: P) -> f64 {
-    (a.0 - b.0).hypot(a.1 - b.1)
+    d2(a, b).sqrt()
+}
+
+/// Squared distance (no libm hypot: the hot paths compare squares).
+#[inline]
+pub fn d2(a: P, b: P) -> f64 {
+    let (dx, dy) = (a.0 - b.0, a.1 - b.1);
+    dx * dx + dy * dy
 }
 
 /// Whether segments a-b and c-d intersect (touching counts).
@@ -34,10 +41,16 @@ pub fn intersect(a: P, b: P, c: P, d: P) -> bool {
 
 /// Distance between segments a-b and c-d.
 pub fn seg_dist(a: P, b: P, c: P, d: P) -> f64 {
+    seg_dist2(a, b, c, d).sqrt()
+}
+
+/// Squared distance between segments a-b and c-d.
+#[inline]
+pub fn seg_dist2(a: P, b: P, c: P, d: P) -> f64 {
     if intersect(a, b, c, d) {
         return 0.0;
     }
-    dist(a, closest(a, c, d)).min(dist(b, closest(b, c, d))).min(dist(c, closest(c, a, b))).min(dist(d, closest(d, a, b)))
+    d2(a, closest(a, c, d)).min(d2(b, closest(b, c, d))).min(d2(c, closest(c, a, b))).min(d2(d, closest(d, a, b)))
 }
 
 /// The point of segment a-b nearest to p among those within the +-45 deg sector about unit `h`

@@ -179,7 +179,7 @@ impl Obstacles {
     /// rock's circle, or its path touching a shape (a thin beam cannot be jumped).
     #[inline(always)]
     pub fn blocks(&self, x: f64, y: f64, nx: f64, ny: f64) -> bool {
-        self.inside(nx, ny) || (!self.shapes.is_empty() && self.clearance.at(nx, ny) <= (nx - x).hypot(ny - y) + MARGIN && self.shapes.blocking((x, y), (nx, ny)).is_some())
+        self.inside(nx, ny) || (!self.shapes.is_empty() && self.clearance.at(nx, ny) <= ((nx - x) * (nx - x) + (ny - y) * (ny - y)).sqrt() + MARGIN && self.shapes.blocking((x, y), (nx, ny)).is_some())
     }
 
     /// The obstacle that stops the move from (x, y) to (nx, ny), if any (a rock first).

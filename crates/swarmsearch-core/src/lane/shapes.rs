@@ -3,7 +3,7 @@
 //! ring), the nearest point in the obstacle sensor's +-45 deg sector (III.C's sensor, applied to
 //! shapes), "would this move touch a shape", all O(segments nearby).
 
-use crate::common::segment::{self, closest, closest_in_sector, in_ring, seg_dist, SegGrid, P};
+use crate::common::segment::{self, closest, closest_in_sector, d2, in_ring, seg_dist2, SegGrid, P};
 use crate::lane::spec::shapes::{bbox, Shape};
 
 #[derive(Debug, Clone)]
@@ -70,7 +70,7 @@ impl ShapeSet {
         self.grid.for_box(x - reach, x + reach, y - reach, y + reach, |k| {
             let (a, b) = self.segs[k as usize];
             if let Some(q) = closest_in_sector((x, y), h, a, b) {
-                let d0 = (q.0 - x).hypot(q.1 - y);
+                let d0 = d2(q, (x, y)).sqrt();
                 let hw = self.seg_hw[k as usize];
                 let d = (d0 - hw).max(0.0);
                 if d <= r && best.is_none_or(|(bk, _, bd)| d < bd || (d == bd && k < bk)) {
@@ -88,7 +88,7 @@ impl ShapeSet {
         let mut best = ((x, y), f64::INFINITY);
         for &(a, b) in &s.segs {
             let q = closest((x, y), a, b);
-            let d0 = (q.0 - x).hypot(q.1 - y);
+            let d0 = d2(q, (x, y)).sqrt();
             if d0 - s.half_width < best.1 {
                 let k = if d0 > 0.0 { s.half_width / d0 } else { 0.0 };
                 best = ((q.0 + (x - q.0) * k, q.1 + (y - q.1) * k), d0 - s.half_width);
@@ -104,7 +104,7 @@ impl ShapeSet {
         self.grid.for_box(x - reach, x + reach, y - reach, y + reach, |k| {
             let (a, b) = self.segs[k as usize];
             let q = closest((x, y), a, b);
-            let d = (q.0 - x).hypot(q.1 - y) - self.seg_hw[k as usize];
+            let d = d2(q, (x, y)).sqrt() - self.seg_hw[k as usize];
             let s = self.seg_shape[k as usize];
             if d <= r && best.is_none_or(|(bs, bd)| d < bd || (d == bd && s < bs)) {
                 best = Some((s, d));
@@ -120,7 +120,8 @@ impl ShapeSet {
             let (a, b) = self.segs[k as usize];
             let q = closest((x, y), a, b);
             let s = self.seg_shape[k as usize];
-            if (q.0 - x).hypot(q.1 - y) < self.seg_hw[k as usize] && found.is_none_or(|f| s < f) {
+            let hw = self.seg_hw[k as usize];
+            if d2(q, (x, y)) < hw * hw && found.is_none_or(|f| s < f) {
                 found = Some(s);
             }
         });
@@ -139,9 +140,13 @@ impl ShapeSet {
         self.grid.for_box(a.0.min(b.0), a.0.max(b.0), a.1.min(b.1), a.1.max(b.1), |k| {
             let (c, d) = self.segs[k as usize];
             let hw = self.seg_hw[k as usize];
-            let dd = seg_dist(a, b, c, d);
+            // the boxes, the segment's widened by its half-width, must meet first
+            if c.0.min(d.0) - hw > a.0.max(b.0) || c.0.max(d.0) + hw < a.0.min(b.0) || c.1.min(d.1) - hw > a.1.max(b.1) || c.1.max(d.1) + hw < a.1.min(b.1) {
+                return;
+            }
+            let dd = seg_dist2(a, b, c, d);
             let s = self.seg_shape[k as usize];
-            if (dd < hw || (hw == 0.0 && dd == 0.0)) && found.is_none_or(|f| s < f) {
+            if (dd < hw * hw || (hw == 0.0 && dd == 0.0)) && found.is_none_or(|f| s < f) {
                 found = Some(s);
             }
         });

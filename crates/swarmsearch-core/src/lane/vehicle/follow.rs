@@ -14,6 +14,7 @@
 //! it is twice that radius from where it began, or for `escape_after_s` at most.
 
 use crate::common::geometry::Heading;
+use crate::common::segment::d2;
 use crate::lane::estimate::estimate;
 use crate::lane::rules::Rules;
 use crate::lane::vehicle::search::MOVE_EPS;
@@ -64,7 +65,7 @@ impl Vehicle {
         }
         let now = w.board.now;
         let (ax, ay, at) = self.anchor;
-        if at == NO_ANCHOR || (self.x - ax).hypot(self.y - ay) > rules.escape_r {
+        if at == NO_ANCHOR || d2((self.x, self.y), (ax, ay)) > rules.escape_r * rules.escape_r {
             self.anchor = (self.x, self.y, now);
             return false;
         }
@@ -125,7 +126,7 @@ impl Vehicle {
                     }
                 }
             }
-            if f.escape && (self.x - f.start.0).hypot(self.y - f.start.1) >= 2.0 * rules.escape_r {
+            if f.escape && d2((self.x, self.y), f.start) >= 4.0 * rules.escape_r * rules.escape_r {
                 self.mode = Mode::PositionCheck { waited: 0 };
                 return moved;
             }
@@ -145,7 +146,7 @@ impl Vehicle {
         if !f.escape && d <= r && self.trail.len() < MAX_TRAIL {
             let (ex, ey) = self.nav_error();
             let p = (q.0 + ex, q.1 + ey);
-            if self.trail.last().is_none_or(|l| (l.0 - p.0).hypot(l.1 - p.1) >= 0.1) {
+            if self.trail.last().is_none_or(|&l| d2(l, p) >= 0.01) {
                 self.trail.push(p);
             }
         }
@@ -156,7 +157,8 @@ impl Vehicle {
         } else {
             // the tangent with the obstacle on the right, turned toward it when far, away when near
             let n = Heading { x: (q.0 - self.x) / (d.max(1e-12)), y: (q.1 - self.y) / (d.max(1e-12)) };
-            let n = Heading { x: n.x / n.x.hypot(n.y), y: n.y / n.x.hypot(n.y) };
+            let k = (n.x * n.x + n.y * n.y).sqrt();
+            let n = Heading { x: n.x / k, y: n.y / k };
             let d0 = 0.5 * r;
             n.rotated(FRAC_PI_2 - ((d - d0) / d0).clamp(-1.0, 1.0) * FRAC_PI_4)
         };
