@@ -145,3 +145,15 @@ fn quiet_seconds_stay_exact_with_shapes_and_escape() {
         assert_eq!(run(Stepping::Plain), run(Stepping::Quiet));
     }
 }
+
+#[test]
+fn escape_frees_vehicles_in_dense_rock_fields() {
+    // 300 rocks: without escape a searching vehicle can stay in a 2 m disc for a long time (a
+    // pocket); with escape on none stays beyond 300 s
+    let doc = |e: &str| json!({"obstacles": {"count": 300, "escape": e}, "mission": {"duration_s": 7200}});
+    let on = (1..=3u64).map(|s| invariants(s, 2, doc("on")).0).max().unwrap();
+    let off = (1..=3u64).map(|s| invariants(s, 2, doc("off")).0).max().unwrap();
+    // (seeds 1-3, 2 replications each: off 2527 s, on 261 s when written)
+    assert!(off > 600, "escape off: {off} s (the pocket defect of issue #3 no longer shows)");
+    assert!(on <= 300, "escape on: {on} s");
+}
