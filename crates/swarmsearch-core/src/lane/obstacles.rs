@@ -179,7 +179,7 @@ impl Obstacles {
     /// rock's circle, or its path touching a shape (a thin beam cannot be jumped).
     #[inline(always)]
     pub fn blocks(&self, x: f64, y: f64, nx: f64, ny: f64) -> bool {
-        self.inside(nx, ny) || (!self.shapes.is_empty() && self.clearance.at(nx, ny) <= ((nx - x) * (nx - x) + (ny - y) * (ny - y)).sqrt() + MARGIN && self.shapes.blocking((x, y), (nx, ny)).is_some())
+        self.inside(nx, ny) || (!self.shapes.is_empty() && self.shapes.clearance.at(nx, ny) <= ((nx - x) * (nx - x) + (ny - y) * (ny - y)).sqrt() + MARGIN && self.shapes.blocking((x, y), (nx, ny)).is_some())
     }
 
     /// The obstacle that stops the move from (x, y) to (nx, ny), if any (a rock first).
@@ -195,7 +195,7 @@ impl Obstacles {
     #[inline]
     pub fn sense(&self, x: f64, y: f64, heading: (f64, f64), r: f64) -> Option<Contact> {
         let rock = self.sense_points(x, y, heading, r);
-        if self.shapes.is_empty() || self.clearance.at(x, y) > r + MARGIN {
+        if self.shapes.is_empty() || self.shapes.clearance.at(x, y) > r + MARGIN {
             return rock;
         }
         // the nearer of the rock point and the shape's surface point (the rock on a tie)
@@ -288,7 +288,7 @@ impl Obstacles {
         if self.shapes.is_empty() {
             return !self.rocks.is_empty() && self.clearance.at(x, y) <= MARGIN && self.inside_near(x, y);
         }
-        self.clearance.at(x, y) <= MARGIN && (self.inside_near(x, y) || self.shapes.shape_at(x, y).is_some())
+        (!self.rocks.is_empty() && self.clearance.at(x, y) <= MARGIN && self.inside_near(x, y)) || (self.shapes.clearance.at(x, y) <= MARGIN && self.shapes.shape_at(x, y).is_some())
     }
 
     /// The rocks near (x, y): whether one's circle holds it.

@@ -3,6 +3,7 @@
 //! ring), the nearest point in the obstacle sensor's +-45 deg sector (III.C's sensor, applied to
 //! shapes), "would this move touch a shape", all O(segments nearby).
 
+use crate::common::grid::Clearance;
 use crate::common::segment::{self, closest, closest_in_sector, d2, in_ring, seg_dist2, SegGrid, P};
 use crate::lane::spec::shapes::{bbox, Shape};
 
@@ -16,6 +17,9 @@ pub struct ShapeSet {
     max_hw: f64,
     /// Polygons (their index) with their boxes.
     polys: Vec<(u32, [f64; 4])>,
+    /// Lower bounds on the distance to the nearest shape, on a 0.5 m grid (finer than the
+    /// obstacles' 1 m map, so that fewer moves near a thin beam take the segment test).
+    pub clearance: Clearance,
 }
 
 impl ShapeSet {
@@ -33,7 +37,11 @@ impl ShapeSet {
         let cell = if shapes.is_empty() { width.max(length) } else { 2.0 };
         let grid = SegGrid::new(width, length, cell, &segs, &seg_hw);
         let polys = shapes.iter().enumerate().filter(|(_, s)| !s.ring.is_empty()).map(|(i, s)| (i as u32, bbox(&s.ring))).collect();
-        ShapeSet { shapes, segs, seg_shape, seg_hw, grid, max_hw, polys }
+        let mut set = ShapeSet { shapes, segs, seg_shape, seg_hw, grid, max_hw, polys, clearance: Clearance::none() };
+        if !set.shapes.is_empty() {
+            set.clearance = Clearance::around(width, length, 0.5, 4.0, &set.covering_circles_every(0.25));
+        }
+        set
     }
 
     pub fn is_empty(&self) -> bool {
@@ -49,10 +57,15 @@ impl ShapeSet {
     /// on the distance to the shapes (for the clearance map). A polygon's inside is not covered
     /// (no vehicle is ever inside one).
     pub fn covering_circles(&self) -> Vec<(f64, f64, f64)> {
+        self.covering_circles_every(0.5)
+    }
+
+    /// Covering circles with centres at most `spacing` apart.
+    fn covering_circles_every(&self, spacing: f64) -> Vec<(f64, f64, f64)> {
         let mut out = Vec::new();
         for (k, &(a, b)) in self.segs.iter().enumerate() {
             let len = (b.0 - a.0).hypot(b.1 - a.1);
-            let n = (len / 0.5).ceil().max(1.0) as usize;
+            let n = (len / spacing).ceil().max(1.0) as usize;
             let step = len / n as f64;
             for i in 0..=n {
                 let t = i as f64 / n as f64;
