@@ -69,7 +69,7 @@ impl Obstacles {
         Obstacles::with_shapes(width, length, rocks, Vec::new())
     }
 
-    /// Rocks (as rings of points) and shapes; the clearance map covers both.
+    /// Rocks (as rings of points) and shapes (with their own clearance map: `gap` reads both).
     pub fn with_shapes(width: f64, length: f64, rocks: Vec<Rock>, shapes: Vec<Shape>) -> Obstacles {
         let mut points = Vec::new();
         let mut point_rock = Vec::new();
@@ -90,9 +90,8 @@ impl Obstacles {
         let centre_grid = Grid::new(width, length, centre_cell, &centres);
         let shapes = ShapeSet::new(width, length, shapes);
         let mut o = Obstacles { rocks, points, point_rock, point_grid, centre_grid, max_radius, clearance: Clearance::none(), shapes };
-        if !o.rocks.is_empty() || !o.shapes.is_empty() {
-            let mut circles: Vec<(f64, f64, f64)> = o.rocks.iter().map(|r| (r.x, r.y, r.diameter / 2.0)).collect();
-            circles.extend(o.shapes.covering_circles());
+        if !o.rocks.is_empty() {
+            let circles: Vec<(f64, f64, f64)> = o.rocks.iter().map(|r| (r.x, r.y, r.diameter / 2.0)).collect();
             o.clearance = Clearance::around(width, length, 1.0, 6.0, &circles);
         }
         o
@@ -175,11 +174,24 @@ impl Obstacles {
         best.map(|(i, _)| i)
     }
 
+    /// A lower bound on the distance from (x, y) to the nearest obstacle, rock or shape (for
+    /// quiet runs, lane/vehicle/coast.rs).
+    #[inline]
+    pub fn gap(&self, x: f64, y: f64) -> f64 {
+        let rocks = if self.rocks.is_empty() { f64::INFINITY } else { self.clearance.at(x, y) };
+        if self.shapes.is_empty() { rocks } else { rocks.min(self.shapes.clearance.at(x, y)) }
+    }
+
     /// Whether a straight move from (x, y) to (nx, ny) is stopped by an obstacle: its end in a
     /// rock's circle, or its path touching a shape (a thin beam cannot be jumped).
     #[inline(always)]
     pub fn blocks(&self, x: f64, y: f64, nx: f64, ny: f64) -> bool {
-        self.inside(nx, ny) || (!self.shapes.is_empty() && self.shapes.clearance.at(nx, ny) <= ((nx - x) * (nx - x) + (ny - y) * (ny - y)).sqrt() + MARGIN && self.shapes.blocking((x, y), (nx, ny)).is_some())
+        if self.shapes.is_empty() {
+            return self.inside(nx, ny);
+        }
+        // (the move starts outside every shape, so its path touching none means its end is in none)
+        (!self.rocks.is_empty() && self.clearance.at(nx, ny) <= MARGIN && self.inside_near(nx, ny))
+            || (self.shapes.clearance.at(nx, ny) <= ((nx - x) * (nx - x) + (ny - y) * (ny - y)).sqrt() + MARGIN && self.shapes.blocking((x, y), (nx, ny)).is_some())
     }
 
     /// The obstacle that stops the move from (x, y) to (nx, ny), if any (a rock first).

@@ -39,7 +39,7 @@ impl ShapeSet {
         let polys = shapes.iter().enumerate().filter(|(_, s)| !s.ring.is_empty()).map(|(i, s)| (i as u32, bbox(&s.ring))).collect();
         let mut set = ShapeSet { shapes, segs, seg_shape, seg_hw, grid, max_hw, polys, clearance: Clearance::none() };
         if !set.shapes.is_empty() {
-            set.clearance = Clearance::around(width, length, 0.5, 4.0, &set.covering_circles_every(0.25));
+            set.clearance = Clearance::around(width, length, 0.5, 4.0, &set.covering_circles(0.25));
         }
         set
     }
@@ -52,16 +52,11 @@ impl ShapeSet {
         self.shapes.len()
     }
 
-    /// Circles `(x, y, r)` covering every shape's segments (centres at most 0.5 m apart along
+    /// Circles `(x, y, r)` covering every shape's segments (centres at most `spacing` apart along
     /// each, radius the half-width plus half the spacing): a distance to them is a lower bound
     /// on the distance to the shapes (for the clearance map). A polygon's inside is not covered
     /// (no vehicle is ever inside one).
-    pub fn covering_circles(&self) -> Vec<(f64, f64, f64)> {
-        self.covering_circles_every(0.5)
-    }
-
-    /// Covering circles with centres at most `spacing` apart.
-    fn covering_circles_every(&self, spacing: f64) -> Vec<(f64, f64, f64)> {
+    fn covering_circles(&self, spacing: f64) -> Vec<(f64, f64, f64)> {
         let mut out = Vec::new();
         for (k, &(a, b)) in self.segs.iter().enumerate() {
             let len = (b.0 - a.0).hypot(b.1 - a.1);
@@ -146,10 +141,10 @@ impl ShapeSet {
         found
     }
 
-    /// The shape a straight move from a to b would touch (its end inside, or its path across a
-    /// segment's widened band or a polygon's ring), if any (the lowest).
+    /// The shape a straight move from a (outside every shape) to b would touch (its path across
+    /// a segment's widened band or a polygon's ring: then also its end in one), if any (the lowest).
     pub fn blocking(&self, a: P, b: P) -> Option<u32> {
-        let mut found = self.shape_at(b.0, b.1);
+        let mut found: Option<u32> = None;
         self.grid.for_box(a.0.min(b.0), a.0.max(b.0), a.1.min(b.1), a.1.max(b.1), |k| {
             let (c, d) = self.segs[k as usize];
             let hw = self.seg_hw[k as usize];

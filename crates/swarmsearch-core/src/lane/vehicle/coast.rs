@@ -120,7 +120,7 @@ impl Vehicle {
         // Most runs last until the heading change: checked first with multiplications and a
         // margin (a bound may come out short, never long: a shorter run is only less skipping).
         let reach = j * v + 1e-6;
-        let gap = if w.obstacles.is_empty() { f64::INFINITY } else { w.obstacles.clearance.at(self.x, self.y) };
+        let gap = if w.obstacles.is_empty() { f64::INFINITY } else { w.obstacles.gap(self.x, self.y) };
         let open = gap - rules.obstacle_r <= reach
             || zone.reaches_band(self.x, self.y, reach, b)
             || nearest - rules.sensor_r <= reach;
