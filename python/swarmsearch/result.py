@@ -13,7 +13,8 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import pandas as pd
 
-from .mapping import final_pct, mapped_pct, mapping_curve, mapping_json, obstacle_table, pct_blocks
+from .mapping import (SHAPE_COLUMNS, final_pct, mapped_pct, mapped_pct_by_kind, mapping_curve, mapping_json,
+                      obstacle_table, pct_blocks)
 from .scenario import Scenario
 from .stats import band95, mean_ci95
 from .stored import StoredColumns, StoredMatrix
@@ -195,6 +196,9 @@ class Result:
         }
         out.update(self._headline(stats))
         out.update(mapping_json(self._pct()))
+        by_kind = self._mapped_pct_by_kind()
+        if set(by_kind) - {"rock"}:  # with a hedgehog, wire or polygon (rocks alone: as before)
+            out["mapped_pct_by_kind"] = by_kind
         if self.coverage_maps is not None:  # run with coverage: mean_swept_pct, swept_pct_by_minute
             out.update(self.coverage_maps.json_dict())
         out.update(self._throughput(stats))
@@ -362,7 +366,7 @@ class Result:
             extra["mapped_curves"] = mapped.reshape(n, -1)
         if (folder / "obstacles.parquet").exists():
             rows = pd.read_parquet(folder / "obstacles.parquet")
-            extra["obstacles"] = {k: rows[k].to_numpy() for k in OBSTACLE_COLUMNS}
+            extra["obstacles"] = {k: rows[k].to_numpy() for k in [*OBSTACLE_COLUMNS, *SHAPE_COLUMNS] if k in rows}
         return cls(scenario, record["seed"], n, float(record.get("wall_s") or 0.0), parts["summary"],
                    parts["curves"], targets, record["minutes"], int(record["to_find"]), **extra)
 
@@ -386,6 +390,18 @@ class Result:
     def mapped_pct(self) -> np.ndarray | None:
         """Percent of obstacles mapped, replication x minute (None without obstacles)."""
         return mapped_pct(self._summary.get("obstacles"), self._mapped_curves)
+
+    def _mapped_pct_by_kind(self) -> dict[str, float]:
+        """``mapped_pct_by_kind`` of the obstacle rows, reading only the columns it needs (a stored
+        run's obstacle rows can be many); {} with rocks alone."""
+        rows = self._obstacles
+        if not rows or "kind" not in rows:
+            return {}
+        kinds = np.asarray(rows["kind"])
+        if not np.any(kinds != "rock"):
+            return {"rock": float("nan")}  # (not reported: rocks alone, as before)
+        return mapped_pct_by_kind(pd.DataFrame({"kind": kinds, "replication": np.asarray(rows["replication"]),
+                                                "mapped": np.asarray(rows["mapped_s"]) >= 0}))
 
     def has_mapping(self) -> bool:
         """Whether the run had obstacles to map (then ``mapped_pct`` and ``mapping`` say how well)."""

@@ -284,7 +284,9 @@ class Scenario:
         if unreadable:  # NaN or inf: the core would only see broken JSON
             return unreadable
         shaped, drawn = area.prepare(self._data, self.base_dir)  # a polygon lane's zones, a GeoJSON's projection
-        found = core().check(json.dumps(shaped, default=str), str(self.base_dir))
+        from .obstacle_file import inline  # a kind obstacle file's shapes (issue #15)
+
+        found = core().check(json.dumps(inline(shaped, self.base_dir), default=str), str(self.base_dir))
         return drawn + [_normalise(p) for p in found]
 
     def validate(self) -> Scenario:
@@ -353,8 +355,11 @@ class Scenario:
 
     def to_json(self) -> str:
         """The document as the core reads it (a polygon lane with its zone pieces, a GeoJSON
-        lane projected: :mod:`swarmsearch.area`)."""
-        return json.dumps(area.for_core(self._data, self.base_dir), default=str)
+        lane projected: :mod:`swarmsearch.area`; a ``kind`` obstacle file's shapes parsed:
+        :mod:`swarmsearch.obstacle_file`)."""
+        from .obstacle_file import inline
+
+        return json.dumps(inline(area.for_core(self._data, self.base_dir), self.base_dir), default=str)
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, Scenario):

@@ -13,4 +13,5 @@ pub mod navigation;
 pub mod polygon;
 pub mod reader;
 pub mod rng;
+pub mod segment;
 pub mod table;

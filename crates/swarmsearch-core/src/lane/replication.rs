@@ -24,6 +24,8 @@ const ROCKS: u64 = 0x005E_ED0F_0B57_AC1E;
 /// Keys of the streams of uniform target placement and uniform starts (their own, likewise).
 const TARGETS: u64 = 0x7A26_E75E_ED00_0001;
 const STARTS: u64 = 0x57A2_75EE_D000_0002;
+/// Key of the shapes' stream (hedgehogs and wire, issue #15): their own, so rocks stay as drawn.
+const SHAPES: u64 = 0x5A4E_5000_0000_0015;
 
 /// Key of the navigation-error streams (one per vehicle, forked from the replication's stream
 /// without advancing it), so that error-free scenarios draw exactly what they always drew.
@@ -126,7 +128,7 @@ impl Model {
     pub fn obstacles(&self, field: &Field, seed: u64, rep: u64) -> Obstacles {
         let o = &self.scenario.obstacles;
         let lane = &self.field.lane;
-        match o.layout {
+        let rocks = match o.layout {
             ObstacleLayout::File => Obstacles::from_rocks(lane.width, lane.length, o.fixed.clone()),
             ObstacleLayout::Random if o.count == 0 => Obstacles::none(lane.width, lane.length),
             ObstacleLayout::Random => {
@@ -135,7 +137,17 @@ impl Model {
                 let inside = |x: f64, y: f64| lane.area.contains(x, y);
                 Obstacles::random(lane.width, lane.length, o.count, o.diameter_range_m, &field.targets, &corners, &inside, &mut rng)
             }
+        };
+        if !o.has_shapes() {
+            return rocks;
         }
+        let mut shapes = o.fixed_shapes.clone();
+        if o.hedgehogs + o.wires > 0 {
+            let mut rng = Stream::new(seed ^ SHAPES, rep);
+            let corners = [lane.release_point(Corner::Left), lane.release_point(Corner::Right)];
+            shapes.extend(crate::lane::spec::shapes::random(lane.width, lane.length, o.hedgehogs, o.hedgehog_size_m, o.wires, o.wire_length_m, &field.targets, &corners, &mut rng));
+        }
+        Obstacles::with_shapes(lane.width, lane.length, rocks.rocks, shapes)
     }
 
     /// Run replication `rep` of the stream `seed`; `watch` sees the fleet after every second.
@@ -148,7 +160,7 @@ impl Model {
     pub fn replicate_on(&self, field: &Field, seed: u64, rep: u64, mut watch: impl FnMut(u32, &[Vehicle], &Board)) -> Replication {
         let mut rng = Stream::new(seed, rep);
         let obstacles = self.obstacles(field, seed, rep);
-        let fleet = self.fleet(seed, rep, obstacles.rocks.len());
+        let fleet = self.fleet(seed, rep, obstacles.count());
         self.replicate_in(field, &obstacles, fleet, &mut rng, rep, &mut watch)
     }
 
@@ -213,6 +225,7 @@ impl Model {
         r.mapped = units;
         r.mapped_curve = mapped;
         r.rocks = obstacles.rocks.clone();
+        r.shapes = obstacles.shapes.shapes.clone();
         r
     }
 
@@ -250,13 +263,15 @@ impl Model {
     }
 
     /// A finished replication's per-target counts added to `totals` (whole-number sums: the
-    /// same whatever the order) and its row kept light (its rock outcomes stay), so that a chunk
-    /// holds one board per running thread, not one per replication (issue #18).
+    /// same whatever the order) and its row kept light (its rock outcomes and shape hulls stay),
+    /// so that a chunk holds one board per running thread, not one per replication (issue #18).
     pub fn summed(&self, mut rep: Replication, totals: &Mutex<TargetTotals>) -> Replication {
         totals.lock().expect("no thread panicked while adding").add(&rep.board);
         let rocks = std::mem::take(&mut rep.board.rocks);
+        let hulls = std::mem::take(&mut rep.board.hulls);
         rep.board = Board::new(0);
         rep.board.rocks = rocks;
+        rep.board.hulls = hulls;
         rep
     }
 
