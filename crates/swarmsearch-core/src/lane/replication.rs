@@ -128,12 +128,12 @@ impl Model {
     pub fn obstacles(&self, field: &Field, seed: u64, rep: u64) -> Obstacles {
         let o = &self.scenario.obstacles;
         let lane = &self.field.lane;
+        let corners: Vec<(f64, f64)> = lane.release.iter().map(|r| r.0).collect();
         let rocks = match o.layout {
             ObstacleLayout::File => Obstacles::from_rocks(lane.width, lane.length, o.fixed.clone()),
             ObstacleLayout::Random if o.count == 0 => Obstacles::none(lane.width, lane.length),
             ObstacleLayout::Random => {
                 let mut rng = Stream::new(seed ^ ROCKS, rep);
-                let corners: Vec<(f64, f64)> = lane.release.iter().map(|r| r.0).collect();
                 let inside = |x: f64, y: f64| lane.area.contains(x, y);
                 Obstacles::random(lane.width, lane.length, o.count, o.diameter_range_m, &field.targets, &corners, &inside, &mut rng)
             }
@@ -144,7 +144,6 @@ impl Model {
         let mut shapes = o.fixed_shapes.clone();
         if o.hedgehogs + o.wires > 0 {
             let mut rng = Stream::new(seed ^ SHAPES, rep);
-            let corners = [lane.release_point(Corner::Left), lane.release_point(Corner::Right)];
             shapes.extend(crate::lane::spec::shapes::random(lane.width, lane.length, o.hedgehogs, o.hedgehog_size_m, o.wires, o.wire_length_m, &field.targets, &corners, &mut rng));
         }
         Obstacles::with_shapes(lane.width, lane.length, rocks.rocks, shapes)
