@@ -157,3 +157,27 @@ def test_the_memory_bound_counts_the_swept_curves():
     resolved = ss.scenarios.load("surf-zone-thesis").resolved().to_dict()
     assert result_problem(resolved, 1_500_000) is None  # fits without coverage ...
     assert "GiB" in result_problem(resolved, 1_500_000, coverage=True)  # ... not with its curves too
+
+
+def test_in_a_polygon_lane_only_the_cells_inside_it_are_counted():
+    """The L-shaped lane (issue #16): the maps hold exactly the grid cells whose centre lies in
+    the polygon, so no cell outside it is ever swept, and some inside are."""
+    import shapely
+
+    from swarmsearch.plots.coverage import lane_outline
+
+    result = ss.run("surf-zone-l-shaped", replications=6, seed=4, coverage=2.0, coverage_times=[60])
+    frame = result.coverage()
+    outline = lane_outline(result.scenario)
+    assert outline.area < result.scenario.get("lane.width_m") * result.scenario.get("lane.length_m") * 0.9
+    minx, miny, maxx, maxy = outline.bounds
+    def centres(top):  # of 2 m cells from 0, the last one cut at the lane's edge
+        low = np.arange(np.ceil(top / 2.0)) * 2.0
+        return (low + np.minimum(low + 2.0, top)) / 2.0
+
+    xs, ys = np.meshgrid(centres(maxx), centres(maxy))
+    inside = shapely.intersects_xy(outline, xs.ravel(), ys.ravel())
+    want = set(zip(xs.ravel()[inside].round(6), ys.ravel()[inside].round(6)))
+    for _, cells in frame.groupby("time_min"):
+        assert set(zip(cells["x_m"].round(6), cells["y_m"].round(6))) == want
+    assert (frame["p_swept"] > 0).any()
