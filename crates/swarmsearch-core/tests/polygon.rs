@@ -7,6 +7,7 @@ use std::path::Path;
 use swarmsearch_core::common::geometry::Heading;
 use swarmsearch_core::common::polygon::Polygon;
 use swarmsearch_core::lane::area::{Area, Edge};
+use swarmsearch_core::lane::spec::shapes::ShapeKind;
 use swarmsearch_core::lane::vehicle::coast::Stepping;
 use swarmsearch_core::lane::vehicle::Mode;
 use swarmsearch_core::{Model, Scenario};
@@ -222,4 +223,31 @@ fn the_rectangle_as_a_polygon_releases_from_its_corners_and_clips_nothing() {
     // the L's bands are clipped to it: none in the cut-out corner
     let sc = Scenario::from_value(&json!({"lane": {"polygon_m": L, "zones": 1}}), Path::new(".")).unwrap();
     assert!(!sc.target_list.is_empty() && sc.target_list.iter().all(|t| !(t.x > 20.0 && t.y > 100.0)));
+}
+
+#[test]
+fn random_hedgehogs_and_wire_lie_inside_an_l_shaped_lane() {
+    // issue #15 in a polygon lane: a hedgehog's centre and every point of a wire run lie in the
+    // lane's polygon, not only in its bounding box (the L leaves a quarter of it outside)
+    let v = scenario(&L, Value::Null, json!({"obstacles": {"hedgehogs": 40, "wires": 8, "wire_length_m": [10.0, 30.0]}}));
+    let model = Model::new(Scenario::from_value(&v, Path::new(".")).expect("valid"));
+    let area = poly(&L);
+    for rep in 0..5 {
+        let field = model.field_of(9, rep);
+        let obstacles = model.obstacles(&field, 9, rep);
+        assert_eq!(obstacles.shapes.shapes.len(), 48);
+        for shape in &obstacles.shapes.shapes {
+            let (x, y) = shape.centre;
+            assert!(area.contains(x, y), "replication {rep}: a shape centred at ({x}, {y}) outside the L");
+            for &(a, b) in &shape.segs {
+                for k in 0..=10 {
+                    let f = k as f64 / 10.0;
+                    let (px, py) = (a.0 + f * (b.0 - a.0), a.1 + f * (b.1 - a.1));
+                    if shape.kind == ShapeKind::Wire {  // all of it inside
+                        assert!(!area.beyond(px, py, 1e-9), "replication {rep}: wire at ({px}, {py})");
+                    }
+                }
+            }
+        }
+    }
 }

@@ -144,7 +144,8 @@ impl Model {
         let mut shapes = o.fixed_shapes.clone();
         if o.hedgehogs + o.wires > 0 {
             let mut rng = Stream::new(seed ^ SHAPES, rep);
-            shapes.extend(crate::lane::spec::shapes::random(lane.width, lane.length, o.hedgehogs, o.hedgehog_size_m, o.wires, o.wire_length_m, &field.targets, &corners, &mut rng));
+            let inside = |x: f64, y: f64| lane.area.contains(x, y);
+            shapes.extend(crate::lane::spec::shapes::random(lane.width, lane.length, o.hedgehogs, o.hedgehog_size_m, o.wires, o.wire_length_m, &field.targets, &corners, &inside, &mut rng));
         }
         Obstacles::with_shapes(lane.width, lane.length, rocks.rocks, shapes)
     }

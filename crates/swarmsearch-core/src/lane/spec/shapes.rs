@@ -94,10 +94,11 @@ fn box_centre(pts: &[P]) -> P {
 
 /// Random hedgehogs and straight wire runs of one replication (from their own stream), by the
 /// rocks' rule (init_ob): each is redrawn until no target — nor release corner — lies within
-/// one foot of what it occupies (for a hedgehog, its box, as for a rock); a wire must also lie
-/// inside the lane.
+/// one foot of what it occupies (for a hedgehog, its box, as for a rock). A hedgehog's centre
+/// and a wire's length must lie `inside` the area (a polygon lane's, issue #16; in the
+/// rectangle every draw is inside, so the draws are as they were).
 #[allow(clippy::too_many_arguments)]
-pub fn random(width: f64, length: f64, hedgehogs: u32, size: [f64; 2], wires: u32, wire_len: [f64; 2], targets: &[Target], keep_clear: &[P], rng: &mut Stream) -> Vec<Shape> {
+pub fn random(width: f64, length: f64, hedgehogs: u32, size: [f64; 2], wires: u32, wire_len: [f64; 2], targets: &[Target], keep_clear: &[P], inside: &dyn Fn(f64, f64) -> bool, rng: &mut Stream) -> Vec<Shape> {
     let clear_pts = || targets.iter().map(|t| (t.x, t.y)).chain(keep_clear.iter().copied());
     let mut out = Vec::with_capacity((hedgehogs + wires) as usize);
     for _ in 0..hedgehogs {
@@ -107,7 +108,7 @@ pub fn random(width: f64, length: f64, hedgehogs: u32, size: [f64; 2], wires: u3
         for tries in 1.. {
             let (x, y) = (rng.range(0.0, width), rng.range(0.0, length));
             let covers = clear_pts().any(|p| (p.0 - x).abs() < reach && (p.1 - y).abs() < reach);
-            if !covers || tries > 10_000 {
+            if (!covers && inside(x, y)) || tries > 10_000 {
                 out.push(Shape::hedgehog(x, y, s, rot));
                 break;
             }
@@ -120,7 +121,12 @@ pub fn random(width: f64, length: f64, hedgehogs: u32, size: [f64; 2], wires: u3
             let a = rng.range(0.0, std::f64::consts::PI);
             let (dx, dy) = (l / 2.0 * a.cos(), l / 2.0 * a.sin());
             let (p, q) = ((x - dx, y - dy), (x + dx, y + dy));
-            let inside = [p, q].iter().all(|e| (0.0..=width).contains(&e.0) && (0.0..=length).contains(&e.1));
+            // its ends and points along it (a concave area can bend between two inside ends)
+            let ends = [p, q].iter().all(|e| (0.0..=width).contains(&e.0) && (0.0..=length).contains(&e.1) && inside(e.0, e.1));
+            let inside = ends && (1..8).all(|k| {
+                let f = k as f64 / 8.0;
+                inside(p.0 + f * (q.0 - p.0), p.1 + f * (q.1 - p.1))
+            });
             let near = |c: P| {
                 let k = crate::common::segment::closest(c, p, q);
                 (k.0 - c.0).hypot(k.1 - c.1) < WIRE_HALF_WIDTH + FT
