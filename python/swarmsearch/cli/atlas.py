@@ -11,6 +11,7 @@ from ..study.labels import axis_label, format_value
 from ..study.run import DASK_TIMEOUT_S
 from ..study.spec import EXIT_FAILED, EXIT_OK, EXIT_USAGE, ChunkFailedError, DaskMissingError, StudyError
 from ..study.store import StudyStoreError
+from .study import listed_or_refused
 
 
 def _print_table(summary, atlas) -> None:
@@ -39,17 +40,9 @@ def _print_table(summary, atlas) -> None:
 def _atlas_command(args: argparse.Namespace) -> int:
     from ..atlas.run import run_atlas
 
-    if args.list:
-        for name in atlas_names():
-            atlas = load_atlas(name)
-            print(f"{name}\t{atlas.description}" if atlas.description else name)
-        return EXIT_OK
-    if not args.atlas:
-        print("swarmsearch atlas: error: give an atlas file or a bundled atlas name (or --list)", file=sys.stderr)
-        return EXIT_USAGE
-    if not args.out:
-        print("swarmsearch atlas: error: --out DIR is required", file=sys.stderr)
-        return EXIT_USAGE
+    early = listed_or_refused("atlas", args.atlas, args.out, args.list, atlas_names, load_atlas)
+    if early is not None:
+        return early
     try:
         atlas = load_atlas(args.atlas, replications=args.replications, seed=args.seed)
         atlas.validate()

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import argparse
 import sys
+from collections.abc import Callable
+from typing import Any
 
 from ..limits import threads_arg
 from ..study.data import StudyData, open_study
@@ -38,19 +40,30 @@ def _print_cells(data: StudyData) -> None:
     Console().print(table)
 
 
-def _study_command(args: argparse.Namespace) -> int:
-    if args.list:
-        for name in study_names():
-            study = load_study(name)
-            line = f"{name}\t{study.description}" if study.description else name
-            print(line)
+def listed_or_refused(command: str, given: str | None, out: str | None, listing: bool,
+                      names: Callable[[], list[str]], load: Callable[[str], Any]) -> int | None:
+    """What ``swarmsearch study`` and ``atlas`` do before running: ``--list`` prints the bundled
+    files' names and descriptions (exit 0); a missing file or ``--out`` is exit 2. None: go on."""
+    if listing:
+        for name in names():
+            description = load(name).description
+            print(f"{name}\t{description}" if description else name)
         return EXIT_OK
-    if not args.study:
-        print("swarmsearch study: error: give a study file or a bundled study name (or --list)", file=sys.stderr)
+    if not given:
+        article = "an" if command[0] in "aeiou" else "a"
+        print(f"swarmsearch {command}: error: give {article} {command} file or a bundled {command} name (or --list)",
+              file=sys.stderr)
         return EXIT_USAGE
-    if not args.out:
-        print("swarmsearch study: error: --out DIR is required", file=sys.stderr)
+    if not out:
+        print(f"swarmsearch {command}: error: --out DIR is required", file=sys.stderr)
         return EXIT_USAGE
+    return None
+
+
+def _study_command(args: argparse.Namespace) -> int:
+    early = listed_or_refused("study", args.study, args.out, args.list, study_names, load_study)
+    if early is not None:
+        return early
     try:
         study = load_study(args.study, replications=args.replications, seed=args.seed)
         study.validate()
