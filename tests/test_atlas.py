@@ -68,6 +68,9 @@ def test_the_atlas_equals_the_optimiser_run_directly_at_every_grid_point(tmp_pat
     assert frame["best_search.tbhc_s"].tolist() == [r.best["search.tbhc_s"] for r in summary.results]
     page = (tmp_path / "out" / "atlas.html").read_text(encoding="utf-8")
     assert page.count("data:image/png;base64,") == 2 and "best TBHC" in page and "120 ft" in page
+    # `swarmsearch report` on the atlas folder points to its own report
+    done = cli("report", str(tmp_path / "out"), "-o", str(tmp_path / "r.html"))
+    assert done.returncode == 2 and "an atlas folder" in done.stderr and "atlas.html" in done.stderr
 
 
 def test_the_p95_objective_over_two_settings_picks_the_most_likely_candidate(tmp_path):

@@ -51,6 +51,9 @@ def _column_values(values: list[Any]) -> list[Any]:
 def _check_manifest(root: Path, manifest: Mapping[str, Any]) -> None:
     """Refuse a manifest that lacks what reading the folder needs (a clear error, not a KeyError)."""
     where = root / MANIFEST
+    if manifest.get("kind") == "swarmsearch-atlas":  # (atlas.run.MANIFEST_KIND)
+        raise StudyStoreError(f"{root}: an atlas folder, not a study: its report is {root / 'atlas.html'} "
+                              "(`swarmsearch atlas` writes it again)")
     content = manifest.get("content")
     problems = []
     if not isinstance(content, Mapping):
