@@ -20,7 +20,7 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 
 BLOCK_ROWS = 256  # replications per block read back (a chunk's worth)
-ROW_GROUP_BYTES = 16 << 20  # rows are written in row groups of about this many bytes
+ROW_GROUP_BYTES = 2 << 20  # rows are written in row groups of about this many bytes (in memory)
 
 
 @contextmanager
@@ -117,7 +117,10 @@ class StoredColumns(Mapping):
         if key not in self._names:
             raise KeyError(key)
         with system_pool():
-            return pq.read_table(self.path, columns=[key]).column(0).to_numpy()
+            # (one thread: the dataset reader's thread pools cost several MB more, growing with the file)
+            column = pq.ParquetFile(self.path).read(columns=[key], use_threads=False).column(0).to_numpy()
+        give_back()
+        return column
 
     def __iter__(self) -> Iterator[str]:
         return iter(self._names)
@@ -139,11 +142,13 @@ class StoredMatrix:
     def blocks(self) -> Iterator[np.ndarray]:
         rows, width = self.shape
         with system_pool():
-            batches = pq.ParquetFile(self.path).iter_batches(batch_size=BLOCK_ROWS * width, columns=[self.column])
+            batches = pq.ParquetFile(self.path).iter_batches(batch_size=BLOCK_ROWS * width, columns=[self.column],
+                                                             use_threads=False)
         while True:
             with system_pool():
                 batch = next(batches, None)
                 if batch is None:
+                    give_back()  # what reading the file took
                     return
                 block = batch.column(0).to_numpy(zero_copy_only=False).reshape(-1, width)
             yield block
