@@ -332,6 +332,38 @@ def test_rocks_and_mapped_share(browser, tmp_path):
     view.close()
 
 
+def test_a_polygon_lane_is_drawn_as_its_outline(browser, tmp_path):
+    """The L-shaped lane (issue #16): the trace keeps the polygon (through its file too), and the
+    page fills the polygon with the lane's colour, not its bounding box."""
+    import shapely
+
+    scenario = ss.scenarios.load("surf-zone-l-shaped").with_overrides(["mission.duration_s=120"])
+    data = replay.load_trace(replay.save_trace(scenario, SEED, 0, tmp_path, every_s=EVERY_S))
+    ring = data["lane"]["polygon_m"]
+    outline = shapely.Polygon(ring)
+    assert outline.area < 0.9 * data["lane"]["width_m"] * data["lane"]["length_m"]
+    out = replay.write_page(data, tmp_path / "l.html", compress=False)
+    view = Page(browser, url=out.as_uri())
+    view.ready()
+    # grid points of the bounding box 3 m or more from the outline, away from every target
+    xs, ys = np.meshgrid(np.linspace(1, data["lane"]["width_m"] - 1, 12), np.linspace(1, data["lane"]["length_m"] - 1, 40))
+    targets = shapely.points(data["targets"]["x_m"], data["targets"]["y_m"])
+    inside = outside = 0
+    for x, y in zip(xs.ravel(), ys.ravel()):
+        point = shapely.Point(x, y)
+        if outline.exterior.distance(point) < 3 or (len(targets) and shapely.distance(targets, point).min() < 3):
+            continue
+        lane_coloured = any(near(p, LANE_RGB, tol=3) for p in view.rgb(x, y, spread=1))
+        if outline.contains(point):
+            inside += 1
+            assert lane_coloured, (x, y)
+        else:
+            outside += 1
+            assert not lane_coloured, (x, y)
+    assert inside > 10 and outside > 10
+    view.close()
+
+
 def test_notebook_iframe_shows_the_page(browser, traced):
     shown = replay.replay(traced[0].parent, REP)
     view = Page(browser, content=f"<!DOCTYPE html><body>{shown._repr_html_()}</body>")

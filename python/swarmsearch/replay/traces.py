@@ -64,6 +64,9 @@ def trace(scenario: Any, seed: int, replication: int, every_s: int = 1) -> dict[
     scenario = as_scenario(scenario)
     resolved = scenario.resolved()  # ScenarioError lists every problem
     raw = engine_trace(scenario, seed, replication, every_s)
+    shape = json.loads(resolved.to_json()).get("lane", {})  # what the core ran: a GeoJSON projected
+    if shape.get("polygon_m"):
+        raw["lane"] = {**raw["lane"], "polygon_m": shape["polygon_m"]}
     out = _normalise(raw)
     out.update(seed=seed, replication=replication, every_s=every_s, name=resolved.name or "",
                scenario_json=resolved.to_json())
@@ -93,6 +96,8 @@ def _normalise(raw: Mapping[str, Any]) -> dict[str, Any]:
             "zone_bounds_m": [float(b) for b in raw["lane"]["zone_bounds_m"]],
         },
     }
+    if raw["lane"].get("polygon_m"):  # a polygon lane's outline (issue #16), for the page
+        out["lane"]["polygon_m"] = [[float(x), float(y)] for x, y in raw["lane"]["polygon_m"]]
     for key in OPTIONAL_FRAME_KEYS:
         if key in raw:
             out[key] = np.asarray(raw[key], dtype=np.uint32)
