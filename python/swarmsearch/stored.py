@@ -142,16 +142,20 @@ class StoredMatrix:
     def blocks(self) -> Iterator[np.ndarray]:
         rows, width = self.shape
         with system_pool():
-            batches = pq.ParquetFile(self.path).iter_batches(batch_size=BLOCK_ROWS * width, columns=[self.column],
-                                                             use_threads=False)
-        while True:
+            source = pq.ParquetFile(self.path)
+        carry = None  # rows of a replication cut by a row group's end (a file not written by RunFolder)
+        for group in range(source.num_row_groups):
+            # one row group at a time: a batch reader over the file held the column's whole data
+            # (some 40 MB at 200 000 replications)
             with system_pool():
-                batch = next(batches, None)
-                if batch is None:
-                    give_back()  # what reading the file took
-                    return
-                block = batch.column(0).to_numpy(zero_copy_only=False).reshape(-1, width)
-            yield block
+                values = source.read_row_group(group, columns=[self.column], use_threads=False).column(0).to_numpy()
+            if carry is not None:
+                values = np.concatenate([carry, values])
+            whole = len(values) // width * width
+            carry = values[whole:] if whole < len(values) else None
+            for start in range(0, whole, BLOCK_ROWS * width):
+                yield values[start:min(start + BLOCK_ROWS * width, whole)].reshape(-1, width)
+        give_back()  # what reading the file took
 
     def column_at(self, minute: int) -> np.ndarray:
         """One minute's column, every replication."""
