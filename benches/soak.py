@@ -8,14 +8,13 @@ each chunk's rows to Parquet and never holds the replication x minute curves.
                                                 # 241-minute curves): the same check in about 2 min
     python benches/soak.py --small 2000 --large 20000 --set obstacles.count=20
 
-Each run is a fresh process (``/usr/bin/time``'s maximum resident set size, or the children's
-``ru_maxrss``). Prints both peaks, their ratio and the files' sizes; exits 1 if the ratio is
+Each run is a fresh process; its own peak is the ``ru_maxrss`` that ``os.wait4`` reports for it. Prints both peaks, their ratio and the files' sizes; exits 1 if the ratio is
 above 1.2. Not a test: it takes minutes to hours, depending on the scenario.
 """
 from __future__ import annotations
 
 import argparse
-import resource
+import os
 import shutil
 import subprocess
 import sys
@@ -31,15 +30,13 @@ def peak_rss_mb(n: int, extra: list[str], folder: Path) -> tuple[float, float, i
     """(peak RSS in MB, wall seconds, bytes written) of one ``run -n n --out folder``."""
     command = [sys.executable, "-m", "swarmsearch", "run", "-n", str(n), "--seed", "1", "--no-progress",
                "--out", str(folder), *extra]
-    before = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
     started = time.perf_counter()
-    done = subprocess.run(command, capture_output=True, text=True)
+    child = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    _, status, usage = os.wait4(child.pid, 0)  # this child's own peak (RUSAGE_CHILDREN is a running maximum)
     wall = time.perf_counter() - started
-    if done.returncode != 0:
-        sys.exit(f"run failed ({done.returncode}): {done.stderr[-2000:]}")
-    peak_kb = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
-    if peak_kb <= before:  # ru_maxrss of the children is the largest so far: a smaller run than before
-        raise SystemExit("run the larger -n after the smaller one (ru_maxrss is a running maximum)")
+    if os.waitstatus_to_exitcode(status) != 0:
+        sys.exit(f"run failed ({os.waitstatus_to_exitcode(status)}): {child.stderr.read()[-2000:]}")
+    peak_kb = usage.ru_maxrss
     size = sum(f.stat().st_size for f in folder.iterdir())
     return peak_kb / 1000.0, wall, size
 
