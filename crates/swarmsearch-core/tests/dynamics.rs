@@ -182,7 +182,7 @@ fn defaults_are_bit_identical_to_before_dynamics() {
     ];
     let mut got = Vec::new();
     for (name, sc) in cases {
-        for st in [Stepping::Plain, Stepping::Quiet] {
+        for st in [Stepping::Plain, Stepping::Events] {
             let mut m = Model::new(sc.clone());
             m.stepping = st;
             for rep in 0..3u64 {
@@ -218,7 +218,7 @@ fn error_settings_use_the_plain_stepper_and_both_agree() {
     ] {
         let m = Model::new(scenario(v.clone()));
         assert!(m.needs_plain(), "{v}");
-        assert_eq!(summaries(v.clone(), Stepping::Quiet), summaries(v.clone(), Stepping::Plain), "{v}");
+        assert_eq!(summaries(v.clone(), Stepping::Events), summaries(v.clone(), Stepping::Plain), "{v}");
     }
     assert!(!Model::new(Scenario::thesis_default()).needs_plain());
 }

@@ -119,7 +119,7 @@ fn never_outside(v: Value, seeds: std::ops::Range<u64>) {
 /// so it overshoots its zone's bounds, which only the lane's edge refuses).
 fn never_outside_by(v: Value, seeds: std::ops::Range<u64>, zone_checked: bool) {
     let sc = Scenario::from_value(&v, Path::new(".")).expect("valid scenario");
-    for stepping in [Stepping::Quiet, Stepping::Plain] {
+    for stepping in [Stepping::Events, Stepping::Plain] {
         let mut model = Model::new(sc.clone());
         model.stepping = stepping;
         let lane = &model.field.lane;
@@ -183,7 +183,7 @@ fn quiet_stepping_is_identical_to_plain_in_a_polygon() {
     for v in cases {
         let sc = Scenario::from_value(&v, Path::new(".")).unwrap();
         let mut quiet = Model::new(sc.clone());
-        quiet.stepping = Stepping::Quiet;
+        quiet.stepping = Stepping::Events;
         let mut plain = Model::new(sc);
         plain.stepping = Stepping::Plain;
         for seed in 1..6 {

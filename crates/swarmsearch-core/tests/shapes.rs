@@ -131,7 +131,7 @@ fn shapes_leave_rocks_as_they_were_drawn() {
 
 #[test]
 fn quiet_seconds_stay_exact_with_shapes_and_escape() {
-    // coasting (Stepping::Quiet) is bit-identical to the reference with shapes, and with escape on for rocks
+    // coasting (Stepping::Events) is bit-identical to the reference with shapes, and with escape on for rocks
     use swarmsearch_core::lane::vehicle::coast::Stepping;
     for doc in [
         json!({"obstacles": {"count": 20, "hedgehogs": 10, "wires": 2}, "mission": {"duration_s": 3600}}),
@@ -142,7 +142,7 @@ fn quiet_seconds_stay_exact_with_shapes_and_escape() {
             m.stepping = st;
             (0..3).map(|r| format!("{:?}", m.replicate(21, r))).collect::<Vec<_>>()
         };
-        assert_eq!(run(Stepping::Plain), run(Stepping::Quiet));
+        assert_eq!(run(Stepping::Plain), run(Stepping::Events));
     }
 }
 

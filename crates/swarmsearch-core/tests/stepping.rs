@@ -1,4 +1,5 @@
-//! Quiet-second skipping (the default) against the plain stepper (every check every second):
+//! The event engine (the default: quiet seconds replayed lazily, avoidance from per-pair bounds
+//! or the planned-position sweep) against the plain stepper (every check every second):
 //! identical per-replication results — summaries, curves, per-target and per-rock outcomes.
 
 use serde_json::json;
@@ -9,7 +10,7 @@ use swarmsearch_core::{Model, Scenario};
 fn same(v: serde_json::Value, seeds: std::ops::Range<u64>, reps: u64) {
     let sc = Scenario::from_value(&v, Path::new(".")).expect("valid scenario");
     let mut quiet = Model::new(sc.clone());
-    quiet.stepping = Stepping::Quiet;
+    quiet.stepping = Stepping::Events;
     let mut plain = Model::new(sc);
     plain.stepping = Stepping::Plain;
     for seed in seeds {
@@ -70,4 +71,49 @@ fn under_the_mapping_options() {
                 "sensor": {"target_radius_ft": 4}, "mission": {"duration_s": 5400}}), 1..3, 2);
     same(json!({"obstacles": {"count": 50, "mapped_counts": "points"}, "avoidance": {"vehicle_distance_ft": 4},
                 "mission": {"duration_s": 3600}}), 3..4, 2);
+}
+
+#[test]
+fn avoidance_per_pair_bounds_with_wide_spacing_and_slow_release() {
+    // many close pairs (a 3 m avoidance distance), vehicles released one pair every 20 s, and
+    // transit at three times the search speed: per-pair bounds with both reaches
+    same(json!({"avoidance": {"vehicle_distance_m": 3.0}, "fleet": {"vehicles": 12, "release_interval_s": 20,
+                "transit_speed_mps": 0.9144}, "mission": {"duration_s": 3600}}), 1..4, 2);
+}
+
+#[test]
+fn avoidance_sweep_of_a_large_fleet() {
+    // over 64 vehicles: the sweep over planned positions, with rocks and a 2 m distance
+    same(json!({"fleet": {"vehicles": 90}, "avoidance": {"vehicle_distance_m": 2.0}, "obstacles": {"count": 20},
+                "mission": {"duration_s": 1800}}), 1..3, 1);
+}
+
+#[test]
+fn avoidance_with_dynamics_and_the_lawnmower() {
+    // no quiet runs (every second full), avoidance from bounds all the same
+    same(json!({"kinematics": {"model": "tracked"}, "fleet": {"vehicles": 20}, "avoidance": {"vehicle_distance_m": 2.0},
+                "mission": {"duration_s": 1200}}), 1..3, 1);
+    same(json!({"search": {"policy": "lawnmower"}, "fleet": {"vehicles": 10}, "avoidance": {"vehicle_distance_m": 2.0},
+                "mission": {"duration_s": 1800}}), 1..2, 2);
+}
+
+#[test]
+fn a_watcher_sees_every_second_as_the_plain_loop_makes_it() {
+    // a watched replication replays every vehicle to the second before the watcher reads it
+    let sc = Scenario::from_value(&json!({"fleet": {"vehicles": 10}, "avoidance": {"vehicle_distance_m": 2.0},
+                                          "mission": {"duration_s": 1800}}), Path::new(".")).expect("valid scenario");
+    let seen = |stepping: Stepping| {
+        let mut m = Model::new(sc.clone());
+        m.stepping = stepping;
+        let mut log = Vec::new();
+        let r = m.replicate_with(3, 0, |t, fleet, board| {
+            for v in fleet {
+                log.push((t, v.id, v.x.to_bits(), v.y.to_bits(), v.clock, v.mode.code(), board.identified_count));
+            }
+        });
+        (format!("{r:?}"), log)
+    };
+    let (a, b) = (seen(Stepping::Events), seen(Stepping::Plain));
+    assert_eq!(a.1.len(), 10 * 1800);
+    assert!(a == b, "the watched fleet differs");
 }

@@ -10,12 +10,14 @@
 pub mod area;
 pub mod avoidance;
 pub mod coverage;
+pub mod events;
 pub mod estimate;
 pub mod metrics;
 pub mod obstacles;
 pub mod policy;
 pub mod replication;
 pub mod rules;
+pub mod schedule;
 pub mod sensor;
 pub mod shapes;
 pub mod spec;

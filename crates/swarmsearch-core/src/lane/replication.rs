@@ -36,7 +36,7 @@ pub struct Model {
     pub scenario: Scenario,
     pub rules: Rules,
     pub field: Field,
-    /// Quiet-second skipping (the default) or every check every second (the reference).
+    /// The event engine (the default) or every check every second (the reference).
     pub stepping: Stepping,
 }
 
@@ -47,7 +47,7 @@ impl Model {
         let mut field = Field::new(lane, scenario.target_list.clone(), rules.sensor_r);
         // uniform targets are placed per replication (`field_of`); the count is known
         field.threats = scenario.threat_count();
-        Model { scenario, rules, field, stepping: Stepping::Quiet }
+        Model { scenario, rules, field, stepping: Stepping::Events }
     }
 
     /// Minute columns of the clearance curve: 0 ..= ceil(duration / 60).
@@ -158,13 +158,19 @@ impl Model {
     /// As `replicate_with`, on `field`, which must be `field_of(seed, rep)` (a caller that needs
     /// the field too builds it once).
     pub fn replicate_on(&self, field: &Field, seed: u64, rep: u64, mut watch: impl FnMut(u32, &[Vehicle], &Board)) -> Replication {
+        self.replicate_watched(field, seed, rep, true, &mut watch)
+    }
+
+    fn replicate_watched(&self, field: &Field, seed: u64, rep: u64, watching: bool, watch: &mut impl FnMut(u32, &[Vehicle], &Board)) -> Replication {
         let mut rng = Stream::new(seed, rep);
         let obstacles = self.obstacles(field, seed, rep);
         let fleet = self.fleet(seed, rep, obstacles.count());
-        self.replicate_in(field, &obstacles, fleet, &mut rng, rep, &mut watch)
+        self.replicate_in(field, &obstacles, fleet, &mut rng, rep, watching, watch)
     }
 
-    /// Run one replication of `fleet` on `field` among the given obstacles.
+    /// Run one replication of `fleet` on `field` among the given obstacles; `watch`, when
+    /// `watching`, sees the fleet after every second.
+    #[allow(clippy::too_many_arguments)]
     pub fn replicate_in(
         &self,
         field: &Field,
@@ -172,6 +178,7 @@ impl Model {
         mut fleet: Vec<Vehicle>,
         rng: &mut Stream,
         rep: u64,
+        watching: bool,
         watch: &mut impl FnMut(u32, &[Vehicle], &Board),
     ) -> Replication {
         self.equip(&mut fleet, rng);
@@ -179,54 +186,39 @@ impl Model {
         if self.rules.mapped_counts == MappedCounts::Points {
             w.count_points();
         }
-        let mut crowd = Crowd::new(self.rules.vehicle_distance, fleet.len());
-        let mission = &self.scenario.mission;
-        let mut curve = vec![0u32; self.minutes() + 1];
-        let mut mapped = vec![0u32; self.minutes() + 1];
-        let mut end = mission.duration_s;
-        let quiet = self.stepping == Stepping::Quiet && !self.needs_plain();
-        let mut crowd_quiet_until = 0;
-        for t in 1..=mission.duration_s {
-            w.board.now = t;
-            for v in fleet.iter_mut() {
-                if quiet && v.quiet_at(t) {
-                    v.coast(t, &self.rules);
-                } else {
-                    v.second(&mut w, &self.rules, rng);
-                    if quiet {
-                        v.plan_quiet(t, &w, &self.rules);
-                    }
-                }
-            }
-            if !quiet || t > crowd_quiet_until {
-                let closest = crowd.apply(&mut fleet);
-                if quiet {
-                    crowd_quiet_until = crowd.quiet_until(t, closest, &fleet);
-                }
-            }
-            watch(t, &fleet, &w.board);
-            if t % 60 == 0 {
-                curve[(t / 60) as usize] = w.board.identified_count;
-                mapped[(t / 60) as usize] = w.mapped_units();
-            }
-            if self.mission_over(t, &w.board) {
-                end = t;
-                break;
-            }
-        }
-        // carry the final counts over the rest of the mission, the last partial minute included
-        let first_open = (end as usize / 60) + 1;
-        for m in first_open..curve.len() {
-            curve[m] = w.board.identified_count;
-            mapped[m] = w.mapped_units();
-        }
+        let mut tally = Tally::new(self.minutes());
+        let end = match self.stepping {
+            Stepping::Events => self.run_events(&mut w, &mut fleet, rng, &mut tally, watching, watch),
+            Stepping::Plain => self.run_plain(&mut w, &mut fleet, rng, &mut tally, watch),
+        };
         let units = w.mapped_units();
+        let (curve, mapped) = tally.finish(end, &w);
         let mut r = Replication::from_board(rep, end, fleet.len() as u64 * end as u64, field.threats, curve, w.board);
         r.mapped = units;
         r.mapped_curve = mapped;
         r.rocks = obstacles.rocks.clone();
         r.shapes = obstacles.shapes.shapes.clone();
         r
+    }
+
+    /// The reference loop: every vehicle's full second every second, then avoidance's sweep
+    /// (main loop: move_one_sec for each vehicle, bug_avoid); returns the last second.
+    fn run_plain(&self, w: &mut World, fleet: &mut [Vehicle], rng: &mut Stream, tally: &mut Tally, watch: &mut impl FnMut(u32, &[Vehicle], &Board)) -> u32 {
+        let mut crowd = Crowd::new(self.rules.vehicle_distance, fleet.len());
+        let duration = self.scenario.mission.duration_s;
+        for t in 1..=duration {
+            w.board.now = t;
+            for v in fleet.iter_mut() {
+                v.second(w, &self.rules, rng);
+            }
+            crowd.apply(fleet);
+            watch(t, fleet, &w.board);
+            tally.second(t, w);
+            if self.mission_over(t, &w.board) {
+                return t;
+            }
+        }
+        duration
     }
 
     /// Whether quiet-second skipping would be inexact: coasting assumes straight motion along the
@@ -252,7 +244,7 @@ impl Model {
     }
 
     pub fn replicate(&self, seed: u64, rep: u64) -> Replication {
-        self.replicate_with(seed, rep, |_, _, _| {})
+        self.replicate_watched(&self.field_of(seed, rep), seed, rep, false, &mut |_, _, _| {})
     }
 
     /// Run replications `first .. first + count` with `threads` threads (0: all cores).
@@ -283,3 +275,33 @@ impl Model {
     }
 }
 
+
+/// The clearance and mapping curves of a replication, read at every whole minute.
+pub(crate) struct Tally {
+    curve: Vec<u32>,
+    mapped: Vec<u32>,
+}
+
+impl Tally {
+    fn new(minutes: usize) -> Tally {
+        Tally { curve: vec![0; minutes + 1], mapped: vec![0; minutes + 1] }
+    }
+
+    /// After second `t`.
+    #[inline]
+    pub(crate) fn second(&mut self, t: u32, w: &World) {
+        if t.is_multiple_of(60) {
+            self.curve[(t / 60) as usize] = w.board.identified_count;
+            self.mapped[(t / 60) as usize] = w.mapped_units();
+        }
+    }
+
+    /// The final counts carried over the rest of the mission, the last partial minute included.
+    fn finish(mut self, end: u32, w: &World) -> (Vec<u32>, Vec<u32>) {
+        for m in (end as usize / 60) + 1..self.curve.len() {
+            self.curve[m] = w.board.identified_count;
+            self.mapped[m] = w.mapped_units();
+        }
+        (self.curve, self.mapped)
+    }
+}

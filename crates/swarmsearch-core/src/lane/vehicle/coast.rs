@@ -19,55 +19,82 @@ use crate::lane::world::World;
 pub enum Stepping {
     /// Every check every second: the reference.
     Plain,
-    /// Skip the checks in seconds proven quiet.
-    Quiet,
+    /// The event engine (lane/events.rs): a vehicle is visited only at its full seconds, its
+    /// quiet seconds replayed when someone needs its position.
+    Events,
 }
 
 /// A vehicle's quiet-run bookkeeping (no model state: a Plain replication never reads it).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Quiet {
-    /// The last second of its current quiet run.
+    /// The last second of its current quiet run: its next full second is the one after.
     pub until: u32,
-    /// The second in which the heading change falls due, if within the quiet run.
-    pub turn_at: u32,
+    /// The last second of the run's moves (a searching vehicle's straight run).
+    pub moves_until: u32,
+    /// The run's last move is the second the heading change falls due: the position check's
+    /// waiting seconds follow in the same run.
+    pub turns: bool,
     /// The move of each quiet second of the run.
     pub step: (f64, f64),
+    /// The last second whose effect the vehicle's state holds (quiet seconds are replayed lazily).
+    pub synced: u32,
 }
 
 impl Vehicle {
-    /// Whether second `t` is a quiet second for this vehicle.
+    /// The quiet seconds up to `t` (within the current run) replayed: for a stopped vehicle, the
+    /// clock and its wait counter (all that a full second of a position check, edge stop or
+    /// classification does before its last second); for a searching one, the clock and the
+    /// straight moves (all that a full second does when nothing is met: drive with one
+    /// sub-step, then the TBHC check), in the same additions, one second at a time, as full
+    /// seconds would make them; a queued vehicle only counts its clock.
     #[inline]
-    pub fn quiet_at(&self, t: u32) -> bool {
-        t <= self.quiet.until && !self.yield_next
-    }
-
-    /// A quiet second: for a stopped vehicle, the clock and its wait counter (all that a full
-    /// second of a position check, edge stop or classification does before its last second);
-    /// for a searching one, the clock, one straight move and the heading-change check (all that
-    /// a full second does when nothing is met: drive with one sub-step, then the TBHC check).
-    #[inline]
-    pub fn coast(&mut self, t: u32, rules: &Rules) {
-        debug_assert_eq!(rules.substeps, 1);
-        self.clock += 1;
+    pub fn catch_up(&mut self, t: u32) {
+        let from = self.quiet.synced + 1;
+        if from > t {
+            return;
+        }
+        debug_assert!(t <= self.quiet.until, "replayed past its quiet run");
+        let k = t - from + 1;
+        self.quiet.synced = t;
+        self.clock += k as i64;
         match &mut self.mode {
-            Mode::PositionCheck { waited } | Mode::EdgeStop { waited } | Mode::Classify { waited, .. } => {
-                *waited += 1;
-                return;
+            Mode::PositionCheck { waited } | Mode::EdgeStop { waited } | Mode::Classify { waited, .. } => *waited += k,
+            Mode::Search => {
+                let last = t.min(self.quiet.moves_until);
+                if last < from {
+                    return;
+                }
+                // ahead(heading, speed / 1), planned with the run (a quiet run has one sub-step)
+                let (dx, dy) = self.quiet.step;
+                let (mut x, mut y) = (self.x, self.y);
+                for _ in from..last {
+                    x += dx;
+                    y += dy;
+                }
+                self.px = x;
+                self.py = y;
+                self.x = x + dx;
+                self.y = y + dy;
+                self.free_s += last - from + 1;
+                // the heading change fell due with the last move; its waiting seconds follow
+                if self.quiet.turns && t >= self.quiet.moves_until {
+                    self.mode = Mode::PositionCheck { waited: t - self.quiet.moves_until };
+                }
             }
             _ => {}
         }
-        // the move planned with the run: ahead(heading, speed / 1) (a quiet run has one sub-step)
-        let (dx, dy) = self.quiet.step;
-        self.px = self.x;
-        self.py = self.y;
-        self.x += dx;
-        self.y += dy;
-        self.free_s += 1;
-        // the heading change falls due (worked out by plan_quiet, which ends the run there);
-        // the position check's waiting seconds follow as quiet seconds
-        if t == self.quiet.turn_at {
-            self.mode = Mode::PositionCheck { waited: 0 };
-            self.quiet.until = t + rules.position_check_s;
+    }
+
+    /// Where the vehicle is at second `t` of its quiet run, to within rounding (a bound's
+    /// reading: `catch_up` gives the exact position).
+    #[inline]
+    pub fn approx_at(&self, t: u32) -> (f64, f64) {
+        let q = &self.quiet;
+        if matches!(self.mode, Mode::Search) && q.moves_until > q.synced {
+            let m = (t.min(q.moves_until) - q.synced) as f64;
+            (self.x + m * q.step.0, self.y + m * q.step.1)
+        } else {
+            (self.x, self.y)
         }
     }
 
@@ -99,6 +126,7 @@ impl Vehicle {
     /// After a full second `t`: the last second of the quiet run that follows (t if none).
     pub fn plan_quiet(&mut self, t: u32, w: &World, rules: &Rules) {
         self.quiet.until = t;
+        self.quiet.moves_until = t;
         let waits = self.waits_left(rules);
         if waits > 0 {
             self.quiet.until = t + waits;
@@ -135,8 +163,10 @@ impl Vehicle {
             }
         }
         if j >= 1.0 {
-            self.quiet.until = t + j.min(1e6) as u32;
-            self.quiet.turn_at = t + turn;
+            let j = j.min(1e6) as u32;
+            self.quiet.moves_until = t + j;
+            self.quiet.turns = j == turn;
+            self.quiet.until = t + j + if j == turn { rules.position_check_s } else { 0 };
         }
     }
 }

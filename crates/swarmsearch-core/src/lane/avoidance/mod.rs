@@ -1,0 +1,69 @@
+//! Vehicle-to-vehicle avoidance by rank (bug_avoid): after every second, a vehicle within the
+//! avoidance distance of a higher-ranked (lower-numbered) vehicle waits the next second.
+//!
+//! The plain loop finds the close pairs with `Crowd` (below): every second, the fleet kept
+//! sorted along the lane (y; an insertion sort of a nearly sorted order is O(vehicles)) and
+//! swept. The event engine finds the very same pairs with `Spacing` (spacing.rs) without
+//! replaying the quiet vehicles: from each vehicle's plan, and per-pair bounds.
+
+mod pairs;
+mod spacing;
+mod sweep;
+
+pub use spacing::Spacing;
+
+use crate::lane::vehicle::Vehicle;
+
+pub struct Crowd {
+    dist: f64,
+    /// Vehicle indices sorted by y.
+    order: Vec<u32>,
+}
+
+impl Crowd {
+    pub fn new(dist: f64, vehicles: usize) -> Crowd {
+        Crowd { dist, order: (0..vehicles as u32).collect() }
+    }
+
+    fn sort(&mut self, vehicles: &[Vehicle]) {
+        let o = &mut self.order;
+        for i in 1..o.len() {
+            let mut k = i;
+            while k > 0 && vehicles[o[k - 1] as usize].y > vehicles[o[k] as usize].y {
+                o.swap(k - 1, k);
+                k -= 1;
+            }
+        }
+    }
+
+    /// Mark every vehicle that must yield next second.
+    pub fn apply(&mut self, vehicles: &mut [Vehicle]) {
+        if self.dist <= 0.0 {
+            return;
+        }
+        self.sort(vehicles);
+        let d2 = self.dist * self.dist;
+        for a in 0..self.order.len() {
+            let i = self.order[a] as usize;
+            if !vehicles[i].present() {
+                continue;
+            }
+            let (xi, yi) = (vehicles[i].x, vehicles[i].y);
+            for &j in &self.order[a + 1..] {
+                let j = j as usize;
+                let dy = vehicles[j].y - yi;
+                if dy > self.dist {
+                    break;
+                }
+                if !vehicles[j].present() {
+                    continue;
+                }
+                let dx = vehicles[j].x - xi;
+                if dx * dx + dy * dy <= d2 {
+                    // the lower-ranked (higher-numbered) of the two waits
+                    vehicles[i.max(j)].yield_next = true;
+                }
+            }
+        }
+    }
+}
