@@ -24,10 +24,10 @@ import swarmsearch as ss
 BASELINE = Path(__file__).resolve().parents[1].parent / "shared" / "baseline" / "bench.sh"
 
 
-def ours(vehicles: int, reps: int, threads: int, rocks: int = 0, seed: int = 1) -> tuple[float, int, float]:
+def ours(vehicles: int, reps: int, threads: int, rocks: int = 0, seed: int = 1, kinematics: str = "ideal") -> tuple[float, int, float]:
     sc = (ss.scenarios.load("surf-zone-thesis").set("fleet.vehicles", vehicles)
           .set("mission.end_when_all_identified", False).set("obstacles.count", rocks)
-          .set("sensor.obstacle_radius_m", 0.6096))
+          .set("sensor.obstacle_radius_m", 0.6096).set("kinematics.model", kinematics))
     t0 = time.perf_counter()
     res = ss.run(sc, replications=reps, seed=seed, threads=threads)
     wall = time.perf_counter() - t0

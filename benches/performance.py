@@ -7,6 +7,12 @@ no-obstacle study end to end, and the peak memory of a 1000-replication run of 1
     python benches/performance.py                   # everything (about 6 minutes on 2 cores)
     python benches/performance.py --quick           # fewer replications, no study (1 minute)
     python benches/performance.py --plot docs/img/scaling.png
+    python benches/performance.py --before /tmp/run-before   # also: kinematics against an older build
+
+`--before` names the engine example of an earlier build (`cargo build --release --example run
+-p swarmsearch-core` there, then copy `target/release/examples/run`): the tracked-kinematics
+case runs through it and through this build's example (built here if missing), one after the
+other, for the kinematics target (issue #13: 3x today's build).
 
 Single-threaded unless said; fixed 4-hour missions (no early end), TBHC 9 s, 2 ft sensors,
 PCC 0.6 (benches/lane.py's case). Ratios are measured in this run; absolute rates depend on
@@ -73,6 +79,30 @@ def threads(reps: int) -> float:
     return two / one
 
 
+EXAMPLE = Path(__file__).resolve().parents[1] / "target" / "release" / "examples" / "run"
+TRACKED = ('{"mission": {"end_when_all_identified": false}, "sensor": {"obstacle_radius_m": 0.6096}, '
+           '"kinematics": {"model": "tracked"}}')
+
+
+def example_rate(binary: Path, scenario: str, reps: int) -> float:
+    """Vehicle-steps per second of the engine example (no Python) on one thread."""
+    out = subprocess.run([str(binary), scenario, str(reps), "1", "1"], capture_output=True, text=True, check=True).stdout
+    return float(out.rsplit("wall", 1)[1].split()[2])
+
+
+def kinematics(before: Path | None, reps: int) -> None:
+    """Tracked kinematics (every second a full one): this build against an earlier one."""
+    if not EXAMPLE.exists():
+        subprocess.run(["cargo", "build", "--release", "--example", "run", "-p", "swarmsearch-core"], check=True,
+                       cwd=EXAMPLE.parents[3], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    now = example_rate(EXAMPLE, TRACKED, reps)
+    if before is None:
+        print(f"| tracked kinematics, 25 vehicles | {now:.3e} | (no --before build) | n/a |", flush=True)
+        return
+    then = example_rate(before, TRACKED, reps)
+    print(f"| tracked kinematics, 25 vehicles | {now:.3e} | {then:.3e} | {now / then:.2f}x (target 3x) |", flush=True)
+
+
 def study() -> float:
     with tempfile.TemporaryDirectory() as tmp:
         t0 = time.perf_counter()
@@ -120,6 +150,7 @@ def main(argv=None) -> int:
     ap.add_argument("--no-baseline", action="store_true")
     ap.add_argument("--no-study", action="store_true")
     ap.add_argument("--plot", type=Path, help="write the scaling plot here")
+    ap.add_argument("--before", type=Path, help="the engine example of an earlier build, for the kinematics row")
     a = ap.parse_args(argv)
     reps = 20 if a.quick else 100
     ours(25, 4, 1)  # warm up (imports, first model, caches) before anything is timed
@@ -130,6 +161,8 @@ def main(argv=None) -> int:
     print(f"\nspread 25-1000 vehicles: {100 * spread(by_vehicles):.0f} %; 0-500 rocks: {100 * spread(by_rocks):.0f} % (target 25 %)")
     print("\n| case | 1 thread steps/s | 2 threads steps/s | speed-up |\n|---|---|---|---|")
     threads(2 * reps)
+    print("\n| case (1 thread, engine example) | this build steps/s | earlier build steps/s | ratio |\n|---|---|---|---|")
+    kinematics(a.before, 2 if a.quick else 10)
     if not (a.quick or a.no_study):
         print(f"\nthesis-no-obstacles study (24 cells x 1000 replications, end to end): {study():.0f} s (target 30 s)")
     print(f"peak memory, 1000 replications of 100 vehicles (CLI, --out): {memory():.0f} MB (target 200 MB)")

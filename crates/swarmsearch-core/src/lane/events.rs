@@ -60,9 +60,6 @@ impl Model {
                         v.plan_quiet(t, w, rules);
                     }
                     full.insert(i, v.quiet.until + 1, t);
-                    if let Some(s) = spacing.as_mut() {
-                        s.update(i, v);
-                    }
                 }
             }
             if let Some(s) = spacing.as_mut() {

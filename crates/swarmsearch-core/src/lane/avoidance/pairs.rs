@@ -38,14 +38,14 @@ impl Pairs {
                     continue;
                 }
                 let (i, j) = (self.pairs[p].0 as usize, self.pairs[p].1 as usize);
-                let (a, b) = (plans.plans[i], plans.plans[j]);
-                let ((xi, yi), (xj, yj)) = (a.at(t), b.at(t));
+                let (a, b) = (&fleet[i], &fleet[j]);
+                let ((xi, yi), (xj, yj)) = (a.approx_at(t), b.approx_at(t));
                 let r2 = (xj - xi) * (xj - xi) + (yj - yi) * (yj - yi);
                 let mut seconds = 1;
                 if r2 <= plans.near2 {
                     plans.exact(i, j, t, fleet, full);
                 } else {
-                    let s = (r2.sqrt() - plans.dist - MARGIN) / (a.reach + b.reach);
+                    let s = (r2.sqrt() - plans.dist - MARGIN) / (plans.reach(a) + plans.reach(b));
                     if s >= 1.0 {
                         seconds = s.min(1e6) as u32;
                     }

@@ -1,6 +1,7 @@
 //! The event engine's avoidance: the close pairs of every second found without replaying the
 //! quiet vehicles. Each vehicle's plan until its next full second (where its straight run, or
-//! its wait, puts it) gives its position at any second to within rounding; only a pair whose
+//! its wait, puts it: `Vehicle::approx_at`) gives its position at any second to within
+//! rounding; only a pair whose
 //! planned distance is within the avoidance distance or nearly is replayed (`Vehicle::catch_up`)
 //! and tested exactly as the plain loop's sweep tests it, so the marks are the same.
 //!
@@ -17,7 +18,7 @@
 use super::pairs::Pairs;
 use super::sweep::Sweep;
 use crate::lane::schedule::Wheel;
-use crate::lane::vehicle::{Mode, Vehicle};
+use crate::lane::vehicle::Vehicle;
 
 /// The planned position of a quiet vehicle differs from its replayed one by rounding only: a
 /// few ulps per second (under 1e-7 m over a day within 10 km of the origin). Pairs closer than
@@ -27,28 +28,7 @@ pub(super) const MARGIN: f64 = 1e-4;
 /// Fleets up to this size use per-pair bounds; larger ones the sweep.
 const PAIRS_UP_TO: usize = 64;
 
-/// A vehicle's motion until its next full second, as a bound reads it: at x0 + (min(t, t1) -
-/// t0) * step, moving at most `reach` a second.
-#[derive(Debug, Clone, Copy)]
-pub(super) struct Plan {
-    x0: f64,
-    y0: f64,
-    dx: f64,
-    dy: f64,
-    t0: u32,
-    t1: u32,
-    pub reach: f64,
-}
-
-impl Plan {
-    #[inline]
-    pub fn at(&self, t: u32) -> (f64, f64) {
-        let m = (t.min(self.t1) - self.t0) as f64;
-        (self.x0 + m * self.dx, self.y0 + m * self.dy)
-    }
-}
-
-/// The fleet's plans and what both ways share.
+/// What both ways share: the distances and the speeds that bound a vehicle's move.
 pub(super) struct Plans {
     pub dist: f64,
     d2: f64,
@@ -57,18 +37,14 @@ pub(super) struct Plans {
     /// transit speed, if faster).
     slow: f64,
     pub fast: f64,
-    pub plans: Vec<Plan>,
 }
 
 impl Plans {
-    /// Vehicle `i`'s motion changed (a full second).
+    /// How far vehicle `v` may move in a second from now on: its speed, or the search speed
+    /// it takes at zone entry if that is faster.
     #[inline]
-    fn update(&mut self, i: usize, v: &Vehicle) {
-        let q = &v.quiet;
-        let runs = matches!(v.mode, Mode::Search) && q.moves_until > q.synced;
-        let (dx, dy) = if runs { q.step } else { (0.0, 0.0) };
-        let reach = if v.speed > self.slow { self.fast } else { self.slow };
-        self.plans[i] = Plan { x0: v.x, y0: v.y, dx, dy, t0: q.synced, t1: if runs { q.moves_until } else { q.synced }, reach };
+    pub fn reach(&self, v: &Vehicle) -> f64 {
+        if v.speed > self.slow { self.fast } else { self.slow }
     }
 
     /// A pair within the avoidance distance or nearly: both replayed to `t` and tested as the
@@ -90,8 +66,6 @@ impl Plans {
             // its quiet run ends here
             v.quiet.until = t;
             v.quiet.moves_until = v.quiet.moves_until.min(t);
-            let p = &mut self.plans[m];
-            p.t1 = p.t1.min(t);
             full.insert(m, t + 1, t);
         }
     }
@@ -114,19 +88,11 @@ impl Spacing {
             return None;
         }
         let fast = search_speed.max(transit_speed);
-        // a vehicle waiting for its release stays where it is
-        let plans = fleet.iter().map(|v| Plan { x0: v.x, y0: v.y, dx: 0.0, dy: 0.0, t0: 0, t1: 0, reach: fast }).collect();
-        let plans = Plans { dist, d2: dist * dist, near2: (dist + MARGIN) * (dist + MARGIN), slow: search_speed, fast, plans };
+        let plans = Plans { dist, d2: dist * dist, near2: (dist + MARGIN) * (dist + MARGIN), slow: search_speed, fast };
         // present from the second its clock reaches 0 (bug_avoid: clock >= 0)
         let present: Vec<u32> = fleet.iter().map(|v| (-v.clock).max(0) as u32).collect();
         let way = if fleet.len() <= PAIRS_UP_TO { Way::Pairs(Pairs::new(&present)) } else { Way::Sweep(Sweep::new(present)) };
         Some(Spacing { plans, way })
-    }
-
-    /// Vehicle `i` has had a full second: its new plan.
-    #[inline]
-    pub fn update(&mut self, i: usize, v: &Vehicle) {
-        self.plans.update(i, v);
     }
 
     /// After second `t`: mark the lower-ranked vehicle of every pair within the avoidance

@@ -8,60 +8,63 @@ use crate::lane::vehicle::Vehicle;
 /// How far the sweep looks for the closest pair, m.
 const LOOK: f64 = 10.0;
 
+/// A vehicle where its plan puts it: (y, x, rank); a vehicle not yet present at y = infinity.
+type Spot = (f64, f64, u32);
+
 pub(super) struct Sweep {
     /// The second from which each vehicle takes part.
     present: Vec<u32>,
-    /// The planned positions of the last sweep, and the vehicles sorted by y.
-    at: Vec<(f64, f64)>,
-    order: Vec<u32>,
+    /// The fleet sorted by y as of the last sweep (an insertion sort keeps it so: O(vehicles)
+    /// when few swap places).
+    spots: Vec<Spot>,
     /// No pair can be within the avoidance distance up to this second.
     quiet_until: u32,
 }
 
 impl Sweep {
     pub(super) fn new(present: Vec<u32>) -> Sweep {
-        let n = present.len();
-        Sweep { present, at: vec![(0.0, 0.0); n], order: (0..n as u32).collect(), quiet_until: 0 }
+        let spots = (0..present.len() as u32).map(|i| (f64::INFINITY, 0.0, i)).collect();
+        Sweep { present, spots, quiet_until: 0 }
     }
 
     pub(super) fn check(&mut self, plans: &mut Plans, t: u32, fleet: &mut [Vehicle], full: &mut Wheel) {
         if t <= self.quiet_until {
             return;
         }
-        for (a, p) in self.at.iter_mut().zip(&plans.plans) {
-            *a = p.at(t);
+        let mut all_present = true;
+        for s in self.spots.iter_mut() {
+            let i = s.2 as usize;
+            if self.present[i] > t {
+                all_present = false;
+                s.0 = f64::INFINITY;
+            } else {
+                (s.1, s.0) = fleet[i].approx_at(t);
+            }
         }
-        let (at, o) = (&self.at, &mut self.order);
+        let o = &mut self.spots;
         for i in 1..o.len() {
             let mut k = i;
-            while k > 0 && at[o[k - 1] as usize].1 > at[o[k] as usize].1 {
+            while k > 0 && o[k - 1].0 > o[k].0 {
                 o.swap(k - 1, k);
                 k -= 1;
             }
         }
         let near = plans.dist + MARGIN;
         let mut closest = LOOK;
-        let mut all_present = true;
-        for a in 0..self.order.len() {
-            let i = self.order[a] as usize;
-            if self.present[i] > t {
-                all_present = false;
-                continue;
+        for a in 0..self.spots.len() {
+            let (yi, xi, i) = self.spots[a];
+            if yi == f64::INFINITY {
+                break;
             }
-            let (xi, yi) = self.at[i];
-            for &j in &self.order[a + 1..] {
-                let j = j as usize;
-                let dy = self.at[j].1 - yi;
+            for &(yj, xj, j) in &self.spots[a + 1..] {
+                let dy = yj - yi;
                 if dy >= closest && dy > near {
                     break;
                 }
-                if self.present[j] > t {
-                    continue;
-                }
-                let dx = self.at[j].0 - xi;
+                let dx = xj - xi;
                 let r2 = dx * dx + dy * dy;
                 if r2 <= plans.near2 {
-                    plans.exact(i, j, t, fleet, full);
+                    plans.exact(i as usize, j as usize, t, fleet, full);
                 }
                 if r2 < closest * closest {
                     closest = r2.sqrt();
