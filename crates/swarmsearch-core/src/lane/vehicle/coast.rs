@@ -1,11 +1,12 @@
-//! Quiet seconds: most vehicle-seconds are a straight run between events (a turn every TBHC, a
-//! boundary, an object coming within sensor range). After each full step, a searching vehicle
+//! Quiet runs: most vehicle-seconds are a straight run between events (a turn every TBHC, a
+//! boundary, an object coming within sensor range). After each full second, a searching vehicle
 //! works out how many following seconds are *certainly* uneventful — no target or obstacle can
-//! be within sensor range at their start, no move can reach the edge band or a rock — and in
-//! those seconds it only moves ("coasts"); a stopped vehicle (position check, edge stop,
-//! classification) coasts through the seconds in which it only waits. The arithmetic of a coasting second is exactly that of
-//! a full one (the same additions in the same order), so results are bit-identical to stepping
-//! every second in full (`Stepping::Plain`, the reference, tested against this on many seeds).
+//! be within sensor range at their start, no move can reach the edge band or a rock
+//! (`plan_quiet`); a stopped vehicle (position check, edge stop, classification) how many it
+//! only waits. The event engine (lane/events.rs) does not visit it in them: `catch_up` replays
+//! them when someone needs the vehicle's state, with exactly the additions full seconds would
+//! make, so results are bit-identical to stepping every second in full (`Stepping::Plain`, the
+//! reference, tested against this on many seeds in tests/stepping.rs).
 
 use crate::common::geometry::floor;
 use crate::lane::area::BOUND_EPS as EPS;
@@ -86,16 +87,13 @@ impl Vehicle {
     }
 
     /// Where the vehicle is at second `t` of its quiet run, to within rounding (a bound's
-    /// reading: `catch_up` gives the exact position).
+    /// reading: `catch_up` gives the exact position). Only a searching vehicle's run has moves
+    /// left (`moves_until` > `synced`): anyone else stays where it is until its next full second.
     #[inline]
     pub fn approx_at(&self, t: u32) -> (f64, f64) {
         let q = &self.quiet;
-        if matches!(self.mode, Mode::Search) && q.moves_until > q.synced {
-            let m = (t.min(q.moves_until) - q.synced) as f64;
-            (self.x + m * q.step.0, self.y + m * q.step.1)
-        } else {
-            (self.x, self.y)
-        }
+        let m = t.min(q.moves_until).saturating_sub(q.synced) as f64;
+        (self.x + m * q.step.0, self.y + m * q.step.1)
     }
 
     /// Seconds of a stop that are only waiting: the full second that ends it (turn, back-up,
