@@ -60,7 +60,7 @@ impl Vehicle {
         self.clock += k as i64;
         match &mut self.mode {
             Mode::PositionCheck { waited } | Mode::EdgeStop { waited } | Mode::Classify { waited, .. } => *waited += k,
-            Mode::Search => {
+            Mode::Search | Mode::Transit => {
                 let last = t.min(self.quiet.moves_until);
                 if last < from {
                     return;
@@ -76,7 +76,9 @@ impl Vehicle {
                 self.py = y;
                 self.x = x + dx;
                 self.y = y + dy;
-                self.free_s += last - from + 1;
+                if matches!(self.mode, Mode::Search) {
+                    self.free_s += last - from + 1;
+                }
                 // the heading change fell due with the last move; its waiting seconds follow
                 if self.quiet.turns && t >= self.quiet.moves_until {
                     self.mode = Mode::PositionCheck { waited: t - self.quiet.moves_until };
@@ -130,6 +132,9 @@ impl Vehicle {
             self.quiet.until = t + waits;
             return;
         }
+        if matches!(self.mode, Mode::Transit) {
+            return self.plan_transit(t, w, rules);
+        }
         if !matches!(self.mode, Mode::Search) || rules.substeps != 1 || self.missed.is_some() {
             return;
         }
@@ -165,6 +170,25 @@ impl Vehicle {
             self.quiet.moves_until = t + j;
             self.quiet.turns = j == turn;
             self.quiet.until = t + j + if j == turn { rules.position_check_s } else { 0 };
+        }
+    }
+
+    /// After a full second in transit (II.C: straight up the lane, sensing nothing): the moves
+    /// before the one that reaches the zone are quiet, in a rectangular lane without obstacles
+    /// (where transit slides round nothing) and on the straight transit (only y changes).
+    fn plan_transit(&mut self, t: u32, w: &World, rules: &Rules) {
+        let lane = &w.field.lane;
+        let (dx, dy) = (self.heading.x * self.speed, self.heading.y * self.speed);
+        if rules.substeps != 1 || !w.obstacles.is_empty() || lane.shaped() || dx != 0.0 || dy <= 0.0 {
+            return;
+        }
+        // the k-th move stays short of the zone (plan.arrived: y >= its low edge) for k <= j
+        let j = floor((lane.zone(self.zone).0 - self.y - EPS) / dy);
+        if j >= 1.0 {
+            self.quiet.step = (dx, dy);
+            self.quiet.moves_until = t + j.min(1e6) as u32;
+            self.quiet.turns = false;
+            self.quiet.until = self.quiet.moves_until;
         }
     }
 }
