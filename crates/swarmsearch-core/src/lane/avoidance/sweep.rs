@@ -32,6 +32,7 @@ impl Sweep {
             return;
         }
         let mut all_present = true;
+        let mut reach: f64 = 0.0;
         for s in self.spots.iter_mut() {
             let i = s.2 as usize;
             if self.present[i] > t {
@@ -39,6 +40,7 @@ impl Sweep {
                 s.0 = f64::INFINITY;
             } else {
                 (s.1, s.0) = fleet[i].approx_at(t);
+                reach = reach.max(plans.reach(&fleet[i]));
             }
         }
         let o = &mut self.spots;
@@ -71,8 +73,8 @@ impl Sweep {
                 }
             }
         }
-        // every pair stays out of the avoidance distance for (closest - D) / (2 fast) seconds
-        let k = (closest - plans.dist - MARGIN) / (2.0 * plans.fast);
+        // every pair stays out of the avoidance distance for (closest - D) / (2 reach) seconds
+        let k = (closest - plans.dist - MARGIN) / (2.0 * reach);
         self.quiet_until = if all_present && k >= 1.0 { t + k.min(1e6) as u32 } else { t };
     }
 }
