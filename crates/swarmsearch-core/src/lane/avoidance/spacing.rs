@@ -48,26 +48,29 @@ impl Plans {
     }
 
     /// A pair within the avoidance distance or nearly: both replayed to `t` and tested as the
-    /// plain loop tests them; the lower-ranked (higher-numbered) of a close pair waits the next
-    /// second (bug_avoid), which becomes its next full second (in `full`).
-    #[cold]
+    /// plain loop tests them.
+    #[inline]
     pub fn exact(&mut self, i: usize, j: usize, t: u32, fleet: &mut [Vehicle], full: &mut Wheel) {
         fleet[i].catch_up(t);
         fleet[j].catch_up(t);
         let (a, b) = (&fleet[i], &fleet[j]);
         let (dx, dy) = (b.x - a.x, b.y - a.y);
-        if dx * dx + dy * dy > self.d2 {
-            return;
+        if dx * dx + dy * dy <= self.d2 {
+            mark(&mut fleet[i.max(j)], t, full);
         }
-        let m = i.max(j);
-        let v = &mut fleet[m];
-        v.yield_next = true;
-        if v.quiet.until > t {
-            // its quiet run ends here
-            v.quiet.until = t;
-            v.quiet.moves_until = v.quiet.moves_until.min(t);
-            full.insert(m, t + 1, t);
-        }
+    }
+}
+
+/// The lower-ranked (higher-numbered) vehicle of a close pair waits the next second (bug_avoid),
+/// which becomes its next full second (in `full`).
+#[cold]
+fn mark(v: &mut Vehicle, t: u32, full: &mut Wheel) {
+    v.yield_next = true;
+    if v.quiet.until > t {
+        // its quiet run ends here
+        v.quiet.until = t;
+        v.quiet.moves_until = v.quiet.moves_until.min(t);
+        full.insert(v.id as usize, t + 1, t);
     }
 }
 
