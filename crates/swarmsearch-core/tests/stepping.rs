@@ -1,5 +1,5 @@
-//! The event engine (the default: quiet seconds replayed lazily, avoidance from per-pair bounds
-//! or the planned-position sweep) against the plain stepper (every check every second):
+//! The event engine (the default: quiet seconds replayed lazily, avoidance swept over planned
+//! positions) against the plain stepper (every check every second):
 //! identical per-replication results — summaries, curves, per-target and per-rock outcomes.
 
 use serde_json::json;
@@ -74,23 +74,23 @@ fn under_the_mapping_options() {
 }
 
 #[test]
-fn avoidance_per_pair_bounds_with_wide_spacing_and_slow_release() {
-    // many close pairs (a 3 m avoidance distance), vehicles released one pair every 20 s, and
-    // transit at three times the search speed: per-pair bounds with both reaches
+fn avoidance_with_wide_spacing_and_slow_release() {
+    // many close pairs (a 3 m avoidance distance), vehicles released one pair every 20 s (the
+    // sweep runs every second until all are out), and transit at three times the search speed
     same(json!({"avoidance": {"vehicle_distance_m": 3.0}, "fleet": {"vehicles": 12, "release_interval_s": 20,
                 "transit_speed_mps": 0.9144}, "mission": {"duration_s": 3600}}), 1..4, 2);
 }
 
 #[test]
-fn avoidance_sweep_of_a_large_fleet() {
-    // over 64 vehicles: the sweep over planned positions, with rocks and a 2 m distance
+fn avoidance_in_a_large_fleet() {
+    // 90 vehicles, rocks and a 2 m distance: some pair is always near
     same(json!({"fleet": {"vehicles": 90}, "avoidance": {"vehicle_distance_m": 2.0}, "obstacles": {"count": 20},
                 "mission": {"duration_s": 1800}}), 1..3, 1);
 }
 
 #[test]
 fn avoidance_with_dynamics_and_the_lawnmower() {
-    // no quiet runs (every second full), avoidance from bounds all the same
+    // no quiet runs (every second full), avoidance swept over the same planned positions
     same(json!({"kinematics": {"model": "tracked"}, "fleet": {"vehicles": 20}, "avoidance": {"vehicle_distance_m": 2.0},
                 "mission": {"duration_s": 1200}}), 1..3, 1);
     same(json!({"search": {"policy": "lawnmower"}, "fleet": {"vehicles": 10}, "avoidance": {"vehicle_distance_m": 2.0},

@@ -4,11 +4,10 @@
 //! The plain loop finds the close pairs with `Crowd` (below): every second, the fleet kept
 //! sorted along the lane (y; an insertion sort of a nearly sorted order is O(vehicles)) and
 //! swept. The event engine finds the very same pairs with `Spacing` (spacing.rs) without
-//! replaying the quiet vehicles: from each vehicle's plan, and per-pair bounds.
+//! replaying the quiet vehicles: from each vehicle's plan, and only once the closest pair may
+//! have closed in.
 
-mod pairs;
 mod spacing;
-mod sweep;
 
 pub use spacing::Spacing;
 
