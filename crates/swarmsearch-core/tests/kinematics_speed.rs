@@ -1,0 +1,124 @@
+//! The faster non-ideal stepping (issue #13 item 6) is bit-identical to the code it replaced:
+//! whole replications of tracked, steered and navigation-error scenarios, and every vehicle's
+//! pose every second, against digests recorded before the change.
+//!
+//! The digests in `DIGESTS` were recorded from the engine at commit 8e9a538 (before the
+//! speed-up) by running this file's `record` case: `RECORD=1 cargo test --release -p
+//! swarmsearch-core --test kinematics_speed -- --nocapture`, which prints the lines instead of
+//! comparing them.
+
+use serde_json::json;
+use std::path::Path;
+use swarmsearch_core::{Model, Scenario};
+
+fn fnv(h: &mut u64, bytes: &[u8]) {
+    for b in bytes {
+        *h ^= *b as u64;
+        *h = h.wrapping_mul(0x100_0000_01b3);
+    }
+}
+
+/// The cases: each path the speed-up touches (Euler steps, saturated and settled turns, the
+/// steering angle's limit, slip, compass and GPS error of each kind, rocks and shapes met with a
+/// true heading, the lawnmower, several sub-steps a second).
+fn cases() -> Vec<(&'static str, serde_json::Value)> {
+    let m = |d: u32| json!({"duration_s": d, "end_when_all_identified": false});
+    vec![
+        ("tracked", json!({"kinematics": {"model": "tracked"}, "mission": m(3600)})),
+        ("steered", json!({"kinematics": {"model": "steered"}, "mission": m(3600)})),
+        ("steered-limit", json!({"kinematics": {"model": "steered", "max_steer_deg": 5, "heading_gain_per_s": 4}, "mission": m(2400)})),
+        ("tracked-settles", json!({"kinematics": {"model": "tracked", "heading_gain_per_s": 8, "max_heading_rate_deg_s": 360}, "mission": m(2400)})),
+        ("tracked-slow", json!({"kinematics": {"model": "tracked", "max_heading_rate_deg_s": 5, "track_slip": 0.2}, "mission": m(2400)})),
+        ("ideal-gm", json!({"navigation": {"gps": "gauss-markov", "gps_sigma_m": 1.0, "compass_noise_deg": 2, "compass_bias_deg": 1}, "mission": m(3600)})),
+        ("ideal-bias", json!({"navigation": {"compass_bias_deg": 3}, "mission": m(3600)})),
+        ("ideal-bounded", json!({"navigation": {"gps": "bounded"}, "mission": m(3600)})),
+        ("tracked-nav-lawnmower", json!({"kinematics": {"model": "tracked"}, "search": {"policy": "lawnmower"},
+                                         "navigation": {"gps": "bounded", "compass_noise_deg": 3}, "mission": m(2400)})),
+        ("steered-rocks-gps", json!({"kinematics": {"model": "steered"}, "obstacles": {"count": 40},
+                                     "navigation": {"gps": "gauss-markov", "gps_sigma_m": 0.5}, "mission": m(2400)})),
+        ("tracked-rocks-nav", json!({"kinematics": {"model": "tracked"}, "obstacles": {"count": 60},
+                                     "navigation": {"compass_bias_deg": 2}, "mission": m(2400)})),
+        ("tracked-shapes", json!({"kinematics": {"model": "tracked"}, "obstacles": {"count": 10, "hedgehogs": 8, "wires": 2}, "mission": m(2400)})),
+        ("ideal-nav-shapes", json!({"obstacles": {"hedgehogs": 8, "wires": 2}, "navigation": {"compass_noise_deg": 4}, "mission": m(2400)})),
+        ("tracked-fast", json!({"kinematics": {"model": "tracked"}, "fleet": {"search_speed_mps": 1.5}, "mission": m(1800)})),
+        ("steered-fast-nav", json!({"kinematics": {"model": "steered"}, "fleet": {"search_speed_mps": 1.5},
+                                    "navigation": {"gps": "gauss-markov", "compass_noise_deg": 1}, "mission": m(1800)})),
+    ]
+}
+
+/// One line per case and replication: the replication's Debug text and every vehicle's pose
+/// (position, commanded heading, true heading, belief) every second, hashed bit for bit.
+fn lines() -> Vec<String> {
+    let mut out = Vec::new();
+    for (name, v) in cases() {
+        let sc = Scenario::from_value(&v, Path::new(".")).expect("valid scenario");
+        let m = Model::new(sc);
+        for rep in 0..2u64 {
+            let mut poses: u64 = 0xcbf2_9ce4_8422_2325;
+            let r = m.replicate_with(21, rep, |t, fleet, _| {
+                fnv(&mut poses, &t.to_le_bytes());
+                for v in fleet {
+                    let psi = v.dynamics.as_ref().map_or(f64::NAN, |d| d.psi);
+                    let (bx, by) = v.belief();
+                    for f in [v.x, v.y, v.heading.x, v.heading.y, psi, bx, by] {
+                        fnv(&mut poses, &f.to_bits().to_le_bytes());
+                    }
+                    fnv(&mut poses, &[v.mode.code()]);
+                }
+            });
+            let mut whole: u64 = 0xcbf2_9ce4_8422_2325;
+            fnv(&mut whole, format!("{r:?}").as_bytes());
+            out.push(format!("{name} {rep} {} {} {whole:016x} {poses:016x}", r.identified, r.encounters));
+        }
+    }
+    out
+}
+
+#[test]
+fn non_ideal_replications_are_bit_identical_to_the_recorded_ones() {
+    let got = lines();
+    if std::env::var_os("RECORD").is_some() {
+        for l in &got {
+            println!("{l}");
+        }
+        return;
+    }
+    let want: Vec<&str> = DIGESTS.lines().map(str::trim).filter(|l| !l.is_empty()).collect();
+    assert_eq!(got.len(), want.len());
+    for (g, w) in got.iter().zip(&want) {
+        assert_eq!(g, w);
+    }
+}
+
+const DIGESTS: &str = "
+tracked 0 31 90 d24b87e179b8c057 471c00a314f188f0
+tracked 1 29 79 46232e23eefdb543 3e1640a58e86782c
+steered 0 31 90 d24b87e179b8c057 359351bcf91e1494
+steered 1 29 79 46232e23eefdb543 976141b222e8d579
+steered-limit 0 23 48 7047ab77dad081de 3bbc21cc074757d4
+steered-limit 1 21 37 00120cadf955fbf4 9d924bbc252a72cc
+tracked-settles 0 23 51 dd7c2dbbbf6f2013 e399d3fa52725ea1
+tracked-settles 1 21 59 1f48d4e0952dbe10 1487bd503fcd2b45
+tracked-slow 0 21 53 ce57cb7d80a09f15 c6584fa1f766fc8c
+tracked-slow 1 22 54 18e63469d636b955 0e5bb6909d3815e4
+ideal-gm 0 24 69 2115692dce99855f 8ca0a76c75eb669f
+ideal-gm 1 32 101 133279201c71c176 2a145298a4e1e49a
+ideal-bias 0 36 88 45171cdb458344e7 c7c24e8967eebb6e
+ideal-bias 1 34 96 94e7b2fecd8ebb1c eee3fde9d652bb3a
+ideal-bounded 0 33 75 31c93746ecb32b4c e450f5f030788897
+ideal-bounded 1 42 127 38d5cb82fb1c080c 70a92c49199799ce
+tracked-nav-lawnmower 0 30 61 e43a93cc42680456 934622081add1958
+tracked-nav-lawnmower 1 19 28 929ce20bcb40b8e2 259d3f866956ea75
+steered-rocks-gps 0 27 71 feba0847acf4044d 0a74b6b670aac3fa
+steered-rocks-gps 1 20 45 e84fd0c605f88f6d c2e2ac369a80e44d
+tracked-rocks-nav 0 28 53 7d1005b34a3a4b86 dccc7a2d2347de9d
+tracked-rocks-nav 1 15 36 b7695172aa474cfe 2a43149b2ac8ec14
+tracked-shapes 0 26 65 ed504f2a0efbf02b 2085efa936038f92
+tracked-shapes 1 28 70 0803a5a714216cca 2e7e6a36293c9f55
+ideal-nav-shapes 0 19 45 3062860296eef340 3f2159fdf5332b04
+ideal-nav-shapes 1 27 67 b0b2dca739e2c477 b0956558c1ffcbe7
+tracked-fast 0 43 152 9c974453aa9c5241 2143f1ea589c24f4
+tracked-fast 1 48 180 bf7b1beca776b5f3 7afa87e9ff6ef65b
+steered-fast-nav 0 46 152 c789f3ce719a8b57 baf8a5c16549ceba
+steered-fast-nav 1 41 149 1543f4b07fc31cc4 e4298067ebc485f7
+";
