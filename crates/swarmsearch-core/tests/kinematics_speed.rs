@@ -9,6 +9,8 @@
 
 use serde_json::json;
 use std::path::Path;
+use swarmsearch_core::common::kinematics::wrap;
+use swarmsearch_core::common::rng::Stream;
 use swarmsearch_core::{Model, Scenario};
 
 fn fnv(h: &mut u64, bytes: &[u8]) {
@@ -87,6 +89,46 @@ fn non_ideal_replications_are_bit_identical_to_the_recorded_ones() {
     assert_eq!(got.len(), want.len());
     for (g, w) in got.iter().zip(&want) {
         assert_eq!(g, w);
+    }
+}
+
+/// `wrap` as it was first written (rem_euclid throughout): its fast paths must give these bits.
+fn wrap_reference(a: f64) -> f64 {
+    let t = std::f64::consts::TAU;
+    let mut w = a.rem_euclid(t);
+    if w > std::f64::consts::PI {
+        w -= t;
+    }
+    w
+}
+
+#[test]
+fn wrap_gives_the_bits_of_rem_euclid() {
+    use std::f64::consts::{PI, TAU};
+    let mut probes = vec![0.0, -0.0, PI, -PI, TAU, -TAU, 2.0 * TAU, -2.0 * TAU, 3.0 * TAU, -3.0 * TAU, f64::MIN_POSITIVE,
+                          -f64::MIN_POSITIVE, 5e-324, -5e-324, 1e300, -1e300, f64::INFINITY, f64::NEG_INFINITY, f64::NAN];
+    // the neighbours of every boundary of the fast paths, a few ulps either side
+    for b in [PI, TAU, 2.0 * TAU, 3.0 * PI] {
+        for s in [1.0, -1.0] {
+            let mut x = s * b;
+            for _ in 0..4 {
+                x = x.next_down();
+            }
+            for _ in 0..9 {
+                probes.push(x);
+                x = x.next_up();
+            }
+        }
+    }
+    // and a million uniform angles in (-20, 20) rad, and small ones near 0
+    let mut rng = Stream::new(3, 0);
+    for _ in 0..1_000_000 {
+        let u = rng.uniform();
+        probes.push(40.0 * u - 20.0);
+        probes.push((u - 0.5) * 1e-9);
+    }
+    for a in probes {
+        assert_eq!(wrap(a).to_bits(), wrap_reference(a).to_bits(), "wrap({a:e})");
     }
 }
 

@@ -66,9 +66,20 @@ pub struct Pose {
 }
 
 /// Wrap an angle to (-pi, pi].
+#[inline]
 pub fn wrap(a: f64) -> f64 {
     let t = std::f64::consts::TAU;
-    let mut w = a.rem_euclid(t);
+    // rem_euclid(a, t) is r = fmod(a, t), plus t when r < 0. fmod is exact: a itself for |a| < t,
+    // and a -+ t for t <= |a| < 2 t (exact by Sterbenz's lemma; a = -t is left to fmod, whose
+    // -0 the subtraction would make +0). So the call is needed only beyond: the same bits.
+    let r = if a.abs() < t {
+        a
+    } else if a.abs() < 2.0 * t && a != -t {
+        a - t.copysign(a)
+    } else {
+        a % t
+    };
+    let mut w = if r < 0.0 { r + t } else { r };
     if w > std::f64::consts::PI {
         w -= t;
     }
@@ -130,16 +141,42 @@ impl Kinematics {
     /// Drive for `dt` seconds at commanded speed `u_com` toward commanded heading `psi_com`, the
     /// compass reading the true heading plus `compass_err`: `STEPS` Euler steps of the forward
     /// solution. (Not for `ideal`, whose turns are instant.)
+    ///
+    /// Each step is a pure function of the heading (the commands are fixed for the move): a
+    /// step that leaves the heading's bits unchanged repeats to the end of the move, so its
+    /// displacement is added again without recomputing it; a commanded rate equal to the last
+    /// step's (a saturated turn) reuses the last response. The same operations in the same order
+    /// as the plain loop, so the same bits.
     pub fn advance(&self, p: Pose, psi_com: f64, compass_err: f64, u_com: f64, dt: f64) -> Pose {
         let h = dt / STEPS as f64;
         let mut q = p;
-        for _ in 0..STEPS {
+        let mut last: Option<(u64, (f64, f64))> = None;
+        let mut n = 0;
+        while n < STEPS {
             let r_com = self.rate_command(psi_com, q.psi + compass_err);
-            let (u, r) = self.response(u_com, r_com);
+            let (u, r) = match last {
+                Some((bits, ur)) if bits == r_com.to_bits() => ur,
+                _ => {
+                    let ur = self.response(u_com, r_com);
+                    last = Some((r_com.to_bits(), ur));
+                    ur
+                }
+            };
             let (s, c) = q.psi.sin_cos();
-            q.x += u * c * h;
-            q.y += u * s * h;
-            q.psi = wrap(q.psi + r * h);
+            let (dx, dy) = (u * c * h, u * s * h);
+            q.x += dx;
+            q.y += dy;
+            n += 1;
+            let psi = wrap(q.psi + r * h);
+            if psi.to_bits() == q.psi.to_bits() {
+                // settled: every remaining step is this one again
+                for _ in n..STEPS {
+                    q.x += dx;
+                    q.y += dy;
+                }
+                break;
+            }
+            q.psi = psi;
         }
         q
     }
