@@ -15,6 +15,7 @@
 //! Pure functions on plain state (`Pose`); the lane's vehicles drive through them in
 //! `lane/vehicle/dynamics.rs`. The continuous model is integrated with `STEPS` fixed Euler steps per move (deterministic).
 
+use crate::common::geometry::Heading;
 use serde::Serialize;
 
 /// Euler steps per move (per sub-step of the 1-s step).
@@ -63,6 +64,52 @@ pub struct Pose {
     pub x: f64,
     pub y: f64,
     pub psi: f64,
+}
+
+/// What a vehicle's controller last computed from an unchanged input, so that it is not computed
+/// again: the commanded heading's angle (`Heading::angle`, an atan2) and the sine and cosine of
+/// the true heading. Keyed on the inputs' bits, so a hit returns exactly what the call would;
+/// no model state.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Memo {
+    command: Option<(u64, u64)>,
+    angle: f64,
+    psi: Option<u64>,
+    sin: f64,
+    cos: f64,
+}
+
+impl Memo {
+    /// `h.angle()`.
+    #[inline]
+    pub fn angle(&mut self, h: Heading) -> f64 {
+        let key = Some((h.x.to_bits(), h.y.to_bits()));
+        if self.command != key {
+            self.command = key;
+            self.angle = h.angle();
+        }
+        self.angle
+    }
+
+    /// `psi.sin_cos()`.
+    #[inline]
+    pub fn sin_cos(&mut self, psi: f64) -> (f64, f64) {
+        if self.psi != Some(psi.to_bits()) {
+            self.psi = Some(psi.to_bits());
+            (self.sin, self.cos) = psi.sin_cos();
+        }
+        (self.sin, self.cos)
+    }
+
+    /// `Heading::from_angle(psi)`, from the sine and cosine kept if they are psi's.
+    #[inline]
+    pub fn heading(&self, psi: f64) -> Heading {
+        if self.psi == Some(psi.to_bits()) {
+            Heading { x: self.cos, y: self.sin }
+        } else {
+            Heading::from_angle(psi)
+        }
+    }
 }
 
 /// Wrap an angle to (-pi, pi].

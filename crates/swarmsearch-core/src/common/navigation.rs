@@ -109,6 +109,9 @@ pub struct Nav {
     pub bias: f64,
     /// Time-varying compass error, rad.
     pub noise: Markov,
+    /// The controller's last results from unchanged inputs (kinematics::Memo; no model state:
+    /// kept here, in the per-vehicle state the dynamics own).
+    pub memo: crate::common::kinematics::Memo,
 }
 
 impl Nav {
@@ -122,7 +125,7 @@ impl Nav {
             ),
             _ => (Markov::new(0.0, 1.0, 1.0, &mut rng), Markov::new(0.0, 1.0, 1.0, &mut rng)),
         };
-        let mut nav = Nav { rng, gps: spec.gps, sigma: spec.gps_sigma_m, bound: spec.gps_bound_m, gx, gy, ex: 0.0, ey: 0.0, bias, noise };
+        let mut nav = Nav { rng, gps: spec.gps, sigma: spec.gps_sigma_m, bound: spec.gps_bound_m, gx, gy, ex: 0.0, ey: 0.0, bias, noise, memo: Default::default() };
         nav.fix();
         nav
     }

@@ -40,7 +40,7 @@ impl Vehicle {
     pub fn facing(&self) -> Heading {
         match &self.dynamics {
             None => self.heading,
-            Some(d) => Heading::from_angle(d.psi),
+            Some(d) => d.nav.memo.heading(d.psi),
         }
     }
 
@@ -56,11 +56,8 @@ impl Vehicle {
     #[inline]
     pub(crate) fn sync_heading(&mut self) {
         // (the angle only when there are dynamics: atan2 on every back-off costs the ideal path)
-        if self.dynamics.is_some() {
-            let a = self.heading.angle();
-            if let Some(d) = self.dynamics.as_mut() {
-                d.psi = a;
-            }
+        if let Some(d) = self.dynamics.as_mut() {
+            d.psi = d.nav.memo.angle(self.heading);
         }
     }
 
@@ -73,12 +70,12 @@ impl Vehicle {
             return if self.try_move(len, w) { Ok(()) } else { Err(self.ahead(self.heading, len)) };
         };
         let err = d.nav.compass_error();
-        let psi_com = self.heading.angle();
+        let psi_com = d.nav.memo.angle(self.heading);
         let (nx, ny) = match rules.kinematics.model {
             KinModel::Ideal => {
                 // instant turn: the true heading is the command less the compass error
                 d.psi = wrap(psi_com - err);
-                let (s, c) = d.psi.sin_cos();
+                let (s, c) = d.nav.memo.sin_cos(d.psi);
                 (self.x + len * c, self.y + len * s)
             }
             _ => {
