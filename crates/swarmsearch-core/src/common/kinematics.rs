@@ -115,6 +115,21 @@ impl Memo {
 /// Wrap an angle to (-pi, pi].
 #[inline]
 pub fn wrap(a: f64) -> f64 {
+    // [0, pi] is its own wrap: a branch, not a select, keeps the others off the heading's chain
+    if (0.0..=std::f64::consts::PI).contains(&a) {
+        return a;
+    }
+    if (-std::f64::consts::PI..0.0).contains(&a) {
+        // (what the general case computes for these)
+        let w = a + std::f64::consts::TAU;
+        return if w > std::f64::consts::PI { w - std::f64::consts::TAU } else { w };
+    }
+    wrap_beyond(a)
+}
+
+/// `wrap` outside [0, pi] (and of NaN).
+#[inline(never)]
+fn wrap_beyond(a: f64) -> f64 {
     let t = std::f64::consts::TAU;
     // rem_euclid(a, t) is r = fmod(a, t), plus t when r < 0. fmod is exact: a itself for |a| < t,
     // and a -+ t for t <= |a| < 2 t (exact by Sterbenz's lemma; a = -t is left to fmod, whose
@@ -148,6 +163,13 @@ pub fn turning_radius(wheelbase: f64, beta: f64) -> f64 {
     wheelbase / (2.0 * beta.tan())
 }
 
+/// `r.clamp(-max, max)`, out of line.
+#[cold]
+#[inline(never)]
+fn limit(r: f64, max: f64) -> f64 {
+    r.clamp(-max, max)
+}
+
 impl Kinematics {
     pub fn new(s: &KinematicsSpec) -> Kinematics {
         Kinematics {
@@ -162,24 +184,38 @@ impl Kinematics {
     }
 
     /// The commanded heading rate: K times the heading error as measured, limited.
+    #[inline]
     pub fn rate_command(&self, psi_com: f64, psi_measured: f64) -> f64 {
-        (self.k * wrap(psi_com - psi_measured)).clamp(-self.max_rate, self.max_rate)
+        let r = self.k * wrap(psi_com - psi_measured);
+        // within the limit (most steps): a branch, not min/max, on the heading's chain
+        if r >= -self.max_rate && r <= self.max_rate { r } else { limit(r, self.max_rate) }
     }
 
     /// Actual forward speed and heading rate for commands (u_com, r_com).
+    #[inline]
     pub fn response(&self, u_com: f64, r_com: f64) -> (f64, f64) {
         match self.model {
             KinModel::Ideal => (u_com, r_com),
             KinModel::Tracked => {
-                let (vl, vr) = track_speeds(u_com, r_com, self.track_width);
-                let s = 1.0 - self.slip;
-                forward(vl * s, vr * s, self.track_width)
+                let d = self.track_width;
+                // track_speeds: u -+ d r / 2, with (d / 2) r for (d r) / 2 (the same: halving
+                // is exact while d r is normal, which |r| >= 1e-300 or r = 0 ensure, d >= 1e-3)
+                let (vl, vr) = track_speeds(u_com, r_com, d);
+                if self.slip == 0.0 {
+                    // each track delivers all of its command: v * 1.0 is v
+                    forward(vl, vr, d)
+                } else {
+                    let s = 1.0 - self.slip;
+                    forward(vl * s, vr * s, d)
+                }
             }
             KinModel::Steered => {
                 if u_com <= 0.0 {
                     return (0.0, 0.0);
                 }
-                let beta = (self.wheelbase * r_com / (2.0 * u_com)).atan().clamp(-self.max_steer, self.max_steer);
+                let beta = (self.wheelbase * r_com / (2.0 * u_com)).atan();
+                // within the limit (most steps): a branch, not min/max, on the heading's chain
+                let beta = if beta >= -self.max_steer && beta <= self.max_steer { beta } else { limit(beta, self.max_steer) };
                 (u_com, u_com / turning_radius(self.wheelbase, beta))
             }
         }
@@ -195,12 +231,24 @@ impl Kinematics {
     /// step's (a saturated turn) reuses the last response. The same operations in the same order
     /// as the plain loop, so the same bits.
     pub fn advance(&self, p: Pose, psi_com: f64, compass_err: f64, u_com: f64, dt: f64) -> Pose {
+        // with no compass error the measured heading psi + 0 is psi, but for psi = -0, which
+        // then differs only when psi_com is -0 too
+        if compass_err.to_bits() == 0 && psi_com.to_bits() != (-0.0f64).to_bits() {
+            self.euler::<true>(p, psi_com, compass_err, u_com, dt)
+        } else {
+            self.euler::<false>(p, psi_com, compass_err, u_com, dt)
+        }
+    }
+
+    /// `advance`'s Euler steps; `EXACT`: the compass reads the true heading (see there).
+    #[inline(always)]
+    fn euler<const EXACT: bool>(&self, p: Pose, psi_com: f64, compass_err: f64, u_com: f64, dt: f64) -> Pose {
         let h = dt / STEPS as f64;
         let mut q = p;
         let mut last: Option<(u64, (f64, f64))> = None;
         let mut n = 0;
         while n < STEPS {
-            let r_com = self.rate_command(psi_com, q.psi + compass_err);
+            let r_com = self.rate_command(psi_com, if EXACT { q.psi } else { q.psi + compass_err });
             let (u, r) = match last {
                 Some((bits, ur)) if bits == r_com.to_bits() => ur,
                 _ => {
