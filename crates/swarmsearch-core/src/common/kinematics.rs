@@ -115,14 +115,19 @@ impl Memo {
 /// Wrap an angle to (-pi, pi].
 #[inline]
 pub fn wrap(a: f64) -> f64 {
-    // [0, pi] is its own wrap: a branch, not a select, keeps the others off the heading's chain
-    if (0.0..=std::f64::consts::PI).contains(&a) {
+    // Branches, not selects, keep this off the heading's chain of Euler steps: [0, pi] is its own
+    // wrap; (pi, tau) and [-pi, 0), with it the heading's range and most of the rate error's
+    // (-pi, 3 pi), get what wrap_beyond computes for them; the rest goes there.
+    use std::f64::consts::{PI, TAU};
+    if (0.0..=PI).contains(&a) {
         return a;
     }
-    if (-std::f64::consts::PI..0.0).contains(&a) {
-        // (what the general case computes for these)
-        let w = a + std::f64::consts::TAU;
-        return if w > std::f64::consts::PI { w - std::f64::consts::TAU } else { w };
+    if a > PI && a < TAU {
+        return a - TAU;
+    }
+    if (-PI..0.0).contains(&a) {
+        let w = a + TAU;
+        return if w > PI { w - TAU } else { w };
     }
     wrap_beyond(a)
 }
