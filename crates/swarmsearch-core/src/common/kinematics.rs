@@ -191,7 +191,12 @@ impl Kinematics {
     /// The commanded heading rate: K times the heading error as measured, limited.
     #[inline]
     pub fn rate_command(&self, psi_com: f64, psi_measured: f64) -> f64 {
-        let r = self.k * wrap(psi_com - psi_measured);
+        self.limited(self.k * wrap(psi_com - psi_measured))
+    }
+
+    /// A rate command within the limit.
+    #[inline]
+    fn limited(&self, r: f64) -> f64 {
         // within the limit (most steps): a branch, not min/max, on the heading's chain
         if r >= -self.max_rate && r <= self.max_rate { r } else { limit(r, self.max_rate) }
     }
@@ -238,22 +243,26 @@ impl Kinematics {
     pub fn advance(&self, p: Pose, psi_com: f64, compass_err: f64, u_com: f64, dt: f64) -> Pose {
         // with no compass error the measured heading psi + 0 is psi, but for psi = -0, which
         // then differs only when psi_com is -0 too
-        if compass_err.to_bits() == 0 && psi_com.to_bits() != (-0.0f64).to_bits() {
-            self.euler::<true>(p, psi_com, compass_err, u_com, dt)
-        } else {
-            self.euler::<false>(p, psi_com, compass_err, u_com, dt)
+        // and a gain of 1 (the default) multiplies by nothing: 1 e is e
+        let exact = compass_err.to_bits() == 0 && psi_com.to_bits() != (-0.0f64).to_bits();
+        match (exact, self.k == 1.0) {
+            (true, true) => self.euler::<true, true>(p, psi_com, compass_err, u_com, dt),
+            (true, false) => self.euler::<true, false>(p, psi_com, compass_err, u_com, dt),
+            (false, true) => self.euler::<false, true>(p, psi_com, compass_err, u_com, dt),
+            (false, false) => self.euler::<false, false>(p, psi_com, compass_err, u_com, dt),
         }
     }
 
     /// `advance`'s Euler steps; `EXACT`: the compass reads the true heading (see there).
     #[inline(always)]
-    fn euler<const EXACT: bool>(&self, p: Pose, psi_com: f64, compass_err: f64, u_com: f64, dt: f64) -> Pose {
+    fn euler<const EXACT: bool, const UNIT_GAIN: bool>(&self, p: Pose, psi_com: f64, compass_err: f64, u_com: f64, dt: f64) -> Pose {
         let h = dt / STEPS as f64;
         let mut q = p;
         let mut last: Option<(u64, (f64, f64))> = None;
         let mut n = 0;
         while n < STEPS {
-            let r_com = self.rate_command(psi_com, if EXACT { q.psi } else { q.psi + compass_err });
+            let measured = if EXACT { q.psi } else { q.psi + compass_err };
+            let r_com = if UNIT_GAIN { self.limited(wrap(psi_com - measured)) } else { self.rate_command(psi_com, measured) };
             let (u, r) = match last {
                 Some((bits, ur)) if bits == r_com.to_bits() => ur,
                 _ => {
