@@ -9,7 +9,7 @@
 
 use serde_json::json;
 use std::path::Path;
-use swarmsearch_core::common::kinematics::wrap;
+use swarmsearch_core::common::kinematics::{forward, track_speeds, wrap, Kinematics};
 use swarmsearch_core::common::rng::Stream;
 use swarmsearch_core::{Model, Scenario};
 
@@ -129,6 +129,36 @@ fn wrap_gives_the_bits_of_rem_euclid() {
     }
     for a in probes {
         assert_eq!(wrap(a).to_bits(), wrap_reference(a).to_bits(), "wrap({a:e})");
+    }
+}
+
+#[test]
+fn the_tracked_response_gives_the_bits_of_the_formula_as_printed() {
+    // response() halves d r as (d / 2) r and skips the slip factor at zero slip: the same bits as
+    // track_speeds then forward, for rates from the limit down to subnormal, zero and NaN
+    let mut rng = Stream::new(5, 0);
+    for slip in [0.0, 0.2] {
+        for d in [0.3, 1e-3, 7.0] {
+            let sc = Scenario::from_value(&json!({"kinematics": {"model": "tracked", "track_slip": slip, "track_width_m": d}}), Path::new("."))
+                .expect("valid scenario");
+            let k = Kinematics::new(&sc.kinematics);
+            let mut rates = vec![0.0, -0.0, 5e-324, -5e-324, 1e-310, 4.45e-308, -4.5e-308, 1e-300, f64::NAN, k.max_rate, -k.max_rate];
+            for _ in 0..100_000 {
+                let u = rng.uniform();
+                rates.push((2.0 * u - 1.0) * k.max_rate);
+                rates.push((2.0 * u - 1.0) * 1e-305);
+            }
+            // (a speed as small as d r / 2 too, where a wrong halving would show)
+            for u in [0.3048, 1e-307] {
+                for &r in &rates {
+                    let (vl, vr) = track_speeds(u, r, d);
+                    let s = 1.0 - slip;
+                    let want = forward(vl * s, vr * s, d);
+                    let got = k.response(u, r);
+                    assert_eq!((got.0.to_bits(), got.1.to_bits()), (want.0.to_bits(), want.1.to_bits()), "u {u:e}, r {r:e}, slip {slip}, d {d}");
+                }
+            }
+        }
     }
 }
 

@@ -175,6 +175,13 @@ fn limit(r: f64, max: f64) -> f64 {
     r.clamp(-max, max)
 }
 
+/// `track_speeds`' d r / 2 as written (for the tiny and odd values of `response`).
+#[cold]
+#[inline(never)]
+fn half_slow(d: f64, r: f64) -> f64 {
+    d * r / 2.0
+}
+
 impl Kinematics {
     pub fn new(s: &KinematicsSpec) -> Kinematics {
         Kinematics {
@@ -210,7 +217,13 @@ impl Kinematics {
                 let d = self.track_width;
                 // track_speeds: u -+ d r / 2, with (d / 2) r for (d r) / 2 (the same: halving
                 // is exact while d r is normal, which |r| >= 1e-300 or r = 0 ensure, d >= 1e-3)
-                let (vl, vr) = track_speeds(u_com, r_com, d);
+                // track_speeds, its (d r) / 2 as (d / 2) r: the same while that is normal
+                // (halving is exact there); else as written
+                let mut half = 0.5 * d * r_com;
+                if half.abs() < 4.5e-308 || half.is_nan() {
+                    half = half_slow(d, r_com);
+                }
+                let (vl, vr) = (u_com - half, u_com + half);
                 if self.slip == 0.0 {
                     // each track delivers all of its command: v * 1.0 is v
                     forward(vl, vr, d)
