@@ -9,7 +9,7 @@
 
 use serde_json::json;
 use std::path::Path;
-use swarmsearch_core::common::kinematics::{forward, track_speeds, wrap, Kinematics};
+use swarmsearch_core::common::kinematics::{forward, track_speeds, turning_radius, wrap, Kinematics};
 use swarmsearch_core::common::rng::Stream;
 use swarmsearch_core::{Model, Scenario};
 
@@ -157,6 +157,30 @@ fn the_tracked_response_gives_the_bits_of_the_formula_as_printed() {
                     let got = k.response(u, r);
                     assert_eq!((got.0.to_bits(), got.1.to_bits()), (want.0.to_bits(), want.1.to_bits()), "u {u:e}, r {r:e}, slip {slip}, d {d}");
                 }
+            }
+        }
+    }
+}
+
+#[test]
+fn the_steered_response_gives_the_bits_of_the_formula_as_printed() {
+    // response() takes the turning radius as (L / 2) / tan beta: the bits of L / (2 tan beta),
+    // for rates across and beyond the steering limit, tiny, zero and NaN
+    let mut rng = Stream::new(6, 0);
+    for (l, steer) in [(0.3, 30.0), (1e-3, 89.0), (40.0, 5.0)] {
+        let sc = Scenario::from_value(&json!({"kinematics": {"model": "steered", "wheelbase_m": l, "max_steer_deg": steer}}), Path::new("."))
+            .expect("valid scenario");
+        let k = Kinematics::new(&sc.kinematics);
+        let mut rates = vec![0.0, -0.0, 5e-324, -1e-310, 1e-300, f64::NAN, k.max_rate, -k.max_rate];
+        for _ in 0..100_000 {
+            rates.push((2.0 * rng.uniform() - 1.0) * k.max_rate);
+        }
+        for u in [0.3048, 1.5, 1e-6] {
+            for &r in &rates {
+                let beta = (l * r / (2.0 * u)).atan().clamp(-k.max_steer, k.max_steer);
+                let want = (u, u / turning_radius(l, beta));
+                let got = k.response(u, r);
+                assert_eq!((got.0.to_bits(), got.1.to_bits()), (want.0.to_bits(), want.1.to_bits()), "u {u:e}, r {r:e}, L {l}");
             }
         }
     }

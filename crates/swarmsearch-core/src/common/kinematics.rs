@@ -239,7 +239,9 @@ impl Kinematics {
                 let beta = (self.wheelbase * r_com / (2.0 * u_com)).atan();
                 // within the limit (most steps): a branch, not min/max, on the heading's chain
                 let beta = if beta >= -self.max_steer && beta <= self.max_steer { beta } else { limit(beta, self.max_steer) };
-                (u_com, u_com / turning_radius(self.wheelbase, beta))
+                // turning_radius L / (2 tan beta) as (L / 2) / tan beta: the same quotient of
+                // the same exact values (halving L and doubling tan beta are exact)
+                (u_com, u_com / (0.5 * self.wheelbase / beta.tan()))
             }
         }
     }
