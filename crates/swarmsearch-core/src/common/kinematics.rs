@@ -215,10 +215,9 @@ impl Kinematics {
             KinModel::Ideal => (u_com, r_com),
             KinModel::Tracked => {
                 let d = self.track_width;
-                // track_speeds: u -+ d r / 2, with (d / 2) r for (d r) / 2 (the same: halving
-                // is exact while d r is normal, which |r| >= 1e-300 or r = 0 ensure, d >= 1e-3)
-                // track_speeds, its (d r) / 2 as (d / 2) r: the same while that is normal
-                // (halving is exact there); else as written
+                // track_speeds (u -+ d r / 2), its (d r) / 2 as (d / 2) r: the same bits while
+                // that is normal (d >= 1e-3 halves exactly, and so does a normal d r); else as
+                // written
                 let mut half = 0.5 * d * r_com;
                 if half.abs() < 4.5e-308 || half.is_nan() {
                     half = half_slow(d, r_com);
@@ -253,12 +252,12 @@ impl Kinematics {
     /// Each step is a pure function of the heading (the commands are fixed for the move): a
     /// step that leaves the heading's bits unchanged repeats to the end of the move, so its
     /// displacement is added again without recomputing it; a commanded rate equal to the last
-    /// step's (a saturated turn) reuses the last response. The same operations in the same order
-    /// as the plain loop, so the same bits.
+    /// step's (a saturated turn) reuses the last response. Operations are skipped only where
+    /// they cannot change a bit, and none is reordered: the bits of the plain loop.
     pub fn advance(&self, p: Pose, psi_com: f64, compass_err: f64, u_com: f64, dt: f64) -> Pose {
-        // with no compass error the measured heading psi + 0 is psi, but for psi = -0, which
-        // then differs only when psi_com is -0 too
-        // and a gain of 1 (the default) multiplies by nothing: 1 e is e
+        // With no compass error the measured heading psi + 0 is psi (but for psi = -0, and that
+        // changes the heading error only when psi_com is -0 too); a gain of 1 (the default)
+        // multiplies by nothing (1 e is e). Each case gets its own loop without those operations.
         let exact = compass_err.to_bits() == 0 && psi_com.to_bits() != (-0.0f64).to_bits();
         match (exact, self.k == 1.0) {
             (true, true) => self.euler::<true, true>(p, psi_com, compass_err, u_com, dt),
