@@ -2,10 +2,10 @@
 //! whole replications of tracked, steered and navigation-error scenarios, and every vehicle's
 //! pose every second, against digests recorded before the change.
 //!
-//! The digests in `DIGESTS` were recorded from the engine at commit 8e9a538 (before the
-//! speed-up) by running this file's `record` case: `RECORD=1 cargo test --release -p
-//! swarmsearch-core --test kinematics_speed -- --nocapture`, which prints the lines instead of
-//! comparing them.
+//! The digests in `DIGESTS` were recorded from the engine of commit 8e9a538 (before the
+//! speed-up; this file was its first change) with `RECORD=1 cargo test --release -p
+//! swarmsearch-core --test kinematics_speed -- --nocapture`: with RECORD set the digest test
+//! prints its lines instead of comparing them.
 
 use serde_json::json;
 use std::path::Path;
