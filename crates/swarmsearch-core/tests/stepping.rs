@@ -117,3 +117,16 @@ fn a_watcher_sees_every_second_as_the_plain_loop_makes_it() {
     assert_eq!(a.1.len(), 10 * 1800);
     assert!(a == b, "the watched fleet differs");
 }
+
+#[test]
+fn traces_are_the_plain_loops() {
+    // the replay viewer's trace watches every second (as the coverage maps do)
+    for v in [json!({"obstacles": {"count": 20}, "mission": {"duration_s": 1800}}),
+              json!({"fleet": {"vehicles": 8, "release_interval_s": 30}, "mission": {"duration_s": 1800}})] {
+        let sc = Scenario::from_value(&v, Path::new(".")).expect("valid scenario");
+        let (mut a, mut b) = (Model::new(sc.clone()), Model::new(sc));
+        a.stepping = Stepping::Events;
+        b.stepping = Stepping::Plain;
+        assert_eq!(format!("{:?}", a.trace(2, 1, 7)), format!("{:?}", b.trace(2, 1, 7)), "{v}");
+    }
+}
