@@ -121,7 +121,7 @@ fn a_watcher_sees_every_second_as_the_plain_loop_makes_it() {
 #[test]
 fn traces_are_the_plain_loops() {
     // the replay viewer's trace watches every second (as the coverage maps do)
-    for v in [json!({"obstacles": {"count": 20}, "mission": {"duration_s": 1800}}),
+    for v in [json!({"obstacles": {"count": 20}}),
               json!({"fleet": {"vehicles": 8, "release_interval_s": 30}, "mission": {"duration_s": 1800}})] {
         let sc = Scenario::from_value(&v, Path::new(".")).expect("valid scenario");
         let (mut a, mut b) = (Model::new(sc.clone()), Model::new(sc));
@@ -129,4 +129,12 @@ fn traces_are_the_plain_loops() {
         b.stepping = Stepping::Plain;
         assert_eq!(format!("{:?}", a.trace(2, 1, 7)), format!("{:?}", b.trace(2, 1, 7)), "{v}");
     }
+}
+
+#[test]
+fn events_parked_beyond_the_wheel() {
+    // releases up to 330 s apart and classifications of 300 s: events further ahead than the
+    // timing wheel's 256 s are parked and taken again
+    same(json!({"fleet": {"vehicles": 12, "release_interval_s": 60}, "sensor": {"classify_s": 300, "report_s": 30},
+                "mission": {"duration_s": 3600}}), 1..3, 1);
 }
