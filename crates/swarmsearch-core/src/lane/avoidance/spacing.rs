@@ -4,8 +4,13 @@
 //! second to within rounding. The fleet, sorted along the lane by planned position, is swept as
 //! the plain loop sweeps it (mod.rs), and only a pair whose planned distance is within the
 //! avoidance distance or nearly is replayed (`Vehicle::catch_up`) and tested exactly as the
-//! plain loop tests it, so the marks are the same. The sweep is skipped while the fleet's
-//! closest pair cannot have closed in: a vehicle moves at most its reach a second.
+//! plain loop tests it, so the marks are the same.
+//!
+//! A sweep also lists the pairs that could close in within the next `horizon` seconds (a
+//! vehicle moves at most its reach a second, so a pair farther apart than the avoidance
+//! distance plus 2 reach horizon cannot); until the next sweep only those are tested. The
+//! horizon adapts to what the list costs against the sweep (it changes no mark): long for a
+//! sparse fleet, short for a dense one.
 //!
 //! Per-pair bounds (each pair's next check in a timing wheel of pairs) were built and measured
 //! against this: they cost more at every fleet size (docs/performance.md).
@@ -18,14 +23,13 @@ use crate::lane::vehicle::Vehicle;
 /// the avoidance distance plus this are replayed and tested exactly.
 const MARGIN: f64 = 1e-4;
 
-/// How far the sweep looks for the closest pair, m.
-const LOOK: f64 = 10.0;
+/// The most seconds between sweeps (in between only the listed pairs are tested).
+const HORIZON: u32 = 16;
 
 /// A vehicle where its plan puts it: (y, x, rank); a vehicle not yet present at y = infinity.
 type Spot = (f64, f64, u32);
 
 pub struct Spacing {
-    dist: f64,
     d2: f64,
     /// (dist + MARGIN) and its square: the pairs tested exactly.
     near: f64,
@@ -40,8 +44,11 @@ pub struct Spacing {
     present: Vec<u32>,
     /// The fleet sorted by y as of the last sweep (kept so by an insertion sort).
     spots: Vec<Spot>,
-    /// No pair can be within the avoidance distance up to this second.
-    quiet_until: u32,
+    /// The pairs that may come within the avoidance distance before the next sweep.
+    near_pairs: Vec<(u32, u32)>,
+    /// The second of the next sweep, and the seconds between sweeps.
+    next_sweep: u32,
+    horizon: u32,
 }
 
 impl Spacing {
@@ -52,7 +59,6 @@ impl Spacing {
         }
         let near = dist + MARGIN;
         Some(Spacing {
-            dist,
             d2: dist * dist,
             near,
             near2: near * near,
@@ -61,21 +67,31 @@ impl Spacing {
             reach: f64::INFINITY,
             present: fleet.iter().map(|v| (-v.clock).max(0) as u32).collect(),
             spots: (0..fleet.len() as u32).map(|i| (f64::INFINITY, 0.0, i)).collect(),
-            quiet_until: 0,
+            near_pairs: Vec::new(),
+            next_sweep: 0,
+            horizon: 4,
         })
     }
 
     /// After second `t`: mark the lower-ranked vehicle of every pair within the avoidance
     /// distance, as the plain loop's sweep would; its wait becomes its next full second (`full`).
     pub fn check(&mut self, t: u32, fleet: &mut [Vehicle], full: &mut Wheel) {
-        if t <= self.quiet_until {
+        if t < self.next_sweep {
+            for &(i, j) in &self.near_pairs {
+                let (i, j) = (i as usize, j as usize);
+                let ((xi, yi), (xj, yj)) = (fleet[i].approx_at(t), fleet[j].approx_at(t));
+                if (xj - xi) * (xj - xi) + (yj - yi) * (yj - yi) <= self.near2 {
+                    exact(self.d2, i, j, t, fleet, full);
+                }
+            }
             return;
         }
-        let mut all_present = true;
+        // the next second a vehicle still to come takes part: a sweep is due then
+        let mut arrival = u32::MAX;
         for s in self.spots.iter_mut() {
             let i = s.2 as usize;
             if self.present[i] > t {
-                all_present = false;
+                arrival = arrival.min(self.present[i]);
                 s.0 = f64::INFINITY;
             } else {
                 (s.1, s.0) = fleet[i].approx_at(t);
@@ -94,12 +110,10 @@ impl Spacing {
                 k -= 1;
             }
         }
-        // the sweep looks as far ahead as the closest pair so far (for the skip), and no nearer
-        // than `near` (for the marks); once the closest pair rules out any skip, `near` will do
-        let (near, near2, d2) = (self.near, self.near2, self.d2);
-        let no_skip = near + 2.0 * self.reach;
-        let mut closest = LOOK;
-        let mut window = LOOK.max(near);
+        let horizon = self.horizon.min(arrival.saturating_sub(t + 1));
+        let reach = self.near + 2.0 * self.reach * horizon as f64;
+        let (near2, reach2, d2) = (self.near2, reach * reach, self.d2);
+        self.near_pairs.clear();
         let spots = &self.spots;
         for a in 0..spots.len() {
             let (yi, xi, i) = spots[a];
@@ -108,7 +122,7 @@ impl Spacing {
             }
             for &(yj, xj, j) in &spots[a + 1..] {
                 let dy = yj - yi;
-                if dy > window {
+                if dy > reach {
                     break;
                 }
                 let dx = xj - xi;
@@ -116,15 +130,20 @@ impl Spacing {
                 if r2 <= near2 {
                     exact(d2, i as usize, j as usize, t, fleet, full);
                 }
-                if r2 < closest * closest {
-                    closest = r2.sqrt();
-                    window = if closest < no_skip { near } else { closest.max(near) };
+                if r2 <= reach2 {
+                    self.near_pairs.push((i, j));
                 }
             }
         }
-        // every pair stays out of the avoidance distance for (closest - D) / (2 reach) seconds
-        let k = (closest - self.dist - MARGIN) / (2.0 * self.reach);
-        self.quiet_until = if all_present && k >= 1.0 { t + k.min(1e6) as u32 } else { t };
+        self.next_sweep = t + horizon + 1;
+        // a list checked every second should cost about what the sweep costs a second (each
+        // listed pair about half a vehicle's share of a sweep)
+        let (listed, n) = (self.near_pairs.len() * (horizon as usize + 1), self.spots.len());
+        if listed < n {
+            self.horizon = (self.horizon + 1).min(HORIZON);
+        } else if listed > 2 * n {
+            self.horizon = self.horizon.saturating_sub(1).max(1);
+        }
     }
 }
 
