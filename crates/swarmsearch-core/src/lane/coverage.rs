@@ -8,8 +8,8 @@
 //! sensor is live from zone entry; never queued or in transit). A cell is swept when its centre
 //! (the centre of the cell clipped to the lane's bounding box) lies in a footprint; only cells
 //! whose centre lies inside the lane are counted. The sweep reads the fleet after each second
-//! (`Model::replicate_with`: every vehicle replayed to the second, as full seconds would move it), so it is exact and the
-//! replication's own results are those of a run without coverage.
+//! (`Model::replicate_with`: every vehicle replayed to the second, as full seconds would move
+//! it), so it is exact and the replication's own results are those of a run without coverage.
 
 use crate::common::montecarlo;
 use crate::common::table::{Entry, Matrix, Table};
