@@ -111,8 +111,9 @@ impl Spacing {
             }
         }
         let horizon = self.horizon.min(arrival.saturating_sub(t + 1));
-        let reach = self.near + 2.0 * self.reach * horizon as f64;
-        let (near2, reach2, d2) = (self.near2, reach * reach, self.d2);
+        // a pair farther apart than this cannot come within the avoidance distance before the next sweep
+        let radius = self.near + 2.0 * self.reach * horizon as f64;
+        let (near2, radius2, d2) = (self.near2, radius * radius, self.d2);
         self.near_pairs.clear();
         let spots = &self.spots;
         for a in 0..spots.len() {
@@ -122,7 +123,7 @@ impl Spacing {
             }
             for &(yj, xj, j) in &spots[a + 1..] {
                 let dy = yj - yi;
-                if dy > reach {
+                if dy > radius {
                     break;
                 }
                 let dx = xj - xi;
@@ -130,7 +131,7 @@ impl Spacing {
                 if r2 <= near2 {
                     exact(d2, i as usize, j as usize, t, fleet, full);
                 }
-                if r2 <= reach2 {
+                if r2 <= radius2 {
                     self.near_pairs.push((i, j));
                 }
             }
