@@ -111,7 +111,8 @@ impl Spacing {
             }
         }
         let horizon = self.horizon.min(arrival.saturating_sub(t + 1));
-        // a pair farther apart than this cannot come within the avoidance distance before the next sweep
+        // a pair farther apart than this cannot come within the avoidance distance before the
+        // next sweep
         let radius = self.near + 2.0 * self.reach * horizon as f64;
         let (near2, radius2, d2) = (self.near2, radius * radius, self.d2);
         self.near_pairs.clear();
