@@ -1,11 +1,11 @@
 //! The event engine (issue #13): a replication's seconds with a vehicle visited only at its
-//! events. A vehicle's events are its full seconds (the end of a quiet run, lane/vehicle/
-//! coast.rs, or every second while it is not in one) and its avoidance checks (per-pair bounds,
-//! lane/avoidance.rs); both come out of timing wheels (lane/schedule.rs) in rank order. Between
-//! its events a vehicle is not touched: its quiet seconds are replayed, with the very additions
-//! its full seconds would make, when someone needs its position (a close pair, a watcher, its
-//! next full second, the mission's end). Results are bit-identical to `Stepping::Plain`, which
-//! visits every vehicle every second (tests/stepping.rs).
+//! events, its full seconds (the end of a quiet run, lane/vehicle/coast.rs, or every second while
+//! it is not in one), which come out of a timing wheel of seconds (lane/schedule.rs) in rank
+//! order. Between them a vehicle is not touched: its quiet seconds are replayed, with the very
+//! additions its full seconds would make, when someone needs its state (a pair within the
+//! avoidance distance, lane/avoidance/spacing.rs; a watcher; its next full second; the
+//! mission's end). Results are bit-identical to `Stepping::Plain`, which visits every vehicle
+//! every second (tests/stepping.rs).
 
 use crate::common::rng::Stream;
 use crate::lane::avoidance::Spacing;

@@ -275,7 +275,6 @@ impl Model {
     }
 }
 
-
 /// The clearance and mapping curves of a replication, read at every whole minute.
 pub(crate) struct Tally {
     curve: Vec<u32>,

@@ -25,7 +25,7 @@ impl Wheel {
     /// Vehicle `i` has an event at second `at` (> `now`, the second being worked).
     #[inline]
     pub fn insert(&mut self, i: usize, at: u32, now: u32) {
-        debug_assert!(at > now || at == 0, "an event in the past");
+        debug_assert!(at > now, "an event in the past");
         let at = at.min(now.saturating_add(SLOTS - 1));
         let slot = (at % SLOTS) as usize * self.words;
         self.bits[slot + i / 64] |= 1 << (i % 64);

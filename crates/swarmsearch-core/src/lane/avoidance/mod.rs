@@ -13,6 +13,19 @@ pub use spacing::Spacing;
 
 use crate::lane::vehicle::Vehicle;
 
+/// Sort `o` by insertion, `after(a, b)` saying a belongs after b: a fleet sorted along the lane a
+/// second ago is nearly sorted now, and costs about one comparison a vehicle.
+#[inline]
+fn settle<T>(o: &mut [T], after: impl Fn(&T, &T) -> bool) {
+    for i in 1..o.len() {
+        let mut k = i;
+        while k > 0 && after(&o[k - 1], &o[k]) {
+            o.swap(k - 1, k);
+            k -= 1;
+        }
+    }
+}
+
 pub struct Crowd {
     dist: f64,
     /// Vehicle indices sorted by y.
@@ -24,23 +37,12 @@ impl Crowd {
         Crowd { dist, order: (0..vehicles as u32).collect() }
     }
 
-    fn sort(&mut self, vehicles: &[Vehicle]) {
-        let o = &mut self.order;
-        for i in 1..o.len() {
-            let mut k = i;
-            while k > 0 && vehicles[o[k - 1] as usize].y > vehicles[o[k] as usize].y {
-                o.swap(k - 1, k);
-                k -= 1;
-            }
-        }
-    }
-
     /// Mark every vehicle that must yield next second.
     pub fn apply(&mut self, vehicles: &mut [Vehicle]) {
         if self.dist <= 0.0 {
             return;
         }
-        self.sort(vehicles);
+        settle(&mut self.order, |a, b| vehicles[*a as usize].y > vehicles[*b as usize].y);
         let d2 = self.dist * self.dist;
         for a in 0..self.order.len() {
             let i = self.order[a] as usize;

@@ -42,7 +42,7 @@ pub struct Spacing {
     reach: f64,
     /// The second from which each vehicle takes part (bug_avoid: clock >= 0).
     present: Vec<u32>,
-    /// The fleet sorted by y as of the last sweep (kept so by an insertion sort).
+    /// The fleet sorted by y as of the last sweep (kept so by `settle`).
     spots: Vec<Spot>,
     /// The pairs that may come within the avoidance distance before the next sweep.
     near_pairs: Vec<(u32, u32)>,
@@ -101,15 +101,7 @@ impl Spacing {
             // a vehicle's speed, or the search speed it takes at zone entry if that is faster
             self.reach = fleet.iter().map(|v| if v.speed > self.slow { self.fast } else { self.slow }).fold(self.slow, f64::max);
         }
-        // insertion: a nearly sorted fleet costs about one comparison a vehicle
-        let o = &mut self.spots;
-        for i in 1..o.len() {
-            let mut k = i;
-            while k > 0 && o[k - 1].0 > o[k].0 {
-                o.swap(k - 1, k);
-                k -= 1;
-            }
-        }
+        super::settle(&mut self.spots, |a, b| a.0 > b.0);
         let horizon = self.horizon.min(arrival.saturating_sub(t + 1));
         // a pair farther apart than this cannot come within the avoidance distance before the
         // next sweep

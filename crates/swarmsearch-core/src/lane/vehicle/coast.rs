@@ -44,8 +44,8 @@ pub struct Quiet {
 impl Vehicle {
     /// The quiet seconds up to `t` (within the current run) replayed: for a stopped vehicle, the
     /// clock and its wait counter (all that a full second of a position check, edge stop or
-    /// classification does before its last second); for a searching one, the clock and the
-    /// straight moves (all that a full second does when nothing is met: drive with one
+    /// classification does before its last second); for a searching or transiting one, the clock
+    /// and the straight moves (all that a full second does when nothing is met: drive with one
     /// sub-step, then the TBHC check), in the same additions, one second at a time, as full
     /// seconds would make them; a queued vehicle only counts its clock.
     #[inline]
@@ -89,8 +89,9 @@ impl Vehicle {
     }
 
     /// Where the vehicle is at second `t` of its quiet run, to within rounding (a bound's
-    /// reading: `catch_up` gives the exact position). Only a searching vehicle's run has moves
-    /// left (`moves_until` > `synced`): anyone else stays where it is until its next full second.
+    /// reading: `catch_up` gives the exact position). Only a searching or transiting vehicle's
+    /// run has moves left (`moves_until` > `synced`): anyone else stays where it is until its
+    /// next full second.
     #[inline]
     pub fn approx_at(&self, t: u32) -> (f64, f64) {
         let q = &self.quiet;
