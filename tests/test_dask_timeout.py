@@ -54,3 +54,52 @@ def test_a_bad_dask_timeout_is_refused(tmp_path, value):
                            "--out", str(tmp_path / "s"), "--dask", "local:1", "--dask-timeout", value],
                           capture_output=True, text=True, stdin=subprocess.DEVNULL, timeout=60)
     assert done.returncode == 2 and "--dask-timeout" in done.stderr and "Traceback" not in done.stderr
+
+
+def test_gather_names_the_failed_chunk_and_cancels_the_rest():
+    # the one gather loop of studies and atlases, on stand-ins for Dask's futures and client
+    from swarmsearch.study.run import gather
+    from swarmsearch.study.spec import ChunkFailedError
+
+    class Future:
+        def __init__(self, value):
+            self.value, self.released = value, False
+
+        def result(self):
+            if isinstance(self.value, Exception):
+                raise self.value
+            return self.value
+
+        def release(self):
+            self.released = True
+
+    class Finished:
+        def __init__(self, futures):
+            self.left = list(futures)
+
+        def is_empty(self):
+            return not self.left
+
+        def has_ready(self):
+            return True
+
+        def next_batch(self, block=False):
+            return [self.left.pop(0)]
+
+    class Distributed:
+        as_completed = Finished
+
+    class Client:
+        def __init__(self):
+            self.cancelled = []
+
+        def cancel(self, futures):
+            self.cancelled.extend(futures)
+
+    good, bad, late = Future("raw"), Future(ValueError("boom")), Future("never read")
+    futures = {good: (3, 0, 10), bad: (3, 10, 10), late: (4, 0, 10)}
+    handled, steps, client = [], [], Client()
+    with pytest.raises(ChunkFailedError, match=r"^chunk 10\.\.19 of atlas cell 3 failed on Dask: ValueError: boom$"):
+        gather(Distributed, client, futures, 60.0, "tcp://x", "atlas cell", lambda *a: handled.append(a), steps.append)
+    assert handled == [(3, 0, 10, "raw")] and steps == [1] and good.released
+    assert client.cancelled == [late]

@@ -30,8 +30,8 @@ from .._native import core_version
 from ..simulate import progress_bar, run_replications
 from ..stats import mean_ci95, time_to_goal, wilson_ci95
 from ..study.optimize import Halving, goal_times
-from ..study.run import DASK_TIMEOUT_S, _chunk_task, _finished, _import_distributed, dask_client
-from ..study.spec import MAX_CHUNK, ChunkFailedError
+from ..study.run import DASK_TIMEOUT_S, _chunk_task, _import_distributed, dask_client, gather
+from ..study.spec import MAX_CHUNK
 from ..study.store import StudyStore, chunk_name, missing_ranges, split_range
 from .spec import CONFIRM_REPLICATIONS, Atlas, AtlasError, load_atlas
 
@@ -332,17 +332,4 @@ def _on_dask(client: Any, atlas: Atlas, todo: list[tuple[int, int, int]], accept
         fut = client.submit(_chunk_task, scenario.to_json(), str(scenario.base_dir), atlas.seed, first, count,
                             key=key, retries=2)
         futures[fut] = (cell, first, count)
-    try:
-        for fut in _finished(distributed, client, futures, timeout, where):
-            cell, first, count = futures.pop(fut)
-            try:
-                raw = fut.result()
-            except Exception as err:  # a task's own error, re-raised here by Dask
-                raise ChunkFailedError(f"chunk {first}..{first + count - 1} of atlas cell {cell} failed on Dask: "
-                                       f"{type(err).__name__}: {err}") from err
-            accept(cell, first, count, raw)
-            fut.release()
-            advance(1)
-    finally:
-        if futures:
-            client.cancel(list(futures))
+    gather(distributed, client, futures, timeout, where, "atlas cell", accept, advance)

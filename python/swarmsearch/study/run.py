@@ -10,7 +10,7 @@ import os
 import sys
 import time
 import uuid
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -284,6 +284,27 @@ def _finished(distributed: Any, client: Any, futures: dict[Any, Any], timeout: f
             idle_since = None
 
 
+def gather(distributed: Any, client: Any, futures: dict[Any, tuple[int, int, int]], timeout: float, where: Any,
+           what: str, handle: Callable[[int, int, int, Any], None], advance: Callable[[int], None]) -> None:
+    """Each chunk's result, as its future (keyed to its (cell, first, count)) finishes, to
+    ``handle(cell, first, count, raw)``; a task's own error becomes a ChunkFailedError naming the
+    chunk of ``what`` (e.g. "cell"), and the futures left are cancelled on any way out."""
+    try:
+        for fut in _finished(distributed, client, futures, timeout, where):
+            cell, first, count = futures.pop(fut)
+            try:
+                raw = fut.result()
+            except Exception as err:  # a task's own error, re-raised here by Dask
+                raise ChunkFailedError(f"chunk {first}..{first + count - 1} of {what} {cell} failed on Dask: "
+                                       f"{type(err).__name__}: {err}") from err
+            handle(cell, first, count, raw)
+            fut.release()
+            advance(1)
+    finally:
+        if futures:
+            client.cancel(list(futures))
+
+
 def run_study(
     study: Study | str | os.PathLike[str],
     out: str | os.PathLike[str],
@@ -381,23 +402,8 @@ def run_study(
                         key = f"swarmsearch-chunk-{token}-c{cell}-r{first}-n{count}"
                         fut = submit(client, cell, first, count, key)
                         futures[fut] = (cell, first, count)
-                    try:
-                        with progress_bar(len(todo), label, progress, "chunks") as advance:
-                            for fut in _finished(distributed, client, futures, dask_timeout, dask):
-                                cell, first, count = futures.pop(fut)
-                                try:
-                                    raw = fut.result()
-                                except Exception as err:  # a task's own error, re-raised here by Dask
-                                    raise ChunkFailedError(
-                                        f"chunk {first}..{first + count - 1} of cell {cell} failed on Dask: "
-                                        f"{type(err).__name__}: {err}"
-                                    ) from err
-                                write(cell, first, count, raw)
-                                fut.release()
-                                advance(1)
-                    finally:
-                        if futures:
-                            client.cancel(list(futures))
+                    with progress_bar(len(todo), label, progress, "chunks") as advance:
+                        gather(distributed, client, futures, dask_timeout, dask, "cell", write, advance)
         finally:
             wall = time.perf_counter() - started
             run_log.update(chunks_computed=computed, wall_s=round(wall, 3), workers=workers, ended=_now())
