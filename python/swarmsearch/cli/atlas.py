@@ -8,10 +8,9 @@ import sys
 from ..atlas.spec import CONFIRM_REPLICATIONS, AtlasError, atlas_names, load_atlas
 from ..limits import threads_arg
 from ..study.labels import axis_label, format_value
-from ..study.run import DASK_TIMEOUT_S
 from ..study.spec import EXIT_FAILED, EXIT_OK, EXIT_USAGE, ChunkFailedError, DaskMissingError, StudyError
 from ..study.store import StudyStoreError
-from .study import listed_or_refused
+from .study import add_dask_options, listed_or_refused
 
 
 def _print_table(summary, atlas) -> None:
@@ -76,11 +75,7 @@ def register(commands: argparse._SubParsersAction) -> None:
     )
     cmd.add_argument("atlas", nargs="?", metavar="ATLAS", help="an atlas .toml file or a bundled atlas name (--list)")
     cmd.add_argument("--out", "-o", metavar="DIR", help="the atlas folder to write (and resume)")
-    cmd.add_argument("--dask", metavar="ADDRESS",
-                     help="run chunks as Dask tasks: a scheduler address (tcp://host:8786) or local:N")
-    cmd.add_argument("--dask-timeout", type=float, default=DASK_TIMEOUT_S, metavar="SECONDS",
-                     help=f"give up (exit 2, keeping the chunks done) after SECONDS with no Dask worker "
-                          f"(default: {DASK_TIMEOUT_S:g})")
+    add_dask_options(cmd)
     cmd.add_argument("-n", "--replications", type=int, metavar="N",
                      help="replications per candidate at the end of the halving (overrides the file)")
     cmd.add_argument("--seed", type=int, metavar="S", help="random seed (overrides the file)")

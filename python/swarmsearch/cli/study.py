@@ -91,6 +91,15 @@ def _study_command(args: argparse.Namespace) -> int:
     return EXIT_OK if summary.complete else EXIT_FAILED
 
 
+def add_dask_options(cmd: argparse.ArgumentParser) -> None:
+    """``--dask`` and ``--dask-timeout``, as ``study`` and ``atlas`` take them."""
+    cmd.add_argument("--dask", metavar="ADDRESS",
+                     help="run chunks as Dask tasks: a scheduler address (tcp://host:8786) or local:N")
+    cmd.add_argument("--dask-timeout", type=float, default=DASK_TIMEOUT_S, metavar="SECONDS",
+                     help=f"give up (exit 2, keeping the chunks done) after SECONDS with no Dask worker "
+                          f"(default: {DASK_TIMEOUT_S:g})")
+
+
 def register(commands: argparse._SubParsersAction) -> None:
     """Add ``swarmsearch study`` to the command's sub-parsers."""
     cmd = commands.add_parser(
@@ -102,11 +111,7 @@ def register(commands: argparse._SubParsersAction) -> None:
     cmd.add_argument("study", nargs="?", metavar="STUDY",
                      help="a study .toml file or a bundled study name (see --list)")
     cmd.add_argument("--out", "-o", metavar="DIR", help="the study folder to write (and resume)")
-    cmd.add_argument("--dask", metavar="ADDRESS",
-                     help="run chunks as Dask tasks: a scheduler address (tcp://host:8786) or local:N")
-    cmd.add_argument("--dask-timeout", type=float, default=DASK_TIMEOUT_S, metavar="SECONDS",
-                     help=f"give up (exit 2, keeping the chunks done) after SECONDS with no Dask worker "
-                          f"(default: {DASK_TIMEOUT_S:g})")
+    add_dask_options(cmd)
     cmd.add_argument("-n", "--replications", type=int, metavar="N",
                      help="replications per cell (overrides the file; a larger count than the folder's tops it up, "
                           "computing only the new replications; a smaller one needs --force)")
