@@ -22,7 +22,7 @@ runs of swarmsearch: other load only ever slows a run).
 from __future__ import annotations
 
 import argparse
-import resource
+import os
 import subprocess
 import sys
 import tempfile
@@ -120,12 +120,12 @@ def study() -> float:
 def memory() -> float:
     """Peak resident memory (MB) of `swarmsearch run -n 1000` with 100 vehicles, curves written."""
     with tempfile.TemporaryDirectory() as tmp:
-        before = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
-        subprocess.run([sys.executable, "-m", "swarmsearch", "run", "surf-zone-thesis", "-n", "1000",
-                        "--set", "fleet.vehicles=100", "--out", f"{tmp}/r"], check=True, stdout=subprocess.DEVNULL)
-        peak = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
-        # ru_maxrss of children is the largest child so far (KiB on Linux); this is the first big one
-        return max(peak, before) / 1024
+        child = subprocess.Popen([sys.executable, "-m", "swarmsearch", "run", "surf-zone-thesis", "-n", "1000",
+                                  "--set", "fleet.vehicles=100", "--out", f"{tmp}/r"], stdout=subprocess.DEVNULL)
+        _, status, usage = os.wait4(child.pid, 0)  # this run's own peak (RUSAGE_CHILDREN is the largest child so far)
+        if os.waitstatus_to_exitcode(status) != 0:
+            sys.exit(f"memory run failed with exit code {os.waitstatus_to_exitcode(status)}")
+        return usage.ru_maxrss / 1024  # KiB on Linux
 
 
 def plot(path: Path, by_vehicles, by_rocks) -> None:
