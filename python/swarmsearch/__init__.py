@@ -15,18 +15,13 @@ replications in chunks (``simulate.py``), turns the engine's arrays into tables,
 files through each model kind's adapter (``models/``), and runs studies (``study/``).
 """
 
-from importlib.metadata import PackageNotFoundError, version as _dist_version
-
-from . import scenarios, theory
+from . import scenario as scenarios  # ss.scenarios.load / names: the bundled scenarios (the data folder scenarios/)
+from . import theory
+from ._version import __version__
 from .land_result import LandResult
 from .result import Result
 from .scenario import Scenario, ScenarioError
 from .simulate import run
 from .sweep import Sweep, open_study, sweep
-
-try:
-    __version__ = _dist_version("swarmsearch")
-except PackageNotFoundError:  # running from a source tree that was never installed
-    __version__ = "0+unknown"
 
 __all__ = ["run", "sweep", "Sweep", "open_study", "Scenario", "ScenarioError", "Result", "LandResult", "scenarios", "theory", "__version__"]

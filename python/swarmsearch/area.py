@@ -9,7 +9,8 @@ handed to the core as plain polygons: ``lane.polygon_m`` and, with several zones
 clipped to the polygon with shapely; a strip of a non-convex lane may be several pieces).
 
 :func:`for_core` is what every call into the core sees; :func:`problems` what it refused.
-A document without a polygon is passed through untouched (the rectangle).
+A document without a polygon is passed through untouched (the rectangle). :func:`lane_outline`
+and :func:`cell_areas` are the searched area's outline and its grid cells' areas (the coverage maps).
 """
 
 from __future__ import annotations
@@ -18,7 +19,12 @@ import copy
 import json
 import math
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:  # pragma: no cover
+    import numpy as np
+
+    from .scenario import Scenario
 
 Problem = dict[str, str]
 
@@ -173,3 +179,28 @@ def prepare(data: Any, base_dir: str | Path) -> tuple[Any, list[Problem]]:
 def for_core(data: Any, base_dir: str | Path) -> Any:
     """The document as the core reads it (problems are the core's, or :func:`prepare`'s)."""
     return prepare(data, base_dir)[0]
+
+
+# -- the searched area's outline, for the coverage maps ---------------------------------------
+def lane_outline(scenario: Scenario) -> Any:
+    """The searched area's outline as a shapely polygon in the lane's frame (m): x across, y
+    from the sea towards the beach: the lane's polygon (``lane.polygon_m``, or its GeoJSON
+    projected), else the rectangle width x length."""
+    import shapely
+
+    lane = json.loads(scenario.to_json()).get("lane", {})  # (what the core gets: a GeoJSON projected)
+    if "polygon_m" in lane:
+        return shapely.Polygon(lane["polygon_m"])
+    return shapely.box(0.0, 0.0, float(lane["width_m"]), float(lane["length_m"]))
+
+
+def cell_areas(outline: Any, x: np.ndarray, y: np.ndarray, cell_m: float) -> np.ndarray:
+    """Area (m²) inside the lane ``outline`` (a shapely polygon) of each cell of the grid, the
+    cells given by their centres (cells are clipped to the lane's bounding box)."""
+    import numpy as np
+    import shapely
+
+    x0 = np.floor(x / cell_m) * cell_m
+    y0 = np.floor(y / cell_m) * cell_m
+    boxes = shapely.box(x0, y0, x0 + cell_m, y0 + cell_m)
+    return np.asarray(shapely.area(shapely.intersection(boxes, outline)), dtype=np.float64)

@@ -23,7 +23,9 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from .simulate import RunArgumentError
+from .area import cell_areas, lane_outline
+from .errors import RunArgumentError
+from .stats import mean_ci95
 
 #: the default times of the maps: every DEFAULT_STEP_MIN minutes, and the mission's end
 DEFAULT_STEP_MIN = 30
@@ -67,17 +69,6 @@ def parse_times(text: str) -> list[float]:
         return [float(part) for part in text.split(",") if part.strip()]
     except ValueError as err:
         raise CoverageArgumentError(f"--coverage-times: expected minutes separated by commas, not {text!r}") from err
-
-
-def cell_areas(outline: Any, x: np.ndarray, y: np.ndarray, cell_m: float) -> np.ndarray:
-    """Area (m²) inside the lane ``outline`` (a shapely polygon) of each cell of the grid, the
-    cells given by their centres (cells are clipped to the lane's bounding box)."""
-    import shapely
-
-    x0 = np.floor(x / cell_m) * cell_m
-    y0 = np.floor(y / cell_m) * cell_m
-    boxes = shapely.box(x0, y0, x0 + cell_m, y0 + cell_m)
-    return np.asarray(shapely.area(shapely.intersection(boxes, outline)), dtype=np.float64)
 
 
 class Coverage:
@@ -150,8 +141,6 @@ class Coverage:
 
     def json_dict(self) -> dict[str, Any]:
         """``--json``'s keys: the mean percent swept at the end and by each minute (over replications)."""
-        from .stats import mean_ci95
-
         pct = self.swept_pct()
         mean, ci95 = mean_ci95(pct[:, -1])
         return {
@@ -165,8 +154,6 @@ class Coverage:
 
 def lane_area(result: Any) -> float:
     """The searched area's size (m²), from its outline."""
-    from .plots.coverage import lane_outline
-
     return float(lane_outline(result.scenario).area)
 
 
@@ -185,8 +172,6 @@ def density_problem(density: Any) -> str | None:
 
 def table(result: Any, density: float | None = None) -> pd.DataFrame:
     """``Result.coverage``: the long per-(time, cell) table at ``density`` threats per m²."""
-    from .plots.coverage import lane_outline
-
     maps = result.coverage_maps
     if maps is None:
         raise ValueError("this result has no coverage maps: run it with coverage=CELL_M (--coverage CELL_M)")
@@ -277,31 +262,3 @@ def from_study(rows: pd.DataFrame, cell_m: float, curves: np.ndarray) -> Coverag
     first = sums.iloc[:cells]
     return Coverage(cell_m, first["x_m"].to_numpy(), first["y_m"].to_numpy(), [int(t) for t in times], swept,
                     p_identified, curves, cells)
-
-
-def study_table(table: Any, base: Any) -> tuple[float | None, list[float] | None, list[str]]:
-    """A study file's ``[coverage]``: (cell_m, times_min or None, problems); ``cell_m`` is
-    required, ``times_min`` optional; a lane study only (``base``: the base scenario)."""
-    from . import models
-    from .study.axes import _show
-
-    if not isinstance(table, Mapping):
-        return None, None, ["coverage: expected a table with cell_m (and optionally times_min)"]
-    found = [f"coverage.{k}: unknown key (coverage has cell_m, times_min)" for k in table
-             if k not in ("cell_m", "times_min")]
-    cell_m = times = None
-    problem = cell_problem(table.get("cell_m"))
-    if problem:
-        found.append(f"coverage.cell_m = {_show(table.get('cell_m'))}: {problem}")
-    else:
-        cell_m = float(table["cell_m"])
-    given = table.get("times_min")
-    if given is not None:
-        if not isinstance(given, list) or not given or not all(
-                isinstance(t, (int, float)) and not isinstance(t, bool) and t > 0 for t in given):
-            found.append(f"coverage.times_min = {_show(given)}: expected a list of minutes > 0")
-        else:
-            times = [float(t) for t in given]
-    if base is not None and not models.of(base).coverage:
-        found.append(f"coverage: a {models.of(base).kind} study has no coverage maps (a lane has)")
-    return cell_m, times, found

@@ -11,14 +11,13 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import pandas as pd
 
+from . import kinds
 from .result import Result
 from .scenario import Scenario
 from .stored import StoredColumns, StoredMatrix, column_at, shape_of
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.axes import Axes
-
-KIND = "land-puca"
 
 # Per-replication measures reported with a mean and a 95% confidence half-width.
 LAND_MEASURES = ("end_min", "cleared", "picked", "contacts")
@@ -34,6 +33,7 @@ class LandResult(Result):
     ``target_count`` (= ``to_find``) is the scenario's ``targets.count``.
     """
 
+    KIND = kinds.LAND
     FOUND = "cleared"
     NOUN = "targets"
     THEORY = False  # no random-search theory curves for the land field
@@ -91,7 +91,7 @@ class LandResult(Result):
         stats = self.stats()
         out: dict[str, Any] = {
             "scenario": self.scenario.name,
-            "kind": KIND,
+            "kind": self.KIND,
             "replications": self.replications,
             "seed": self.seed,
             "targets": self.target_count,

@@ -23,6 +23,9 @@ import sys
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from . import kinds
+from ._native import core_version
+from ._version import __version__
 from .scenario import Scenario, ScenarioError
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -88,9 +91,6 @@ def overrides_from_source(scenario: Scenario, resolved: bool = False) -> dict[st
 def run_record(result: Result) -> dict[str, Any]:
     """The contents of ``run.json`` for ``result`` (what ``ss.run`` or the command recorded in
     ``result.provenance``, the rest worked out here)."""
-    from . import __version__, models
-    from ._native import core_version
-
     prov = dict(result.provenance)
     record: dict[str, Any] = {
         "kind": "swarmsearch-run",
@@ -98,7 +98,7 @@ def run_record(result: Result) -> dict[str, Any]:
         "swarmsearch": prov.get("swarmsearch", __version__),
         "engine": prov.get("engine", core_version()),
         "scenario": result.scenario.name,
-        "scenario_kind": models.kind_of(result.scenario),
+        "scenario_kind": kinds.kind_of(result.scenario),
         "scenario_hash": prov.get("scenario_hash") or scenario_hash(result.scenario, resolved=True),
         "seed": result.seed,
         "replications": result.replications,

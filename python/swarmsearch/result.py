@@ -2,7 +2,12 @@
 
 :class:`Result` is the lane's result and what every model's result shares (the land's,
 :class:`~swarmsearch.LandResult`, derives from it): the tables, the measures with their 95%
-confidence half-widths, the clearance curve and its figure, the files ``save`` writes."""
+confidence half-widths, the clearance curve and its figure. ``save`` and ``load`` front
+:mod:`swarmsearch.results_io`; the figures and the replay front :mod:`swarmsearch.plots` and
+:mod:`swarmsearch.replay`, which are given the result and never import it.
+
+Each kind's result class names its ``KIND``; :data:`RESULT_CLASSES` holds them (a subclass joins
+on definition), so that ``Result.load`` builds the class of a saved folder's kind."""
 
 from __future__ import annotations
 
@@ -13,7 +18,8 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import pandas as pd
 
-from .mapping import (SHAPE_COLUMNS, final_pct, mapped_pct, mapped_pct_by_kind, mapping_curve, mapping_json,
+from . import kinds, results_io
+from .mapping import (OBSTACLE_COLUMNS, SHAPE_COLUMNS, final_pct, mapped_pct, mapped_pct_by_kind, mapping_curve, mapping_json,
                       obstacle_table, pct_blocks)
 from .scenario import Scenario
 from .stats import band95, mean_ci95
@@ -37,6 +43,10 @@ SAVED_FILES = ("summary.parquet", "curves.parquet", "targets.csv", "targets.parq
                "clearance.png")
 
 
+#: the result class of each kind (``Result.load``): Result and each subclass that names its KIND
+RESULT_CLASSES: dict[str, type[Result]] = {}
+
+
 class Result:
     """What ``swarmsearch.run`` returns.
 
@@ -46,6 +56,8 @@ class Result:
     objects to find (the lane's threats; a land field's targets).
     """
 
+    #: the scenario kind whose result this class is
+    KIND = kinds.LANE
     #: what the clearance curves count (the summary's and the curves' column)
     FOUND = "identified"
     #: what is found, in a figure's words
@@ -58,6 +70,11 @@ class Result:
     coverage_maps = None
     #: the threat density (per m²) of the residual map; None: the scenario's threats ÷ the lane's area
     threat_density = None
+
+    def __init_subclass__(cls, **kwargs: Any) -> None:
+        super().__init_subclass__(**kwargs)
+        if "KIND" in vars(cls):
+            RESULT_CLASSES[cls.KIND] = cls
 
     def __init__(
         self,
@@ -257,35 +274,8 @@ class Result:
         start and wall times: :mod:`swarmsearch.provenance`), clearance.png, and with obstacles
         obstacles.parquet and mapped.parquet. :meth:`load` reads the folder back. A result
         stored in ``out_dir`` (``run(..., out=out_dir)``) already has its per-replication tables
-        there: the rest is written."""
-        from matplotlib.backends.backend_agg import FigureCanvasAgg
-        from matplotlib.figure import Figure
-
-        from .provenance import write_run_json
-
-        out = Path(out_dir)
-        out.mkdir(parents=True, exist_ok=True)
-        if self._folder != out.resolve():
-            for name, frame in self._replication_tables().items():
-                if name == "mapped" and not self.has_mapping():
-                    continue
-                if name == "obstacles" and not len(frame):
-                    continue
-                frame.to_parquet(out / f"{name}.parquet", index=False)
-                if name in self.CSV_TABLES:
-                    frame.to_csv(out / f"{name}.csv", index=False)
-        self._save_totals(out)
-        (out / "scenario.toml").write_text(self.scenario.to_toml(), encoding="utf-8")
-        figure = Figure(figsize=(7, 4.5), layout="constrained")
-        FigureCanvasAgg(figure)
-        self.plot_clearance(ax=figure.add_subplot())
-        figure.savefig(out / "clearance.png", dpi=120)
-        if self.coverage_maps is not None:  # coverage.parquet, swept.parquet, coverage.png
-            from .coverage import save
-
-            save(self, out)
-        self.provenance = write_run_json(self, out)
-        return out
+        there: the rest is written (:mod:`swarmsearch.results_io`)."""
+        return results_io.save(self, out_dir)
 
     #: the per-replication tables also written as CSV
     CSV_TABLES: tuple[str, ...] = ()
@@ -328,34 +318,11 @@ class Result:
     def load(cls, folder: str | Path) -> Result:
         """A result saved by :meth:`save` (or ``swarmsearch run --out``): the same tables and
         statistics (a land folder gives a LandResult). A folder without run.json is refused."""
-        from . import models
-        from .provenance import read_run_json
-
-        folder = Path(folder)
-        record = read_run_json(folder)
-        scenario = Scenario.from_toml(folder / "scenario.toml")
-        scenario = Scenario(scenario.to_dict(), record.get("base_dir") or folder, scenario.source)
-        summary = pd.read_parquet(folder / "summary.parquet")
-        found = pd.read_parquet(folder / "curves.parquet")
-        model = models.of(scenario)
-        parts = {
-            "summary": {k: summary[k].to_numpy() for k in summary.columns if k != "end_min"},
-            "curves": found[model.found].to_numpy().reshape(len(summary), -1),
-            "targets": pd.read_parquet(folder / "targets.parquet"),
-        }
-        result = model.result_class._loaded(scenario, record, parts, folder)
-        result.provenance = record
-        if (folder / "coverage.parquet").exists():
-            from .coverage import load
-
-            load(result, folder, record)
-        return result
+        return results_io.load(folder, RESULT_CLASSES)
 
     @classmethod
     def _loaded(cls, scenario: Scenario, record: dict[str, Any], parts: dict[str, Any], folder: Path) -> Result:
         """The lane's result from a saved folder's tables (per-target counts from the means)."""
-        from .mapping import OBSTACLE_COLUMNS
-
         n, t = record["replications"], parts["targets"]
         targets: dict[str, Any] = {"x_m": t["x_m"].to_numpy(), "y_m": t["y_m"].to_numpy(), "kind": list(t["kind"])}
         for key, column in (("encounters", "encounters"), ("to", "to"), ("nto", "nto"), ("identified", "p_identified")):
@@ -450,3 +417,6 @@ class Result:
 def _matrix(values: Any) -> Any:
     """A (replication x minute) matrix: a stored one as it is, anything else as an array."""
     return values if isinstance(values, StoredMatrix) else np.asarray(values)
+
+
+RESULT_CLASSES[Result.KIND] = Result

@@ -5,6 +5,10 @@ A :class:`Scenario` is a nested dictionary in the TOML schema (dotted paths such
 paths in it (``targets.file``) are resolved against. The Rust core is the single
 authority on what is valid: :meth:`Scenario.check` asks it and returns every problem
 at once; :meth:`Scenario.validate` raises :class:`ScenarioError` listing them all.
+
+The bundled scenarios are the ``*.toml`` files of the data folder ``scenarios/``:
+``load("surf-zone-thesis")`` reads one by name, ``load("my.toml")`` a file, ``names()`` lists
+them (``ss.scenarios`` is this module).
 """
 
 from __future__ import annotations
@@ -13,10 +17,12 @@ import copy
 import difflib
 import json
 import math
+import os
 import sys
 from collections.abc import Iterable, Mapping
+from importlib import resources
 from pathlib import Path
-from typing import Any
+from typing import Any, Union
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -25,8 +31,8 @@ else:  # pragma: no cover - exercised on Python 3.10 only
 
 import tomli_w
 
-from . import area
-from ._native import core
+from . import _native, area, kinds
+from .obstacle_file import inline
 
 Problem = dict[str, str]
 
@@ -128,7 +134,7 @@ def _split(dotted: str) -> list[str]:
     return parts
 
 
-def format_value(value: Any) -> str:
+def toml_value(value: Any) -> str:
     """A setting's value as ``--set`` would spell it (a TOML literal where one exists)."""
     try:
         return tomli_w.dumps({"v": value}).partition("=")[2].strip() if not isinstance(value, dict) else json.dumps(value)
@@ -169,9 +175,7 @@ class Scenario:
 
     def __init__(self, data: Mapping[str, Any] | str | Path, base_dir: str | Path = ".", source: str | None = None):
         if isinstance(data, (str, Path)):  # Scenario("land-puca-thesis"): a bundled name or a file
-            from . import scenarios
-
-            loaded = scenarios.load(data)
+            loaded = load(data)
             data, base_dir, source = loaded._data, loaded.base_dir, loaded.source
         if not isinstance(data, Mapping):
             raise TypeError(f"scenario data must be a mapping, not {type(data).__name__}")
@@ -230,7 +234,7 @@ class Scenario:
 
     def overrides_text(self) -> str:
         """The overrides as ``key=value, ...`` (empty without any): what figure titles and errors name."""
-        return ", ".join(f"{k}={format_value(v)}" for k, v in self._overrides.items())
+        return ", ".join(f"{k}={toml_value(v)}" for k, v in self._overrides.items())
 
     def to_dict(self) -> dict[str, Any]:
         """A deep copy of the settings as a nested dict."""
@@ -284,9 +288,8 @@ class Scenario:
         if unreadable:  # NaN or inf: the core would only see broken JSON
             return unreadable
         shaped, drawn = area.prepare(self._data, self.base_dir)  # a polygon lane's zones, a GeoJSON's projection
-        from .obstacle_file import inline  # a kind obstacle file's shapes (issue #15)
-
-        found = core().check(json.dumps(inline(shaped, self.base_dir), default=str), str(self.base_dir))
+        # and a kind obstacle file's shapes (issue #15)
+        found = _native.check(json.dumps(inline(shaped, self.base_dir), default=str), str(self.base_dir))
         return drawn + [_normalise(p) for p in found]
 
     def validate(self) -> Scenario:
@@ -319,13 +322,10 @@ class Scenario:
             if isinstance(node, dict):
                 node.pop(parts[-1], None)
         try:
-            return dotted_keys(json.loads(core().resolve(json.dumps(data, default=str), str(self.base_dir))))
+            return dotted_keys(json.loads(_native.resolve(json.dumps(data, default=str), str(self.base_dir))))
         except Exception:  # noqa: BLE001 - other problems too: fall back to the bundled scenario
-            from . import scenarios
-
-            name = "land-puca-thesis" if data.get("kind") == "land-puca" else scenarios.DEFAULT
             try:
-                return dotted_keys(scenarios.load(name).resolved().to_dict())
+                return dotted_keys(load(kinds.bundled_scenario(kinds.kind_of(data))).resolved().to_dict())
             except Exception:  # noqa: BLE001
                 return []
 
@@ -344,7 +344,7 @@ class Scenario:
     def resolved(self) -> Scenario:
         """The scenario with every default filled in and all lengths in SI units."""
         self.validate()
-        text = core().resolve(self.to_json(), str(self.base_dir))
+        text = _native.resolve(self.to_json(), str(self.base_dir))
         out = Scenario(json.loads(text), self.base_dir, self.source)
         out._overrides = copy.deepcopy(self._overrides)
         return out
@@ -357,8 +357,6 @@ class Scenario:
         """The document as the core reads it (a polygon lane with its zone pieces, a GeoJSON
         lane projected: :mod:`swarmsearch.area`; a ``kind`` obstacle file's shapes parsed:
         :mod:`swarmsearch.obstacle_file`)."""
-        from .obstacle_file import inline
-
         return json.dumps(inline(area.for_core(self._data, self.base_dir), self.base_dir), default=str)
 
     def __eq__(self, other: object) -> bool:
@@ -370,3 +368,57 @@ class Scenario:
         label = self.name or self.source or "unnamed"
         sections = ", ".join(k for k, v in self._data.items() if isinstance(v, dict))
         return f"Scenario({label!r}; sections: {sections or 'none'})"
+
+
+# -- the bundled scenarios and where a scenario comes from -------------------------------------
+ScenarioLike = Union[Scenario, str, os.PathLike, Mapping[str, Any]]
+
+DEFAULT = kinds.DEFAULT_SCENARIO  # the bundled scenario a command runs without one
+
+
+def _bundle():
+    return resources.files("swarmsearch").joinpath("scenarios")
+
+
+def names() -> list[str]:
+    """The bundled scenario names, sorted (file names without ``.toml``)."""
+    return sorted(
+        entry.name[: -len(".toml")]
+        for entry in _bundle().iterdir()
+        if entry.is_file() and entry.name.endswith(".toml")
+    )
+
+
+def looks_like_path(text: str) -> bool:
+    """Whether a scenario (or study) reference is written as a file path rather than a bundled name."""
+    return text.endswith(".toml") or os.sep in text or "/" in text
+
+
+def load(name_or_path: str | os.PathLike[str]) -> Scenario:
+    """A bundled scenario by name, or a scenario file by path."""
+    if isinstance(name_or_path, os.PathLike) or looks_like_path(str(name_or_path)) or Path(name_or_path).exists():
+        return Scenario.from_toml(Path(name_or_path))
+    name = str(name_or_path)
+    entry = _bundle() / f"{name}.toml"
+    if not entry.is_file():
+        known = ", ".join(names()) or "none"
+        raise ScenarioError(
+            [problem("scenario", name, f"a bundled scenario name ({known}) or a path to a .toml file")]
+        )
+    if isinstance(entry, Path):
+        return Scenario.from_toml(entry)
+    # Bundled inside an archive: no directory on disk, so file paths resolve from the cwd.
+    return Scenario.from_toml_text(entry.read_text(encoding="utf-8"), source=f"{name}.toml")
+
+
+def as_scenario(scenario: ScenarioLike) -> Scenario:
+    """A Scenario from a Scenario, a bundled name, a path to a TOML file, or a dict."""
+    if isinstance(scenario, Scenario):
+        return scenario
+    if isinstance(scenario, Mapping):
+        return Scenario.from_dict(scenario)
+    if isinstance(scenario, (str, os.PathLike)):
+        return load(scenario)
+    raise TypeError(
+        f"scenario must be a Scenario, a bundled name, a path or a dict, not {type(scenario).__name__}"
+    )

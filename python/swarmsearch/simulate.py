@@ -1,8 +1,8 @@
 """Running replications of a scenario on the Rust engine, in chunks, with optional progress.
 
 :func:`run_replications` is the one chunk loop over the engine's ``run_chunk`` (either model
-kind): :func:`run` (``ss.run``), ``swarmsearch optimize`` and studies go through it, and
-:func:`trace` is the one way to the engine's trace. What the chunks become is the model's
+kind): :func:`run` (``ss.run``), ``swarmsearch optimize`` and studies go through it (the
+engine's trace is :func:`swarmsearch._native.trace`, also reached from here). What the chunks become is the model's
 adapter's business (:mod:`swarmsearch.models`).
 
 Each replication's random stream depends only on (seed, replication index), so how the
@@ -13,54 +13,26 @@ Chunking keeps the progress bar moving and lets Ctrl-C stop a long run between c
 from __future__ import annotations
 
 import math
-import numbers
 import os
 import time
-from collections.abc import Iterator, Mapping, Sequence
+from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from pathlib import Path
-from typing import Any, Callable, Union
+from typing import Any, Callable
 
-from . import models, scenarios
-from ._native import core
+from . import _native, models
+from ._native import MAX_SEED, trace  # noqa: F401 - the engine's trace, as `swarmsearch.simulate.trace`
+from .errors import RunArgumentError, whole_number
 from .result import Result
-from .scenario import Scenario
+from .scenario import Scenario, ScenarioLike, as_scenario
 
-ScenarioLike = Union[Scenario, str, os.PathLike, Mapping[str, Any]]
+__all__ = ["RunArgumentError", "ScenarioLike", "as_scenario", "chunk_size", "coverage_request", "iter_replications",
+           "progress_bar", "run", "run_replications", "trace"]
 
 TARGET_CHUNKS = 20
 MAX_CHUNK = 256
-MAX_SEED = 2**64 - 1
 MAX_COVERAGE_CELLS = 1_000_000  # the engine's lane/coverage.rs MAX_CELLS
 MAX_COVERAGE_VALUES = 20_000_000  # and MAX_VALUES (times x cells)
-
-
-class RunArgumentError(ValueError):
-    """A bad ``replications``, ``seed``, ``threads`` or ``chunk`` argument to :func:`run`."""
-
-
-def as_scenario(scenario: ScenarioLike) -> Scenario:
-    """A Scenario from a Scenario, a bundled name, a path to a TOML file, or a dict."""
-    if isinstance(scenario, Scenario):
-        return scenario
-    if isinstance(scenario, Mapping):
-        return Scenario.from_dict(scenario)
-    if isinstance(scenario, (str, os.PathLike)):
-        return scenarios.load(scenario)
-    raise TypeError(
-        f"scenario must be a Scenario, a bundled name, a path or a dict, not {type(scenario).__name__}"
-    )
-
-
-def _whole(name: str, value: Any, low: int, high: int | None = None) -> int:
-    """``value`` as an int in [low, high], else a RunArgumentError naming the argument."""
-    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
-        raise RunArgumentError(f"{name} must be a whole number, not {value!r}")
-    value = int(value)
-    if value < low or (high is not None and value > high):
-        span = f">= {low}" if high is None else f"in [{low}, {high}]"
-        raise RunArgumentError(f"{name} must be {span}, not {value}")
-    return value
 
 
 def chunk_size(replications: int, threads: int) -> int:
@@ -139,14 +111,10 @@ def iter_replications(
 ) -> Iterator[dict[str, Any]]:
     """:func:`run_replications` one engine call at a time (a run streamed to disk holds one)."""
     text, base_dir = scenario.to_json(), str(scenario.base_dir)
-    engine = core()
     size = count if size is None else size
     for start in range(first, first + count, size):
         n = min(size, first + count - start)
-        if coverage is None:
-            chunk = engine.run_chunk(text, base_dir, seed, start, n, threads)
-        else:
-            chunk = engine.run_chunk(text, base_dir, seed, start, n, threads, coverage[0], coverage[1])
+        chunk = _native.run_chunk(text, base_dir, seed, start, n, threads, coverage)
         if advance is not None:
             advance(n)
         yield chunk
@@ -204,13 +172,6 @@ def coverage_request(model: Any, resolved: Scenario, cell_m: Any, times_min: Seq
     return float(cell_m), times
 
 
-def trace(scenario: Scenario, seed: int, replication: int, every_s: int = 1) -> dict[str, Any]:
-    """The engine's trace of one replication (either kind), straight from the engine: frames of
-    poses and modes every ``every_s`` seconds, the layout, the targets. Validates ``scenario``."""
-    scenario.validate()
-    return core().trace(scenario.to_json(), str(scenario.base_dir), int(seed), int(replication), int(every_s))
-
-
 def run(
     scenario: ScenarioLike,
     replications: int = 1000,
@@ -242,10 +203,10 @@ def run(
     map at ``threat_density`` threats per m² (default the scenario's threats ÷ the lane's area):
     ``Result.coverage()``. Off by default: a run without it does no coverage work.
     """
-    replications = _whole("replications", replications, 1)
-    seed = _whole("seed", seed, 0, MAX_SEED)
-    threads = _whole("threads", threads, 0)
-    size = chunk_size(replications, threads) if chunk is None else _whole("chunk", chunk, 1)
+    replications = whole_number("replications", replications, 1)
+    seed = whole_number("seed", seed, 0, MAX_SEED)
+    threads = whole_number("threads", threads, 0)
+    size = chunk_size(replications, threads) if chunk is None else whole_number("chunk", chunk, 1)
 
     scenario = as_scenario(scenario)
     resolved = scenario.resolved()  # validates: ScenarioError lists every problem

@@ -18,6 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
+from . import _native
 from .scenario import Scenario
 
 
@@ -61,9 +62,7 @@ def _figures(scenario: Scenario, d: dict) -> SearchFigures:
 
 
 def _threats(scenario: Scenario) -> int:
-    from . import _native
-
-    t = _native.core().targets(scenario.to_json(), str(scenario.base_dir))
+    t = _native.targets(scenario)
     return sum(1 for k in t["kind"] if k == "threat")
 
 

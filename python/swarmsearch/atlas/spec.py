@@ -37,11 +37,13 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
-from .. import models, scenarios
-from ..scenario import Scenario, ScenarioError, document_problems
-from ..study.axes import _flatten, _is_range, _norm_path, _show, _whole
+from .. import models
+from ..kinds import DEFAULT_SCENARIO
+from ..scenario import Scenario, ScenarioError, document_problems, load as load_scenario, looks_like_path
+from ..study.axes import flatten, is_range, norm_path, show_value, whole_setting
 from ..study.optimize import Halving
-from ..study.spec import DEFAULT_SEED, MAX_SEED, Study, StudyError, _looks_like_path
+from .._native import MAX_SEED
+from ..study.spec import DEFAULT_SEED, Study, StudyError
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -84,7 +86,7 @@ class GridPoint:
 
     @property
     def label(self) -> str:
-        return ", ".join(f"{path}={_show(value)}" for path, value in self.params.items()) or "(base)"
+        return ", ".join(f"{path}={show_value(value)}" for path, value in self.params.items()) or "(base)"
 
 
 def _atlases_dir():
@@ -143,20 +145,20 @@ class Atlas:
         self.description = str(data.get("description", ""))
         self.objective = data.get("objective", DEFAULT_OBJECTIVE)
         if self.objective not in OBJECTIVES:
-            problems.append(f"objective = {_show(self.objective)}: expected one of "
+            problems.append(f"objective = {show_value(self.objective)}: expected one of "
                             + "; ".join(f'"{k}" ({v})' for k, v in OBJECTIVES.items()))
         reps = data.get("replications", DEFAULT_REPLICATIONS) if replications is None else replications
-        self.replications, found = _whole("--replications" if replications is not None else "replications",
+        self.replications, found = whole_setting("--replications" if replications is not None else "replications",
                                           reps, 1, 10_000_000)
         problems += found
-        self.first_round, found = _whole("first_round", data.get("first_round", DEFAULT_FIRST_ROUND), 1, 10_000_000)
+        self.first_round, found = whole_setting("first_round", data.get("first_round", DEFAULT_FIRST_ROUND), 1, 10_000_000)
         problems += found
         if replications is not None and self.replications is not None and self.first_round is not None:
             self.first_round = min(self.first_round, self.replications)  # -n below the file's first round
         if self.replications is not None and self.first_round is not None and self.first_round > self.replications:
             problems.append(f"first_round = {self.first_round}: expected at most replications = {self.replications}")
         raw_seed = data.get("seed", DEFAULT_SEED) if seed is None else seed
-        self.seed, found = _whole("--seed" if seed is not None else "seed", raw_seed, 0, MAX_SEED)
+        self.seed, found = whole_setting("--seed" if seed is not None else "seed", raw_seed, 0, MAX_SEED)
         problems += found
 
         tables: dict[str, dict[str, Any]] = {}
@@ -166,9 +168,9 @@ class Atlas:
             if not isinstance(table, Mapping):
                 problems.append(f"{section}: expected a table (dotted path = value)")
                 continue
-            leaf = (lambda v: False) if section == "set" else _is_range
-            for path, value in _flatten(table, "", leaf):
-                norm = _norm_path(path)
+            leaf = (lambda v: False) if section == "set" else is_range
+            for path, value in flatten(table, "", leaf):
+                norm = norm_path(path)
                 if norm is None:
                     problems.append(f"{section}: {path!r} is not a dotted path such as fleet.vehicles")
                 elif norm in tables[section]:
@@ -184,11 +186,11 @@ class Atlas:
         self.grid_paths = list(tables["grid"])
         self.optimize_paths = [p for p in tables["optimize"] if p not in tables["grid"]]
 
-        base = self._base(data.get("scenario", scenarios.DEFAULT))
+        base = self._base(data.get("scenario", DEFAULT_SCENARIO))
         if base is None:
             return
         if not models.adapter(models.kind_of(base)).optimizable:
-            problems.append(f"scenario: kind = {_show(base.get('kind'))} (the land field); an atlas chooses "
+            problems.append(f"scenario: kind = {show_value(base.get('kind'))} (the land field); an atlas chooses "
                             "the settings of the surf-zone lane only")
             return
         base = _without_other_units(base, list(tables["set"]) + self.grid_paths + self.optimize_paths)
@@ -201,14 +203,14 @@ class Atlas:
 
     def _base(self, ref: Any) -> Scenario | None:
         if not isinstance(ref, str) or not ref:
-            self.problems.append(f"scenario = {_show(ref)}: expected a bundled scenario name or a path")
+            self.problems.append(f"scenario = {show_value(ref)}: expected a bundled scenario name or a path")
             return None
         self.scenario_ref = ref
         try:
-            if _looks_like_path(ref):
+            if looks_like_path(ref):
                 path = Path(ref)
                 return Scenario.from_toml(path if path.is_absolute() else self.base_dir / path)
-            return scenarios.load(ref)
+            return load_scenario(ref)
         except ScenarioError as err:
             self.problems += [f"scenario: {p['message']}" for p in err.problems]
             return None
@@ -316,7 +318,7 @@ def load_atlas(name_or_path: str | os.PathLike[str], replications: int | None = 
     if not path.is_file():
         stem = path.stem if path.suffix == ".toml" else path.name
         bundled = _atlases_dir().joinpath(f"{stem}.toml")
-        if bundled.is_file() and not _looks_like_path(text_name):
+        if bundled.is_file() and not looks_like_path(text_name):
             base_dir = Path(str(bundled)).parent if isinstance(bundled, Path) else Path.cwd()
             return _from_text(bundled.read_text(encoding="utf-8"), base_dir, f"{stem}.toml", replications, seed)
         known = ", ".join(atlas_names()) or "none"

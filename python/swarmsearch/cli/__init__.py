@@ -15,6 +15,7 @@ import sys
 from collections.abc import Sequence
 
 from .._native import EngineMissingError, core_version
+from .._version import __version__
 from ..scenario import ScenarioError
 from ..simulate import RunArgumentError
 from . import atlas, optimize, report, run, study, view
@@ -32,8 +33,6 @@ class _VersionAction(argparse.Action):
         super().__init__(option_strings, dest, nargs=0, help="show the versions and exit")
 
     def __call__(self, parser, namespace, values, option_string=None):
-        from .. import __version__
-
         print(f"swarmsearch {__version__} (engine {core_version()})")
         parser.exit()
 

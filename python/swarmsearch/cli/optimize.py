@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from .. import scenarios
+from ..kinds import DEFAULT_SCENARIO
 from ..limits import at_least, threads_arg
 from ..scenario import ScenarioError
 from ..stats import GOAL_FRACTION
@@ -62,8 +62,8 @@ def register(commands: argparse._SubParsersAction) -> None:
         "with P(95% identified within the mission) >= --probability, by bisection.",
     )
     cmd.add_argument("what", choices=("tbhc", "fleet"))
-    cmd.add_argument("scenario", nargs="?", default=scenarios.DEFAULT, metavar="SCENARIO",
-                     help=f"a bundled scenario name or a .toml path (default: {scenarios.DEFAULT})")
+    cmd.add_argument("scenario", nargs="?", default=DEFAULT_SCENARIO, metavar="SCENARIO",
+                     help=f"a bundled scenario name or a .toml path (default: {DEFAULT_SCENARIO})")
     add_overrides(cmd, help_text="override a setting (VALUE read as TOML; repeatable)")
     cmd.add_argument("--range", nargs=2, type=int, metavar=("LO", "HI"),
                      help="the values searched (default: tbhc 1 20, fleet 1 200)")

@@ -12,8 +12,9 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from ..limits import disk_problem, result_problem, threads_arg
-from .. import models, scenarios
-from ..scenario import Scenario
+from .. import models
+from ..kinds import DEFAULT_SCENARIO
+from ..scenario import Scenario, names as scenario_names, load as read_scenario
 from ..simulate import RunArgumentError, run
 
 
@@ -30,9 +31,9 @@ def register(commands: argparse._SubParsersAction) -> None:
     run_cmd.add_argument(
         "scenario",
         nargs="?",
-        default=scenarios.DEFAULT,
+        default=DEFAULT_SCENARIO,
         metavar="SCENARIO",
-        help=f"a bundled scenario name or a path to a .toml file (default: {scenarios.DEFAULT})",
+        help=f"a bundled scenario name or a path to a .toml file (default: {DEFAULT_SCENARIO})",
     )
     run_cmd.add_argument("-n", "--replications", type=int, default=1000, metavar="N",
                          help="number of replications (default: 1000)")
@@ -73,7 +74,7 @@ def register(commands: argparse._SubParsersAction) -> None:
 
 def load_scenario(name: str, overrides: Sequence[str]) -> Scenario:
     """A bundled scenario or a .toml file, with the command's ``--set`` overrides."""
-    return scenarios.load(name).with_overrides(overrides)
+    return read_scenario(name).with_overrides(overrides)
 
 
 def check_out_dir(out: str) -> None:
@@ -154,7 +155,7 @@ def _validate(args: argparse.Namespace) -> int:
 
 
 def _list(args: argparse.Namespace) -> int:
-    for name in scenarios.names():
-        description = scenarios.load(name).get("description", "")
+    for name in scenario_names():
+        description = read_scenario(name).get("description", "")
         print(f"{name}\t{description}" if description else name)
     return 0

@@ -12,6 +12,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from .. import kinds
 from ..stats import mean_ci95, minute_goal_reached, time_to_goal
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -32,14 +33,31 @@ class Model:
     title: str = ""          #: the model in words (the study report's facts)
     found: str = ""          #: what the curves count: the summary and curves column (``identified``...)
     total: str = ""          #: the summary column with the count of objects to find (``threats``...)
-    result_class: type = object  #: the result a run gives (``Result``, ``LandResult``): ``Result.load`` builds it
-    replay: bool = False     #: whether a run can keep a trace for the HTML replay (``--trace``)
-    optimizable: bool = False  #: whether ``swarmsearch optimize`` searches it
-    coverage: bool = False   #: whether a run can record coverage maps (``--coverage``)
-    targets_per_replication: bool = False  #: a study's targets table: one row per (replication, target)
+    result_class: type = object  #: the result a run gives (``Result``, ``LandResult``)
     study_found: str = ""    #: the report's words for a study's results ("target identification")
     intro: str = ""          #: the report's paragraph on this kind's tables and figures
     intro_md: str = ""       #: the same in a Markdown report, where it differs (no figures there)
+
+    # -- what the kind supports (swarmsearch.kinds) -----------------------------------------
+    @property
+    def replay(self) -> bool:
+        """Whether a run can keep a trace for the HTML replay (``--trace``)."""
+        return kinds.of(self.kind).replay
+
+    @property
+    def optimizable(self) -> bool:
+        """Whether ``swarmsearch optimize`` searches it."""
+        return kinds.of(self.kind).optimizable
+
+    @property
+    def coverage(self) -> bool:
+        """Whether a run can record coverage maps (``--coverage``)."""
+        return kinds.of(self.kind).coverage
+
+    @property
+    def targets_per_replication(self) -> bool:
+        """A study's targets table: one row per (replication, target), else per-target sums."""
+        return kinds.of(self.kind).targets_per_replication
 
     # -- a run (each model) ---------------------------------------------------------------
     def chunk_to_find(self, raw: Mapping[str, Any]) -> int | np.ndarray:

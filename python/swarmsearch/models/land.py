@@ -14,6 +14,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from .. import kinds
 from ..land_result import LAND_MEASURES, LandResult
 from ..stats import Z95, goal
 from . import base
@@ -30,15 +31,12 @@ LAND_PCT_MINUTE = 50  # V.B: "72 percent of the targets cleared within 50 minute
 
 
 class Land(base.Model):
-    kind = "land-puca"
+    kind = kinds.LAND
     label = "land"
     title = "land UXO field (land-puca)"
     found = "cleared"
     total = "targets"
-    replay = True   # --trace K and `swarmsearch view` (the land page of replay_template.html)
     result_class = LandResult
-    optimizable = False
-    targets_per_replication = True  # one row per (replication, target): target_rows
     study_found = "target clearance"
     intro = (
         "Land (PUCA) studies: per cell, the mean time to clear all targets (the minute the last target "

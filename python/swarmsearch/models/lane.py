@@ -12,6 +12,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from .. import kinds
 from ..result import MEASURES, Result
 from ..stats import goal
 from . import base
@@ -28,16 +29,12 @@ TARGET_COUNTS = ("encounters", "to", "nto", "identified")  # per target, summed 
 
 
 class Lane(base.Model):
-    kind = "lane"
+    kind = kinds.LANE
     label = "swarmsearch"
     title = "surf-zone lane"
     found = "identified"
     total = "threats"
-    replay = True
     result_class = Result
-    optimizable = True
-    coverage = True
-    targets_per_replication = False  # per-target counts summed over replications (target_sums)
     study_found = "target identification"
     intro = ("Mean mission end time (minutes) and mean threats identified per cell, each with its 95% "
              "confidence half-width (1.96 s / √n); clearance curves show the mean threats identified by each "

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any
 
-from ..scenario import format_value
+from ..scenario import toml_value
 from ..stats import goal
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -58,7 +58,7 @@ def title(ax: Axes, result: Any, what: str) -> None:
         every = getattr(ax, "_swarmsearch_overrides", [])
         common = {k: v for k, v in every[0].items() if all(k in o and o[k] == v for o in every[1:])} if every else {}
         head = f"{', '.join(dict.fromkeys(names))}: {what}"
-        extra = ", ".join(f"{k}={format_value(v)}" for k, v in common.items())
+        extra = ", ".join(f"{k}={toml_value(v)}" for k, v in common.items())
         ax.set_title(f"{head}\n{_shorten(extra)}" if extra else head, fontsize=10)
 
 

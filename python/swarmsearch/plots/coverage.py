@@ -7,26 +7,14 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from ..area import cell_areas, lane_outline
+
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
 
     from ..result import Result
     from ..scenario import Scenario
-
-
-def lane_outline(scenario: Scenario) -> Any:
-    """The searched area's outline as a shapely polygon in the lane's frame (m): x across, y
-    from the sea towards the beach: the lane's polygon (``lane.polygon_m``, or its GeoJSON
-    projected), else the rectangle width x length."""
-    import json
-
-    import shapely
-
-    lane = json.loads(scenario.to_json()).get("lane", {})  # (what the core gets: a GeoJSON projected)
-    if "polygon_m" in lane:
-        return shapely.Polygon(lane["polygon_m"])
-    return shapely.box(0.0, 0.0, float(lane["width_m"]), float(lane["length_m"]))
 
 
 def _grid(x: np.ndarray, y: np.ndarray, values: np.ndarray, cell: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -102,8 +90,6 @@ def study_panels(data: Any, number: int, before: int) -> list[tuple[str, str]]:
         for c in cells:
             m = maps[c]
             if label.startswith("residual"):
-                from ..coverage import cell_areas
-
                 scenario = data.cell_scenario(c)
                 outline = lane_outline(scenario)
                 density = data.result(c).threats / outline.area

@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..simulate import trace
+from .._native import trace
 from .clearance import new_axes
 from .frame import finish_map
 from .lane import path_colours, window

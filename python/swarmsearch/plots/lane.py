@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..simulate import trace
+from .._native import trace
 from .clearance import band_axes, legend, new_axes, title
 from .frame import finish_map
 

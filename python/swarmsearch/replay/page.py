@@ -27,7 +27,7 @@ from typing import Any
 
 import numpy as np
 
-from .traces import LAND, TraceError, _whole, load_trace, trace, trace_path
+from .traces import LAND, TraceError, load_trace, trace, trace_path, whole_argument
 
 PAGE_EVERY_S = 2
 QUANTUM_M = 0.01
@@ -80,7 +80,7 @@ def travel_heading(x: np.ndarray, y: np.ndarray) -> np.ndarray:
 
 def encode(data: Mapping[str, Any], every_s: int = PAGE_EVERY_S, compress: bool = True) -> dict[str, Any]:
     """The page's data: JSON-ready metadata and the packed frames (see the module's docstring)."""
-    every_s = _whole("every_s", every_s, 1)
+    every_s = whole_argument("every_s", every_s, 1)
     land = data.get("kind") == LAND
     keep = _decimate(data["t"], every_s)
     t = np.asarray(data["t"], dtype=np.int64)[keep]
@@ -261,6 +261,11 @@ class Replay:
                 f"{self.end_s} s, {len(self.html) / 1e6:.2f} MB page>")
 
 
+def _is_result(value: Any) -> bool:
+    """Whether ``value`` is a run's result (what it replays is traced again from its scenario and seed)."""
+    return all(hasattr(value, name) for name in ("scenario", "seed", "replications", "coverage_maps"))
+
+
 def replay(result_or_dir: Any, replication: int = 0, every_s: int = PAGE_EVERY_S,
            compress: bool = True) -> Replay:
     """A replay of replication ``replication``, shown inline by a notebook.
@@ -268,11 +273,9 @@ def replay(result_or_dir: Any, replication: int = 0, every_s: int = PAGE_EVERY_S
     ``result_or_dir`` is a ``Result`` (the replication is traced again, from the result's
     scenario and seed), a folder holding ``trace_<K>.npz`` files, a trace file, or a trace dict.
     """
-    from ..result import Result
-
-    replication = _whole("replication", replication, 0)
+    replication = whole_argument("replication", replication, 0)
     overlay = None
-    if isinstance(result_or_dir, Result):
+    if _is_result(result_or_dir):
         if replication >= result_or_dir.replications:
             raise TraceError(
                 f"replication must be in [0, {result_or_dir.replications - 1}], not {replication}"

@@ -18,6 +18,10 @@ from typing import Any
 
 import numpy as np
 
+from .. import _native
+from ..errors import whole_number
+from ..scenario import as_scenario
+
 FORMAT = "swarmsearch-trace"
 FORMAT_VERSION = 1
 TRACE_GLOB = "trace_*.npz"
@@ -36,12 +40,9 @@ class TraceError(ValueError):
 
 
 # -- traces ------------------------------------------------------------------------------------
-def _whole(name: str, value: Any, low: int) -> int:
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
-        raise TraceError(f"{name} must be a whole number, not {value!r}")
-    if value < low:
-        raise TraceError(f"{name} must be >= {low}, not {value}")
-    return int(value)
+def whole_argument(name: str, value: Any, low: int) -> int:
+    """``value`` as an int >= ``low``, else a TraceError naming the argument."""
+    return whole_number(name, value, low, error=TraceError)
 
 
 def trace(scenario: Any, seed: int, replication: int, every_s: int = 1) -> dict[str, Any]:
@@ -54,16 +55,14 @@ def trace(scenario: Any, seed: int, replication: int, every_s: int = 1) -> dict[
     ``x``, ``y``, ``mode``, ``loaded``, ``cleared``, ``field`` (side, fence range, pile),
     ``obstacles`` and ``targets`` (``picked_s``, ``cleared_s``) instead (see :func:`_normalise_land`).
     """
-    from ..simulate import MAX_SEED, as_scenario, trace as engine_trace
-
-    seed = _whole("seed", seed, 0)
-    if seed > MAX_SEED:
-        raise TraceError(f"seed must be at most {MAX_SEED}, not {seed}")
-    replication = _whole("replication", replication, 0)
-    every_s = _whole("every_s", every_s, 1)
+    seed = whole_argument("seed", seed, 0)
+    if seed > _native.MAX_SEED:
+        raise TraceError(f"seed must be at most {_native.MAX_SEED}, not {seed}")
+    replication = whole_argument("replication", replication, 0)
+    every_s = whole_argument("every_s", every_s, 1)
     scenario = as_scenario(scenario)
     resolved = scenario.resolved()  # ScenarioError lists every problem
-    raw = engine_trace(scenario, seed, replication, every_s)
+    raw = _native.trace(scenario, seed, replication, every_s)
     shape = json.loads(resolved.to_json()).get("lane", {})  # what the core ran: a GeoJSON projected
     if shape.get("polygon_m"):
         raw["lane"] = {**raw["lane"], "polygon_m": shape["polygon_m"]}

@@ -13,7 +13,8 @@ RANGE_KEYS = ("start", "stop", "step")
 MAX_CELLS = 10_000
 
 
-def _show(value: Any) -> str:
+def show_value(value: Any) -> str:
+    """A value as a study file writes it, for a problem's message (``true``, ``0.5``, ``text``, JSON)."""
     if isinstance(value, bool):
         return "true" if value else "false"
     if isinstance(value, float):
@@ -27,26 +28,28 @@ def _is_number(value: Any) -> bool:
     return isinstance(value, numbers.Real) and not isinstance(value, bool)
 
 
-def _norm_path(path: str) -> str | None:
+def norm_path(path: str) -> str | None:
+    """A dotted setting path with its parts stripped (``" fleet . vehicles"``), None if it is not one."""
     parts = [part.strip() for part in str(path).split(".")]
     if not path or any(not part for part in parts):
         return None
     return ".".join(parts)
 
 
-def _flatten(table: Mapping[str, Any], prefix: str, is_leaf: Callable[[Any], bool]) -> list[tuple[str, Any]]:
+def flatten(table: Mapping[str, Any], prefix: str, is_leaf: Callable[[Any], bool]) -> list[tuple[str, Any]]:
     """Nested tables to (dotted path, value); ``"fleet.vehicles" = ...`` and ``[x.fleet] vehicles = ...`` alike."""
     out: list[tuple[str, Any]] = []
     for key, value in table.items():
         path = f"{prefix}.{key}" if prefix else str(key)
         if isinstance(value, Mapping) and not is_leaf(value):
-            out.extend(_flatten(value, path, is_leaf))
+            out.extend(flatten(value, path, is_leaf))
         else:
             out.append((path, value))
     return out
 
 
-def _is_range(value: Any) -> bool:
+def is_range(value: Any) -> bool:
+    """Whether an axis is written as a ``{start, stop, step}`` range."""
     return isinstance(value, Mapping) and bool(set(value) & set(RANGE_KEYS))
 
 
@@ -62,10 +65,10 @@ def expand_axis(path: str, spec: Any) -> tuple[list[Any], list[str]]:
                 dupes.append(value)
             seen.append(value)
         if dupes:
-            return [], [f"axis {path}: repeated value(s) {', '.join(_show(v) for v in dupes)}"]
+            return [], [f"axis {path}: repeated value(s) {', '.join(show_value(v) for v in dupes)}"]
         return list(spec), []
-    if not _is_range(spec):
-        return [], [f"axis {path}: expected a list of values or {{start, stop, step}}, not {_show(spec)}"]
+    if not is_range(spec):
+        return [], [f"axis {path}: expected a list of values or {{start, stop, step}}, not {show_value(spec)}"]
     problems = []
     extra = sorted(set(spec) - set(RANGE_KEYS))
     if extra:
@@ -75,16 +78,16 @@ def expand_axis(path: str, spec: Any) -> tuple[list[Any], list[str]]:
         problems.append(f"axis {path}: {{start, stop, step}} lacks {', '.join(missing)}")
     for key in RANGE_KEYS:
         if key in spec and not _is_number(spec[key]):
-            problems.append(f"axis {path}: {key} = {_show(spec[key])}: expected a number")
+            problems.append(f"axis {path}: {key} = {show_value(spec[key])}: expected a number")
     if problems:
         return [], problems
     start, stop, step = (spec[k] for k in RANGE_KEYS)
     if not all(math.isfinite(v) for v in (start, stop, step)):
         return [], [f"axis {path}: start, stop and step must be finite numbers"]
     if step <= 0:
-        return [], [f"axis {path}: step = {_show(step)}: expected a number > 0"]
+        return [], [f"axis {path}: step = {show_value(step)}: expected a number > 0"]
     if stop < start:
-        return [], [f"axis {path}: stop = {_show(stop)} is below start = {_show(start)}"]
+        return [], [f"axis {path}: stop = {show_value(stop)} is below start = {show_value(start)}"]
     span = (stop - start) / step  # may overflow to inf ({start = -1e308, stop = 1e308, step = 1})
     if not span < MAX_CELLS:
         shown = "more than 1e308" if not math.isfinite(span) else f"{int(math.floor(span + 1e-9)) + 1}"
@@ -95,9 +98,10 @@ def expand_axis(path: str, spec: Any) -> tuple[list[Any], list[str]]:
     return [round(start + i * step, 12) for i in range(count)], []
 
 
-def _whole(name: str, value: Any, low: int, high: int) -> tuple[int | None, list[str]]:
+def whole_setting(name: str, value: Any, low: int, high: int) -> tuple[int | None, list[str]]:
+    """A study file's whole-number setting in [low, high] (``replications``, ``seed``...), and its problems."""
     if isinstance(value, bool) or not isinstance(value, numbers.Integral):
-        return None, [f"{name} = {_show(value)}: expected a whole number in [{low}, {high}]"]
+        return None, [f"{name} = {show_value(value)}: expected a whole number in [{low}, {high}]"]
     if not low <= int(value) <= high:
         return None, [f"{name} = {value}: expected a whole number in [{low}, {high}]"]
     return int(value), []

@@ -22,8 +22,8 @@ from typing import Any
 
 import numpy as np
 
-from .. import models, scenarios
-from ..scenario import Scenario
+from .. import models
+from ..scenario import Scenario, load as load_scenario
 from ..simulate import run_replications
 from ..stats import mean_ci95, minute_goal_reached, time_to_goal, wilson_ci95
 
@@ -154,7 +154,7 @@ def optimize_tbhc(
     paired difference.
     """
     if isinstance(scenario, str):
-        scenario = scenarios.load(scenario)
+        scenario = load_scenario(scenario)
     _lane_only(scenario)
     scenario.validate()
     if not (isinstance(lo, int) and isinstance(hi, int) and 1 <= lo <= hi):
@@ -218,7 +218,7 @@ def smallest_fleet(
     replaces the simulation (for tests).
     """
     if isinstance(scenario, str):
-        scenario = scenarios.load(scenario)
+        scenario = load_scenario(scenario)
     _lane_only(scenario)
     if not (isinstance(lo, int) and isinstance(hi, int) and 1 <= lo <= hi):
         raise ValueError(f"need 1 <= lo <= hi vehicles, not lo={lo!r}, hi={hi!r}")

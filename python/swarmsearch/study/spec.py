@@ -48,9 +48,12 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
-from .. import models, scenarios
-from ..scenario import Scenario, ScenarioError, document_problems
-from .axes import MAX_CELLS, _flatten, _is_range, _norm_path, _show, _whole, expand_axis
+from .. import models
+from .._native import MAX_SEED
+from ..kinds import DEFAULT_SCENARIO
+from ..scenario import Scenario, ScenarioError, document_problems, load as load_scenario, looks_like_path
+from .axes import MAX_CELLS, expand_axis, flatten, is_range, norm_path, show_value, whole_setting
+from .coverage import coverage_table
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -60,7 +63,6 @@ else:  # pragma: no cover - exercised on Python 3.10 only
 __all__ = ["Axis", "Cell", "Study", "StudyError", "DaskMissingError", "load_study", "study_names"]
 
 STUDY_KEYS = ("name", "description", "scenario", "replications", "seed", "set", "axes", "report", "coverage")
-MAX_SEED = 2**64 - 1
 DEFAULT_REPLICATIONS = 1000
 DEFAULT_SEED = 1
 MAX_CHUNK = 100
@@ -113,11 +115,7 @@ class Cell:
 
     @property
     def label(self) -> str:
-        return ", ".join(f"{path}={_show(value)}" for path, value in self.params.items()) or "(base)"
-
-
-def _looks_like_path(text: str) -> bool:
-    return text.endswith(".toml") or "/" in text or os.sep in text
+        return ", ".join(f"{path}={show_value(value)}" for path, value in self.params.items()) or "(base)"
 
 
 def _studies_dir():
@@ -164,27 +162,27 @@ class Study:
 
         reps = data.get("replications", DEFAULT_REPLICATIONS) if replications is None else replications
         where = "--replications" if replications is not None else "replications"
-        self.replications, found = _whole(where, reps, 1, 10_000_000)
+        self.replications, found = whole_setting(where, reps, 1, 10_000_000)
         problems += found
         raw_seed = data.get("seed", DEFAULT_SEED) if seed is None else seed
-        self.seed, found = _whole("--seed" if seed is not None else "seed", raw_seed, 0, MAX_SEED)
+        self.seed, found = whole_setting("--seed" if seed is not None else "seed", raw_seed, 0, MAX_SEED)
         problems += found
 
         # the base scenario
-        self.scenario_ref = data.get("scenario", scenarios.DEFAULT)
+        self.scenario_ref = data.get("scenario", DEFAULT_SCENARIO)
         self.base: Scenario | None = None
         if self._base_given is not None:
             self.base = self._base_given
             self.scenario_ref = self.base.source or self.base.name or "(a Scenario)"
         elif not isinstance(self.scenario_ref, str) or not self.scenario_ref:
-            problems.append(f"scenario = {_show(self.scenario_ref)}: expected a bundled scenario name or a path")
+            problems.append(f"scenario = {show_value(self.scenario_ref)}: expected a bundled scenario name or a path")
         else:
             try:
-                if _looks_like_path(self.scenario_ref):
+                if looks_like_path(self.scenario_ref):
                     path = Path(self.scenario_ref)
                     self.base = Scenario.from_toml(path if path.is_absolute() else self.base_dir / path)
                 else:
-                    self.base = scenarios.load(self.scenario_ref)
+                    self.base = load_scenario(self.scenario_ref)
             except ScenarioError as err:
                 problems += [f"scenario: {p['message']}" for p in err.problems]
 
@@ -194,8 +192,8 @@ class Study:
         if not isinstance(fixed, Mapping):
             problems.append("set: expected a table of settings (dotted path = value)")
             fixed = {}
-        for path, value in _flatten(fixed, "", lambda v: False):
-            norm = _norm_path(path)
+        for path, value in flatten(fixed, "", lambda v: False):
+            norm = norm_path(path)
             if norm is None:
                 problems.append(f"set: {path!r} is not a dotted path such as fleet.vehicles")
                 continue
@@ -212,8 +210,8 @@ class Study:
         if not isinstance(axes, Mapping):
             problems.append("axes: expected a table of axes (dotted path = [values] or {start, stop, step})")
             axes = {}
-        for path, spec in _flatten(axes, "", _is_range):
-            norm = _norm_path(path)
+        for path, spec in flatten(axes, "", is_range):
+            norm = norm_path(path)
             if norm is None:
                 problems.append(f"axes: {path!r} is not a dotted path such as fleet.vehicles")
                 continue
@@ -238,9 +236,7 @@ class Study:
         self.coverage_m: float | None = None
         self.coverage_times: list[float] | None = None
         if "coverage" in data:
-            from ..coverage import study_table
-
-            self.coverage_m, self.coverage_times, found = study_table(data["coverage"], self.base)
+            self.coverage_m, self.coverage_times, found = coverage_table(data["coverage"], self.base)
             problems += found
 
         # report options (not part of the hash: they change how results are shown, not what they are)
@@ -257,13 +253,13 @@ class Study:
             if isinstance(group, str):
                 group = [group]
             if not isinstance(group, list) or not all(isinstance(g, str) for g in group):
-                problems.append(f"report.group_by = {_show(group)}: expected a list of axis paths")
+                problems.append(f"report.group_by = {show_value(group)}: expected a list of axis paths")
             else:
                 paths = [a.path for a in self.axes]
                 for g in group:
-                    if _norm_path(g) not in paths:
+                    if norm_path(g) not in paths:
                         problems.append(f"report.group_by: {g} is not one of the axes ({', '.join(paths) or 'none'})")
-                self.group_by = [_norm_path(g) or g for g in group]
+                self.group_by = [norm_path(g) or g for g in group]
         elif len(self.axes) >= 2:
             self.group_by = [self.axes[0].path]
 
@@ -345,7 +341,7 @@ class Study:
                     text = f"axis {p['message']}"
                 else:
                     key = ("other", p["message"])
-                    label = ", ".join(f"{k}={_show(v)}" for k, v in zip(paths, combo))
+                    label = ", ".join(f"{k}={show_value(v)}" for k, v in zip(paths, combo))
                     text = f"{p['message']} (in cell {index}: {label})"
                 if key not in seen:
                     seen.add(key)
@@ -453,7 +449,7 @@ def load_study(name_or_path: str | os.PathLike[str], replications: int | None = 
     if not path.is_file():
         stem = path.stem if path.suffix == ".toml" else path.name
         bundled = _studies_dir().joinpath(f"{stem}.toml")
-        if bundled.is_file() and (not _looks_like_path(text_name) or path.parent.name == "studies"):
+        if bundled.is_file() and (not looks_like_path(text_name) or path.parent.name == "studies"):
             base_dir = Path(str(bundled)).parent if isinstance(bundled, Path) else Path.cwd()
             return _from_text(bundled.read_text(encoding="utf-8"), base_dir, f"{stem}.toml", replications, seed)
         known = ", ".join(study_names()) or "none"
