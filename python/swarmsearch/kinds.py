@@ -56,9 +56,10 @@ def of(kind: str) -> Kind:
     return KINDS[kind]
 
 
-def bundled_scenario(kind: str) -> str:
-    """The bundled scenario of ``kind``; the default (the lane's) for a kind this package does not know."""
-    return KINDS.get(kind, KINDS[DEFAULT_KIND]).scenario
+def lookup(kind: str) -> Kind:
+    """The :class:`Kind` named ``kind``; the default kind (the lane) for a kind this package does not
+    know (a scenario being checked, a file from elsewhere)."""
+    return KINDS.get(kind, KINDS[DEFAULT_KIND])
 
 
 def manifest_kind(manifest: Mapping[str, Any]) -> str:

@@ -15,6 +15,8 @@ from __future__ import annotations
 import os
 from typing import Any, Mapping
 
+from . import kinds
+
 THREADS_PER_CORE = 4
 MAX_RESULT_BYTES = 2 * 1024**3
 GIB = 1024**3
@@ -46,11 +48,12 @@ def _per_replication(resolved: Mapping[str, Any]) -> tuple[int, int, int, int]:
     minutes = int(duration // 60) + 1
     obstacles = _number(resolved.get("obstacles", {}), "count")
     targets = _number(resolved.get("targets", {}), "count")
-    land = resolved.get("kind") == "land-puca"
+    kind = kinds.lookup(kinds.kind_of(resolved))
     table = resolved.get("obstacles", {})
     from_file = isinstance(table, Mapping) and table.get("layout") == "file"
-    mapped = 2 if (obstacles or from_file) and not land else 1  # lane obstacles: the mapped curves too
-    return minutes, mapped, 0 if land else int(obstacles), int(targets) if land else 0
+    mapped = 2 if (obstacles or from_file) and kind.maps_obstacles else 1  # mapped obstacles: their curves too
+    return (minutes, mapped, int(obstacles) if kind.maps_obstacles else 0,
+            int(targets) if kind.targets_per_replication else 0)
 
 
 def result_bytes(resolved: Mapping[str, Any], replications: int) -> tuple[int, int]:

@@ -39,9 +39,10 @@ class RunFolderError(ValueError):
     """A folder that ``Result.load`` cannot read back (no run.json, not a saved result...)."""
 
 
-def now() -> str:
-    """The time now, UTC, ISO 8601 to the millisecond."""
-    return _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="milliseconds")
+def now(timespec: str = "milliseconds") -> str:
+    """The time now, UTC, ISO 8601 to the millisecond (``timespec="seconds"``: to the second,
+    as study and atlas folders record it)."""
+    return _dt.datetime.now(_dt.timezone.utc).isoformat(timespec=timespec)
 
 
 def scenario_hash(scenario: Scenario, resolved: bool = False) -> str:

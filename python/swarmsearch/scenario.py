@@ -325,7 +325,7 @@ class Scenario:
             return dotted_keys(json.loads(_native.resolve(json.dumps(data, default=str), str(self.base_dir))))
         except Exception:  # noqa: BLE001 - other problems too: fall back to the bundled scenario
             try:
-                return dotted_keys(load(kinds.bundled_scenario(kinds.kind_of(data))).resolved().to_dict())
+                return dotted_keys(load(kinds.lookup(kinds.kind_of(data)).scenario).resolved().to_dict())
             except Exception:  # noqa: BLE001
                 return []
 

@@ -104,14 +104,15 @@ def sweep(scenario: Any, axes: Mapping[str, Any], replications: int = 1000, seed
 def _run_in_memory(study: Any, threads: int, dask: Any, chunk: int | None, progress: bool) -> StudyData:
     """Every chunk of ``study`` run (locally or on Dask) into the tables a study folder would hold."""
     from .simulate import progress_bar, run_replications
-    from .study.run import _chunk_task, _import_distributed, _manifest, _now, dask_client, default_chunk, plan_chunks
+    from . import provenance
+    from .study.run import chunk_task, dask_client, default_chunk, import_distributed, plan_chunks, study_manifest
 
     cells, model, seed = study.cells, study.model, study.seed
     size = chunk or default_chunk(study.replications, threads if dask is None else 1)
     todo = plan_chunks(study, [], size)
     left = {c.index: sum(1 for cell, _, _ in todo if cell == c.index) for c in cells}
     tables: dict[tuple[int, int, int], dict[str, pa.Table]] = {}
-    started, clock = _now(), time.perf_counter()
+    started, clock = provenance.now("seconds"), time.perf_counter()
     with progress_bar(len(cells), study.name, progress, "cells") as advance:
         if dask is None:
             for cell, first, count in todo:
@@ -122,11 +123,11 @@ def _run_in_memory(study: Any, threads: int, dask: Any, chunk: int | None, progr
                     advance(1)
         else:
             if isinstance(dask, str):
-                _import_distributed()
+                import_distributed()
             with dask_client(dask) as client:
-                distributed = _import_distributed()
+                distributed = import_distributed()
                 texts = [(c.scenario.to_json(), str(c.scenario.base_dir)) for c in cells]
-                futures = {client.submit(_chunk_task, *texts[cell], seed, first, count, retries=2): (cell, first, count)
+                futures = {client.submit(chunk_task, *texts[cell], seed, first, count, retries=2): (cell, first, count)
                            for cell, first, count in todo}
                 try:
                     for fut in distributed.as_completed(list(futures)):
@@ -138,24 +139,24 @@ def _run_in_memory(study: Any, threads: int, dask: Any, chunk: int | None, progr
                 finally:
                     if futures:
                         client.cancel(list(futures))
-    manifest = _manifest(study, study.content(), study.hash)
+    manifest = study_manifest(study, study.content(), study.hash)
     manifest["source"] = None
     manifest["runs"].append({"started": started, "mode": "local" if dask is None else "dask", "chunk": size,
                              "replications": study.replications, "chunks_before": 0, "chunks_planned": len(todo),
                              "chunks_computed": len(todo), "wall_s": round(time.perf_counter() - clock, 3),
-                             "ended": _now(), "complete": True, "sweep": True})
+                             "ended": provenance.now("seconds"), "complete": True, "sweep": True})
     return _memory_data(manifest, tables)
 
 
 def _memory_data(manifest: dict[str, Any], tables: dict[tuple[int, int, int], dict[str, pa.Table]]) -> StudyData:
     """A :class:`StudyData` over chunk tables held in memory (the same reading code as a folder's)."""
-    from .study.data import StudyData, _check_manifest
+    from .study.data import StudyData, check_manifest
 
     class MemoryData(StudyData):
         def __init__(self) -> None:
             self.store = None
             self.root = Path(f"<sweep {manifest['name']!r}, in memory>")
-            _check_manifest(self.root, manifest)
+            check_manifest(self.root, manifest)
             self.manifest = manifest
             self.chunks = sorted(tables)
             self._cell_scenarios = {}

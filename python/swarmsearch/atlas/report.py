@@ -22,13 +22,13 @@ import numpy as np
 import pandas as pd
 import pyarrow as pa
 
-from ..plots.panels import _png
+from ..plots.panels import png_base64
 from ..study.labels import axis_label, format_value
-from ..study.store import _atomic_write_bytes, _atomic_write_table
+from ..study.store import atomic_write_bytes, atomic_write_table
 from .spec import OBJECTIVES, Atlas
 
 if TYPE_CHECKING:  # pragma: no cover
-    from .run import AtlasSummary
+    from .summary import AtlasSummary
 
 __all__ = ["atlas_frame", "render_html", "write_outputs"]
 
@@ -106,7 +106,7 @@ def _heatmaps(atlas: Atlas, frame: pd.DataFrame, column: str, title: str, fmt: s
     if image is not None:
         figure.colorbar(image, ax=figure.axes, shrink=0.8)
     figure.suptitle(title, fontsize=10)
-    return _png(figure)
+    return png_base64(figure)
 
 
 def _py(value: Any) -> Any:
@@ -194,6 +194,6 @@ def render_html(atlas: Atlas, summary: AtlasSummary, frame: pd.DataFrame, manife
 def write_outputs(root: Path, atlas: Atlas, summary: AtlasSummary, manifest: dict[str, Any]) -> pd.DataFrame:
     """Write ``atlas.parquet`` and ``atlas.html`` into the atlas folder; return the table."""
     frame = atlas_frame(atlas, summary)
-    _atomic_write_table(pa.Table.from_pandas(frame, preserve_index=False), root / "atlas.parquet")
-    _atomic_write_bytes(root / "atlas.html", render_html(atlas, summary, frame, manifest).encode("utf-8"))
+    atomic_write_table(pa.Table.from_pandas(frame, preserve_index=False), root / "atlas.parquet")
+    atomic_write_bytes(root / "atlas.html", render_html(atlas, summary, frame, manifest).encode("utf-8"))
     return frame

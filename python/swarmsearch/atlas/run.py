@@ -12,80 +12,34 @@ ranking depends only on replications 0 .. count - 1, the resumed atlas is the sa
 
 from __future__ import annotations
 
-import datetime as _dt
 import os
 import sys
 import time
 import uuid
 from collections.abc import Callable
 from contextlib import nullcontext
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pyarrow.parquet as pq
 
+from .. import provenance
 from .._native import core_version
 from ..simulate import progress_bar, run_replications
 from ..stats import mean_ci95, time_to_goal, wilson_ci95
 from ..study.optimize import Halving, goal_times
-from ..study.run import DASK_TIMEOUT_S, _chunk_task, _import_distributed, dask_client, gather
+from ..study.run import DASK_TIMEOUT_S, chunk_task, dask_client, gather, import_distributed
 from ..study.spec import MAX_CHUNK
 from ..study.store import StudyStore, chunk_name, missing_ranges, split_range
+from .report import write_outputs
 from .spec import CONFIRM_REPLICATIONS, Atlas, AtlasError, load_atlas
+from .summary import AtlasSummary, PointResult
 
 __all__ = ["run_atlas", "AtlasSummary", "PointResult", "MANIFEST_KIND"]
 
 MANIFEST_KIND = "swarmsearch-atlas"
 OUTPUTS = ("atlas.parquet", "atlas.html")
-
-
-@dataclass
-class PointResult:
-    """The best candidate at one grid point. ``value`` is the objective (minutes for ``t95``, a
-    probability for ``p95``) with its 95% interval; the runner-up's ``gap`` is how much worse it
-    is, paired over the same replications, with its 95% half-width."""
-
-    point: int
-    params: dict[str, Any]
-    best: dict[str, Any]
-    value: float
-    ci_low: float
-    ci_high: float
-    mean_t95_min: float
-    t95_ci95_min: float
-    p95: float
-    replications: int
-    runner_up: dict[str, Any] | None
-    runner_up_value: float | None
-    gap: float | None
-    gap_ci95: float | None
-    rounds: list[dict[str, Any]] = field(default_factory=list)
-
-
-@dataclass
-class AtlasSummary:
-    """What :func:`run_atlas` did, and the atlas (``results``, one per grid point)."""
-
-    out: Path
-    name: str
-    objective: str
-    points: int
-    candidates: int
-    replications: int
-    replications_planned: int
-    replications_computed: int
-    chunks_before: int
-    chunks_computed: int
-    wall_s: float
-    mode: str
-    workers: int
-    results: list[PointResult]
-
-
-def _now() -> str:
-    return _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")
 
 
 class _Values:
@@ -158,7 +112,7 @@ def _prepare(store: StudyStore, atlas: Atlas, force: bool) -> tuple[dict[str, An
         "format": 1, "kind": MANIFEST_KIND, "name": atlas.name, "description": atlas.description,
         "source": atlas.source, "hash": atlas.hash, "content": content, "settings": settings,
         "grid": [[p, list(v)] for p, v in atlas.grid], "optimize": [[p, list(v)] for p, v in atlas.optimize],
-        "cells": len(atlas.points) * len(atlas.candidates), "engine": core_version(), "created": _now(), "runs": [],
+        "cells": len(atlas.points) * len(atlas.candidates), "engine": core_version(), "created": provenance.now("seconds"), "runs": [],
     }
     store.write_manifest(manifest)
     store.write_text("scenario.toml", atlas.study.base.resolved().to_toml())
@@ -219,8 +173,6 @@ def run_atlas(
     refused (AtlasError) unless ``yes``. A folder holding another atlas or a study is refused
     unless ``force``, which discards it.
     """
-    from .report import write_outputs
-
     if not isinstance(atlas, Atlas):
         atlas = load_atlas(atlas)
     atlas.validate()
@@ -236,7 +188,7 @@ def run_atlas(
             "Add --yes to run it, or make it smaller (fewer grid or optimize values, replications, first_round)."],
             head="")
     if isinstance(dask, str):
-        _import_distributed()  # a missing dask, or a bad local:N, is reported before the folder is touched
+        import_distributed()  # a missing dask, or a bad local:N, is reported before the folder is touched
         tail = dask.partition(":")[2]
         if (dask == "local" or dask.startswith("local:")) and tail and (not tail.isdigit() or int(tail) < 1):
             raise AtlasError([f"--dask {dask}: expected local:N with N >= 1 workers"], head="")
@@ -253,7 +205,7 @@ def run_atlas(
         values = _Values()
         values.load(store, done)
         size = min(atlas.first_round, MAX_CHUNK)
-        run_log: dict[str, Any] = {"started": _now(), "mode": "local" if dask is None else "dask",
+        run_log: dict[str, Any] = {"started": provenance.now("seconds"), "mode": "local" if dask is None else "dask",
                                    "chunks_before": len(done), "chunks_computed": 0, "replications_computed": 0}
         workers = threads or os.cpu_count() or 1
         computed = [0, 0]  # chunks, replications
@@ -304,7 +256,7 @@ def run_atlas(
         finally:
             wall = time.perf_counter() - started
             run_log.update(chunks_computed=computed[0], replications_computed=computed[1], wall_s=round(wall, 3),
-                           workers=workers, ended=_now(), complete=complete)
+                           workers=workers, ended=provenance.now("seconds"), complete=complete)
             manifest.setdefault("runs", []).append(run_log)
             store.write_manifest(manifest)
         results = [_point_result(atlas, values, point, h) for point, h in enumerate(halvings)]
@@ -322,14 +274,14 @@ def _on_dask(client: Any, atlas: Atlas, todo: list[tuple[int, int, int]], accept
              where: Any) -> None:
     """One round's chunks as Dask tasks (the engine single-threaded on the workers)."""
     assert atlas.study is not None
-    distributed = _import_distributed()
+    distributed = import_distributed()
     cells = atlas.study.cells
     token = uuid.uuid4().hex[:8]
     futures = {}
     for cell, first, count in todo:
         scenario = cells[cell].scenario
         key = f"swarmsearch-atlas-{token}-c{cell}-r{first}-n{count}"
-        fut = client.submit(_chunk_task, scenario.to_json(), str(scenario.base_dir), atlas.seed, first, count,
+        fut = client.submit(chunk_task, scenario.to_json(), str(scenario.base_dir), atlas.seed, first, count,
                             key=key, retries=2)
         futures[fut] = (cell, first, count)
     gather(distributed, client, futures, timeout, where, "atlas cell", accept, advance)

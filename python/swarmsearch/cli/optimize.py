@@ -9,7 +9,7 @@ from ..kinds import DEFAULT_SCENARIO
 from ..limits import at_least, threads_arg
 from ..scenario import ScenarioError
 from ..stats import GOAL_FRACTION
-from ..study.optimize import _lane_only, optimize_tbhc, smallest_fleet
+from ..study.optimize import check_optimizable, optimize_tbhc, smallest_fleet
 from .run import add_overrides, load_scenario
 
 
@@ -17,7 +17,7 @@ def _optimize_command(args: argparse.Namespace) -> int:
     log = (lambda line: print(line, file=sys.stderr)) if not args.quiet else None
     try:
         scenario = load_scenario(args.scenario, args.overrides)
-        _lane_only(scenario)
+        check_optimizable(scenario)
         scenario.validate()
         if args.what == "tbhc":
             lo, hi = args.range or (1, 20)

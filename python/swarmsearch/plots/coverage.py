@@ -64,7 +64,7 @@ def study_panels(data: Any, number: int, before: int) -> list[tuple[str, str]]:
     from matplotlib.figure import Figure
 
     from ..study.labels import describe
-    from .panels import _png
+    from .panels import png_base64
 
     def cell_label(c: int) -> str:
         return ", ".join(describe(p, data.params[c][p]) for p in data.axis_paths) or data.name
@@ -107,7 +107,7 @@ def study_panels(data: Any, number: int, before: int) -> list[tuple[str, str]]:
         t = times[k] / 60
         caption = (f"Figure {number}.{before + len(out) + 1}. Coverage: {label} at {t:g} min, one map per study "
                    f"cell ({maps[cells[0]].cell_m:g} m grid cells; x across the lane, y from the sea)")
-        out.append((caption, _png(figure)))
+        out.append((caption, png_base64(figure)))
     return out
 
 

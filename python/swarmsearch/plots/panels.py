@@ -11,7 +11,8 @@ import pandas as pd
 from ..stats import goal
 
 
-def _png(figure) -> str:
+def png_base64(figure) -> str:
+    """A figure as a base64 PNG (at 100 dpi), for an HTML report's ``<img>``."""
     buffer = io.BytesIO()
     figure.savefig(buffer, format="png", dpi=100)
     return base64.b64encode(buffer.getvalue()).decode("ascii")
@@ -47,4 +48,4 @@ def curves_panel(title: str, lines: list[tuple[str, pd.DataFrame]], threats: int
     ax.set_title(title, fontsize=11)
     ax.grid(True, linewidth=0.3, alpha=0.5)
     ax.legend(loc="lower right", fontsize=8)
-    return _png(figure)
+    return png_base64(figure)

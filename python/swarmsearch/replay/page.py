@@ -27,7 +27,8 @@ from typing import Any
 
 import numpy as np
 
-from .traces import LAND, TraceError, load_trace, trace, trace_path, whole_argument
+from .. import kinds
+from .traces import TraceError, load_trace, trace, trace_layout, trace_path, whole_argument
 
 PAGE_EVERY_S = 2
 QUANTUM_M = 0.01
@@ -81,11 +82,12 @@ def travel_heading(x: np.ndarray, y: np.ndarray) -> np.ndarray:
 def encode(data: Mapping[str, Any], every_s: int = PAGE_EVERY_S, compress: bool = True) -> dict[str, Any]:
     """The page's data: JSON-ready metadata and the packed frames (see the module's docstring)."""
     every_s = whole_argument("every_s", every_s, 1)
-    land = data.get("kind") == LAND
+    loaded = "loaded" in data  # a field trace: whether each vehicle carries a target
     keep = _decimate(data["t"], every_s)
     t = np.asarray(data["t"], dtype=np.int64)[keep]
     x, y = data["x"][keep], data["y"][keep]
-    heading = (travel_heading(data["x"], data["y"]) if land else data["heading"])[keep]
+    # a trace without headings (the field's): the direction of travel
+    heading = (data["heading"] if "heading" in data else travel_heading(data["x"], data["y"]))[keep]
     mode = data["mode"][keep]
     frames, vehicles = x.shape
     # one quantum for both axes, so that the map's scale is the same across and along the lane
@@ -99,19 +101,19 @@ def encode(data: Mapping[str, Any], every_s: int = PAGE_EVERY_S, compress: bool 
         _deltas(sy, 2**16, "<u2"),
         _deltas(turns, 2**8, "u1"),
         np.ascontiguousarray(mode.T).astype("u1").tobytes(),
-    ] + ([np.ascontiguousarray(data["loaded"][keep].T).astype("u1").tobytes()] if land else []))
+    ] + ([np.ascontiguousarray(data["loaded"][keep].T).astype("u1").tobytes()] if loaded else []))
     layout = [
         {"name": "t", "type": "u32", "count": frames},
         {"name": "x", "type": "u16", "count": frames * vehicles},
         {"name": "y", "type": "u16", "count": frames * vehicles},
         {"name": "heading", "type": "u8", "count": frames * vehicles},
         {"name": "mode", "type": "u8", "count": frames * vehicles},
-    ] + ([{"name": "loaded", "type": "u8", "count": frames * vehicles}] if land else [])
+    ] + ([{"name": "loaded", "type": "u8", "count": frames * vehicles}] if loaded else [])
     packed = gzip.compress(blob, compresslevel=9, mtime=0) if compress else blob
     page: dict[str, Any] = {
         "format": "swarmsearch-replay",
         "version": 1,
-        "kind": LAND if land else "lane",
+        "kind": kinds.kind_of(data),
         "title": data.get("name") or "scenario",
         "seed": data.get("seed"),
         "replication": data.get("replication"),
@@ -127,7 +129,7 @@ def encode(data: Mapping[str, Any], every_s: int = PAGE_EVERY_S, compress: bool 
         "compression": "gzip" if compress else "none",
         "blob": base64.b64encode(packed).decode("ascii"),
     }
-    page.update(_land_meta(data) if land else _lane_meta(data))
+    page.update(_META[trace_layout(data)](data))
     return page
 
 
@@ -173,6 +175,9 @@ def _lane_meta(data: Mapping[str, Any]) -> dict[str, Any]:
     return page
 
 
+_META = {"lane": _lane_meta, "field": _land_meta}  # each trace layout's page data
+
+
 def coverage_overlay(frame: Any, cell_m: float) -> dict[str, Any]:
     """The page's optional coverage overlay: P(swept) of each grid cell at each map time of a run
     with ``--coverage`` (its ``coverage.parquet`` table), as 1/255 steps, base64."""
@@ -213,7 +218,7 @@ def render(data: Mapping[str, Any], every_s: int = PAGE_EVERY_S, compress: bool 
     """The self-contained HTML page of a trace (with ``coverage``, :func:`coverage_overlay`'s
     maps, which a checkbox draws under the vehicles)."""
     page = encode(data, every_s=every_s, compress=compress)
-    if coverage is not None and page["kind"] == "lane":
+    if coverage is not None and kinds.lookup(page["kind"]).coverage:
         page["coverage"] = dict(coverage)
     payload = json.dumps(page, separators=(",", ":"), allow_nan=False).replace("<", "\\u003c")
     title = f"swarmsearch replay: {page['title']}, seed {page['seed']}, replication {page['replication']}"

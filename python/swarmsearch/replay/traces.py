@@ -12,13 +12,15 @@ import json
 import os
 import re
 import zipfile
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from .. import _native
+from .. import kinds
+from .._native import MAX_SEED, trace as engine_trace
 from ..errors import whole_number
 from ..scenario import as_scenario
 
@@ -30,7 +32,7 @@ TARGET_KEYS = ("x_m", "y_m", "first_encounter_s", "identified_s")
 ROCK_KEYS = ("x_m", "y_m", "diameter_m", "mapped_s", "est_x_m", "est_y_m", "est_diameter_m")
 FRAME_KEYS = ("t", "x", "y", "heading", "mode", "identified")
 OPTIONAL_FRAME_KEYS = ("mapped",)  # obstacles mapped at each frame, from engines with obstacles
-LAND = "land-puca"
+LAND = kinds.LAND  # the kind a field trace names (the lane's name none)
 LAND_FRAME_KEYS = ("t", "x", "y", "mode", "loaded", "cleared")
 LAND_TARGET_KEYS = ("x_m", "y_m", "picked_s", "cleared_s")
 
@@ -56,13 +58,13 @@ def trace(scenario: Any, seed: int, replication: int, every_s: int = 1) -> dict[
     ``obstacles`` and ``targets`` (``picked_s``, ``cleared_s``) instead (see :func:`_normalise_land`).
     """
     seed = whole_argument("seed", seed, 0)
-    if seed > _native.MAX_SEED:
-        raise TraceError(f"seed must be at most {_native.MAX_SEED}, not {seed}")
+    if seed > MAX_SEED:
+        raise TraceError(f"seed must be at most {MAX_SEED}, not {seed}")
     replication = whole_argument("replication", replication, 0)
     every_s = whole_argument("every_s", every_s, 1)
     scenario = as_scenario(scenario)
     resolved = scenario.resolved()  # ScenarioError lists every problem
-    raw = _native.trace(scenario, seed, replication, every_s)
+    raw = {**engine_trace(scenario, seed, replication, every_s), "kind": kinds.kind_of(resolved)}
     shape = json.loads(resolved.to_json()).get("lane", {})  # what the core ran: a GeoJSON projected
     if shape.get("polygon_m"):
         raw["lane"] = {**raw["lane"], "polygon_m": shape["polygon_m"]}
@@ -72,10 +74,18 @@ def trace(scenario: Any, seed: int, replication: int, every_s: int = 1) -> dict[
     return out
 
 
+def trace_layout(data: Mapping[str, Any]) -> str:
+    """The layout of a trace (its kind's, :attr:`swarmsearch.kinds.Kind.trace`): ``"lane"`` or ``"field"``."""
+    return kinds.lookup(kinds.kind_of(data)).trace
+
+
 def _normalise(raw: Mapping[str, Any]) -> dict[str, Any]:
-    """The engine's trace dict with numpy arrays of fixed dtypes (and ``rocks`` only if given)."""
-    if raw.get("kind") == LAND or "side_m" in raw or "field" in raw:
-        return _normalise_land(raw)
+    """A trace (the engine's, or read from a file) with numpy arrays of fixed dtypes."""
+    return LAYOUTS[trace_layout(raw)].normalise(raw)
+
+
+def _normalise_lane(raw: Mapping[str, Any]) -> dict[str, Any]:
+    """A lane trace with fixed dtypes (and ``rocks`` and ``shapes`` only if given)."""
     frames = len(raw["t"])
     vehicles = int(raw["vehicles"])
     out: dict[str, Any] = {
@@ -137,11 +147,11 @@ def shape_rings(shapes: Mapping[str, Any]) -> dict[str, Any]:
         geom = geom.buffer(hw) if hw > 0 else geom
         return [[[round(x, 3), round(y, 3)] for x, y in p.exterior.coords] for p in getattr(geom, "geoms", [geom])]
 
-    kinds = [str(k) for k in shapes["kind"]]
+    shape_kinds = [str(k) for k in shapes["kind"]]
     return {
-        "kind": kinds,
-        "footprint": [rings(str(shapes["wkt"][i]), float(shapes["half_width_m"][i])) for i in range(len(kinds))],
-        "hull": [rings(str(shapes["est_hull_wkt"][i])) for i in range(len(kinds))],
+        "kind": shape_kinds,
+        "footprint": [rings(str(shapes["wkt"][i]), float(shapes["half_width_m"][i])) for i in range(len(shape_kinds))],
+        "hull": [rings(str(shapes["est_hull_wkt"][i])) for i in range(len(shape_kinds))],
         "mapped_s": [int(v) for v in shapes["mapped_s"]],
     }
 
@@ -192,8 +202,10 @@ def save_trace(scenario: Any, seed: int, replication: int, out_dir: str | os.Pat
 
 def write_trace(data: Mapping[str, Any], path: str | os.PathLike) -> Path:
     """Write a trace dict (as :func:`trace` returns) to ``path`` (compressed ``.npz``)."""
-    if data.get("kind") == LAND:
-        return _write_land(data, path)
+    return LAYOUTS[trace_layout(data)].write(data, path)
+
+
+def _write_lane(data: Mapping[str, Any], path: str | os.PathLike) -> Path:
     meta = {
         "format": FORMAT,
         "version": FORMAT_VERSION,
@@ -265,10 +277,7 @@ def load_trace(path: str | os.PathLike) -> dict[str, Any]:
             if int(meta.get("version", 0)) > FORMAT_VERSION:
                 raise TraceError(f"{path} is a trace of format version {meta['version']}; "
                                  f"this swarmsearch reads up to version {FORMAT_VERSION}")
-            if meta.get("kind") == LAND:
-                raw = _read_land(npz, meta)
-            else:
-                raw = _read_lane(npz, meta)
+            raw = LAYOUTS[trace_layout(meta)].read(npz, meta)
     except TraceError:
         raise
     except (OSError, ValueError, KeyError, TypeError, zipfile.BadZipFile) as err:
@@ -307,8 +316,7 @@ def _damage(raw: Mapping[str, Any]) -> str | None:
         return "t is not increasing"
     if vehicles < 1:
         return f"vehicles = {vehicles}"
-    keys = ["x", "y", "mode"] + (["loaded"] if raw.get("kind") == LAND else ["heading"])
-    for key in keys:
+    for key in LAYOUTS[trace_layout(raw)].per_vehicle:
         try:
             values = np.asarray(raw[key])
         except KeyError:
@@ -334,6 +342,23 @@ def _read_lane(npz: Any, meta: Mapping[str, Any]) -> dict[str, Any]:
     for key in ("vehicles", "mode_names", "end_s", "threats", "lane"):
         raw[key] = meta[key]
     return raw
+
+
+@dataclass(frozen=True)
+class Layout:
+    """One layout of traces: how its dict is normalised, written to and read from a file, and
+    the per-frame, per-vehicle arrays a file must hold (in the order they are checked)."""
+
+    normalise: Callable[[Mapping[str, Any]], dict[str, Any]]
+    write: Callable[[Mapping[str, Any], Any], Path]
+    read: Callable[[Any, Mapping[str, Any]], dict[str, Any]]
+    per_vehicle: tuple[str, ...]
+
+
+LAYOUTS = {
+    "lane": Layout(_normalise_lane, _write_lane, _read_lane, ("x", "y", "mode", "heading")),
+    "field": Layout(_normalise_land, _write_land, _read_land, ("x", "y", "mode", "loaded")),
+}
 
 
 def find_traces(folder: str | os.PathLike) -> dict[int, Path]:

@@ -48,7 +48,7 @@ def _column_values(values: list[Any]) -> list[Any]:
         return list(values)
     return [json.dumps(v) for v in values]
 
-def _check_manifest(root: Path, manifest: Mapping[str, Any]) -> None:
+def check_manifest(root: Path, manifest: Mapping[str, Any]) -> None:
     """Refuse a manifest that lacks what reading the folder needs (a clear error, not a KeyError)."""
     where = root / MANIFEST
     if manifest.get("kind") == "swarmsearch-atlas":  # (atlas.run.MANIFEST_KIND)
@@ -115,7 +115,7 @@ class StudyData:
         manifest = self.store.read_manifest()
         if manifest is None:
             raise StudyStoreError(f"{self.root}: not a study folder (no {MANIFEST}; run `swarmsearch study` first)")
-        _check_manifest(self.root, manifest)
+        check_manifest(self.root, manifest)
         self.manifest = manifest
         self.chunks, broken = self.store.check_chunks()
         if broken:

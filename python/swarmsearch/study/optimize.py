@@ -30,7 +30,7 @@ from ..stats import mean_ci95, minute_goal_reached, time_to_goal, wilson_ci95
 __all__ = ["optimize_tbhc", "smallest_fleet", "TbhcOptimum", "FleetSize", "Halving", "goal_times", "wilson_ci95"]  # wilson_ci95: swarmsearch.stats
 
 
-def _lane_only(scenario: Scenario) -> None:
+def check_optimizable(scenario: Scenario) -> None:
     """Refuse a land scenario: both searches measure the lane's threats identified."""
     kind = models.kind_of(scenario)
     if kind not in models.KINDS or not models.adapter(kind).optimizable:
@@ -155,7 +155,7 @@ def optimize_tbhc(
     """
     if isinstance(scenario, str):
         scenario = load_scenario(scenario)
-    _lane_only(scenario)
+    check_optimizable(scenario)
     scenario.validate()
     if not (isinstance(lo, int) and isinstance(hi, int) and 1 <= lo <= hi):
         raise ValueError(f"need whole seconds 1 <= lo <= hi, not lo={lo!r}, hi={hi!r}")
@@ -219,7 +219,7 @@ def smallest_fleet(
     """
     if isinstance(scenario, str):
         scenario = load_scenario(scenario)
-    _lane_only(scenario)
+    check_optimizable(scenario)
     if not (isinstance(lo, int) and isinstance(hi, int) and 1 <= lo <= hi):
         raise ValueError(f"need 1 <= lo <= hi vehicles, not lo={lo!r}, hi={hi!r}")
     if not 0 < probability <= 1:

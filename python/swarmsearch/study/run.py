@@ -4,7 +4,6 @@ cells, hash) is in :mod:`swarmsearch.study.spec`; the command in :mod:`swarmsear
 
 from __future__ import annotations
 
-import datetime as _dt
 import math
 import os
 import sys
@@ -16,7 +15,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable
 
-from .._native import core_version
+from .. import provenance
+from .._native import core_version, run_chunk
 from ..scenario import Scenario
 from ..simulate import progress_bar, run_replications
 from .data import open_study
@@ -66,11 +66,8 @@ def plan_chunks(study: Study, done: list[tuple[int, int, int]], chunk: int) -> l
     return todo
 
 
-def _now() -> str:
-    return _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")
-
-
-def _manifest(study: Study, content: dict[str, Any], digest: str) -> dict[str, Any]:
+def study_manifest(study: Study, content: dict[str, Any], digest: str) -> dict[str, Any]:
+    """A new study folder's manifest: the study, its content and hash, its cells, the engine."""
     assert study.base is not None
     return {
         "format": HASH_FORMAT,
@@ -86,7 +83,7 @@ def _manifest(study: Study, content: dict[str, Any], digest: str) -> dict[str, A
         "group_by": study.group_by,
         "cells": [{"cell": c.index, "params": c.params, "label": c.label} for c in study.cells],
         "engine": core_version(),
-        "created": _now(),
+        "created": provenance.now("seconds"),
         "runs": [],
     }
 
@@ -157,7 +154,7 @@ def _prepare(store: StudyStore, study: Study, force: bool) -> tuple[dict[str, An
             except FileNotFoundError:
                 pass
             if had != study.replications:
-                existing.setdefault("topups", []).append({"from": had, "to": study.replications, "at": _now()})
+                existing.setdefault("topups", []).append({"from": had, "to": study.replications, "at": provenance.now("seconds")})
             existing.update(format=HASH_FORMAT, hash=digest, content=content)
         # what is not part of the hash (titles, report grouping) follows the study file
         existing.update(name=study.name, description=study.description, source=study.source,
@@ -168,7 +165,7 @@ def _prepare(store: StudyStore, study: Study, force: bool) -> tuple[dict[str, An
         store.write_manifest(existing)
         return existing, True
     store.reset()
-    manifest = _manifest(study, content, digest)
+    manifest = study_manifest(study, content, digest)
     store.write_manifest(manifest)
     assert study.base is not None
     store.write_text("scenario.toml", Scenario(content["scenario"]).to_toml())
@@ -184,17 +181,14 @@ def store_topups(store: StudyStore) -> list[dict[str, Any]]:
     return list((manifest or {}).get("topups", []))
 
 
-def _chunk_task(scenario_json: str, base_dir: str, seed: int, first: int, count: int,
-                coverage: tuple[float, list[int]] | None = None) -> dict[str, Any]:
+def chunk_task(scenario_json: str, base_dir: str, seed: int, first: int, count: int,
+               coverage: tuple[float, list[int]] | None = None) -> dict[str, Any]:
     """One chunk on a Dask worker: the engine, single-threaded (with ``coverage``: its maps too)."""
-    from swarmsearch._native import core as _core
-
-    if coverage is None:
-        return _core().run_chunk(scenario_json, base_dir, seed, first, count, 1)
-    return _core().run_chunk(scenario_json, base_dir, seed, first, count, 1, coverage[0], coverage[1])
+    return run_chunk(scenario_json, base_dir, seed, first, count, 1, coverage)
 
 
-def _import_distributed():
+def import_distributed():
+    """The ``distributed`` module; DaskMissingError saying how to install it."""
     try:
         import dask  # noqa: F401
         import distributed
@@ -213,7 +207,7 @@ def dask_client(spec: Any) -> Iterator[Any]:
     if not isinstance(spec, str):
         yield spec
         return
-    distributed = _import_distributed()
+    distributed = import_distributed()
     import logging
 
     if spec == "local" or spec.startswith("local:"):
@@ -337,7 +331,7 @@ def run_study(
             or dask_timeout == float("inf"):
         raise StudyError([f"--dask-timeout = {dask_timeout!r}: expected a number of seconds > 0"], head="")
     if isinstance(dask, str):
-        _import_distributed()  # a missing dask is reported before the folder is touched
+        import_distributed()  # a missing dask is reported before the folder is touched
         tail = dask.partition(":")[2]
         if (dask == "local" or dask.startswith("local:")) and tail and (not tail.isdigit() or int(tail) < 1):
             raise StudyError([f"--dask {dask}: expected local:N with N >= 1 workers"], head="")
@@ -364,10 +358,10 @@ def run_study(
             return run_replications(cells[cell].scenario, seed, first, count, threads, coverage=maps[cell])[0]
 
         def submit(client: Any, cell: int, first: int, count: int, key: str) -> Any:
-            return client.submit(_chunk_task, texts[cell], dirs[cell], seed, first, count, maps[cell], key=key,
+            return client.submit(chunk_task, texts[cell], dirs[cell], seed, first, count, maps[cell], key=key,
                                  retries=2)
         run_log: dict[str, Any] = {
-            "started": _now(), "mode": "local" if dask is None else "dask", "chunk": size,
+            "started": provenance.now("seconds"), "mode": "local" if dask is None else "dask", "chunk": size,
             "replications": study.replications,
             "chunks_before": len(done), "chunks_planned": len(todo), "chunks_computed": 0,
         }
@@ -393,7 +387,7 @@ def run_study(
                         advance(1)
             else:
                 with dask_client(dask) as client:
-                    distributed = _import_distributed()
+                    distributed = import_distributed()
                     workers = len(client.scheduler_info().get("workers", {})) or 1
                     run_log["workers"] = workers
                     token = uuid.uuid4().hex[:8]
@@ -406,7 +400,7 @@ def run_study(
                         gather(distributed, client, futures, dask_timeout, dask, "cell", write, advance)
         finally:
             wall = time.perf_counter() - started
-            run_log.update(chunks_computed=computed, wall_s=round(wall, 3), workers=workers, ended=_now())
+            run_log.update(chunks_computed=computed, wall_s=round(wall, 3), workers=workers, ended=provenance.now("seconds"))
             committed = sorted(done + written)  # the whole chunks found, and those written since
             complete = not plan_chunks(study, committed, size)
             run_log["complete"] = complete

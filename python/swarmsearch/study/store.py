@@ -85,7 +85,8 @@ def _fsync_dir(path: Path) -> None:
         os.close(fd)
 
 
-def _atomic_write_bytes(path: Path, data: bytes) -> None:
+def atomic_write_bytes(path: Path, data: bytes) -> None:
+    """Write ``data`` to ``path`` through a temporary file renamed over it (never half a file)."""
     tmp = path.with_name(f".tmp-{path.name}-{os.getpid()}")
     with open(tmp, "wb") as handle:
         handle.write(data)
@@ -94,7 +95,8 @@ def _atomic_write_bytes(path: Path, data: bytes) -> None:
     os.replace(tmp, path)
 
 
-def _atomic_write_table(table: pa.Table, path: Path) -> None:
+def atomic_write_table(table: pa.Table, path: Path) -> None:
+    """Write a Parquet ``table`` to ``path`` through a temporary file renamed over it."""
     tmp = path.with_name(f".tmp-{path.name}-{os.getpid()}")
     with open(tmp, "wb") as handle:
         pq.write_table(table, handle, compression="zstd")
@@ -135,14 +137,14 @@ class StudyStore:
     def write_manifest(self, manifest: Mapping[str, Any]) -> None:
         self.root.mkdir(parents=True, exist_ok=True)
         text = json.dumps(manifest, indent=1, sort_keys=False, allow_nan=False) + "\n"
-        _atomic_write_bytes(self.manifest_path, text.encode("utf-8"))
+        atomic_write_bytes(self.manifest_path, text.encode("utf-8"))
 
     def write_text(self, name: str, text: str) -> None:
-        _atomic_write_bytes(self.root / name, text.encode("utf-8"))
+        atomic_write_bytes(self.root / name, text.encode("utf-8"))
 
     def write_cells(self, frame: pd.DataFrame) -> None:
         table = pa.Table.from_pandas(frame, preserve_index=False)
-        _atomic_write_table(table, self.root / "cells.parquet")
+        atomic_write_table(table, self.root / "cells.parquet")
 
     def has_data(self) -> bool:
         return self.data.exists() and any(self.data.rglob("*.parquet"))
@@ -306,7 +308,7 @@ class StudyStore:
                 continue
             folder = self.table_dir(table)
             folder.mkdir(parents=True, exist_ok=True)
-            _atomic_write_table(tables[table], folder / name)
+            atomic_write_table(tables[table], folder / name)
         _fsync_dir(self.table_dir("replications"))
 
     def files(self, table: str, chunks: list[tuple[int, int, int]] | None = None) -> list[Path]:
