@@ -85,7 +85,7 @@ def digests() -> dict[str, str]:
     out["result coverage"] = frame_digest(r.coverage())
     rl = ss.run("land-puca-thesis", replications=30, seed=22)
     out["land summary"] = frame_digest(rl.summary)
-    from swarmsearch.simulate import trace  # the one way to the engine's trace
+    from swarmsearch._native import trace  # the one way to the engine's trace
     lane = ss.scenarios.load("surf-zone-thesis")
     for name, scen in [("lane", lane), ("land", ss.scenarios.load("land-puca-thesis")),
                        ("rocks", lane.set("obstacles.count", 20))]:

@@ -17,7 +17,7 @@ See docs/model.md, "Coverage", for the method and its assumptions.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np

@@ -50,7 +50,7 @@ def _plain(value: Any) -> Any:
 def _axes_table(axes: Any) -> dict[str, Any]:
     """``axes`` as a study's ``[axes]`` table: each value a list (from a list, tuple, range or
     array) or ``{start, stop, step}``; anything else a ValueError naming the key."""
-    from .study.spec import StudyError
+    from .study.errors import StudyError
 
     if not isinstance(axes, Mapping):
         raise StudyError([f"axes = {axes!r}: expected a dict of dotted setting paths to lists of values, "
@@ -83,7 +83,8 @@ def sweep(scenario: Any, axes: Mapping[str, Any], replications: int = 1000, seed
     (a ValueError) listing every problem, each naming its key.
     """
     from .simulate import as_scenario
-    from .study.spec import Study, StudyError
+    from .study.errors import StudyError
+    from .study.spec import Study
 
     base = as_scenario(scenario)
     base.validate()
@@ -329,7 +330,7 @@ def _measure_plot(sw: Sweep, measure: str, x: str | None, hue: str | None, where
     import numpy as np
 
     from .stats import wilson_ci95
-    from .study.labels import axis_label, describe
+    from .labels import axis_label, describe
 
     paths = sw.axis_paths
     stats = sw.cells[sw.cells["n"] > 0]

@@ -23,7 +23,7 @@ import pandas as pd
 import pyarrow as pa
 
 from ..plots.panels import png_base64
-from ..study.labels import axis_label, format_value
+from ..labels import axis_label, format_value
 from ..study.store import atomic_write_bytes, atomic_write_table
 from .spec import OBJECTIVES, Atlas
 

@@ -43,7 +43,8 @@ from ..scenario import Scenario, ScenarioError, document_problems, load as load_
 from ..study.axes import flatten, is_range, norm_path, show_value, whole_setting
 from ..study.optimize import Halving
 from .._native import MAX_SEED
-from ..study.spec import DEFAULT_SEED, Study, StudyError
+from ..study.errors import StudyError
+from ..study.spec import DEFAULT_SEED, Study
 
 if sys.version_info >= (3, 11):
     import tomllib

@@ -7,8 +7,8 @@ import sys
 
 from ..atlas.spec import CONFIRM_REPLICATIONS, AtlasError, atlas_names, load_atlas
 from ..limits import threads_arg
-from ..study.labels import axis_label, format_value
-from ..study.spec import EXIT_FAILED, EXIT_OK, EXIT_USAGE, ChunkFailedError, DaskMissingError, StudyError
+from ..labels import axis_label, format_value
+from ..study.errors import EXIT_FAILED, EXIT_OK, EXIT_USAGE, ChunkFailedError, DaskMissingError, StudyError
 from ..study.store import StudyStoreError
 from .study import add_dask_options, listed_or_refused
 

@@ -10,9 +10,10 @@ from typing import Any
 from ..limits import threads_arg
 from ..study.data import StudyData, open_study
 from ..study.store import StudyStoreError
-from ..study.labels import axis_label, format_value
+from ..labels import axis_label, format_value
 from ..study.run import DASK_TIMEOUT_S, run_study
-from ..study.spec import EXIT_FAILED, EXIT_OK, EXIT_USAGE, ChunkFailedError, DaskMissingError, StudyError, load_study, study_names
+from ..study.errors import EXIT_FAILED, EXIT_OK, EXIT_USAGE, ChunkFailedError, DaskMissingError, StudyError
+from ..study.spec import load_study, study_names
 
 
 def _print_cells(data: StudyData) -> None:

@@ -22,7 +22,7 @@ if TYPE_CHECKING:  # pragma: no cover
     from ..result import Result
     from ..scenario import Scenario
     from ..study.data import StudyData
-    from ..study.tables import Group
+    from ..report_tables import Group
 
 
 class Model:

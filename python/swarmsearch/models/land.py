@@ -25,7 +25,7 @@ if TYPE_CHECKING:  # pragma: no cover
 
     from ..scenario import Scenario
     from ..study.data import StudyData
-    from ..study.tables import Group
+    from ..report_tables import Group
 
 LAND_PCT_MINUTE = 50  # V.B: "72 percent of the targets cleared within 50 minutes"
 
@@ -136,8 +136,8 @@ class Land(base.Model):
 
     def table_rows(self, data: StudyData, stats: pd.DataFrame, group: Group) -> tuple[list[str], list[list[str]]]:
         """Table 5.2's columns and more."""
-        from ..study.labels import axis_label
-        from ..study.tables import cell_rows, num, one_value, pm
+        from ..labels import axis_label
+        from ..report_tables import cell_rows, num, one_value, pm
 
         others = [p for p in data.axis_paths if p not in data.group_by]
         count = one_value(stats, group.cells, "targets")
@@ -170,7 +170,7 @@ class Land(base.Model):
         import pandas as pd
 
         from ..plots.panels import curves_panel
-        from ..study.tables import best_cells, by_cell, line_label, one_value
+        from ..report_tables import best_cells, by_cell, line_label, one_value
 
         curves = by_cell(data.clearance())
         label = "targets cleared (mean, 95% band)"

@@ -23,7 +23,7 @@ if TYPE_CHECKING:  # pragma: no cover
 
     from ..scenario import Scenario
     from ..study.data import StudyData
-    from ..study.tables import Group
+    from ..report_tables import Group
 
 TARGET_COUNTS = ("encounters", "to", "nto", "identified")  # per target, summed over replications
 
@@ -208,8 +208,8 @@ class Lane(base.Model):
 
     def table_rows(self, data: StudyData, stats: pd.DataFrame, group: Group) -> tuple[list[str], list[list[str]]]:
         """Tables 5.3-5.6's columns, and the percent of obstacles mapped in a study with obstacles."""
-        from ..study.labels import axis_label
-        from ..study.tables import cell_rows, num, pm
+        from ..labels import axis_label
+        from ..report_tables import cell_rows, num, pm
 
         others = [p for p in data.axis_paths if p not in data.group_by]
         threats = stats["threats"].dropna()
@@ -239,7 +239,7 @@ class Lane(base.Model):
         """Identification curves per group (Figs 5.14-5.22), obstacle mapping per group (with
         obstacles) and, with several groups, the best cell of each."""
         from ..plots.panels import curves_panel
-        from ..study.tables import best_cells, by_cell, line_label
+        from ..report_tables import best_cells, by_cell, line_label
 
         pictures = []
         curves = by_cell(data.clearance())

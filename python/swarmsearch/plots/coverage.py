@@ -14,7 +14,6 @@ if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.figure import Figure
 
     from ..result import Result
-    from ..scenario import Scenario
 
 
 def _grid(x: np.ndarray, y: np.ndarray, values: np.ndarray, cell: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -63,7 +62,7 @@ def study_panels(data: Any, number: int, before: int) -> list[tuple[str, str]]:
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
-    from ..study.labels import describe
+    from ..labels import describe
     from .panels import png_base64
 
     def cell_label(c: int) -> str:

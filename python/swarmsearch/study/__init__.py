@@ -14,22 +14,17 @@ matrix run in memory from Python, as tidy tables, is :func:`swarmsearch.sweep` (
 from .axes import MAX_CELLS, RANGE_KEYS, expand_axis
 from .data import StudyData, open_study
 from .run import RunSummary, run_study
+from .errors import EXIT_FAILED, EXIT_OK, EXIT_USAGE, ChunkFailedError, DaskMissingError, StudyError
 from .spec import (
     DEFAULT_REPLICATIONS,
     DEFAULT_SEED,
-    EXIT_FAILED,
-    EXIT_OK,
-    EXIT_USAGE,
     HASH_FORMAT,
     MAX_CHUNK,
     MAX_SEED,
     STUDY_KEYS,
     Axis,
     Cell,
-    ChunkFailedError,
-    DaskMissingError,
     Study,
-    StudyError,
     load_study,
     study_names,
 )

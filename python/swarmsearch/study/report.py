@@ -19,8 +19,8 @@ from pathlib import Path
 
 from .. import models
 from .data import StudyData, StudyStoreError, open_study
-from .labels import axis_label, describe, format_value
-from .tables import groups
+from ..labels import axis_label, describe, format_value
+from ..report_tables import groups
 
 __all__ = ["axis_label", "format_value", "describe", "render_html", "render_markdown", "write_report"]
 

@@ -20,7 +20,8 @@ from .._native import core_version, run_chunk
 from ..scenario import Scenario
 from ..simulate import progress_bar, run_replications
 from .data import open_study
-from .spec import ChunkFailedError, DaskMissingError, HASH_FORMAT, MAX_CHUNK, Study, StudyError, load_study
+from .errors import ChunkFailedError, DaskMissingError, StudyError
+from .spec import HASH_FORMAT, MAX_CHUNK, Study, load_study
 from .store import StudyStore, missing_ranges, split_range
 
 

@@ -42,7 +42,7 @@ import json
 import math
 import os
 import sys
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
@@ -54,47 +54,20 @@ from ..kinds import DEFAULT_SCENARIO
 from ..scenario import Scenario, ScenarioError, document_problems, load as load_scenario, looks_like_path
 from .axes import MAX_CELLS, expand_axis, flatten, is_range, norm_path, show_value, whole_setting
 from .coverage import coverage_table
+from .errors import ChunkFailedError, DaskMissingError, StudyError
 
 if sys.version_info >= (3, 11):
     import tomllib
 else:  # pragma: no cover - exercised on Python 3.10 only
     import tomli as tomllib
 
-__all__ = ["Axis", "Cell", "Study", "StudyError", "DaskMissingError", "load_study", "study_names"]
+__all__ = ["Axis", "Cell", "ChunkFailedError", "DaskMissingError", "Study", "StudyError", "load_study", "study_names"]
 
 STUDY_KEYS = ("name", "description", "scenario", "replications", "seed", "set", "axes", "report", "coverage")
 DEFAULT_REPLICATIONS = 1000
 DEFAULT_SEED = 1
 MAX_CHUNK = 100
 HASH_FORMAT = 2  # 2: the hash leaves out the replication count (a larger count tops a folder up); 1 had it
-
-EXIT_OK = 0
-EXIT_FAILED = 1
-EXIT_USAGE = 2
-
-
-class StudyError(ValueError):
-    """A study that cannot be run as asked; ``.problems`` lists every problem found."""
-
-    def __init__(self, problems: Sequence[str] | str, source: str | None = None, head: str | None = None):
-        self.problems = [problems] if isinstance(problems, str) else list(problems)
-        self.source = source
-        if head is None:
-            count = len(self.problems)
-            where = f" {source}" if source else ""
-            head = f"invalid study{where} ({count} problem{'s' if count != 1 else ''}):"
-        self.head = head
-        lines = [head] + [f"  - {p}" for p in self.problems] if head else self.problems
-        super().__init__("\n".join(lines))
-
-
-class DaskMissingError(RuntimeError):
-    """``--dask`` was asked for but dask / distributed are not installed."""
-
-
-class ChunkFailedError(RuntimeError):
-    """A chunk failed on a Dask worker (the engine missing there, a worker error...)."""
-
 
 # -- the study file ---------------------------------------------------------------------------
 @dataclass(frozen=True)

@@ -13,7 +13,7 @@ import pandas as pd
 from .labels import describe, format_value
 
 if TYPE_CHECKING:  # pragma: no cover
-    from .data import StudyData
+    from .study.data import StudyData
 
 
 @dataclass
