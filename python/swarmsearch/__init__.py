@@ -15,8 +15,7 @@ replications in chunks (``simulate.py``), turns the engine's arrays into tables,
 files through each model kind's adapter (``models/``), and runs studies (``study/``).
 """
 
-from . import scenario as scenarios  # ss.scenarios.load / names: the bundled scenarios (the data folder scenarios/)
-from . import theory
+from . import scenarios, theory
 from ._version import __version__
 from .land_result import LandResult
 from .result import Result

@@ -8,7 +8,7 @@ at once; :meth:`Scenario.validate` raises :class:`ScenarioError` listing them al
 
 The bundled scenarios are the ``*.toml`` files of the data folder ``scenarios/``:
 ``load("surf-zone-thesis")`` reads one by name, ``load("my.toml")`` a file, ``names()`` lists
-them (``ss.scenarios`` is this module).
+them (``ss.scenarios`` names these three).
 """
 
 from __future__ import annotations

@@ -1,9 +1,9 @@
 """Running replications of a scenario on the Rust engine, in chunks, with optional progress.
 
 :func:`run_replications` is the one chunk loop over the engine's ``run_chunk`` (either model
-kind): :func:`run` (``ss.run``), ``swarmsearch optimize`` and studies go through it (the
-engine's trace is :func:`swarmsearch._native.trace`, also reached from here). What the chunks become is the model's
-adapter's business (:mod:`swarmsearch.models`).
+kind): :func:`run` (``ss.run``), ``swarmsearch optimize`` and studies go through it. What the
+chunks become is the model's adapter's business (:mod:`swarmsearch.models`). The engine's trace
+is :func:`swarmsearch._native.trace` (``trace`` here too).
 
 Each replication's random stream depends only on (seed, replication index), so how the
 replications are split into chunks, and how many threads run them, never changes results.

@@ -13,6 +13,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from .. import kinds
+from ..result import RESULT_CLASSES
 from ..stats import mean_ci95, minute_goal_reached, time_to_goal
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -33,12 +34,16 @@ class Model:
     title: str = ""          #: the model in words (the study report's facts)
     found: str = ""          #: what the curves count: the summary and curves column (``identified``...)
     total: str = ""          #: the summary column with the count of objects to find (``threats``...)
-    result_class: type = object  #: the result a run gives (``Result``, ``LandResult``)
     study_found: str = ""    #: the report's words for a study's results ("target identification")
     intro: str = ""          #: the report's paragraph on this kind's tables and figures
     intro_md: str = ""       #: the same in a Markdown report, where it differs (no figures there)
 
     # -- what the kind supports (swarmsearch.kinds) -----------------------------------------
+    @property
+    def result_class(self) -> type[Result]:
+        """The result a run gives (``Result``, ``LandResult``): the class that names this ``KIND``."""
+        return RESULT_CLASSES[self.kind]
+
     @property
     def replay(self) -> bool:
         """Whether a run can keep a trace for the HTML replay (``--trace``)."""

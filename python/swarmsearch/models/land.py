@@ -36,7 +36,6 @@ class Land(base.Model):
     title = "land UXO field (land-puca)"
     found = "cleared"
     total = "targets"
-    result_class = LandResult
     study_found = "target clearance"
     intro = (
         "Land (PUCA) studies: per cell, the mean time to clear all targets (the minute the last target "

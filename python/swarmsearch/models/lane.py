@@ -34,7 +34,6 @@ class Lane(base.Model):
     title = "surf-zone lane"
     found = "identified"
     total = "threats"
-    result_class = Result
     study_found = "target identification"
     intro = ("Mean mission end time (minutes) and mean threats identified per cell, each with its 95% "
              "confidence half-width (1.96 s / √n); clearance curves show the mean threats identified by each "
