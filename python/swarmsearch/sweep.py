@@ -82,7 +82,7 @@ def sweep(scenario: Any, axes: Mapping[str, Any], replications: int = 1000, seed
     study's). An invalid scenario raises ScenarioError; a bad axis, count or seed a StudyError
     (a ValueError) listing every problem, each naming its key.
     """
-    from .simulate import as_scenario
+    from .scenario import as_scenario
     from .study.errors import StudyError
     from .study.spec import Study
 

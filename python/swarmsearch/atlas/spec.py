@@ -37,7 +37,7 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
-from .. import models
+from .. import kinds
 from ..kinds import DEFAULT_SCENARIO
 from ..scenario import Scenario, ScenarioError, document_problems, load as load_scenario, looks_like_path
 from ..study.axes import flatten, is_range, norm_path, show_value, whole_setting
@@ -190,7 +190,7 @@ class Atlas:
         base = self._base(data.get("scenario", DEFAULT_SCENARIO))
         if base is None:
             return
-        if not models.adapter(models.kind_of(base)).optimizable:
+        if not kinds.of(kinds.kind_of(base)).optimizable:
             problems.append(f"scenario: kind = {show_value(base.get('kind'))} (the land field); an atlas chooses "
                             "the settings of the surf-zone lane only")
             return

@@ -16,8 +16,8 @@ from collections.abc import Sequence
 
 from .._native import EngineMissingError, core_version
 from .._version import __version__
+from ..errors import RunArgumentError
 from ..scenario import ScenarioError
-from ..simulate import RunArgumentError
 from . import atlas, optimize, report, run, study, view
 
 EXIT_ENGINE_MISSING = 1

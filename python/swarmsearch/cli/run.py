@@ -11,11 +11,12 @@ import tempfile
 from collections.abc import Sequence
 from pathlib import Path
 
-from ..limits import disk_problem, result_problem, threads_arg
 from .. import models
+from ..errors import RunArgumentError
 from ..kinds import DEFAULT_SCENARIO
-from ..scenario import Scenario, names as scenario_names, load as read_scenario
-from ..simulate import RunArgumentError, run
+from ..limits import disk_problem, result_problem, threads_arg
+from ..scenario import Scenario, load as read_scenario, names as scenario_names
+from ..simulate import run
 
 
 def add_overrides(parser: argparse.ArgumentParser,

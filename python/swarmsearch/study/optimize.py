@@ -22,7 +22,7 @@ from typing import Any
 
 import numpy as np
 
-from .. import models
+from .. import kinds
 from ..scenario import Scenario, load as load_scenario
 from ..simulate import run_replications
 from ..stats import mean_ci95, minute_goal_reached, time_to_goal, wilson_ci95
@@ -32,8 +32,8 @@ __all__ = ["optimize_tbhc", "smallest_fleet", "TbhcOptimum", "FleetSize", "Halvi
 
 def check_optimizable(scenario: Scenario) -> None:
     """Refuse a land scenario: both searches measure the lane's threats identified."""
-    kind = models.kind_of(scenario)
-    if kind not in models.KINDS or not models.adapter(kind).optimizable:
+    kind = kinds.kind_of(scenario)
+    if kind not in kinds.KINDS or not kinds.of(kind).optimizable:
         raise ValueError(
             f"swarmsearch optimize works on the surf-zone lane only; {scenario.name or 'this scenario'} is "
             f"kind = {scenario.get('kind')!r} (the land field). Compare land settings with a study instead: "

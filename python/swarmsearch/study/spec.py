@@ -48,7 +48,7 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
-from .. import models
+from .. import kinds, models
 from .._native import MAX_SEED
 from ..kinds import DEFAULT_SCENARIO
 from ..scenario import Scenario, ScenarioError, document_problems, load as load_scenario, looks_like_path
@@ -240,8 +240,8 @@ class Study:
     def kind(self) -> str:
         """The base scenario's kind: ``"lane"`` (the surf-zone lane) or ``"land-puca"`` (the land field)."""
         if self.base is None:
-            return models.DEFAULT_KIND
-        return models.kind_of(self.base)
+            return kinds.DEFAULT_KIND
+        return kinds.kind_of(self.base)
 
     @property
     def model(self):
