@@ -15,8 +15,9 @@ import sys
 from collections.abc import Sequence
 
 from .._native import EngineMissingError, core_version
+from .._version import __version__
+from ..errors import RunArgumentError
 from ..scenario import ScenarioError
-from ..simulate import RunArgumentError
 from . import atlas, optimize, report, run, study, view
 
 EXIT_ENGINE_MISSING = 1
@@ -32,8 +33,6 @@ class _VersionAction(argparse.Action):
         super().__init__(option_strings, dest, nargs=0, help="show the versions and exit")
 
     def __call__(self, parser, namespace, values, option_string=None):
-        from .. import __version__
-
         print(f"swarmsearch {__version__} (engine {core_version()})")
         parser.exit()
 

@@ -14,6 +14,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from .. import kinds
 from ..land_result import LAND_MEASURES, LandResult
 from ..stats import Z95, goal
 from . import base
@@ -24,21 +25,17 @@ if TYPE_CHECKING:  # pragma: no cover
 
     from ..scenario import Scenario
     from ..study.data import StudyData
-    from ..study.tables import Group
+    from ..report_tables import Group
 
 LAND_PCT_MINUTE = 50  # V.B: "72 percent of the targets cleared within 50 minutes"
 
 
 class Land(base.Model):
-    kind = "land-puca"
+    kind = kinds.LAND
     label = "land"
     title = "land UXO field (land-puca)"
     found = "cleared"
     total = "targets"
-    replay = True   # --trace K and `swarmsearch view` (the land page of replay_template.html)
-    result_class = LandResult
-    optimizable = False
-    targets_per_replication = True  # one row per (replication, target): target_rows
     study_found = "target clearance"
     intro = (
         "Land (PUCA) studies: per cell, the mean time to clear all targets (the minute the last target "
@@ -138,8 +135,8 @@ class Land(base.Model):
 
     def table_rows(self, data: StudyData, stats: pd.DataFrame, group: Group) -> tuple[list[str], list[list[str]]]:
         """Table 5.2's columns and more."""
-        from ..study.labels import axis_label
-        from ..study.tables import cell_rows, num, one_value, pm
+        from ..labels import axis_label
+        from ..report_tables import cell_rows, num, one_value, pm
 
         others = [p for p in data.axis_paths if p not in data.group_by]
         count = one_value(stats, group.cells, "targets")
@@ -172,7 +169,7 @@ class Land(base.Model):
         import pandas as pd
 
         from ..plots.panels import curves_panel
-        from ..study.tables import best_cells, by_cell, line_label, one_value
+        from ..report_tables import best_cells, by_cell, line_label, one_value
 
         curves = by_cell(data.clearance())
         label = "targets cleared (mean, 95% band)"

@@ -12,6 +12,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from .. import kinds
 from ..result import MEASURES, Result
 from ..stats import goal
 from . import base
@@ -22,22 +23,17 @@ if TYPE_CHECKING:  # pragma: no cover
 
     from ..scenario import Scenario
     from ..study.data import StudyData
-    from ..study.tables import Group
+    from ..report_tables import Group
 
 TARGET_COUNTS = ("encounters", "to", "nto", "identified")  # per target, summed over replications
 
 
 class Lane(base.Model):
-    kind = "lane"
+    kind = kinds.LANE
     label = "swarmsearch"
     title = "surf-zone lane"
     found = "identified"
     total = "threats"
-    replay = True
-    result_class = Result
-    optimizable = True
-    coverage = True
-    targets_per_replication = False  # per-target counts summed over replications (target_sums)
     study_found = "target identification"
     intro = ("Mean mission end time (minutes) and mean threats identified per cell, each with its 95% "
              "confidence half-width (1.96 s / √n); clearance curves show the mean threats identified by each "
@@ -211,8 +207,8 @@ class Lane(base.Model):
 
     def table_rows(self, data: StudyData, stats: pd.DataFrame, group: Group) -> tuple[list[str], list[list[str]]]:
         """Tables 5.3-5.6's columns, and the percent of obstacles mapped in a study with obstacles."""
-        from ..study.labels import axis_label
-        from ..study.tables import cell_rows, num, pm
+        from ..labels import axis_label
+        from ..report_tables import cell_rows, num, pm
 
         others = [p for p in data.axis_paths if p not in data.group_by]
         threats = stats["threats"].dropna()
@@ -242,7 +238,7 @@ class Lane(base.Model):
         """Identification curves per group (Figs 5.14-5.22), obstacle mapping per group (with
         obstacles) and, with several groups, the best cell of each."""
         from ..plots.panels import curves_panel
-        from ..study.tables import best_cells, by_cell, line_label
+        from ..report_tables import best_cells, by_cell, line_label
 
         pictures = []
         curves = by_cell(data.clearance())

@@ -22,18 +22,18 @@ from typing import Any
 
 import numpy as np
 
-from .. import models, scenarios
-from ..scenario import Scenario
+from .. import kinds
+from ..scenario import Scenario, load as load_scenario
 from ..simulate import run_replications
 from ..stats import mean_ci95, minute_goal_reached, time_to_goal, wilson_ci95
 
 __all__ = ["optimize_tbhc", "smallest_fleet", "TbhcOptimum", "FleetSize", "Halving", "goal_times", "wilson_ci95"]  # wilson_ci95: swarmsearch.stats
 
 
-def _lane_only(scenario: Scenario) -> None:
+def check_optimizable(scenario: Scenario) -> None:
     """Refuse a land scenario: both searches measure the lane's threats identified."""
-    kind = models.kind_of(scenario)
-    if kind not in models.KINDS or not models.adapter(kind).optimizable:
+    kind = kinds.kind_of(scenario)
+    if kind not in kinds.KINDS or not kinds.of(kind).optimizable:
         raise ValueError(
             f"swarmsearch optimize works on the surf-zone lane only; {scenario.name or 'this scenario'} is "
             f"kind = {scenario.get('kind')!r} (the land field). Compare land settings with a study instead: "
@@ -154,8 +154,8 @@ def optimize_tbhc(
     paired difference.
     """
     if isinstance(scenario, str):
-        scenario = scenarios.load(scenario)
-    _lane_only(scenario)
+        scenario = load_scenario(scenario)
+    check_optimizable(scenario)
     scenario.validate()
     if not (isinstance(lo, int) and isinstance(hi, int) and 1 <= lo <= hi):
         raise ValueError(f"need whole seconds 1 <= lo <= hi, not lo={lo!r}, hi={hi!r}")
@@ -218,8 +218,8 @@ def smallest_fleet(
     replaces the simulation (for tests).
     """
     if isinstance(scenario, str):
-        scenario = scenarios.load(scenario)
-    _lane_only(scenario)
+        scenario = load_scenario(scenario)
+    check_optimizable(scenario)
     if not (isinstance(lo, int) and isinstance(hi, int) and 1 <= lo <= hi):
         raise ValueError(f"need 1 <= lo <= hi vehicles, not lo={lo!r}, hi={hi!r}")
     if not 0 < probability <= 1:
