@@ -8,7 +8,7 @@ use swarmsearch_core::common::kinematics::{self, forward, track_speeds, turning_
 use swarmsearch_core::common::navigation::{bounded_gauss, Markov};
 use swarmsearch_core::common::rng::Stream;
 use swarmsearch_core::lane::vehicle::Mode;
-use swarmsearch_core::lane::vehicle::coast::Stepping;
+use swarmsearch_core::lane::replication::Stepping;
 use swarmsearch_core::{Model, Scenario};
 
 fn scenario(v: serde_json::Value) -> Scenario {

@@ -8,7 +8,7 @@ use swarmsearch_core::common::geometry::Heading;
 use swarmsearch_core::common::polygon::Polygon;
 use swarmsearch_core::lane::area::{Area, Edge};
 use swarmsearch_core::lane::spec::shapes::ShapeKind;
-use swarmsearch_core::lane::vehicle::coast::Stepping;
+use swarmsearch_core::lane::replication::Stepping;
 use swarmsearch_core::lane::vehicle::Mode;
 use swarmsearch_core::{Model, Scenario};
 use std::sync::Arc;

@@ -132,7 +132,7 @@ fn shapes_leave_rocks_as_they_were_drawn() {
 #[test]
 fn quiet_seconds_stay_exact_with_shapes_and_escape() {
     // coasting (Stepping::Events) is bit-identical to the reference with shapes, and with escape on for rocks
-    use swarmsearch_core::lane::vehicle::coast::Stepping;
+    use swarmsearch_core::lane::replication::Stepping;
     for doc in [
         json!({"obstacles": {"count": 20, "hedgehogs": 10, "wires": 2}, "mission": {"duration_s": 3600}}),
         json!({"obstacles": {"count": 150, "escape": "on", "mapping": "wall-follow"}, "mission": {"duration_s": 3600}}),

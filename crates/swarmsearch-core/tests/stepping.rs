@@ -4,7 +4,7 @@
 
 use serde_json::json;
 use std::path::Path;
-use swarmsearch_core::lane::vehicle::coast::Stepping;
+use swarmsearch_core::lane::replication::Stepping;
 use swarmsearch_core::{Model, Scenario};
 
 fn same(v: serde_json::Value, seeds: std::ops::Range<u64>, reps: u64) {

@@ -17,7 +17,6 @@ pub mod obstacles;
 pub mod policy;
 pub mod replication;
 pub mod rules;
-pub mod schedule;
 pub mod sensor;
 pub mod shapes;
 pub mod spec;

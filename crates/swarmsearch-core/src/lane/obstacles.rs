@@ -22,7 +22,7 @@ pub struct Obstacles {
     point_grid: Grid,
     centre_grid: Grid,
     max_radius: f64,
-    /// Lower bounds on the distance to the nearest rock's circle (for quiet runs, lane/vehicle/coast.rs).
+    /// Lower bounds on the distance to the nearest rock's circle (for quiet runs, lane/events/quiet.rs).
     pub clearance: Clearance,
     /// The shaped obstacles, numbered after the rocks.
     pub shapes: ShapeSet,
@@ -177,7 +177,7 @@ impl Obstacles {
     }
 
     /// A lower bound on the distance from (x, y) to the nearest obstacle, rock or shape (for
-    /// quiet runs, lane/vehicle/coast.rs).
+    /// quiet runs, lane/events/quiet.rs).
     #[inline]
     pub fn gap(&self, x: f64, y: f64) -> f64 {
         let rocks = if self.rocks.is_empty() { f64::INFINITY } else { self.clearance.at(x, y) };

@@ -12,7 +12,6 @@ use crate::lane::policy;
 use crate::lane::rules::Rules;
 use crate::lane::spec::{Layout, MappedCounts, ObstacleLayout, Scenario, Start};
 use crate::lane::vehicle::Vehicle;
-use crate::lane::vehicle::coast::Stepping;
 use crate::lane::world::{Board, Field, World};
 use crate::lane::zones::{zone_assignment, Corner};
 use std::borrow::Cow;
@@ -30,6 +29,16 @@ const SHAPES: u64 = 0x5A4E_5000_0000_0015;
 /// Key of the navigation-error streams (one per vehicle, forked from the replication's stream
 /// without advancing it), so that error-free scenarios draw exactly what they always drew.
 const NAV: u64 = 0x0000_4E41_5645_5252;
+
+/// How the replication loop steps vehicles.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stepping {
+    /// Every check every second: the reference (`Model::run_plain`).
+    Plain,
+    /// The event engine (lane/events): a vehicle is visited only at its full seconds, its
+    /// quiet seconds replayed when someone needs its position.
+    Events,
+}
 
 /// A scenario compiled once and shared read-only by every replication.
 pub struct Model {

@@ -89,7 +89,7 @@ pub struct Field {
     pub lane: Lane,
     pub targets: Vec<Target>,
     pub target_grid: Grid,
-    /// Lower bounds on the distance to the nearest target (for quiet runs, lane/vehicle/coast.rs).
+    /// Lower bounds on the distance to the nearest target (for quiet runs, lane/events/quiet.rs).
     pub target_clearance: Clearance,
     pub threats: u32,
 }

@@ -7,17 +7,15 @@
 //!
 //! This file is the mode machine; the modes' work lives beside it: `transit` (release, transit,
 //! zone entry), `search` (sensing and moving in sub-steps, classification), `mapping`
-//! (circumnavigation), `dynamics` (non-ideal kinematics and navigation error), `coast` (quiet
-//! seconds). What the search plan decides is asked of `plan` (lane/policy).
+//! (circumnavigation), `dynamics` (non-ideal kinematics and navigation error). What the search
+//! plan decides is asked of `plan` (lane/policy).
 
-pub mod coast;
 pub mod dynamics;
 pub mod follow;
 pub mod mapping;
 pub mod search;
 pub mod transit;
 
-use coast::Quiet;
 use crate::common::geometry::Heading;
 use crate::common::rng::Stream;
 use crate::lane::policy::SearchPlan;
@@ -79,6 +77,20 @@ impl Mode {
             Mode::Follow(_) => 11,
         }
     }
+
+    /// Seconds of a stop that are only waiting (before this second's count): the full second
+    /// that ends it (turn, back-up, pass, or driving on) comes after them. `serve`'s waiting rule,
+    /// which the event engine reads too.
+    #[inline]
+    pub fn waits_left(&self, rules: &Rules) -> u32 {
+        match *self {
+            // stopped while waited + 1 <= position_check_s
+            Mode::PositionCheck { waited } | Mode::EdgeStop { waited } => rules.position_check_s.saturating_sub(waited),
+            // stopped while waited + 1 < wait
+            Mode::Classify { waited, wait, .. } => wait.saturating_sub(waited + 1),
+            _ => 0,
+        }
+    }
 }
 
 #[derive(Debug, Clone)]
@@ -118,8 +130,6 @@ pub struct Vehicle {
     pub dynamics: Option<Box<dynamics::Dynamics>>,
     /// Its search plan in the zone (lane/policy).
     pub plan: SearchPlan,
-    /// Bookkeeping of the quiet run it is in (coast.rs): no model state.
-    pub quiet: Quiet,
     /// Points sensed on the obstacle it is wall-following (follow.rs).
     pub trail: Vec<(f64, f64)>,
     /// The pocket check's anchor: a point and the second it was set (follow.rs).
@@ -153,7 +163,6 @@ impl Vehicle {
             backout: 0,
             dynamics: None,
             plan: SearchPlan::Random,
-            quiet: Quiet::default(),
             trail: Vec::new(),
             anchor: (start.0, start.1, NO_ANCHOR),
         }
@@ -210,12 +219,25 @@ impl Vehicle {
         }
     }
 
+    /// Seconds of straight search until the periodic heading change falls due (the k-th such
+    /// second brings clock + k, free_s + k; `heading_change_due`'s rule).
+    #[inline]
+    pub fn seconds_to_turn(&self, rules: &Rules) -> u32 {
+        let tbhc = rules.tbhc_s;
+        match rules.tbhc_clock {
+            // a searching vehicle's clock is positive (heading_change_due's 32-bit remainder)
+            TbhcClock::ZoneEntry => tbhc - (self.clock as u32) % tbhc,
+            TbhcClock::SinceTurn => tbhc.saturating_sub(self.free_s).max(1),
+        }
+    }
+
     /// Serve the timed mode, then sense and move if free to; returns whether the vehicle moved.
     fn serve(&mut self, w: &mut World, rules: &Rules, rng: &mut Stream) -> bool {
         if self.yield_next {
             self.yield_next = false;
             return false;
         }
+        let waiting = self.mode.waits_left(rules) > 0;
         match &mut self.mode {
             Mode::Transit => return self.drive_transit(w, rules, rng),
             Mode::Queued | Mode::Disperse | Mode::Search => {}
@@ -236,7 +258,7 @@ impl Vehicle {
             }
             Mode::PositionCheck { waited } => {
                 *waited += 1;
-                if *waited <= rules.position_check_s {
+                if waiting {
                     return false;
                 }
                 // stuck in a pocket: follow a wall out (issue #15)
@@ -253,7 +275,7 @@ impl Vehicle {
             }
             Mode::EdgeStop { waited } => {
                 *waited += 1;
-                if *waited <= rules.position_check_s {
+                if waiting {
                     return false;
                 }
                 self.mode = Mode::Search;
@@ -261,9 +283,9 @@ impl Vehicle {
                     return self.serve(w, rules, rng);
                 }
             }
-            Mode::Classify { target, call, waited, wait } => {
+            Mode::Classify { target, call, waited, .. } => {
                 *waited += 1;
-                if *waited < *wait {
+                if waiting {
                     return false;
                 }
                 match (*call, self.plan.track_heading()) {

@@ -3,20 +3,16 @@
 //!
 //! The plain loop finds the close pairs with `Crowd` (below): every second, the fleet kept
 //! sorted along the lane (y; an insertion sort of a nearly sorted order is O(vehicles)) and
-//! swept. The event engine finds the very same pairs with `Spacing` (spacing.rs) without
-//! replaying the quiet vehicles: from each vehicle's plan, and only once the closest pair may
-//! have closed in.
-
-mod spacing;
-
-pub use spacing::Spacing;
+//! swept. The event engine finds the very same pairs with its own sweep (lane/events/sweep.rs)
+//! without replaying the quiet vehicles: from each vehicle's quiet run, and only once the
+//! closest pair may have closed in.
 
 use crate::lane::vehicle::Vehicle;
 
 /// Sort `o` by insertion, `after(a, b)` saying a belongs after b: a fleet sorted along the lane a
 /// second ago is nearly sorted now, and costs about one comparison a vehicle.
 #[inline]
-fn settle<T>(o: &mut [T], after: impl Fn(&T, &T) -> bool) {
+pub(crate) fn settle<T>(o: &mut [T], after: impl Fn(&T, &T) -> bool) {
     for i in 1..o.len() {
         let mut k = i;
         while k > 0 && after(&o[k - 1], &o[k]) {

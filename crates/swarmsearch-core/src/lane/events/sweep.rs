@@ -1,10 +1,10 @@
-//! The event engine's avoidance: after a second, the pairs within the avoidance distance found
-//! without replaying the quiet vehicles. Each vehicle's plan until its next full second (where
-//! its straight run, or its wait, puts it: `Vehicle::approx_at`) gives its position at any
-//! second to within rounding. The fleet, sorted along the lane by planned position, is swept as
-//! the plain loop sweeps it (mod.rs), and only a pair whose planned distance is within the
-//! avoidance distance or nearly is replayed (`Vehicle::catch_up`) and tested exactly as the
-//! plain loop tests it, so the marks are the same.
+//! The event engine's avoidance sweep: after a second, the pairs within the avoidance distance
+//! (lane/avoidance.rs) found without replaying the quiet vehicles. Each vehicle's quiet run
+//! until its next full second (where its straight run, or its wait, puts it: `Quiet::approx_at`)
+//! gives its position at any second to within rounding. The fleet, sorted along the lane by
+//! planned position, is swept as the plain loop sweeps it (`Crowd`), and only a pair whose
+//! planned distance is within the avoidance distance or nearly is replayed (`Quiet::catch_up`)
+//! and tested exactly as the plain loop tests it, so the marks are the same.
 //!
 //! A sweep also lists the pairs that could close in within the next `horizon` seconds (a
 //! vehicle moves at most its reach a second, so a pair farther apart than the avoidance
@@ -15,7 +15,9 @@
 //! Per-pair bounds (each pair's next check in a timing wheel of pairs) were built and measured
 //! against this: they cost more at every fleet size (docs/performance.md).
 
-use crate::lane::schedule::Wheel;
+use super::quiet::Quiet;
+use super::wheel::Wheel;
+use crate::lane::avoidance::settle;
 use crate::lane::vehicle::Vehicle;
 
 /// The planned position of a quiet vehicle differs from its replayed one by rounding only: a
@@ -29,7 +31,7 @@ const HORIZON: u32 = 16;
 /// A vehicle where its plan puts it: (y, x, rank); a vehicle not yet present at y = infinity.
 type Spot = (f64, f64, u32);
 
-pub struct Spacing {
+pub struct Sweep {
     d2: f64,
     /// (dist + MARGIN) and its square: the pairs tested exactly.
     near: f64,
@@ -51,14 +53,14 @@ pub struct Spacing {
     horizon: u32,
 }
 
-impl Spacing {
+impl Sweep {
     /// Off (`None`) when the avoidance distance is 0.
-    pub fn new(dist: f64, search_speed: f64, transit_speed: f64, fleet: &[Vehicle]) -> Option<Spacing> {
+    pub fn new(dist: f64, search_speed: f64, transit_speed: f64, fleet: &[Vehicle]) -> Option<Sweep> {
         if dist <= 0.0 {
             return None;
         }
         let near = dist + MARGIN;
-        Some(Spacing {
+        Some(Sweep {
             d2: dist * dist,
             near,
             near2: near * near,
@@ -75,13 +77,13 @@ impl Spacing {
 
     /// After second `t`: mark the lower-ranked vehicle of every pair within the avoidance
     /// distance, as the plain loop's sweep would; its wait becomes its next full second (`full`).
-    pub fn check(&mut self, t: u32, fleet: &mut [Vehicle], full: &mut Wheel) {
+    pub fn check(&mut self, t: u32, fleet: &mut [Vehicle], quiet: &mut [Quiet], full: &mut Wheel) {
         if t < self.next_sweep {
             for &(i, j) in &self.near_pairs {
                 let (i, j) = (i as usize, j as usize);
-                let ((xi, yi), (xj, yj)) = (fleet[i].approx_at(t), fleet[j].approx_at(t));
+                let ((xi, yi), (xj, yj)) = (quiet[i].approx_at(&fleet[i], t), quiet[j].approx_at(&fleet[j], t));
                 if (xj - xi) * (xj - xi) + (yj - yi) * (yj - yi) <= self.near2 {
-                    exact(self.d2, i, j, t, fleet, full);
+                    exact(self.d2, i, j, t, fleet, quiet, full);
                 }
             }
             return;
@@ -94,14 +96,14 @@ impl Spacing {
                 arrival = arrival.min(self.present[i]);
                 s.0 = f64::INFINITY;
             } else {
-                (s.1, s.0) = fleet[i].approx_at(t);
+                (s.1, s.0) = quiet[i].approx_at(&fleet[i], t);
             }
         }
         if self.reach > self.slow {
             // a vehicle's speed, or the search speed it takes at zone entry if that is faster
             self.reach = fleet.iter().map(|v| if v.speed > self.slow { self.fast } else { self.slow }).fold(self.slow, f64::max);
         }
-        super::settle(&mut self.spots, |a, b| a.0 > b.0);
+        settle(&mut self.spots, |a, b| a.0 > b.0);
         let horizon = self.horizon.min(arrival.saturating_sub(t + 1));
         // a pair farther apart than this cannot come within the avoidance distance before the
         // next sweep
@@ -122,7 +124,7 @@ impl Spacing {
                 let dx = xj - xi;
                 let r2 = dx * dx + dy * dy;
                 if r2 <= near2 {
-                    exact(d2, i as usize, j as usize, t, fleet, full);
+                    exact(d2, i as usize, j as usize, t, fleet, quiet, full);
                 }
                 if r2 <= radius2 {
                     self.near_pairs.push((i, j));
@@ -144,25 +146,26 @@ impl Spacing {
 /// A pair within the avoidance distance or nearly: both replayed to `t` and tested as the
 /// plain loop tests them.
 #[inline]
-fn exact(d2: f64, i: usize, j: usize, t: u32, fleet: &mut [Vehicle], full: &mut Wheel) {
-    fleet[i].catch_up(t);
-    fleet[j].catch_up(t);
+fn exact(d2: f64, i: usize, j: usize, t: u32, fleet: &mut [Vehicle], quiet: &mut [Quiet], full: &mut Wheel) {
+    quiet[i].catch_up(&mut fleet[i], t);
+    quiet[j].catch_up(&mut fleet[j], t);
     let (a, b) = (&fleet[i], &fleet[j]);
     let (dx, dy) = (b.x - a.x, b.y - a.y);
     if dx * dx + dy * dy <= d2 {
-        mark(&mut fleet[i.max(j)], t, full);
+        let k = i.max(j);
+        mark(&mut fleet[k], &mut quiet[k], t, full);
     }
 }
 
 /// The lower-ranked (higher-numbered) vehicle of a close pair waits the next second (bug_avoid),
 /// which becomes its next full second (in `full`).
 #[cold]
-fn mark(v: &mut Vehicle, t: u32, full: &mut Wheel) {
+fn mark(v: &mut Vehicle, q: &mut Quiet, t: u32, full: &mut Wheel) {
     v.yield_next = true;
-    if v.quiet.until > t {
+    if q.until > t {
         // its quiet run ends here
-        v.quiet.until = t;
-        v.quiet.moves_until = v.quiet.moves_until.min(t);
+        q.until = t;
+        q.moves_until = q.moves_until.min(t);
         full.insert(v.id as usize, t + 1, t);
     }
 }

@@ -1,0 +1,161 @@
+//! Quiet runs: most vehicle-seconds are a straight run between events (a turn every TBHC, a
+//! boundary, an object coming within sensor range). After each full second, a searching vehicle
+//! works out how many following seconds are *certainly* uneventful — no target or obstacle can
+//! be within sensor range at their start, no move can reach the edge band or a rock
+//! (`Quiet::plan`); a stopped vehicle (position check, edge stop, classification) how many it
+//! only waits. The event engine (events/mod.rs) does not visit it in them: `Quiet::catch_up`
+//! replays them when someone needs the vehicle's state, with exactly the additions full seconds
+//! would make, so results are bit-identical to stepping every second in full (`Stepping::Plain`,
+//! the reference, tested against this on many seeds in tests/stepping.rs).
+//!
+//! This is the engine's own bookkeeping, one `Quiet` per vehicle beside the fleet: the vehicle
+//! (lane/vehicle) does not know it exists.
+
+use crate::common::geometry::floor;
+use crate::lane::area::BOUND_EPS as EPS;
+use crate::lane::rules::Rules;
+use crate::lane::vehicle::{Mode, Vehicle};
+use crate::lane::world::World;
+
+/// A vehicle's quiet-run bookkeeping (no model state: a Plain replication never reads it).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Quiet {
+    /// The last second of its current quiet run: its next full second is the one after.
+    pub until: u32,
+    /// The last second of the run's moves (a searching vehicle's straight run).
+    pub moves_until: u32,
+    /// The run's last move is the second the heading change falls due: the position check's
+    /// waiting seconds follow in the same run.
+    pub turns: bool,
+    /// The move of each quiet second of the run.
+    pub step: (f64, f64),
+    /// The last second whose effect the vehicle's state holds (quiet seconds are replayed lazily).
+    pub synced: u32,
+}
+
+impl Quiet {
+    /// The quiet seconds of `v` up to `t` (within the current run) replayed: for a stopped
+    /// vehicle, the clock and its wait counter (all that a full second of a position check, edge
+    /// stop or classification does before its last second); for a searching or transiting one,
+    /// the clock and the straight moves (all that a full second does when nothing is met: drive
+    /// with one sub-step, then the TBHC check), in the same additions, one second at a time, as
+    /// full seconds would make them; a queued vehicle only counts its clock.
+    #[inline]
+    pub fn catch_up(&mut self, v: &mut Vehicle, t: u32) {
+        let from = self.synced + 1;
+        if from > t {
+            return;
+        }
+        debug_assert!(t <= self.until, "replayed past its quiet run");
+        let k = t - from + 1;
+        self.synced = t;
+        v.clock += k as i64;
+        match &mut v.mode {
+            Mode::PositionCheck { waited } | Mode::EdgeStop { waited } | Mode::Classify { waited, .. } => *waited += k,
+            Mode::Search | Mode::Transit => {
+                let last = t.min(self.moves_until);
+                if last < from {
+                    return;
+                }
+                // ahead(heading, speed / 1), planned with the run (a quiet run has one sub-step)
+                let (dx, dy) = self.step;
+                let (mut x, mut y) = (v.x, v.y);
+                for _ in from..last {
+                    x += dx;
+                    y += dy;
+                }
+                v.px = x;
+                v.py = y;
+                v.x = x + dx;
+                v.y = y + dy;
+                if matches!(v.mode, Mode::Search) {
+                    v.free_s += last - from + 1;
+                }
+                // the heading change fell due with the last move; its waiting seconds follow
+                if self.turns && t >= self.moves_until {
+                    v.mode = Mode::PositionCheck { waited: t - self.moves_until };
+                }
+            }
+            _ => {}
+        }
+    }
+
+    /// Where `v` is at second `t` of its quiet run, to within rounding (a bound's reading:
+    /// `catch_up` gives the exact position). Only a searching or transiting vehicle's run has
+    /// moves left (`moves_until` > `synced`): anyone else stays where it is until its next full
+    /// second.
+    #[inline]
+    pub fn approx_at(&self, v: &Vehicle, t: u32) -> (f64, f64) {
+        let m = t.min(self.moves_until).saturating_sub(self.synced) as f64;
+        (v.x + m * self.step.0, v.y + m * self.step.1)
+    }
+
+    /// After a full second `t` of `v`: the last second of the quiet run that follows (t if none).
+    pub fn plan(&mut self, v: &Vehicle, t: u32, w: &World, rules: &Rules) {
+        self.until = t;
+        self.moves_until = t;
+        let waits = v.mode.waits_left(rules);
+        if waits > 0 {
+            self.until = t + waits;
+            return;
+        }
+        if matches!(v.mode, Mode::Transit) {
+            return self.plan_transit(v, t, w, rules);
+        }
+        if !matches!(v.mode, Mode::Search) || rules.substeps != 1 || v.missed.is_some() {
+            return;
+        }
+        let s = v.speed;
+        let (dx, dy) = (v.heading.x * s, v.heading.y * s);
+        self.step = (dx, dy);
+        let lane = &w.field.lane;
+        let zone = &lane.zone_areas[v.zone];
+        let b = lane.band;
+        let nearest = w.field.target_clearance.at(v.x, v.y);
+        // the run ends with the second the heading change falls due, at the latest
+        let turn = v.seconds_to_turn(rules);
+        let mut j = turn as f64;
+        // Most runs last until the heading change: checked first with multiplications and a
+        // margin (a bound may come out short, never long: a shorter run is only less skipping).
+        let reach = j * s + 1e-6;
+        let gap = if w.obstacles.is_empty() { f64::INFINITY } else { w.obstacles.gap(v.x, v.y) };
+        let open = gap - rules.obstacle_r <= reach
+            || zone.reaches_band(v.x, v.y, reach, b)
+            || nearest - rules.sensor_r <= reach;
+        if open {
+            // the post-move position after j moves stays clear of the edge band (chk_bnd_area)
+            j = j.min(zone.moves_clear_of_band(v.x, v.y, dx, dy, b));
+            // the sensing position of second t + j (after j - 1 moves) is out of range of every target
+            j = j.min(1.0 + floor((nearest - rules.sensor_r - EPS) / s));
+            // ... and of every obstacle point (the sector ignored), and no move reaches a rock's circle
+            if !w.obstacles.is_empty() {
+                j = j.min(1.0 + floor((gap - rules.obstacle_r - EPS) / s)).min(floor((gap - EPS) / s));
+            }
+        }
+        if j >= 1.0 {
+            let j = j.min(1e6) as u32;
+            self.moves_until = t + j;
+            self.turns = j == turn;
+            self.until = t + j + if j == turn { rules.position_check_s } else { 0 };
+        }
+    }
+
+    /// After a full second in transit (II.C: straight up the lane, sensing nothing): the moves
+    /// before the one that reaches the zone are quiet, in a rectangular lane without obstacles
+    /// (where transit slides round nothing) and on the straight transit (only y changes).
+    fn plan_transit(&mut self, v: &Vehicle, t: u32, w: &World, rules: &Rules) {
+        let lane = &w.field.lane;
+        let (dx, dy) = (v.heading.x * v.speed, v.heading.y * v.speed);
+        if rules.substeps != 1 || !w.obstacles.is_empty() || lane.shaped() || dx != 0.0 || dy <= 0.0 {
+            return;
+        }
+        // the k-th move stays short of the zone (plan.arrived: y >= its low edge) for k <= j
+        let j = floor((lane.zone(v.zone).0 - v.y - EPS) / dy);
+        if j >= 1.0 {
+            self.step = (dx, dy);
+            self.moves_until = t + j.min(1e6) as u32;
+            self.turns = false;
+            self.until = self.moves_until;
+        }
+    }
+}
