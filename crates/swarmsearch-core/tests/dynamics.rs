@@ -239,13 +239,13 @@ fn compass_bias_turns_a_straight_run_by_the_bias() {
         let d = v.dynamics.as_ref().expect("navigation error: vehicles carry dynamics");
         bias = d.nav.bias;
         if let (Some((x, y, cmd)), Mode::Disperse | Mode::Search) = (last, v.mode) {
-            let (dx, dy) = (v.x - x, v.y - y);
-            if dx.hypot(dy) > 0.3 && (v.heading.angle() - cmd).abs() < 1e-12 {
+            let (dx, dy) = (v.pose.x - x, v.pose.y - y);
+            if dx.hypot(dy) > 0.3 && (v.pose.heading.angle() - cmd).abs() < 1e-12 {
                 assert!((wrap(dy.atan2(dx) - (cmd - bias))).abs() < 1e-9);
                 checked += 1;
             }
         }
-        last = Some((v.x, v.y, v.heading.angle()));
+        last = Some((v.pose.x, v.pose.y, v.pose.heading.angle()));
     });
     assert!(bias.abs() > 1e-3 && checked > 50, "bias {bias}, {checked} moves checked");
 }
@@ -260,7 +260,7 @@ fn tracked_vehicles_search_and_steer_smoothly() {
     let r = m.replicate_with(2, 0, |_, fleet, _| {
         for v in fleet {
             if let (Some(d), Mode::Search) = (v.dynamics.as_ref(), v.mode) {
-                lag = lag.max(wrap(v.heading.angle() - d.psi).abs());
+                lag = lag.max(wrap(v.pose.heading.angle() - d.psi).abs());
             }
         }
     });
@@ -284,7 +284,7 @@ fn sensing_uses_the_truth_not_the_belief() {
             if let Mode::Classify { target, waited: 0, .. } = v.mode {
                 if prev[i] != 6 {
                     let t = &targets[target as usize];
-                    assert!((t.x - v.x).hypot(t.y - v.y) <= r_s + 1e-9);
+                    assert!((t.x - v.pose.x).hypot(t.y - v.pose.y) <= r_s + 1e-9);
                     let (bx, by) = v.belief();
                     n += 1;
                     belief_out += usize::from((t.x - bx).hypot(t.y - by) > r_s);

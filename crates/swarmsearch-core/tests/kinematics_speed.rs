@@ -62,7 +62,7 @@ fn lines() -> Vec<String> {
                 for v in fleet {
                     let psi = v.dynamics.as_ref().map_or(f64::NAN, |d| d.psi);
                     let (bx, by) = v.belief();
-                    for f in [v.x, v.y, v.heading.x, v.heading.y, psi, bx, by] {
+                    for f in [v.pose.x, v.pose.y, v.pose.heading.x, v.pose.heading.y, psi, bx, by] {
                         fnv(&mut poses, &f.to_bits().to_le_bytes());
                     }
                     fnv(&mut poses, &[v.mode.code()]);

@@ -39,7 +39,7 @@ fn a_zones_vehicles_get_disjoint_strips_that_tile_it() {
     let sc = scenario(json!({"fleet": {"vehicles": 13}}));
     let m = Model::new(sc);
     let fleet = m.fleet(1, 0, 0);
-    let zones: Vec<usize> = fleet.iter().map(|v| v.zone).collect();
+    let zones: Vec<usize> = fleet.iter().map(|v| v.assignment.zone).collect();
     let left: Vec<bool> = (0..13).map(|i| i % 2 == 0).collect();
     let lane: &Lane = &m.field.lane;
     let plans = assign(lane, &zones, &left, 1.2192);
@@ -84,28 +84,28 @@ fn sweep(m: &Model, seed: u64, rep: u64, check_strips: bool) -> Sweep {
     let r = m.replicate_with(seed, rep, |t, fleet, board| {
         curve.push(board.identified_count);
         for (i, v) in fleet.iter().enumerate() {
-            let on = v.plan.lawn().is_some() && !matches!(v.mode, Mode::Queued | Mode::Transit);
+            let on = v.assignment.plan.lawn().is_some() && !matches!(v.mode, Mode::Queued | Mode::Transit);
             if on && entry[i] == 0 {
                 entry[i] = t;
             }
             if entry[i] > 0 && done[i] == 0 {
-                if v.plan.lawn().is_none() {
+                if v.assignment.plan.lawn().is_none() {
                     done[i] = t;
-                } else if (v.x, v.y) == last[i] {
+                } else if (v.pose.x, v.pose.y) == last[i] {
                     stopped[i] += 1;
                 }
                 if check_strips {
                     // between its first and last track (plus one move's overshoot): its swath
                     // (+-r, r = s/2) reaches into another's strip by at most one move
-                    if let Some(l) = v.plan.lawn() {
+                    if let Some(l) = v.assignment.plan.lawn() {
                         let u = m.rules.search_speed;
-                        assert!(v.y >= l.tracks[0] - 1e-9 && v.y <= l.tracks.last().unwrap() + u + 1e-9,
-                                "vehicle {i} at y {} outside its strip {:?}", v.y, l.strip);
+                        assert!(v.pose.y >= l.tracks[0] - 1e-9 && v.pose.y <= l.tracks.last().unwrap() + u + 1e-9,
+                                "vehicle {i} at y {} outside its strip {:?}", v.pose.y, l.strip);
                         assert!(l.tracks[0] - r_s >= l.strip.0 - 1e-5 && l.tracks.last().unwrap() + r_s <= l.strip.1 + 1e-5);
                     }
                 }
             }
-            last[i] = (v.x, v.y);
+            last[i] = (v.pose.x, v.pose.y);
         }
     });
     Sweep { entry, done, stopped, end_s: r.end_s, identified: r.identified, threats: r.threats, curve }
@@ -130,7 +130,7 @@ fn with_perfect_navigation_and_p_1_the_lane_is_cleared_by_the_exhaustive_time() 
         let mut f = m.fleet(1, 0, 0);
         let rng = swarmsearch_core::common::rng::Stream::new(1, 0);
         m.equip(&mut f, &rng);
-        f.into_iter().map(|v| v.plan.lawn().cloned().unwrap()).collect::<Vec<_>>()
+        f.into_iter().map(|v| v.assignment.plan.lawn().cloned().unwrap()).collect::<Vec<_>>()
     };
     for rep in 0..3 {
         // the mission runs on after the last threat, so that every vehicle finishes its strip

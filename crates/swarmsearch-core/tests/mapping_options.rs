@@ -25,9 +25,9 @@ fn scenario(v: serde_json::Value) -> Scenario {
 fn searcher(x: f64, y: f64, n_targets: usize, rules: &Rules) -> Vehicle {
     let mut v = Vehicle::new(0, 0, 3, (x, y), Corner::Left, n_targets, rules);
     v.mode = Mode::Search;
-    v.speed = rules.search_speed;
-    v.clock = 1;
-    v.heading = Heading::from_angle(0.0);
+    v.pose.speed = rules.search_speed;
+    v.clock.s = 1;
+    v.pose.heading = Heading::from_angle(0.0);
     v
 }
 
@@ -105,7 +105,7 @@ fn beside_its_last_target(stop: &str, secs: u32) -> (Vec<f64>, Mode) {
     let obs = Obstacles::from_rocks(45.72, 384.048, vec![Rock { x: 40.0, y: 300.0, diameter: 2.0 * FT }]);
     let mut w = World::new(&field, &obs);
     let mut v = searcher(20.0, 40.0, 1, &rules);
-    v.last_to = Some(0);
+    v.memory.last_to = Some(0);
     let m = Mapping { rock: 0, start: (30.0, 30.0), steps: 0, since: 0, phase: Phase::Hug, bbox: [39.7, 40.3, 299.7, 300.3] };
     v.mode = Mode::Circumnavigate(m);
     w.board.rock_claimed[0] = true;
@@ -114,7 +114,7 @@ fn beside_its_last_target(stop: &str, secs: u32) -> (Vec<f64>, Mode) {
     for t in 1..=secs {
         w.board.now = t;
         v.second(&mut w, &rules, &mut rng);
-        moved.push((v.x - 20.0).hypot(v.y - 40.0));
+        moved.push((v.pose.x - 20.0).hypot(v.pose.y - 40.0));
     }
     (moved, v.mode)
 }

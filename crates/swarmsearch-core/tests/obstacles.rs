@@ -31,9 +31,9 @@ fn a_lone_rock_of_each_size_is_circumnavigated_and_measured() {
         let mut w = World::new(&field, &obs);
         let mut v = Vehicle::new(0, 0, 3, (22.0 - d / 2.0 - 3.0, 40.3), Corner::Left, 0, &rules);
         v.mode = Mode::Search;
-        v.speed = rules.search_speed;
-        v.clock = 1;
-        v.heading = Heading::from_angle(0.0);
+        v.pose.speed = rules.search_speed;
+        v.clock.s = 1;
+        v.pose.heading = Heading::from_angle(0.0);
         let mut rng = Stream::new(d_ft, 0);
         let mut start = None;
         for t in 1..=3600 {
@@ -42,7 +42,7 @@ fn a_lone_rock_of_each_size_is_circumnavigated_and_measured() {
             if let (None, Mode::Circumnavigate(m)) = (start, v.mode) {
                 start = Some(m.start);
             }
-            assert!(!obs.inside(v.x, v.y), "{d_ft} ft: inside the rock at {t} s");
+            assert!(!obs.inside(v.pose.x, v.pose.y), "{d_ft} ft: inside the rock at {t} s");
             if w.board.rocks[0].mapped_s >= 0 {
                 break;
             }
@@ -50,7 +50,7 @@ fn a_lone_rock_of_each_size_is_circumnavigated_and_measured() {
         let out = w.board.rocks[0];
         assert!(out.mapped_s > 0, "{d_ft} ft rock never mapped");
         let (sx, sy) = start.expect("circumnavigation began");
-        assert!((v.x - sx).abs() < rules.obstacle_r && (v.y - sy).abs() < rules.obstacle_r, "{d_ft} ft: ended away from its start");
+        assert!((v.pose.x - sx).abs() < rules.obstacle_r && (v.pose.y - sy).abs() < rules.obstacle_r, "{d_ft} ft: ended away from its start");
         assert!((out.est_d - d).abs() <= 0.15 * d, "{d_ft} ft: estimated {:.3} m for {:.3} m", out.est_d, d);
         assert!((out.est_x - rock.x).abs() < 0.15 * d + 0.05 && (out.est_y - rock.y).abs() < 0.15 * d + 0.05);
         assert_eq!(out.operational, out.est_d >= 3.0 * FT);
@@ -70,15 +70,15 @@ fn invariants(seed: u64, reps: u64, rocks: u32) -> (u32, f64) {
         let mut still_since: Vec<u32> = Vec::new();
         let r = model.replicate_with(seed, rep, |t, fleet, _| {
             if last_pos.is_empty() {
-                last_pos = fleet.iter().map(|v| (v.x, v.y)).collect();
+                last_pos = fleet.iter().map(|v| (v.pose.x, v.pose.y)).collect();
                 still_since = vec![t; fleet.len()];
             }
             for (i, v) in fleet.iter().enumerate() {
-                assert!(!obs.inside(v.x, v.y), "seed {seed} rep {rep} t {t}: vehicle {i} inside a rock at ({}, {})", v.x, v.y);
-                assert!((0.0..=lane.width).contains(&v.x) && (0.0..=lane.length).contains(&v.y), "vehicle {i} left the lane");
-                if v.mode == Mode::Queued || (v.x, v.y) != last_pos[i] {
+                assert!(!obs.inside(v.pose.x, v.pose.y), "seed {seed} rep {rep} t {t}: vehicle {i} inside a rock at ({}, {})", v.pose.x, v.pose.y);
+                assert!((0.0..=lane.width).contains(&v.pose.x) && (0.0..=lane.length).contains(&v.pose.y), "vehicle {i} left the lane");
+                if v.mode == Mode::Queued || (v.pose.x, v.pose.y) != last_pos[i] {
                     still_since[i] = t;
-                    last_pos[i] = (v.x, v.y);
+                    last_pos[i] = (v.pose.x, v.pose.y);
                 }
                 longest_still = longest_still.max(t - still_since[i]);
             }

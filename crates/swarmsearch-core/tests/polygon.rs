@@ -128,10 +128,10 @@ fn never_outside_by(v: Value, seeds: std::ops::Range<u64>, zone_checked: bool) {
             let mut searched = vec![false; sc.fleet.vehicles as usize];
             model.replicate_with(seed, 0, |t, fleet, _| {
                 for (i, veh) in fleet.iter().enumerate() {
-                    assert!(!lane.area.beyond(veh.x, veh.y, 1e-9), "seed {seed} t {t}: vehicle {i} outside at ({}, {})", veh.x, veh.y);
+                    assert!(!lane.area.beyond(veh.pose.x, veh.pose.y, 1e-9), "seed {seed} t {t}: vehicle {i} outside at ({}, {})", veh.pose.x, veh.pose.y);
                     if !matches!(veh.mode, Mode::Queued | Mode::Transit) {
                         searched[i] = true;
-                        assert!(!zone_checked || !lane.zone_areas[veh.zone].beyond(veh.x, veh.y, one_move), "seed {seed} t {t}: vehicle {i} out of zone {} at ({}, {}) {:?} h {:?}", veh.zone, veh.x, veh.y, veh.mode, veh.heading);
+                        assert!(!zone_checked || !lane.zone_areas[veh.assignment.zone].beyond(veh.pose.x, veh.pose.y, one_move), "seed {seed} t {t}: vehicle {i} out of zone {} at ({}, {}) {:?} h {:?}", veh.assignment.zone, veh.pose.x, veh.pose.y, veh.mode, veh.pose.heading);
                     }
                 }
             });

@@ -20,9 +20,9 @@ fn scenario(v: serde_json::Value) -> Scenario {
 fn searcher(x: f64, y: f64, rules: &Rules) -> Vehicle {
     let mut v = Vehicle::new(0, 0, 3, (x, y), Corner::Left, 1, rules);
     v.mode = Mode::Search;
-    v.speed = rules.search_speed;
-    v.clock = 1;
-    v.heading = Heading::from_angle(0.0);
+    v.pose.speed = rules.search_speed;
+    v.clock.s = 1;
+    v.pose.heading = Heading::from_angle(0.0);
     v
 }
 
@@ -43,11 +43,11 @@ fn release_two_at_a_time_every_three_seconds_from_the_corners() {
     let mut start = [(0.0, 0.0); 10];
     let fleet0 = model.fleet(1, 0, 0);
     for (i, v) in fleet0.iter().enumerate() {
-        start[i] = (v.x, v.y);
+        start[i] = (v.pose.x, v.pose.y);
     }
     model.replicate_with(1, 0, |t, fleet, _| {
         for (i, v) in fleet.iter().enumerate() {
-            if first_move[i] == 0 && (v.x, v.y) != start[i] {
+            if first_move[i] == 0 && (v.pose.x, v.pose.y) != start[i] {
                 first_move[i] = t;
             }
         }
@@ -58,7 +58,7 @@ fn release_two_at_a_time_every_three_seconds_from_the_corners() {
         assert_eq!(start[i], (expect, 0.0), "vehicle {i} corner");
     }
     // beachward zones first, two per zone
-    let zones: Vec<usize> = fleet0.iter().map(|v| v.zone).collect();
+    let zones: Vec<usize> = fleet0.iter().map(|v| v.assignment.zone).collect();
     assert_eq!(zones, vec![4, 4, 3, 3, 2, 2, 1, 1, 0, 0]);
 }
 
@@ -69,7 +69,7 @@ fn transit_is_straight_at_transit_speed_and_senses_nothing() {
     sc.target_list = vec![Target { x: 0.0, y: 180.0, threat: true }];
     let model = Model::new(sc);
     let mut ys = Vec::new();
-    let rep = model.replicate_with(1, 0, |_, fleet, _| ys.push((fleet[0].x, fleet[0].y, fleet[0].mode)));
+    let rep = model.replicate_with(1, 0, |_, fleet, _| ys.push((fleet[0].pose.x, fleet[0].pose.y, fleet[0].mode)));
     // vehicle 0 (zone 4, seaward bound 307.2 m) is still in transit at 400 s: 0.6096 m/s * 400 s = 243.8 m
     for (t, &(x, y, mode)) in ys.iter().enumerate() {
         assert_eq!(mode, Mode::Transit);
@@ -93,7 +93,7 @@ fn nto_call_passes_through_the_object() {
     let mut xs = Vec::new();
     for _ in 0..40 {
         v.second(&mut w, &rules, &mut rng);
-        xs.push(v.x);
+        xs.push(v.pose.x);
     }
     assert_eq!(w.board.encounters[0], 1);
     assert_eq!(w.board.nto[0], 1);
@@ -146,7 +146,7 @@ fn to_call_reports_backs_up_and_turns_away() {
     let mut xs = Vec::new();
     for _ in 0..40 {
         v.second(&mut w, &rules, &mut rng);
-        xs.push(v.x);
+        xs.push(v.pose.x);
     }
     // moves 1 (20.30, 0.70 from the target: out of range), 2 (20.61: in range at second 3)
     let x_detect = 20.0 + 2.0 * 0.3048;
@@ -171,9 +171,9 @@ fn heading_changes_every_tbhc_seconds_of_zone_clock() {
     let mut v = searcher(20.0, 40.0, &rules);
     let mut stops = Vec::new();
     for t in 0..60 {
-        let before = (v.x, v.y);
+        let before = (v.pose.x, v.pose.y);
         v.second(&mut w, &rules, &mut rng);
-        if (v.x, v.y) == before {
+        if (v.pose.x, v.pose.y) == before {
             stops.push(t + 2); // the vehicle's clock this second
         }
     }
@@ -218,9 +218,9 @@ fn lower_ranked_vehicle_waits_for_a_close_neighbour() {
     let mut fleet = vec![searcher(20.0, 40.0, &rules), searcher(20.5, 40.0, &rules), searcher(30.0, 40.0, &rules)];
     let mut crowd = swarmsearch_core::lane::avoidance::Crowd::new(0.6096, 3);
     crowd.apply(&mut fleet);
-    assert!(!fleet[0].yield_next, "the higher rank never waits");
-    assert!(fleet[1].yield_next, "within 0.61 m of vehicle 0");
-    assert!(!fleet[2].yield_next);
+    assert!(!fleet[0].clock.yield_next, "the higher rank never waits");
+    assert!(fleet[1].clock.yield_next, "within 0.61 m of vehicle 0");
+    assert!(!fleet[2].clock.yield_next);
     // the effect on a mission: turning avoidance off changes the result
     let a = Model::new(scenario(json!({"mission": {"duration_s": 3600}}))).replicate(4, 0);
     let b = Model::new(scenario(json!({"mission": {"duration_s": 3600}, "avoidance": {"vehicle_distance_m": 0.0}}))).replicate(4, 0);
@@ -250,9 +250,9 @@ fn large_fleets_are_zoned_and_released_as_init_veh_does() {
     for n in [25u32, 50, 75, 100] {
         let model = Model::new(scenario(json!({"fleet": {"vehicles": n}})));
         for (i, v) in model.fleet(1, 0, 0).iter().enumerate() {
-            assert_eq!(v.zone, 5 - (i / (n as usize / 5) + 1), "{n} vehicles: vehicle {i}");
-            assert_eq!(v.corner, if i % 2 == 0 { Corner::Left } else { Corner::Right });
-            assert_eq!(v.clock, -3 * (i as i64 / 2));
+            assert_eq!(v.assignment.zone, 5 - (i / (n as usize / 5) + 1), "{n} vehicles: vehicle {i}");
+            assert_eq!(v.assignment.corner, if i % 2 == 0 { Corner::Left } else { Corner::Right });
+            assert_eq!(v.clock.s, -3 * (i as i64 / 2));
         }
     }
 }
@@ -269,5 +269,5 @@ fn avoidance_follows_the_sensor_radius_and_a_waiting_vehicle_still_holds_those_a
     let mut fleet = vec![searcher(20.0, 40.0, &rules), searcher(20.5, 40.0, &rules), searcher(21.0, 40.0, &rules)];
     let mut crowd = swarmsearch_core::lane::avoidance::Crowd::new(rules.vehicle_distance, 3);
     crowd.apply(&mut fleet);
-    assert_eq!(fleet.iter().map(|v| v.yield_next).collect::<Vec<_>>(), vec![false, true, true]);
+    assert_eq!(fleet.iter().map(|v| v.clock.yield_next).collect::<Vec<_>>(), vec![false, true, true]);
 }

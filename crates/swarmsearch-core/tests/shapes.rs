@@ -27,14 +27,14 @@ fn map_alone(shape: Shape, at: (f64, f64), psi: f64) -> swarmsearch_core::lane::
     let mut w = World::new(&field, &obs);
     let mut v = Vehicle::new(0, 0, 3, at, Corner::Left, 0, &rules);
     v.mode = Mode::Search;
-    v.speed = rules.search_speed;
-    v.clock = 1;
-    v.heading = Heading::from_angle(psi);
+    v.pose.speed = rules.search_speed;
+    v.clock.s = 1;
+    v.pose.heading = Heading::from_angle(psi);
     let mut rng = Stream::new(1, 0);
     for t in 1..=3600 {
         w.board.now = t;
         v.second(&mut w, &rules, &mut rng);
-        assert!(!obs.inside(v.x, v.y), "inside the shape at {t} s ({}, {})", v.x, v.y);
+        assert!(!obs.inside(v.pose.x, v.pose.y), "inside the shape at {t} s ({}, {})", v.pose.x, v.pose.y);
         if w.board.rocks[0].mapped_s >= 0 {
             break;
         }
@@ -87,15 +87,15 @@ fn invariants(seed: u64, reps: u64, doc: serde_json::Value) -> (u32, f64) {
         let mut anchor: Vec<(f64, f64, u32)> = Vec::new();
         let r = model.replicate_with(seed, rep, |t, fleet, _| {
             if anchor.is_empty() {
-                anchor = fleet.iter().map(|v| (v.x, v.y, t)).collect();
+                anchor = fleet.iter().map(|v| (v.pose.x, v.pose.y, t)).collect();
             }
             for (i, v) in fleet.iter().enumerate() {
-                assert!(!obs.inside(v.x, v.y), "seed {seed} rep {rep} t {t}: vehicle {i} inside an obstacle at ({}, {})", v.x, v.y);
-                assert!((0.0..=lane.width).contains(&v.x) && (0.0..=lane.length).contains(&v.y), "vehicle {i} left the lane");
+                assert!(!obs.inside(v.pose.x, v.pose.y), "seed {seed} rep {rep} t {t}: vehicle {i} inside an obstacle at ({}, {})", v.pose.x, v.pose.y);
+                assert!((0.0..=lane.width).contains(&v.pose.x) && (0.0..=lane.length).contains(&v.pose.y), "vehicle {i} left the lane");
                 let searching = matches!(v.mode, Mode::Search | Mode::PositionCheck { .. } | Mode::EdgeStop { .. } | Mode::Avoid | Mode::Disperse);
                 let a = &mut anchor[i];
-                if !searching || (v.x - a.0).hypot(v.y - a.1) > 2.0 {
-                    *a = (v.x, v.y, t);
+                if !searching || (v.pose.x - a.0).hypot(v.pose.y - a.1) > 2.0 {
+                    *a = (v.pose.x, v.pose.y, t);
                 }
                 longest = longest.max(t - a.2);
             }

@@ -108,7 +108,7 @@ fn a_watcher_sees_every_second_as_the_plain_loop_makes_it() {
         let mut log = Vec::new();
         let r = m.replicate_with(3, 0, |t, fleet, board| {
             for v in fleet {
-                log.push((t, v.id, v.x.to_bits(), v.y.to_bits(), v.clock, v.mode.code(), board.identified_count));
+                log.push((t, v.id, v.pose.x.to_bits(), v.pose.y.to_bits(), v.clock.s, v.mode.code(), board.identified_count));
             }
         });
         (format!("{r:?}"), log)

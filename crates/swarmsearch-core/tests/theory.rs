@@ -31,12 +31,12 @@ fn chi_square_z(chi2: f64, df: f64) -> f64 {
 fn uniform_start_starts_every_vehicle_searching_inside_its_zone() {
     let m = idealised(45.72, 76.8, 40, 90.0, 9, 10);
     let fleet = m.fleet(3, 0, 0);
-    assert!(fleet.iter().all(|v| (0.0..=45.72).contains(&v.x) && (0.0..=76.8).contains(&v.y)));
-    assert!(fleet.iter().all(|v| v.mode == swarmsearch_core::lane::vehicle::Mode::Search && v.speed == m.rules.search_speed));
+    assert!(fleet.iter().all(|v| (0.0..=45.72).contains(&v.pose.x) && (0.0..=76.8).contains(&v.pose.y)));
+    assert!(fleet.iter().all(|v| v.mode == swarmsearch_core::lane::vehicle::Mode::Search && v.pose.speed == m.rules.search_speed));
     // the same (seed, replication) gives the same start; another replication another
     let again = m.fleet(3, 0, 0);
-    assert!(fleet.iter().zip(&again).all(|(a, b)| (a.x, a.y) == (b.x, b.y)));
-    assert_ne!((fleet[0].x, fleet[0].y), (m.fleet(3, 1, 0)[0].x, m.fleet(3, 1, 0)[0].y));
+    assert!(fleet.iter().zip(&again).all(|(a, b)| (a.pose.x, a.pose.y) == (b.pose.x, b.pose.y)));
+    assert_ne!((fleet[0].pose.x, fleet[0].pose.y), (m.fleet(3, 1, 0)[0].pose.x, m.fleet(3, 1, 0)[0].pose.y));
 }
 
 #[test]
@@ -55,10 +55,10 @@ fn reflection_with_uniform_turning_keeps_the_occupancy_flat() {
             m.replicate_with(11, rep, |t, fleet, _| {
                 if t == 7200 {
                     for v in fleet {
-                        let i = ((v.x / w * nx as f64) as usize).min(nx - 1);
-                        let j = ((v.y / l * ny as f64) as usize).min(ny - 1);
+                        let i = ((v.pose.x / w * nx as f64) as usize).min(nx - 1);
+                        let j = ((v.pose.y / l * ny as f64) as usize).min(ny - 1);
                         cells[j * nx + i] += 1.0;
-                        let a = v.heading.angle().rem_euclid(std::f64::consts::TAU);
+                        let a = v.pose.heading.angle().rem_euclid(std::f64::consts::TAU);
                         sectors[((a / std::f64::consts::TAU * nh as f64) as usize).min(nh - 1)] += 1.0;
                     }
                 }
@@ -113,11 +113,11 @@ fn mean_path_length_per_entry_is_pi_area_over_perimeter_whatever_the_turns() {
         let m = idealised(45.72, 76.8, 10, turn, tbhc, 7200);
         let (mut lens, mut entries) = (Vec::new(), Vec::new());
         for rep in 0..300 {
-            let mut last: Vec<(f64, f64)> = m.fleet(5, rep, 0).iter().map(|v| (v.x, v.y)).collect();
+            let mut last: Vec<(f64, f64)> = m.fleet(5, rep, 0).iter().map(|v| (v.pose.x, v.pose.y)).collect();
             let (mut len, mut n) = (0.0, 0.0);
             m.replicate_with(5, rep, |_, fleet, _| {
                 for (i, v) in fleet.iter().enumerate() {
-                    let (a, b) = (last[i], (v.x, v.y));
+                    let (a, b) = (last[i], (v.pose.x, v.pose.y));
                     let inner = clipped(a, b, region);
                     len += inner;
                     if !inside(a, region) && inner > 0.0 {

@@ -38,27 +38,27 @@ impl Crowd {
         if self.dist <= 0.0 {
             return;
         }
-        settle(&mut self.order, |a, b| vehicles[*a as usize].y > vehicles[*b as usize].y);
+        settle(&mut self.order, |a, b| vehicles[*a as usize].pose.y > vehicles[*b as usize].pose.y);
         let d2 = self.dist * self.dist;
         for a in 0..self.order.len() {
             let i = self.order[a] as usize;
             if !vehicles[i].present() {
                 continue;
             }
-            let (xi, yi) = (vehicles[i].x, vehicles[i].y);
+            let (xi, yi) = (vehicles[i].pose.x, vehicles[i].pose.y);
             for &j in &self.order[a + 1..] {
                 let j = j as usize;
-                let dy = vehicles[j].y - yi;
+                let dy = vehicles[j].pose.y - yi;
                 if dy > self.dist {
                     break;
                 }
                 if !vehicles[j].present() {
                     continue;
                 }
-                let dx = vehicles[j].x - xi;
+                let dx = vehicles[j].pose.x - xi;
                 if dx * dx + dy * dy <= d2 {
                     // the lower-ranked (higher-numbered) of the two waits
-                    vehicles[i.max(j)].yield_next = true;
+                    vehicles[i.max(j)].clock.yield_next = true;
                 }
             }
         }

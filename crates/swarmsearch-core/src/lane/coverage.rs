@@ -240,7 +240,7 @@ impl Model {
         let rep_result = self.replicate_on(&field, seed, rep, |t, fleet: &[Vehicle], board| {
             last.resize(fleet.len(), None);
             for (v, prev) in fleet.iter().zip(last.iter_mut()) {
-                let now = (v.x, v.y);
+                let now = (v.pose.x, v.pose.y);
                 if !sweeping(&v.mode) {
                     *prev = None;
                     continue;

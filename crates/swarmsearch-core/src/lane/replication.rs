@@ -241,14 +241,14 @@ impl Model {
         if self.rules.dynamic {
             for v in fleet.iter_mut() {
                 let nav = crate::common::navigation::Nav::new(&self.scenario.navigation, rng.fork(NAV ^ v.id as u64));
-                v.dynamics = Some(Box::new(crate::lane::vehicle::dynamics::Dynamics { psi: v.heading.angle(), nav }));
+                v.dynamics = Some(Box::new(crate::lane::vehicle::dynamics::Dynamics { psi: v.pose.heading.angle(), nav }));
             }
         }
-        let zones: Vec<usize> = fleet.iter().map(|v| v.zone).collect();
-        let left: Vec<bool> = fleet.iter().map(|v| v.corner == Corner::Left).collect();
+        let zones: Vec<usize> = fleet.iter().map(|v| v.assignment.zone).collect();
+        let left: Vec<bool> = fleet.iter().map(|v| v.assignment.corner == Corner::Left).collect();
         let plans = policy::for_fleet(self.rules.policy, &self.field.lane, &zones, &left, self.scenario.search.track_spacing_m);
         for (v, p) in fleet.iter_mut().zip(plans) {
-            v.plan = p;
+            v.assignment.plan = p;
         }
     }
 

@@ -45,9 +45,9 @@ impl Model {
         let push = |tr: &mut Trace, t: u32, fleet: &[crate::lane::vehicle::Vehicle], identified: u32, mapped: u32| {
             tr.t.push(t);
             for v in fleet {
-                tr.x.push(v.x as f32);
-                tr.y.push(v.y as f32);
-                tr.heading.push(v.heading.angle() as f32);
+                tr.x.push(v.pose.x as f32);
+                tr.y.push(v.pose.y as f32);
+                tr.heading.push(v.pose.heading.angle() as f32);
                 tr.mode.push(v.mode.code());
             }
             tr.identified.push(identified);

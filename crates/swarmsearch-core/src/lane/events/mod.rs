@@ -40,7 +40,7 @@ impl Model {
         let mut quiet = vec![Quiet::default(); fleet.len()];
         for (i, (v, q)) in fleet.iter().zip(quiet.iter_mut()).enumerate() {
             // a queued vehicle's seconds until its release only count its clock (clock <= 0)
-            q.until = if matches!(v.mode, Mode::Queued) { (-v.clock) as u32 } else { 0 };
+            q.until = if matches!(v.mode, Mode::Queued) { (-v.clock.s) as u32 } else { 0 };
             full.insert(i, q.until + 1, 0);
         }
         let mut sweep = Sweep::new(rules.vehicle_distance, rules.search_speed, rules.transit_speed, fleet);

@@ -49,7 +49,7 @@ impl Quiet {
         debug_assert!(t <= self.until, "replayed past its quiet run");
         let k = t - from + 1;
         self.synced = t;
-        v.clock += k as i64;
+        v.clock.s += k as i64;
         match &mut v.mode {
             Mode::PositionCheck { waited } | Mode::EdgeStop { waited } | Mode::Classify { waited, .. } => *waited += k,
             Mode::Search | Mode::Transit => {
@@ -59,17 +59,17 @@ impl Quiet {
                 }
                 // ahead(heading, speed / 1), planned with the run (a quiet run has one sub-step)
                 let (dx, dy) = self.step;
-                let (mut x, mut y) = (v.x, v.y);
+                let (mut x, mut y) = (v.pose.x, v.pose.y);
                 for _ in from..last {
                     x += dx;
                     y += dy;
                 }
-                v.px = x;
-                v.py = y;
-                v.x = x + dx;
-                v.y = y + dy;
+                v.pose.px = x;
+                v.pose.py = y;
+                v.pose.x = x + dx;
+                v.pose.y = y + dy;
                 if matches!(v.mode, Mode::Search) {
-                    v.free_s += last - from + 1;
+                    v.clock.free_s += last - from + 1;
                 }
                 // the heading change fell due with the last move; its waiting seconds follow
                 if self.turns && t >= self.moves_until {
@@ -87,7 +87,7 @@ impl Quiet {
     #[inline]
     pub fn approx_at(&self, v: &Vehicle, t: u32) -> (f64, f64) {
         let m = t.min(self.moves_until).saturating_sub(self.synced) as f64;
-        (v.x + m * self.step.0, v.y + m * self.step.1)
+        (v.pose.x + m * self.step.0, v.pose.y + m * self.step.1)
     }
 
     /// After a full second `t` of `v`: the last second of the quiet run that follows (t if none).
@@ -102,29 +102,29 @@ impl Quiet {
         if matches!(v.mode, Mode::Transit) {
             return self.plan_transit(v, t, w, rules);
         }
-        if !matches!(v.mode, Mode::Search) || rules.substeps != 1 || v.missed.is_some() {
+        if !matches!(v.mode, Mode::Search) || rules.substeps != 1 || v.memory.missed.is_some() {
             return;
         }
-        let s = v.speed;
-        let (dx, dy) = (v.heading.x * s, v.heading.y * s);
+        let s = v.pose.speed;
+        let (dx, dy) = (v.pose.heading.x * s, v.pose.heading.y * s);
         self.step = (dx, dy);
         let lane = &w.field.lane;
-        let zone = &lane.zone_areas[v.zone];
+        let zone = &lane.zone_areas[v.assignment.zone];
         let b = lane.band;
-        let nearest = w.field.target_clearance.at(v.x, v.y);
+        let nearest = w.field.target_clearance.at(v.pose.x, v.pose.y);
         // the run ends with the second the heading change falls due, at the latest
         let turn = v.seconds_to_turn(rules);
         let mut j = turn as f64;
         // Most runs last until the heading change: checked first with multiplications and a
         // margin (a bound may come out short, never long: a shorter run is only less skipping).
         let reach = j * s + 1e-6;
-        let gap = if w.obstacles.is_empty() { f64::INFINITY } else { w.obstacles.gap(v.x, v.y) };
+        let gap = if w.obstacles.is_empty() { f64::INFINITY } else { w.obstacles.gap(v.pose.x, v.pose.y) };
         let open = gap - rules.obstacle_r <= reach
-            || zone.reaches_band(v.x, v.y, reach, b)
+            || zone.reaches_band(v.pose.x, v.pose.y, reach, b)
             || nearest - rules.sensor_r <= reach;
         if open {
             // the post-move position after j moves stays clear of the edge band (chk_bnd_area)
-            j = j.min(zone.moves_clear_of_band(v.x, v.y, dx, dy, b));
+            j = j.min(zone.moves_clear_of_band(v.pose.x, v.pose.y, dx, dy, b));
             // the sensing position of second t + j (after j - 1 moves) is out of range of every target
             j = j.min(1.0 + floor((nearest - rules.sensor_r - EPS) / s));
             // ... and of every obstacle point (the sector ignored), and no move reaches a rock's circle
@@ -145,12 +145,12 @@ impl Quiet {
     /// (where transit slides round nothing) and on the straight transit (only y changes).
     fn plan_transit(&mut self, v: &Vehicle, t: u32, w: &World, rules: &Rules) {
         let lane = &w.field.lane;
-        let (dx, dy) = (v.heading.x * v.speed, v.heading.y * v.speed);
+        let (dx, dy) = (v.pose.heading.x * v.pose.speed, v.pose.heading.y * v.pose.speed);
         if rules.substeps != 1 || !w.obstacles.is_empty() || lane.shaped() || dx != 0.0 || dy <= 0.0 {
             return;
         }
         // the k-th move stays short of the zone (plan.arrived: y >= its low edge) for k <= j
-        let j = floor((lane.zone(v.zone).0 - v.y - EPS) / dy);
+        let j = floor((lane.zone(v.assignment.zone).0 - v.pose.y - EPS) / dy);
         if j >= 1.0 {
             self.step = (dx, dy);
             self.moves_until = t + j.min(1e6) as u32;

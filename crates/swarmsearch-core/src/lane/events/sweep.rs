@@ -67,7 +67,7 @@ impl Sweep {
             slow: search_speed,
             fast: search_speed.max(transit_speed),
             reach: f64::INFINITY,
-            present: fleet.iter().map(|v| (-v.clock).max(0) as u32).collect(),
+            present: fleet.iter().map(|v| (-v.clock.s).max(0) as u32).collect(),
             spots: (0..fleet.len() as u32).map(|i| (f64::INFINITY, 0.0, i)).collect(),
             near_pairs: Vec::new(),
             next_sweep: 0,
@@ -101,7 +101,7 @@ impl Sweep {
         }
         if self.reach > self.slow {
             // a vehicle's speed, or the search speed it takes at zone entry if that is faster
-            self.reach = fleet.iter().map(|v| if v.speed > self.slow { self.fast } else { self.slow }).fold(self.slow, f64::max);
+            self.reach = fleet.iter().map(|v| if v.pose.speed > self.slow { self.fast } else { self.slow }).fold(self.slow, f64::max);
         }
         settle(&mut self.spots, |a, b| a.0 > b.0);
         let horizon = self.horizon.min(arrival.saturating_sub(t + 1));
@@ -150,7 +150,7 @@ fn exact(d2: f64, i: usize, j: usize, t: u32, fleet: &mut [Vehicle], quiet: &mut
     quiet[i].catch_up(&mut fleet[i], t);
     quiet[j].catch_up(&mut fleet[j], t);
     let (a, b) = (&fleet[i], &fleet[j]);
-    let (dx, dy) = (b.x - a.x, b.y - a.y);
+    let (dx, dy) = (b.pose.x - a.pose.x, b.pose.y - a.pose.y);
     if dx * dx + dy * dy <= d2 {
         let k = i.max(j);
         mark(&mut fleet[k], &mut quiet[k], t, full);
@@ -161,7 +161,7 @@ fn exact(d2: f64, i: usize, j: usize, t: u32, fleet: &mut [Vehicle], quiet: &mut
 /// which becomes its next full second (in `full`).
 #[cold]
 fn mark(v: &mut Vehicle, q: &mut Quiet, t: u32, full: &mut Wheel) {
-    v.yield_next = true;
+    v.clock.yield_next = true;
     if q.until > t {
         // its quiet run ends here
         q.until = t;

@@ -21,8 +21,8 @@ impl Vehicle {
     #[inline]
     pub fn belief(&self) -> (f64, f64) {
         match &self.dynamics {
-            None => (self.x, self.y),
-            Some(d) => (self.x + d.nav.ex, self.y + d.nav.ey),
+            None => (self.pose.x, self.pose.y),
+            Some(d) => (self.pose.x + d.nav.ex, self.pose.y + d.nav.ey),
         }
     }
 
@@ -39,7 +39,7 @@ impl Vehicle {
     #[inline]
     pub fn facing(&self) -> Heading {
         match &self.dynamics {
-            None => self.heading,
+            None => self.pose.heading,
             Some(d) => d.nav.memo.heading(d.psi),
         }
     }
@@ -57,7 +57,7 @@ impl Vehicle {
     pub(crate) fn sync_heading(&mut self) {
         // (the angle only when there are dynamics: atan2 on every back-off costs the ideal path)
         if let Some(d) = self.dynamics.as_mut() {
-            d.psi = d.nav.memo.angle(self.heading);
+            d.psi = d.nav.memo.angle(self.pose.heading);
         }
     }
 
@@ -67,30 +67,30 @@ impl Vehicle {
     /// the refused move would have gone.
     pub(crate) fn try_drive(&mut self, len: f64, w: &World, rules: &Rules) -> Result<(), (f64, f64)> {
         let Some(d) = self.dynamics.as_mut() else {
-            return if self.try_move(len, w) { Ok(()) } else { Err(self.ahead(self.heading, len)) };
+            return if self.try_move(len, w) { Ok(()) } else { Err(self.ahead(self.pose.heading, len)) };
         };
         let err = d.nav.compass_error();
-        let psi_com = d.nav.memo.angle(self.heading);
+        let psi_com = d.nav.memo.angle(self.pose.heading);
         let (nx, ny) = match rules.kinematics.model {
             KinModel::Ideal => {
                 // instant turn: the true heading is the command less the compass error
                 d.psi = wrap(psi_com - err);
                 let (s, c) = d.nav.memo.sin_cos(d.psi);
-                (self.x + len * c, self.y + len * s)
+                (self.pose.x + len * c, self.pose.y + len * s)
             }
             _ => {
-                let p = rules.kinematics.advance(Pose { x: self.x, y: self.y, psi: d.psi }, psi_com, err, self.speed, len / self.speed);
+                let p = rules.kinematics.advance(Pose { x: self.pose.x, y: self.pose.y, psi: d.psi }, psi_com, err, self.pose.speed, len / self.pose.speed);
                 d.psi = p.psi;
                 (p.x, p.y)
             }
         };
-        if w.field.lane.area.beyond(nx, ny, MOVE_EPS) || w.obstacles.blocks(self.x, self.y, nx, ny) {
+        if w.field.lane.area.beyond(nx, ny, MOVE_EPS) || w.obstacles.blocks(self.pose.x, self.pose.y, nx, ny) {
             return Err((nx, ny));
         }
-        self.px = self.x;
-        self.py = self.y;
-        self.x = nx;
-        self.y = ny;
+        self.pose.px = self.pose.x;
+        self.pose.py = self.pose.y;
+        self.pose.x = nx;
+        self.pose.y = ny;
         Ok(())
     }
 }

@@ -53,8 +53,8 @@ impl Vehicle {
     pub(crate) fn start_follow(&mut self, ob: u32, w: &mut World) {
         w.board.rock_claimed[ob as usize] = true;
         w.board.circumnavigations += 1;
-        self.trail.clear();
-        self.mode = Mode::Follow(Follow { ob, escape: false, start: (self.x, self.y), since: w.board.now, turned: 0.0, report: 0 });
+        self.wall.trail.clear();
+        self.mode = Mode::Follow(Follow { ob, escape: false, start: (self.pose.x, self.pose.y), since: w.board.now, turned: 0.0, report: 0 });
     }
 
     /// The pocket check, at the end of each stop while searching (a position check or an edge
@@ -64,26 +64,26 @@ impl Vehicle {
             return false;
         }
         let now = w.board.now;
-        let (ax, ay, at) = self.anchor;
-        if at == NO_ANCHOR || d2((self.x, self.y), (ax, ay)) > rules.escape_r * rules.escape_r {
-            self.anchor = (self.x, self.y, now);
+        let (ax, ay, at) = self.wall.anchor;
+        if at == NO_ANCHOR || d2((self.pose.x, self.pose.y), (ax, ay)) > rules.escape_r * rules.escape_r {
+            self.wall.anchor = (self.pose.x, self.pose.y, now);
             return false;
         }
         if now - at < rules.escape_s {
             return false;
         }
-        self.anchor = (self.x, self.y, NO_ANCHOR);
-        match w.obstacles.nearest_obstacle(self.x, self.y, 3.0 * rules.obstacle_r) {
+        self.wall.anchor = (self.pose.x, self.pose.y, NO_ANCHOR);
+        match w.obstacles.nearest_obstacle(self.pose.x, self.pose.y, 3.0 * rules.obstacle_r) {
             Some(ob) => {
-                self.mode = Mode::Follow(Follow { ob, escape: true, start: (self.x, self.y), since: now, turned: 0.0, report: 0 });
+                self.mode = Mode::Follow(Follow { ob, escape: true, start: (self.pose.x, self.pose.y), since: now, turned: 0.0, report: 0 });
                 true
             }
             None => {
                 // no obstacle near: a pocket of the lane's edges; head for the zone's middle
-                let (lo, hi) = w.field.lane.zone(self.zone);
-                let (dx, dy) = (w.field.lane.width / 2.0 - self.x, (lo + hi) / 2.0 - self.y);
+                let (lo, hi) = w.field.lane.zone(self.assignment.zone);
+                let (dx, dy) = (w.field.lane.width / 2.0 - self.pose.x, (lo + hi) / 2.0 - self.pose.y);
                 if dx != 0.0 || dy != 0.0 {
-                    self.heading = Heading::from_angle(dy.atan2(dx));
+                    self.pose.heading = Heading::from_angle(dy.atan2(dx));
                     self.sync_heading();
                 }
                 false
@@ -100,7 +100,7 @@ impl Vehicle {
                 self.mode = Mode::Follow(f);
                 return false;
             }
-            self.heading = self.heading.rotated(FRAC_PI_2);
+            self.pose.heading = self.pose.heading.rotated(FRAC_PI_2);
             self.sync_heading();
             self.mode = Mode::PositionCheck { waited: 0 };
             return false;
@@ -113,7 +113,7 @@ impl Vehicle {
             self.mode = Mode::PositionCheck { waited: 0 };
             return false;
         }
-        let len = self.speed / rules.substeps as f64;
+        let len = self.pose.speed / rules.substeps as f64;
         let mut moved = false;
         for _ in 0..rules.substeps {
             match self.follow_step(&mut f, len, w, rules) {
@@ -126,7 +126,7 @@ impl Vehicle {
                     }
                 }
             }
-            if f.escape && d2((self.x, self.y), f.start) >= 4.0 * rules.escape_r * rules.escape_r {
+            if f.escape && d2((self.pose.x, self.pose.y), f.start) >= 4.0 * rules.escape_r * rules.escape_r {
                 self.mode = Mode::PositionCheck { waited: 0 };
                 return moved;
             }
@@ -142,38 +142,38 @@ impl Vehicle {
     /// Sense the obstacle's nearest point, steer, and step (turning left while blocked).
     fn follow_step(&mut self, f: &mut Follow, len: f64, w: &mut World, rules: &Rules) -> Step {
         let r = rules.obstacle_r;
-        let (q, d) = w.obstacles.nearest_on(f.ob, self.x, self.y);
-        if !f.escape && d <= r && self.trail.len() < MAX_TRAIL {
+        let (q, d) = w.obstacles.nearest_on(f.ob, self.pose.x, self.pose.y);
+        if !f.escape && d <= r && self.wall.trail.len() < MAX_TRAIL {
             let (ex, ey) = self.nav_error();
             let p = (q.0 + ex, q.1 + ey);
-            if self.trail.last().is_none_or(|&l| d2(l, p) >= 0.01) {
-                self.trail.push(p);
+            if self.wall.trail.last().is_none_or(|&l| d2(l, p) >= 0.01) {
+                self.wall.trail.push(p);
             }
         }
-        let old = self.heading;
-        self.heading = if d > 1.5 * r || d <= 0.0 {
+        let old = self.pose.heading;
+        self.pose.heading = if d > 1.5 * r || d <= 0.0 {
             // lost it (round a corner): arc right, back toward it
-            self.heading.rotated(-PI / 9.0)
+            self.pose.heading.rotated(-PI / 9.0)
         } else {
             // the tangent with the obstacle on the right, turned toward it when far, away when near
-            let n = Heading { x: (q.0 - self.x) / (d.max(1e-12)), y: (q.1 - self.y) / (d.max(1e-12)) };
+            let n = Heading { x: (q.0 - self.pose.x) / (d.max(1e-12)), y: (q.1 - self.pose.y) / (d.max(1e-12)) };
             let k = (n.x * n.x + n.y * n.y).sqrt();
             let n = Heading { x: n.x / k, y: n.y / k };
             let d0 = 0.5 * r;
             n.rotated(FRAC_PI_2 - ((d - d0) / d0).clamp(-1.0, 1.0) * FRAC_PI_4)
         };
-        f.turned += wrap(self.heading.angle() - old.angle());
+        f.turned += wrap(self.pose.heading.angle() - old.angle());
         for _ in 0..12 {
-            let (nx, ny) = self.ahead(self.heading, len);
+            let (nx, ny) = self.ahead(self.pose.heading, len);
             if self.try_move(len, w) {
                 return Step::Moved;
             }
             if w.field.lane.area.beyond(nx, ny, MOVE_EPS) && !f.escape {
                 return Step::Edge;
             }
-            let old = self.heading;
-            self.heading = self.heading.rotated(BLOCKED_TURN);
-            f.turned += wrap(self.heading.angle() - old.angle());
+            let old = self.pose.heading;
+            self.pose.heading = self.pose.heading.rotated(BLOCKED_TURN);
+            f.turned += wrap(self.pose.heading.angle() - old.angle());
         }
         self.sync_heading();
         Step::Stuck
@@ -183,8 +183,8 @@ impl Vehicle {
     /// sensed and record it (as chk_stob does for a rock), then report for TC seconds.
     fn finish_follow(&mut self, f: &mut Follow, w: &mut World, rules: &Rules, partial: bool) {
         let ob = f.ob as usize;
-        if w.board.rocks[ob].mapped_s < 0 && !self.trail.is_empty() {
-            let e = estimate(w.obstacles, f.ob, &self.trail);
+        if w.board.rocks[ob].mapped_s < 0 && !self.wall.trail.is_empty() {
+            let e = estimate(w.obstacles, f.ob, &self.wall.trail);
             w.board.rocks[ob] = RockOutcome {
                 mapped_s: w.board.now as i64,
                 by: self.id as i64,
@@ -200,8 +200,8 @@ impl Vehicle {
             w.board.hulls[ob] = e.hull;
             w.board.mapped_count += 1;
         }
-        crate::common::bits::set_bit(&mut self.mapped, f.ob);
-        self.anchor.2 = NO_ANCHOR;
+        crate::common::bits::set_bit(&mut self.memory.mapped, f.ob);
+        self.wall.anchor.2 = NO_ANCHOR;
         f.report = 1;
     }
 }

@@ -66,7 +66,7 @@ impl Vehicle {
         let (px, py) = (px + ex, py + ey);
         let mut m = Mapping {
             rock: c.rock,
-            start: (self.x, self.y),
+            start: (self.pose.x, self.pose.y),
             steps: 0,
             since: w.board.now,
             phase: Phase::Clear { waited: 0 },
@@ -84,15 +84,15 @@ impl Vehicle {
             // every point sensed is marked found (srh_ob; counted with obstacles.mapped_counts = "points")
             w.mark_point(c.point);
             m.note(c, w, self.nav_error());
-            self.heading = Heading { x: c.dir.0, y: c.dir.1 }.rotated(LEFT_50);
-            match w.obstacles.sense(self.x, self.y, (self.heading.x, self.heading.y), rules.obstacle_r) {
+            self.pose.heading = Heading { x: c.dir.0, y: c.dir.1 }.rotated(LEFT_50);
+            match w.obstacles.sense(self.pose.x, self.pose.y, (self.pose.heading.x, self.pose.heading.y), rules.obstacle_r) {
                 None => return,
                 Some(next) => c = next,
             }
         }
-        std::mem::swap(&mut self.x, &mut self.px);
-        std::mem::swap(&mut self.y, &mut self.py);
-        self.heading = self.heading.reversed();
+        std::mem::swap(&mut self.pose.x, &mut self.pose.px);
+        std::mem::swap(&mut self.pose.y, &mut self.pose.py);
+        self.pose.heading = self.pose.heading.reversed();
     }
 
     /// One second of circumnavigation.
@@ -115,7 +115,7 @@ impl Vehicle {
                 m.steps += 1;
                 m.phase = Phase::Hug;
             }
-            Phase::Hug => self.heading = self.heading.rotated(RIGHT_90),
+            Phase::Hug => self.pose.heading = self.pose.heading.rotated(RIGHT_90),
             Phase::Classify { waited, wait } => {
                 *waited += 1;
                 if *waited <= *wait {
@@ -131,7 +131,7 @@ impl Vehicle {
                     return false;
                 }
                 // turn left 90 deg and resume the search (trafic 9 -> 1)
-                self.heading = self.heading.rotated(LEFT_90);
+                self.pose.heading = self.pose.heading.rotated(LEFT_90);
                 self.mode = Mode::PositionCheck { waited: 0 };
                 return self.step_off(w, rules);
             }
@@ -141,24 +141,24 @@ impl Vehicle {
 
     /// After the report: one move in search mode, then the position check.
     fn step_off(&mut self, w: &mut World, rules: &Rules) -> bool {
-        let len = self.speed / rules.substeps as f64;
-        if let Some(c) = w.obstacles.sense(self.x, self.y, (self.heading.x, self.heading.y), rules.obstacle_r) {
+        let len = self.pose.speed / rules.substeps as f64;
+        if let Some(c) = w.obstacles.sense(self.pose.x, self.pose.y, (self.pose.heading.x, self.pose.heading.y), rules.obstacle_r) {
             w.mark_point(c.point);
             return false;
         }
         let moved = self.try_move(len, w);
         if moved {
-            w.field.lane.reflect(self.zone, self.x, self.y, &mut self.heading);
+            w.field.lane.reflect(self.assignment.zone, self.pose.x, self.pose.y, &mut self.pose.heading);
         }
         moved
     }
 
     /// Sense and step while circumnavigating.
     fn drive_mapping(&mut self, mut m: Mapping, w: &mut World, rules: &Rules, rng: &mut Stream) -> bool {
-        let len = self.speed / rules.substeps as f64;
+        let len = self.pose.speed / rules.substeps as f64;
         let mut moved = false;
         for _ in 0..rules.substeps {
-            if let Some(c) = w.obstacles.sense(self.x, self.y, (self.heading.x, self.heading.y), rules.obstacle_r) {
+            if let Some(c) = w.obstacles.sense(self.pose.x, self.pose.y, (self.pose.heading.x, self.pose.heading.y), rules.obstacle_r) {
                 self.clear_left(c, &mut m, w, rules);
                 m.phase = Phase::Clear { waited: 0 };
                 break;
@@ -167,10 +167,10 @@ impl Vehicle {
                 break;
             }
             if !self.try_move(len, w) {
-                let (nx, ny) = self.ahead(self.heading, len);
-                if w.obstacles.blocks(self.x, self.y, nx, ny) {
+                let (nx, ny) = self.ahead(self.pose.heading, len);
+                if w.obstacles.blocks(self.pose.x, self.pose.y, nx, ny) {
                     // corrected: a rock the sector missed is cleared like any obstacle
-                    self.heading = self.heading.rotated(LEFT_50);
+                    self.pose.heading = self.pose.heading.rotated(LEFT_50);
                     m.phase = Phase::Clear { waited: 0 };
                 } else {
                     // corrected: a rock against the lane's edge cannot be gone round (the program
@@ -182,7 +182,7 @@ impl Vehicle {
             moved = true;
             let (sx, sy) = m.start;
             let r = rules.obstacle_r;
-            if m.steps > 5 && (self.x - sx).abs() < r && (self.y - sy).abs() < r {
+            if m.steps > 5 && (self.pose.x - sx).abs() < r && (self.pose.y - sy).abs() < r {
                 self.finish_mapping(&mut m, w, rules, false);
                 break;
             }
@@ -196,21 +196,21 @@ impl Vehicle {
     /// the program stopped every second, for ever; `obstacles.mapping_target_stop = "in-range"`
     /// keeps its rule). Any other target is classified as usual.
     fn meet_target(&mut self, m: &mut Mapping, w: &mut World, rules: &Rules, rng: &mut Stream) -> bool {
-        let ig = Ignore { passing: None, missed: self.missed, known: &self.known };
-        let Some(t) = sensor::nearest(w.field, &w.board, rules, self.x, self.y, ig) else {
+        let ig = Ignore { passing: None, missed: self.memory.missed, known: &self.memory.known };
+        let Some(t) = sensor::nearest(w.field, &w.board, rules, self.pose.x, self.pose.y, ig) else {
             return false;
         };
         let tg = &w.field.targets[t as usize];
-        let (dx, dy) = (tg.x - self.x, tg.y - self.y);
+        let (dx, dy) = (tg.x - self.pose.x, tg.y - self.pose.y);
         let d = dx.hypot(dy).max(1e-12);
-        let ahead = dx * self.heading.x + dy * self.heading.y >= d * std::f64::consts::FRAC_1_SQRT_2;
-        let turn_away = |v: &mut Vehicle| v.heading = Heading { x: dx / d, y: dy / d }.rotated(LEFT_50);
-        if Some(t) == self.last_to || Some(t) == self.last_nto {
+        let ahead = dx * self.pose.heading.x + dy * self.pose.heading.y >= d * std::f64::consts::FRAC_1_SQRT_2;
+        let turn_away = |v: &mut Vehicle| v.pose.heading = Heading { x: dx / d, y: dy / d }.rotated(LEFT_50);
+        if Some(t) == self.memory.last_to || Some(t) == self.memory.last_nto {
             match rules.mapping_target_stop {
                 MappingTargetStop::Ahead if !ahead => return false,
                 MappingTargetStop::Ahead => turn_away(self),
                 // the program: stop wherever it lies; turn only from the last TO target ahead (chk_tg_po)
-                MappingTargetStop::InRange if ahead && Some(t) == self.last_to => turn_away(self),
+                MappingTargetStop::InRange if ahead && Some(t) == self.memory.last_to => turn_away(self),
                 MappingTargetStop::InRange => {}
             }
             m.phase = Phase::Clear { waited: 0 };
@@ -245,7 +245,7 @@ impl Vehicle {
             };
             w.board.mapped_count += 1;
         }
-        set_bit(&mut self.mapped, m.rock);
+        set_bit(&mut self.memory.mapped, m.rock);
         w.mark_box(m.bbox);
         m.phase = Phase::Report { waited: 0 };
     }

@@ -93,10 +93,26 @@ impl Mode {
     }
 }
 
+/// A vehicle, its state in a few parts (as rapier groups a rigid body's into position,
+/// velocities and forces): where it is, what it is doing, what it was given to do, what it
+/// remembers, its wall following, its clock, and its dynamics.
 #[derive(Debug, Clone)]
 pub struct Vehicle {
     /// Rank in the fleet (bug_avoid: a lower number has priority).
     pub id: u32,
+    pub pose: Pose,
+    pub mode: Mode,
+    pub assignment: Assignment,
+    pub memory: Recall,
+    pub wall: Wall,
+    pub clock: Clock,
+    /// True heading and navigation errors (dynamics.rs); None: ideal and exact.
+    pub dynamics: Option<Box<dynamics::Dynamics>>,
+}
+
+/// Where a vehicle is and how it moves (its commanded heading and speed).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Pose {
     pub x: f64,
     pub y: f64,
     /// Position before the last move, for the step back after a TO (swap).
@@ -104,36 +120,53 @@ pub struct Vehicle {
     pub py: f64,
     pub heading: Heading,
     pub speed: f64,
+}
+
+/// What a vehicle was given to do: its zone, its release corner, its way there, its plan in it.
+#[derive(Debug, Clone)]
+pub struct Assignment {
     pub zone: usize,
     pub corner: Corner,
-    pub mode: Mode,
-    /// Seconds since release, reset to 1 at zone entry (clock); negative while queued.
-    pub clock: i64,
-    /// Wait this second: a higher-ranked vehicle is too close (bug_avoid: bbo).
-    pub yield_next: bool,
-    /// Seconds of free motion since the last random turn (for tbhc_clock = "since-turn").
-    pub free_s: u32,
+    /// The heading that takes it to its zone (transit).
+    pub transit_heading: Heading,
+    /// Its search plan in the zone (lane/policy).
+    pub plan: SearchPlan,
+}
+
+/// What a vehicle remembers of the targets and rocks it met.
+#[derive(Debug, Clone)]
+pub struct Recall {
     /// A target in range that this vehicle failed to detect (detection p < 1), ignored until out of range.
     pub missed: Option<u32>,
     /// Bit set of targets this vehicle called TO (memory = "vehicle").
     pub known: Vec<u64>,
-    /// The heading that takes it to its zone (transit).
-    pub transit_heading: Heading,
     /// Its last TO and NTO calls (to_idx, nto_idx): passed by while circumnavigating.
     pub last_to: Option<u32>,
     pub last_nto: Option<u32>,
     /// Bit set of the rocks it has mapped itself (its own map when obstacles.shared_map = false).
     pub mapped: Vec<u64>,
-    /// In transit, steps left of backing out of a pocket between rocks.
-    pub backout: u8,
-    /// True heading and navigation errors (dynamics.rs); None: ideal and exact.
-    pub dynamics: Option<Box<dynamics::Dynamics>>,
-    /// Its search plan in the zone (lane/policy).
-    pub plan: SearchPlan,
+}
+
+/// A vehicle's wall following and its ways out of pockets (follow.rs, transit.rs).
+#[derive(Debug, Clone)]
+pub struct Wall {
     /// Points sensed on the obstacle it is wall-following (follow.rs).
     pub trail: Vec<(f64, f64)>,
     /// The pocket check's anchor: a point and the second it was set (follow.rs).
     pub anchor: (f64, f64, u32),
+    /// In transit, steps left of backing out of a pocket between rocks.
+    pub backout: u8,
+}
+
+/// A vehicle's clock and the seconds it counts.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Clock {
+    /// Seconds since release, reset to 1 at zone entry (clock); negative while queued.
+    pub s: i64,
+    /// Seconds of free motion since the last random turn (for tbhc_clock = "since-turn").
+    pub free_s: u32,
+    /// Wait this second: a higher-ranked vehicle is too close (bug_avoid: bbo).
+    pub yield_next: bool,
 }
 
 impl Vehicle {
@@ -142,29 +175,19 @@ impl Vehicle {
         let up = Heading { x: 0.0, y: 1.0 }; // straight up the lane (psi = pi/2)
         Vehicle {
             id: i as u32,
-            x: start.0,
-            y: start.1,
-            px: start.0,
-            py: start.1,
-            heading: up,
-            speed: rules.transit_speed,
-            zone,
-            corner,
+            pose: Pose { x: start.0, y: start.1, px: start.0, py: start.1, heading: up, speed: rules.transit_speed },
             mode: Mode::Queued,
-            clock: -(interval as i64) * (i as i64 / 2),
-            yield_next: false,
-            free_s: 0,
-            missed: None,
-            known: if rules.memory == Memory::Vehicle { vec![0; n_targets.div_ceil(64)] } else { Vec::new() },
-            transit_heading: up,
-            last_to: None,
-            last_nto: None,
-            mapped: Vec::new(),
-            backout: 0,
+            assignment: Assignment { zone, corner, transit_heading: up, plan: SearchPlan::Random },
+            memory: Recall {
+                missed: None,
+                known: if rules.memory == Memory::Vehicle { vec![0; n_targets.div_ceil(64)] } else { Vec::new() },
+                last_to: None,
+                last_nto: None,
+                mapped: Vec::new(),
+            },
+            wall: Wall { trail: Vec::new(), anchor: (start.0, start.1, NO_ANCHOR), backout: 0 },
+            clock: Clock { s: -(interval as i64) * (i as i64 / 2), free_s: 0, yield_next: false },
             dynamics: None,
-            plan: SearchPlan::Random,
-            trail: Vec::new(),
-            anchor: (start.0, start.1, NO_ANCHOR),
         }
     }
 
@@ -173,25 +196,25 @@ impl Vehicle {
     pub fn searching(i: usize, zone: usize, at: (f64, f64), heading: Heading, n_targets: usize, n_rocks: usize, rules: &Rules) -> Vehicle {
         let mut v = Vehicle::new(i, zone, 0, at, Corner::Left, n_targets, rules);
         v.mode = Mode::Search;
-        v.speed = rules.search_speed;
-        v.heading = heading;
-        v.transit_heading = heading;
-        v.clock = 0;
+        v.pose.speed = rules.search_speed;
+        v.pose.heading = heading;
+        v.assignment.transit_heading = heading;
+        v.clock.s = 0;
         if !rules.shared_map {
-            v.mapped = vec![0; n_rocks.div_ceil(64)];
+            v.memory.mapped = vec![0; n_rocks.div_ceil(64)];
         }
         v
     }
 
     /// Whether the vehicle takes part in vehicle-to-vehicle avoidance (bug_avoid: clock >= 0).
     pub fn present(&self) -> bool {
-        self.clock >= 0
+        self.clock.s >= 0
     }
 
     /// One simulated second (move_one_sec followed by the main loop's heading-change check).
     pub fn second(&mut self, w: &mut World, rules: &Rules, rng: &mut Stream) {
-        self.clock += 1;
-        if self.clock <= 0 {
+        self.clock.s += 1;
+        if self.clock.s <= 0 {
             return;
         }
         self.tick_navigation();
@@ -200,10 +223,10 @@ impl Vehicle {
         }
         let moved = self.serve(w, rules, rng);
         if moved && matches!(self.mode, Mode::Search | Mode::Pass { .. }) {
-            self.free_s += 1;
+            self.clock.free_s += 1;
         }
         // The periodic heading change falls due (II.C: forward for TBHC, stop, turn).
-        if matches!(self.mode, Mode::Search) && self.plan.turns_periodically() && self.heading_change_due(rules) {
+        if matches!(self.mode, Mode::Search) && self.assignment.plan.turns_periodically() && self.heading_change_due(rules) {
             self.mode = Mode::PositionCheck { waited: 0 };
         }
     }
@@ -214,8 +237,8 @@ impl Vehicle {
     pub(crate) fn heading_change_due(&self, rules: &Rules) -> bool {
         match rules.tbhc_clock {
             // (a 32-bit remainder: cheaper, and the clock is positive and small whenever searching)
-            TbhcClock::ZoneEntry => self.clock > 0 && (self.clock as u32).is_multiple_of(rules.tbhc_s),
-            TbhcClock::SinceTurn => self.free_s >= rules.tbhc_s,
+            TbhcClock::ZoneEntry => self.clock.s > 0 && (self.clock.s as u32).is_multiple_of(rules.tbhc_s),
+            TbhcClock::SinceTurn => self.clock.free_s >= rules.tbhc_s,
         }
     }
 
@@ -226,15 +249,15 @@ impl Vehicle {
         let tbhc = rules.tbhc_s;
         match rules.tbhc_clock {
             // a searching vehicle's clock is positive (heading_change_due's 32-bit remainder)
-            TbhcClock::ZoneEntry => tbhc - (self.clock as u32) % tbhc,
-            TbhcClock::SinceTurn => tbhc.saturating_sub(self.free_s).max(1),
+            TbhcClock::ZoneEntry => tbhc - (self.clock.s as u32) % tbhc,
+            TbhcClock::SinceTurn => tbhc.saturating_sub(self.clock.free_s).max(1),
         }
     }
 
     /// Serve the timed mode, then sense and move if free to; returns whether the vehicle moved.
     fn serve(&mut self, w: &mut World, rules: &Rules, rng: &mut Stream) -> bool {
-        if self.yield_next {
-            self.yield_next = false;
+        if self.clock.yield_next {
+            self.clock.yield_next = false;
             return false;
         }
         let waiting = self.mode.waits_left(rules) > 0;
@@ -251,7 +274,7 @@ impl Vehicle {
             }
             Mode::Avoid => {
                 self.back_off();
-                if let Some(turn) = self.plan.blocked() {
+                if let Some(turn) = self.assignment.plan.blocked() {
                     self.follow(turn);
                 }
                 return false;
@@ -266,11 +289,11 @@ impl Vehicle {
                     return self.serve(w, rules, rng);
                 }
                 // the plan's heading, or a random turn (II.C: ch_dir)
-                self.heading = match self.plan.track_heading() {
+                self.pose.heading = match self.assignment.plan.track_heading() {
                     Some(h) => h,
-                    None => rules.random_turn(self.heading, rng),
+                    None => rules.random_turn(self.pose.heading, rng),
                 };
-                self.free_s = 0;
+                self.clock.free_s = 0;
                 self.mode = Mode::Search;
             }
             Mode::EdgeStop { waited } => {
@@ -288,11 +311,11 @@ impl Vehicle {
                 if waiting {
                     return false;
                 }
-                match (*call, self.plan.track_heading()) {
+                match (*call, self.assignment.plan.track_heading()) {
                     // lawnmower: hold the track past the object, whatever the call
                     (_, Some(h)) => {
                         self.mode = Mode::Pass { target: *target, passed: 0 };
-                        self.heading = h;
+                        self.pose.heading = h;
                     }
                     // TO: one step back, turn 180 deg, position check, random turn (case 2: swap, psi += pi)
                     (Call::To, None) => {
@@ -307,7 +330,7 @@ impl Vehicle {
                 *passed += 1;
                 let done = match rules.nto_pass {
                     NtoPass::Timed => *passed > rules.nto_pass_s,
-                    NtoPass::Clear => !sensor::within(w.field, *target, self.x, self.y, 2.0 * rules.sensor_r),
+                    NtoPass::Clear => !sensor::within(w.field, *target, self.pose.x, self.pose.y, 2.0 * rules.sensor_r),
                 };
                 if done {
                     self.mode = Mode::Search;
@@ -319,9 +342,9 @@ impl Vehicle {
 
     /// One step back, turn 180 deg, then the position check (case 2: swap, psi += pi).
     pub(crate) fn back_off(&mut self) {
-        std::mem::swap(&mut self.x, &mut self.px);
-        std::mem::swap(&mut self.y, &mut self.py);
-        self.heading = self.heading.reversed();
+        std::mem::swap(&mut self.pose.x, &mut self.pose.px);
+        std::mem::swap(&mut self.pose.y, &mut self.pose.py);
+        self.pose.heading = self.pose.heading.reversed();
         self.sync_heading();
         self.mode = Mode::PositionCheck { waited: 0 };
     }
@@ -329,7 +352,7 @@ impl Vehicle {
     /// The length of the next move of `len`, as the plan cuts it (lane/policy).
     #[inline]
     pub(crate) fn move_len(&self, len: f64) -> f64 {
-        self.plan.move_len(len, matches!(self.mode, Mode::Transit), self.belief().1)
+        self.assignment.plan.move_len(len, matches!(self.mode, Mode::Transit), self.belief().1)
     }
 
     /// Follow the plan's turn; returns whether the vehicle stops (its plan is done: random
@@ -338,11 +361,11 @@ impl Vehicle {
         match t {
             Turn::Hold => false,
             Turn::Turn(h) => {
-                self.heading = h;
+                self.pose.heading = h;
                 false
             }
             Turn::Done => {
-                self.plan = SearchPlan::Random;
+                self.assignment.plan = SearchPlan::Random;
                 self.mode = Mode::PositionCheck { waited: 0 };
                 true
             }

@@ -17,20 +17,20 @@ impl Vehicle {
     /// Where a step of `len` along `h` would take the vehicle.
     #[inline]
     pub(crate) fn ahead(&self, h: Heading, len: f64) -> (f64, f64) {
-        (self.x + h.x * len, self.y + h.y * len)
+        (self.pose.x + h.x * len, self.pose.y + h.y * len)
     }
 
     /// Move `len` along the heading unless that leaves the lane or enters a rock's circle
     /// (the program lets vehicles do both); returns whether it moved.
     pub(crate) fn try_move(&mut self, len: f64, w: &World) -> bool {
-        let (nx, ny) = self.ahead(self.heading, len);
-        if w.field.lane.area.beyond(nx, ny, MOVE_EPS) || w.obstacles.blocks(self.x, self.y, nx, ny) {
+        let (nx, ny) = self.ahead(self.pose.heading, len);
+        if w.field.lane.area.beyond(nx, ny, MOVE_EPS) || w.obstacles.blocks(self.pose.x, self.pose.y, nx, ny) {
             return false;
         }
-        self.px = self.x;
-        self.py = self.y;
-        self.x = nx;
-        self.y = ny;
+        self.pose.px = self.pose.x;
+        self.pose.py = self.pose.y;
+        self.pose.x = nx;
+        self.pose.y = ny;
         self.sync_heading();
         true
     }
@@ -38,12 +38,12 @@ impl Vehicle {
     /// Sense and move in sub-steps until something stops the vehicle or the second is over:
     /// the obstacle sensor first (srh_ob), then the target sensor (srh_tg), then the move.
     pub(super) fn drive(&mut self, w: &mut World, rules: &Rules, rng: &mut Stream) -> bool {
-        let len = self.speed / rules.substeps as f64;
+        let len = self.pose.speed / rules.substeps as f64;
         let mut moved = false;
         for _ in 0..rules.substeps {
             if !w.obstacles.is_empty() {
                 let f = self.facing();
-                if let Some(c) = w.obstacles.sense(self.x, self.y, (f.x, f.y), rules.obstacle_r) {
+                if let Some(c) = w.obstacles.sense(self.pose.x, self.pose.y, (f.x, f.y), rules.obstacle_r) {
                     self.meet_obstacle(c, w, rules);
                     return moved;
                 }
@@ -53,9 +53,9 @@ impl Vehicle {
             }
             if let Err((nx, ny)) = self.try_drive(self.move_len(len), w, rules) {
                 // a rock the sector did not see (a glancing approach), or the lane's edge
-                match w.obstacles.blocker(self.x, self.y, nx, ny) {
-                    Some(rock) => self.meet_obstacle(w.obstacles.contact_with(rock, self.x, self.y), w, rules),
-                    None => match self.plan.blocked() {
+                match w.obstacles.blocker(self.pose.x, self.pose.y, nx, ny) {
+                    Some(rock) => self.meet_obstacle(w.obstacles.contact_with(rock, self.pose.x, self.pose.y), w, rules),
+                    None => match self.assignment.plan.blocked() {
                         // the lawnmower ends its leg or step-over
                         Some(turn) => {
                             self.follow(turn);
@@ -65,9 +65,9 @@ impl Vehicle {
                             let area = &w.field.lane.area;
                             if self.dynamics.is_some() {
                                 // with compass error the command may already point inward
-                                area.mirror_outward(self.x, self.y, nx, ny, &mut self.heading);
+                                area.mirror_outward(self.pose.x, self.pose.y, nx, ny, &mut self.pose.heading);
                             } else {
-                                area.mirror_off(self.x, self.y, nx, ny, &mut self.heading);
+                                area.mirror_off(self.pose.x, self.pose.y, nx, ny, &mut self.pose.heading);
                             }
                             self.mode = Mode::EdgeStop { waited: 0 };
                         }
@@ -77,7 +77,7 @@ impl Vehicle {
             }
             moved = true;
             let (bx, by) = self.belief();
-            if let Some(turn) = self.plan.after_move(bx, by) {
+            if let Some(turn) = self.assignment.plan.after_move(bx, by) {
                 // the lawnmower turns at a leg's or a step-over's end, not at the zone's bounds
                 if self.follow(turn) {
                     return moved;
@@ -86,13 +86,13 @@ impl Vehicle {
             }
             if matches!(self.mode, Mode::Disperse) {
                 // The program checks no boundary while dispersing; we reflect without stopping.
-                w.field.lane.reflect(self.zone, self.x, self.y, &mut self.heading);
-                if self.clock >= rules.dispersal_s as i64 {
+                w.field.lane.reflect(self.assignment.zone, self.pose.x, self.pose.y, &mut self.pose.heading);
+                if self.clock.s >= rules.dispersal_s as i64 {
                     self.mode = Mode::PositionCheck { waited: 0 };
                     return moved;
                 }
             } else {
-                let edge = w.field.lane.reflect(self.zone, self.x, self.y, &mut self.heading);
+                let edge = w.field.lane.reflect(self.assignment.zone, self.pose.x, self.pose.y, &mut self.pose.heading);
                 if edge.stops(rules.edge_band_stop) {
                     self.mode = Mode::EdgeStop { waited: 0 };
                     return moved;
@@ -107,7 +107,7 @@ impl Vehicle {
     fn meet_obstacle(&mut self, c: crate::lane::obstacles::Contact, w: &mut World, rules: &Rules) {
         // the point sensed is marked found (srh_ob; counted with obstacles.mapped_counts = "points")
         w.mark_point(c.point);
-        self.heading = Heading { x: c.dir.0, y: c.dir.1 };
+        self.pose.heading = Heading { x: c.dir.0, y: c.dir.1 };
         if self.knows_rock(c.rock, w, rules) {
             self.mode = Mode::Avoid;
         } else if rules.wall_follow_rocks || w.obstacles.shape_of(c.rock).is_some() {
@@ -122,28 +122,28 @@ impl Vehicle {
         if rules.shared_map {
             w.board.rock_claimed[rock as usize]
         } else {
-            has_bit(&self.mapped, rock)
+            has_bit(&self.memory.mapped, rock)
         }
     }
 
     /// Look for a target; on detection stop and classify it. Returns whether the vehicle stopped.
     fn sense(&mut self, w: &mut World, rules: &Rules, rng: &mut Stream) -> bool {
         // no target within range where the clearance bound says so (O(1); most calls)
-        if w.field.target_clearance.at(self.x, self.y) > rules.sensor_r + 1e-7 {
-            self.missed = None;
+        if w.field.target_clearance.at(self.pose.x, self.pose.y) > rules.sensor_r + 1e-7 {
+            self.memory.missed = None;
             return false;
         }
-        if let Some(m) = self.missed {
-            if !sensor::within(w.field, m, self.x, self.y, rules.sensor_r) {
-                self.missed = None;
+        if let Some(m) = self.memory.missed {
+            if !sensor::within(w.field, m, self.pose.x, self.pose.y, rules.sensor_r) {
+                self.memory.missed = None;
             }
         }
         let passing = match self.mode {
             Mode::Pass { target, .. } => Some(target),
             _ => None,
         };
-        let ig = Ignore { passing, missed: self.missed, known: &self.known };
-        let Some(t) = sensor::nearest(w.field, &w.board, rules, self.x, self.y, ig) else {
+        let ig = Ignore { passing, missed: self.memory.missed, known: &self.memory.known };
+        let Some(t) = sensor::nearest(w.field, &w.board, rules, self.pose.x, self.pose.y, ig) else {
             return false;
         };
         if !self.detects(t, rules, rng) {
@@ -153,14 +153,14 @@ impl Vehicle {
             // classify in passing and drive on (idealised sensor): a TO call takes the target out
             // of everyone's search (memory = fleet), an NTO call is ignored until out of range
             if self.classify(t, w, rules, rng).0 == Call::Nto {
-                self.missed = Some(t);
+                self.memory.missed = Some(t);
             }
             return false;
         }
         let (call, wait) = self.classify(t, w, rules, rng);
         // The boundary check still runs at the stopping point (chk_bnd_area after cl_pr): it may
         // reflect the heading, and an NTO call in the edge band waits one second more (TC + 1).
-        let edge = w.field.lane.reflect(self.zone, self.x, self.y, &mut self.heading);
+        let edge = w.field.lane.reflect(self.assignment.zone, self.pose.x, self.pose.y, &mut self.pose.heading);
         let extra = u32::from(call == Call::Nto && edge.stops(rules.edge_band_stop));
         self.mode = Mode::Classify { target: t, call, waited: 0, wait: wait + extra };
         true
@@ -170,7 +170,7 @@ impl Vehicle {
     /// the target ignored until it leaves the sensor circle.
     pub(crate) fn detects(&mut self, t: u32, rules: &Rules, rng: &mut Stream) -> bool {
         if rules.detection_p < 1.0 && !rng.chance(rules.detection_p) {
-            self.missed = Some(t);
+            self.memory.missed = Some(t);
             return false;
         }
         true
@@ -181,14 +181,14 @@ impl Vehicle {
         let call = sensor::classify(t, w.field, &mut w.board, rules, rng);
         match call {
             Call::To => {
-                self.last_to = Some(t);
+                self.memory.last_to = Some(t);
                 if rules.memory == Memory::Vehicle {
-                    set_bit(&mut self.known, t);
+                    set_bit(&mut self.memory.known, t);
                 }
                 (call, rules.classify_s + rules.report_s)
             }
             Call::Nto => {
-                self.last_nto = Some(t);
+                self.memory.last_nto = Some(t);
                 (call, rules.classify_s)
             }
         }

@@ -15,35 +15,35 @@ impl Vehicle {
         self.mode = Mode::Transit;
         if rules.transit == Transit::RandomHeading {
             // aim at a uniform point of the zone's seaward boundary (II.C text)
-            let (lo, _) = w.field.lane.zone(self.zone);
-            let (x0, x1) = w.field.lane.zone_entry[self.zone];
+            let (lo, _) = w.field.lane.zone(self.assignment.zone);
+            let (x0, x1) = w.field.lane.zone_entry[self.assignment.zone];
             let tx = rng.range(x0, x1);
-            let (dx, dy) = (tx - self.x, lo - self.y);
+            let (dx, dy) = (tx - self.pose.x, lo - self.pose.y);
             if dx != 0.0 || dy != 0.0 {
-                self.heading = Heading::from_angle(dy.atan2(dx));
+                self.pose.heading = Heading::from_angle(dy.atan2(dx));
             }
         }
-        self.transit_heading = self.heading;
+        self.assignment.transit_heading = self.pose.heading;
         if !rules.shared_map {
-            self.mapped = vec![0; w.obstacles.count().div_ceil(64)];
+            self.memory.mapped = vec![0; w.obstacles.count().div_ceil(64)];
         }
     }
 
     /// Transit to the zone at transit speed, sensing no target. The program drives through
     /// rocks; here the vehicle slides round them (`transit_detour`).
     pub(crate) fn drive_transit(&mut self, w: &mut World, rules: &Rules, rng: &mut Stream) -> bool {
-        let len = self.speed / rules.substeps as f64;
+        let len = self.pose.speed / rules.substeps as f64;
         let mut moved = false;
         for _ in 0..rules.substeps {
             // a polygon's edges are slid along as rocks are (the rectangle's side is straight up)
             if !w.obstacles.is_empty() || w.field.lane.shaped() {
-                self.heading = self.transit_detour(len, w);
+                self.pose.heading = self.transit_detour(len, w);
             }
             if !self.try_move(self.move_len(len), w) {
                 return moved;
             }
             moved = true;
-            if self.plan.arrived(self.y, self.belief().1, w.field.lane.zone(self.zone).0) {
+            if self.assignment.plan.arrived(self.pose.y, self.belief().1, w.field.lane.zone(self.assignment.zone).0) {
                 self.enter_zone(rules, rng);
                 return moved;
             }
@@ -58,48 +58,48 @@ impl Vehicle {
     fn transit_detour(&mut self, len: f64, w: &World) -> Heading {
         const BACKOUT: u8 = 4;
         let area = &w.field.lane.area;
-        let (x, y) = (self.x, self.y);
+        let (x, y) = (self.pose.x, self.pose.y);
         let free = |h: Heading| {
             let (nx, ny) = (x + h.x * len, y + h.y * len);
             area.contains(nx, ny) && !w.obstacles.blocks(x, y, nx, ny)
         };
-        if self.backout > 0 {
-            if free(self.heading) {
-                self.backout -= 1;
-                return self.heading;
+        if self.wall.backout > 0 {
+            if free(self.pose.heading) {
+                self.wall.backout -= 1;
+                return self.pose.heading;
             }
-            self.backout = 0;
+            self.wall.backout = 0;
         }
-        let away = match self.corner {
+        let away = match self.assignment.corner {
             Corner::Left => -std::f64::consts::PI / 12.0,
             Corner::Right => std::f64::consts::PI / 12.0,
         };
         for k in 0..=12 {
             for dir in [away, -away] {
-                let h = self.transit_heading.rotated(dir * k as f64);
+                let h = self.assignment.transit_heading.rotated(dir * k as f64);
                 if free(h) {
                     if k > 6 {
-                        self.backout = BACKOUT;
+                        self.wall.backout = BACKOUT;
                     }
                     return h;
                 }
             }
         }
-        self.transit_heading
+        self.assignment.transit_heading
     }
 
     /// Zone entry: search speed, the dispersal heading, the clock restarted (chk_zone).
     fn enter_zone(&mut self, rules: &Rules, rng: &mut Stream) {
         self.mode = Mode::Disperse;
-        self.speed = rules.search_speed;
-        self.clock = 1;
-        if let Some(h) = self.plan.track_heading() {
+        self.pose.speed = rules.search_speed;
+        self.clock.s = 1;
+        if let Some(h) = self.assignment.plan.track_heading() {
             // lawnmower: straight on to the first leg, no dispersal
-            self.heading = h;
+            self.pose.heading = h;
             self.mode = Mode::Search;
             return;
         }
-        self.heading = rules.dispersal_heading(self.corner, rng);
+        self.pose.heading = rules.dispersal_heading(self.assignment.corner, rng);
     }
 
 }
