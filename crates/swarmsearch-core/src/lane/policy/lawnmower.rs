@@ -14,18 +14,11 @@
 //! its last track the vehicle searches at random for the rest of the mission.
 
 use crate::common::geometry::Heading;
+use super::Turn;
 use crate::lane::zones::Lane;
 
 /// A step-over (or the transit to the first track) ends within this of the track's y, m.
 pub const ON_TRACK: f64 = 1e-3;
-
-/// What a move or a block brought.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Turn {
-    Hold,
-    Turn(Heading),
-    Done,
-}
 
 /// One vehicle's lawnmower plan and progress.
 #[derive(Debug, Clone, PartialEq)]

@@ -8,7 +8,15 @@ pub mod lawnmower;
 use crate::common::geometry::Heading;
 use crate::lane::spec::Policy;
 use crate::lane::zones::Lane;
-use lawnmower::{Lawn, Turn, ON_TRACK};
+use lawnmower::{Lawn, ON_TRACK};
+
+/// What a move or a block brought: hold the heading, turn to a new one, or the plan is done.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Turn {
+    Hold,
+    Turn(Heading),
+    Done,
+}
 
 /// The plans of a fleet under `policy`: vehicle i searches zone `zones[i]`, from the left
 /// release corner if `left[i]`; `spacing` is the lawnmower's track spacing.

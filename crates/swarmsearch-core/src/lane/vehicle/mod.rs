@@ -7,10 +7,9 @@
 //!
 //! This file is the mode machine; the modes' work lives beside it: `transit` (release, transit,
 //! zone entry), `search` (sensing and moving in sub-steps, classification), `mapping`
-//! (circumnavigation), `dynamics` (non-ideal kinematics and navigation error). What the search
-//! plan decides is asked of `plan` (lane/policy).
+//! (circumnavigation), `follow` (wall following). How a move is made (kinematics, navigation
+//! error) is lane/motion's; what the search plan decides is asked of `plan` (lane/policy).
 
-pub mod dynamics;
 pub mod follow;
 pub mod mapping;
 pub mod search;
@@ -19,7 +18,8 @@ pub mod transit;
 use crate::common::geometry::Heading;
 use crate::common::rng::Stream;
 use crate::lane::policy::SearchPlan;
-use crate::lane::policy::lawnmower::Turn;
+use crate::lane::motion::dynamics::Dynamics;
+use crate::lane::policy::Turn;
 use crate::lane::rules::Rules;
 use crate::lane::sensor::{self, Call};
 use crate::lane::spec::{Memory, NtoPass, TbhcClock};
@@ -107,7 +107,7 @@ pub struct Vehicle {
     pub wall: Wall,
     pub clock: Clock,
     /// True heading and navigation errors (dynamics.rs); None: ideal and exact.
-    pub dynamics: Option<Box<dynamics::Dynamics>>,
+    pub dynamics: Option<Box<Dynamics>>,
 }
 
 /// Where a vehicle is and how it moves (its commanded heading and speed).

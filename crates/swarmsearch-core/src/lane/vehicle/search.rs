@@ -10,31 +10,7 @@ use crate::lane::spec::{Memory, OnDetection};
 use crate::lane::world::World;
 use super::{Mode, Vehicle};
 
-/// A move may end this far outside the lane (rounding), m.
-pub(crate) const MOVE_EPS: f64 = 1e-9;
-
 impl Vehicle {
-    /// Where a step of `len` along `h` would take the vehicle.
-    #[inline]
-    pub(crate) fn ahead(&self, h: Heading, len: f64) -> (f64, f64) {
-        (self.pose.x + h.x * len, self.pose.y + h.y * len)
-    }
-
-    /// Move `len` along the heading unless that leaves the lane or enters a rock's circle
-    /// (the program lets vehicles do both); returns whether it moved.
-    pub(crate) fn try_move(&mut self, len: f64, w: &World) -> bool {
-        let (nx, ny) = self.ahead(self.pose.heading, len);
-        if w.field.lane.area.beyond(nx, ny, MOVE_EPS) || w.obstacles.blocks(self.pose.x, self.pose.y, nx, ny) {
-            return false;
-        }
-        self.pose.px = self.pose.x;
-        self.pose.py = self.pose.y;
-        self.pose.x = nx;
-        self.pose.y = ny;
-        self.sync_heading();
-        true
-    }
-
     /// Sense and move in sub-steps until something stops the vehicle or the second is over:
     /// the obstacle sensor first (srh_ob), then the target sensor (srh_tg), then the move.
     pub(super) fn drive(&mut self, w: &mut World, rules: &Rules, rng: &mut Stream) -> bool {

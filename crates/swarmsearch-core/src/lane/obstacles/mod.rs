@@ -1,8 +1,12 @@
 //! Obstacles: rocks drawn as rings of point obstacles, as the thesis's init_ob does, so the
 //! obstacle sensor sees points (III.C, V.C.1). A grid over the points keeps a sensor query
 //! O(points nearby); a grid over the rock circles answers "would this move enter a rock".
-//! Shaped obstacles (hedgehogs, wire, polygons: lane/shapes.rs) come after the rocks in the
-//! obstacle numbering; with none, every query is the rocks' own.
+//! Shaped obstacles (hedgehogs, wire, polygons: shapes.rs) come after the rocks in the
+//! obstacle numbering; with none, every query is the rocks' own. What a wall following senses
+//! of an obstacle is made an estimate of its outline in estimate.rs.
+
+pub mod estimate;
+pub mod shapes;
 
 use crate::common::grid::{Clearance, Grid};
 use crate::common::reader::FT;
@@ -10,7 +14,7 @@ use crate::common::rng::Stream;
 use crate::lane::spec::Rock;
 use crate::lane::spec::Target;
 use crate::lane::spec::shapes::Shape;
-use crate::lane::shapes::ShapeSet;
+use shapes::ShapeSet;
 
 /// The obstacles of one replication.
 #[derive(Debug, Clone)]

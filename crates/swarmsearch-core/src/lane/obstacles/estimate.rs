@@ -4,7 +4,7 @@
 //! reach) and by the fraction of the true outline that a sensed point came near (covered).
 
 use crate::common::segment::{self, P};
-use crate::lane::obstacles::Obstacles;
+use super::Obstacles;
 use crate::lane::spec::shapes::{bbox, ShapeKind};
 
 /// A sensed point within this of an outline sample covers it, m.

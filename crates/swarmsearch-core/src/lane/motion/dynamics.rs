@@ -6,7 +6,7 @@ use crate::common::kinematics::{wrap, KinModel, Pose};
 use crate::lane::rules::Rules;
 use crate::lane::vehicle::Vehicle;
 use crate::lane::world::World;
-use super::search::MOVE_EPS;
+use super::MOVE_EPS;
 
 /// A vehicle's continuous state beyond the ideal model: its true heading and navigation errors.
 #[derive(Debug, Clone)]
