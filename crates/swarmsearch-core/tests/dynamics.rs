@@ -275,7 +275,7 @@ fn sensing_uses_the_truth_not_the_belief() {
     let sc = scenario(json!({"navigation": {"gps": "gauss-markov", "gps_sigma_m": 3.0, "gps_tau_s": 30}, "mission": {"duration_s": 3600}}));
     let m = Model::new(sc);
     let targets = m.field.targets.clone();
-    let r_s = m.rules.sensor_r;
+    let r_s = m.rules.sensor.r;
     let (mut n, mut belief_out) = (0, 0);
     let mut prev: Vec<u8> = Vec::new();
     m.replicate_with(5, 0, |_, fleet, _| {

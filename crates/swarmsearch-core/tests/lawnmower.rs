@@ -80,7 +80,7 @@ fn sweep(m: &Model, seed: u64, rep: u64, check_strips: bool) -> Sweep {
     let (mut entry, mut done, mut stopped) = (vec![0u32; n], vec![0u32; n], vec![0u32; n]);
     let mut last = vec![(f64::NAN, f64::NAN); n];
     let mut curve = vec![0u32];
-    let r_s = m.rules.sensor_r;
+    let r_s = m.rules.sensor.r;
     let r = m.replicate_with(seed, rep, |t, fleet, board| {
         curve.push(board.identified_count);
         for (i, v) in fleet.iter().enumerate() {
@@ -98,7 +98,7 @@ fn sweep(m: &Model, seed: u64, rep: u64, check_strips: bool) -> Sweep {
                     // between its first and last track (plus one move's overshoot): its swath
                     // (+-r, r = s/2) reaches into another's strip by at most one move
                     if let Some(l) = v.assignment.plan.lawn() {
-                        let u = m.rules.search_speed;
+                        let u = m.rules.motion.search_speed;
                         assert!(v.pose.y >= l.tracks[0] - 1e-9 && v.pose.y <= l.tracks.last().unwrap() + u + 1e-9,
                                 "vehicle {i} at y {} outside its strip {:?}", v.pose.y, l.strip);
                         assert!(l.tracks[0] - r_s >= l.strip.0 - 1e-5 && l.tracks.last().unwrap() + r_s <= l.strip.1 + 1e-5);
@@ -123,7 +123,7 @@ fn with_perfect_navigation_and_p_1_the_lane_is_cleared_by_the_exhaustive_time() 
     // to within the rounding of the tracks, so that max (done - entry - stopped) ~ A / (U 2 r N).
     let m = Model::new(exhaustive(json!({}), true));
     let w = m.field.lane.width;
-    let u = m.rules.search_speed;
+    let u = m.rules.motion.search_speed;
     let a = w * m.field.lane.length;
     let theory = a / (u * 2.0 * m.scenario.sensor.target_radius_m * m.scenario.fleet.vehicles as f64);
     let plans = {

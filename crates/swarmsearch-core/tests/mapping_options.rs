@@ -25,7 +25,7 @@ fn scenario(v: serde_json::Value) -> Scenario {
 fn searcher(x: f64, y: f64, n_targets: usize, rules: &Rules) -> Vehicle {
     let mut v = Vehicle::new(0, 0, 3, (x, y), Corner::Left, n_targets, rules);
     v.mode = Mode::Search;
-    v.pose.speed = rules.search_speed;
+    v.pose.speed = rules.motion.search_speed;
     v.clock.s = 1;
     v.pose.heading = Heading::from_angle(0.0);
     v
@@ -40,7 +40,7 @@ fn points_count_every_point_sensed_and_the_box_of_a_finished_circumnavigation() 
         for counts in ["rocks", "points"] {
             let sc = scenario(json!({"search": {"tbhc_s": 86400, "turn_range_deg": 0.0}, "obstacles": {"mapped_counts": counts}}));
             let rules = Rules::new(&sc);
-            let field = Field::new(Lane::of(&sc), vec![], rules.sensor_r);
+            let field = Field::new(Lane::of(&sc), vec![], rules.sensor.r);
             let d = d_ft * FT;
             let obs = Obstacles::from_rocks(45.72, 384.048, vec![Rock { x: 22.0, y: 40.0, diameter: d }]);
             let mut w = World::new(&field, &obs);
@@ -101,7 +101,7 @@ fn beside_its_last_target(stop: &str, secs: u32) -> (Vec<f64>, Mode) {
     let sc = scenario(json!({"obstacles": {"mapping_target_stop": stop}}));
     let rules = Rules::new(&sc);
     let target = Target { x: 20.0, y: 40.0 + 0.5, threat: true };
-    let field = Field::new(Lane::of(&sc), vec![target], rules.sensor_r);
+    let field = Field::new(Lane::of(&sc), vec![target], rules.sensor.r);
     let obs = Obstacles::from_rocks(45.72, 384.048, vec![Rock { x: 40.0, y: 300.0, diameter: 2.0 * FT }]);
     let mut w = World::new(&field, &obs);
     let mut v = searcher(20.0, 40.0, 1, &rules);

@@ -23,7 +23,7 @@ fn a_lone_rock_of_each_size_is_circumnavigated_and_measured() {
     // diameter estimate is within 15 % of the truth, for rocks of 1 to 10 ft
     let sc = scenario(json!({"search": {"tbhc_s": 86400, "turn_range_deg": 0.0}}));
     let rules = Rules::new(&sc);
-    let field = Field::new(Lane::of(&sc), vec![], rules.sensor_r);
+    let field = Field::new(Lane::of(&sc), vec![], rules.sensor.r);
     for d_ft in 1..=10 {
         let d = d_ft as f64 * FT;
         let rock = Rock { x: 22.0, y: 40.0, diameter: d };
@@ -31,7 +31,7 @@ fn a_lone_rock_of_each_size_is_circumnavigated_and_measured() {
         let mut w = World::new(&field, &obs);
         let mut v = Vehicle::new(0, 0, 3, (22.0 - d / 2.0 - 3.0, 40.3), Corner::Left, 0, &rules);
         v.mode = Mode::Search;
-        v.pose.speed = rules.search_speed;
+        v.pose.speed = rules.motion.search_speed;
         v.clock.s = 1;
         v.pose.heading = Heading::from_angle(0.0);
         let mut rng = Stream::new(d_ft, 0);
@@ -50,7 +50,7 @@ fn a_lone_rock_of_each_size_is_circumnavigated_and_measured() {
         let out = w.board.rocks[0];
         assert!(out.mapped_s > 0, "{d_ft} ft rock never mapped");
         let (sx, sy) = start.expect("circumnavigation began");
-        assert!((v.pose.x - sx).abs() < rules.obstacle_r && (v.pose.y - sy).abs() < rules.obstacle_r, "{d_ft} ft: ended away from its start");
+        assert!((v.pose.x - sx).abs() < rules.obstacles.r && (v.pose.y - sy).abs() < rules.obstacles.r, "{d_ft} ft: ended away from its start");
         assert!((out.est_d - d).abs() <= 0.15 * d, "{d_ft} ft: estimated {:.3} m for {:.3} m", out.est_d, d);
         assert!((out.est_x - rock.x).abs() < 0.15 * d + 0.05 && (out.est_y - rock.y).abs() < 0.15 * d + 0.05);
         assert_eq!(out.operational, out.est_d >= 3.0 * FT);

@@ -20,7 +20,7 @@ fn scenario(v: serde_json::Value) -> Scenario {
 fn searcher(x: f64, y: f64, rules: &Rules) -> Vehicle {
     let mut v = Vehicle::new(0, 0, 3, (x, y), Corner::Left, 1, rules);
     v.mode = Mode::Search;
-    v.pose.speed = rules.search_speed;
+    v.pose.speed = rules.motion.search_speed;
     v.clock.s = 1;
     v.pose.heading = Heading::from_angle(0.0);
     v
@@ -85,7 +85,7 @@ fn nto_call_passes_through_the_object() {
     // blind to that object for nto_pass_s + 1 moves (vh_pass_tm), and never meets it again.
     let sc = straight(json!({"sensor": {"pcc": 0.0}}));
     let rules = Rules::new(&sc);
-    let field = Field::new(Lane::of(&sc), vec![Target { x: 20.5, y: 40.0, threat: true }], rules.sensor_r);
+    let field = Field::new(Lane::of(&sc), vec![Target { x: 20.5, y: 40.0, threat: true }], rules.sensor.r);
     let none = Obstacles::none(45.72, 384.048);
     let mut w = World::new(&field, &none);
     let mut rng = Stream::new(1, 0);
@@ -103,7 +103,7 @@ fn nto_call_passes_through_the_object() {
     assert!((xs[39] - (20.0 + 30.0 * 0.3048)).abs() < 1e-9);
     // the first position at which it senses again (after nto_pass_s + 1 = 5 blind moves) is out of range
     let resume = 20.0 + 5.0 * 0.3048;
-    assert!(resume - 20.5 > rules.sensor_r);
+    assert!(resume - 20.5 > rules.sensor.r);
 }
 
 #[test]
@@ -112,7 +112,7 @@ fn nto_clear_rule_passes_until_out_of_circle_plus_a_radius() {
     // passing until it is two radii away does not.
     let sc = straight(json!({"sensor": {"pcc": 0.0, "target_radius_ft": 4.0, "nto_pass": "clear"}}));
     let rules = Rules::new(&sc);
-    let field = Field::new(Lane::of(&sc), vec![Target { x: 21.0, y: 40.0, threat: true }], rules.sensor_r);
+    let field = Field::new(Lane::of(&sc), vec![Target { x: 21.0, y: 40.0, threat: true }], rules.sensor.r);
     let none = Obstacles::none(45.72, 384.048);
     let mut w = World::new(&field, &none);
     let mut rng = Stream::new(1, 0);
@@ -138,7 +138,7 @@ fn to_call_reports_backs_up_and_turns_away() {
     // PCC 1: stop TC + TD = 20 s, step back one move, turn 180 deg, 1 s position check, then leave.
     let sc = straight(json!({"sensor": {"pcc": 1.0}}));
     let rules = Rules::new(&sc);
-    let field = Field::new(Lane::of(&sc), vec![Target { x: 21.0, y: 40.0, threat: true }], rules.sensor_r);
+    let field = Field::new(Lane::of(&sc), vec![Target { x: 21.0, y: 40.0, threat: true }], rules.sensor.r);
     let none = Obstacles::none(45.72, 384.048);
     let mut w = World::new(&field, &none);
     let mut rng = Stream::new(1, 0);
@@ -164,7 +164,7 @@ fn to_call_reports_backs_up_and_turns_away() {
 fn heading_changes_every_tbhc_seconds_of_zone_clock() {
     let sc = scenario(json!({"search": {"tbhc_s": 9}}));
     let rules = Rules::new(&sc);
-    let field = Field::new(Lane::of(&sc), vec![], rules.sensor_r);
+    let field = Field::new(Lane::of(&sc), vec![], rules.sensor.r);
     let none = Obstacles::none(45.72, 384.048);
     let mut w = World::new(&field, &none);
     let mut rng = Stream::new(3, 0);
@@ -262,12 +262,12 @@ fn avoidance_follows_the_sensor_radius_and_a_waiting_vehicle_still_holds_those_a
     // bb_dist = ob_sensor, which the program sets with the target sensor (set_env): the default
     // distance is the target sensor radius
     let sc = scenario(json!({"sensor": {"target_radius_ft": 4}}));
-    assert!((Rules::new(&sc).vehicle_distance - 4.0 * 0.3048).abs() < 1e-12);
+    assert!((Rules::new(&sc).avoidance.distance - 4.0 * 0.3048).abs() < 1e-12);
     // bug_avoid tests every pair by rank, whether or not the higher-ranked one is waiting itself:
     // vehicle 2 is 1 m from vehicle 0 but 0.5 m from vehicle 1, which waits for vehicle 0
     let rules = Rules::new(&scenario(json!({})));
     let mut fleet = vec![searcher(20.0, 40.0, &rules), searcher(20.5, 40.0, &rules), searcher(21.0, 40.0, &rules)];
-    let mut crowd = swarmsearch_core::lane::avoidance::Crowd::new(rules.vehicle_distance, 3);
+    let mut crowd = swarmsearch_core::lane::avoidance::Crowd::new(rules.avoidance.distance, 3);
     crowd.apply(&mut fleet);
     assert_eq!(fleet.iter().map(|v| v.clock.yield_next).collect::<Vec<_>>(), vec![false, true, true]);
 }

@@ -22,12 +22,12 @@ fn scenario(v: serde_json::Value) -> Scenario {
 fn map_alone(shape: Shape, at: (f64, f64), psi: f64) -> swarmsearch_core::lane::world::RockOutcome {
     let sc = scenario(json!({"search": {"tbhc_s": 86400, "turn_range_deg": 0.0}}));
     let rules = Rules::new(&sc);
-    let field = Field::new(Lane::of(&sc), vec![], rules.sensor_r);
+    let field = Field::new(Lane::of(&sc), vec![], rules.sensor.r);
     let obs = Obstacles::with_shapes(45.72, 384.048, vec![], vec![shape]);
     let mut w = World::new(&field, &obs);
     let mut v = Vehicle::new(0, 0, 3, at, Corner::Left, 0, &rules);
     v.mode = Mode::Search;
-    v.pose.speed = rules.search_speed;
+    v.pose.speed = rules.motion.search_speed;
     v.clock.s = 1;
     v.pose.heading = Heading::from_angle(psi);
     let mut rng = Stream::new(1, 0);

@@ -32,7 +32,7 @@ fn uniform_start_starts_every_vehicle_searching_inside_its_zone() {
     let m = idealised(45.72, 76.8, 40, 90.0, 9, 10);
     let fleet = m.fleet(3, 0, 0);
     assert!(fleet.iter().all(|v| (0.0..=45.72).contains(&v.pose.x) && (0.0..=76.8).contains(&v.pose.y)));
-    assert!(fleet.iter().all(|v| v.mode == swarmsearch_core::lane::vehicle::Mode::Search && v.pose.speed == m.rules.search_speed));
+    assert!(fleet.iter().all(|v| v.mode == swarmsearch_core::lane::vehicle::Mode::Search && v.pose.speed == m.rules.motion.search_speed));
     // the same (seed, replication) gives the same start; another replication another
     let again = m.fleet(3, 0, 0);
     assert!(fleet.iter().zip(&again).all(|(a, b)| (a.pose.x, a.pose.y) == (b.pose.x, b.pose.y)));

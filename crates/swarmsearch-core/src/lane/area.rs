@@ -213,6 +213,12 @@ fn moves_inside(x: f64, d: f64, lo: f64, hi: f64) -> f64 {
     }
 }
 
+/// The lane's boundary rules (boundary).
+#[derive(Debug, Clone)]
+pub struct BoundaryRules {
+    pub edge_band_stop: EdgeBandStop,
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -232,7 +232,7 @@ impl Model {
     /// Replication `rep` of stream `seed` with its sweep of `grid` recorded.
     pub fn replicate_covered(&self, seed: u64, rep: u64, grid: &CellGrid) -> (Replication, RepCoverage) {
         let field = self.field_of(seed, rep);
-        let r = self.rules.sensor_r;
+        let r = self.rules.sensor.r;
         let mut cov = RepCoverage::new(grid, self.minutes(), field.targets.len());
         // where each vehicle stood after the last second, if it was sweeping
         let mut last: Vec<Option<(f64, f64)>> = Vec::new();
@@ -307,7 +307,7 @@ impl Model {
             start += n;
         }
         let chunk = Chunk { replications, targets: sums.into_inner().expect("no thread panicked while adding") };
-        let points = self.rules.mapped_counts == crate::lane::spec::MappedCounts::Points;
+        let points = self.rules.obstacles.mapped_counts == crate::lane::spec::MappedCounts::Points;
         let table = chunk.table(&self.target_rows(), self.minutes(), self.field.threats, points);
         Ok(table.with("coverage", coverage_table(&grid, times, totals, self.minutes(), self.scenario.targets.layout == Layout::Uniform)))
     }

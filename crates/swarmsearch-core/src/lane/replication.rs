@@ -53,7 +53,7 @@ impl Model {
     pub fn new(scenario: Scenario) -> Model {
         let rules = Rules::new(&scenario);
         let lane = crate::lane::zones::Lane::of(&scenario);
-        let mut field = Field::new(lane, scenario.target_list.clone(), rules.sensor_r);
+        let mut field = Field::new(lane, scenario.target_list.clone(), rules.sensor.r);
         // uniform targets are placed per replication (`field_of`); the count is known
         field.threats = scenario.threat_count();
         Model { scenario, rules, field, stepping: Stepping::Events }
@@ -123,7 +123,7 @@ impl Model {
         let lane = &self.field.lane;
         let inside = |x: f64, y: f64| lane.area.contains(x, y);
         let targets = crate::lane::spec::targets::uniform(lane.width, lane.length, self.scenario.targets.count, &inside, &mut rng);
-        Cow::Owned(Field::new(lane.clone(), targets, self.rules.sensor_r))
+        Cow::Owned(Field::new(lane.clone(), targets, self.rules.sensor.r))
     }
 
     /// Whether the mission ends with second `t`: the mission time, or every threat identified
@@ -192,7 +192,7 @@ impl Model {
     ) -> Replication {
         self.equip(&mut fleet, rng);
         let mut w = World::new(field, obstacles);
-        if self.rules.mapped_counts == MappedCounts::Points {
+        if self.rules.obstacles.mapped_counts == MappedCounts::Points {
             w.count_points();
         }
         let mut tally = Tally::new(self.minutes());
@@ -213,7 +213,7 @@ impl Model {
     /// The reference loop: every vehicle's full second every second, then avoidance's sweep
     /// (main loop: move_one_sec for each vehicle, bug_avoid); returns the last second.
     fn run_plain(&self, w: &mut World, fleet: &mut [Vehicle], rng: &mut Stream, tally: &mut Tally, watch: &mut impl FnMut(u32, &[Vehicle], &Board)) -> u32 {
-        let mut crowd = Crowd::new(self.rules.vehicle_distance, fleet.len());
+        let mut crowd = Crowd::new(self.rules.avoidance.distance, fleet.len());
         let duration = self.scenario.mission.duration_s;
         for t in 1..=duration {
             w.board.now = t;
@@ -231,14 +231,15 @@ impl Model {
     }
 
     /// Whether quiet-second skipping would be inexact: coasting assumes straight motion along the
-    /// commanded heading at constant speed, random-search turns and exact navigation.
+    /// commanded heading at constant speed (lane/motion), random-search turns (lane/policy) and
+    /// exact navigation.
     pub fn needs_plain(&self) -> bool {
-        self.rules.dynamic || !policy::coasts(self.rules.policy)
+        !self.rules.motion.coasts() || !policy::coasts(self.rules.search.policy)
     }
 
     /// Fit the fleet with what the scenario's kinematics, navigation and policy need.
     pub fn equip(&self, fleet: &mut [Vehicle], rng: &Stream) {
-        if self.rules.dynamic {
+        if self.rules.motion.dynamic {
             for v in fleet.iter_mut() {
                 let nav = crate::common::navigation::Nav::new(&self.scenario.navigation, rng.fork(NAV ^ v.id as u64));
                 v.dynamics = Some(Box::new(crate::lane::motion::dynamics::Dynamics { psi: v.pose.heading.angle(), nav }));
@@ -246,7 +247,7 @@ impl Model {
         }
         let zones: Vec<usize> = fleet.iter().map(|v| v.assignment.zone).collect();
         let left: Vec<bool> = fleet.iter().map(|v| v.assignment.corner == Corner::Left).collect();
-        let plans = policy::for_fleet(self.rules.policy, &self.field.lane, &zones, &left, self.scenario.search.track_spacing_m);
+        let plans = policy::for_fleet(self.rules.search.policy, &self.field.lane, &zones, &left, self.scenario.search.track_spacing_m);
         for (v, p) in fleet.iter_mut().zip(plans) {
             v.assignment.plan = p;
         }
@@ -279,7 +280,7 @@ impl Model {
     /// `run_chunk`'s output tables (metrics.rs).
     pub fn chunk_table(&self, seed: u64, first: u64, count: u64, threads: usize) -> Result<Table, String> {
         let chunk = self.run_chunk(seed, first, count, threads)?;
-        let points = self.rules.mapped_counts == MappedCounts::Points;
+        let points = self.rules.obstacles.mapped_counts == MappedCounts::Points;
         Ok(chunk.table(&self.target_rows(), self.minutes(), self.field.threats, points))
     }
 }

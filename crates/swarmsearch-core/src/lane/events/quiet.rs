@@ -102,7 +102,7 @@ impl Quiet {
         if matches!(v.mode, Mode::Transit) {
             return self.plan_transit(v, t, w, rules);
         }
-        if !matches!(v.mode, Mode::Search) || rules.substeps != 1 || v.memory.missed.is_some() {
+        if !matches!(v.mode, Mode::Search) || !rules.motion.straight_runs() || v.memory.missed.is_some() {
             return;
         }
         let s = v.pose.speed;
@@ -119,24 +119,26 @@ impl Quiet {
         // margin (a bound may come out short, never long: a shorter run is only less skipping).
         let reach = j * s + 1e-6;
         let gap = if w.obstacles.is_empty() { f64::INFINITY } else { w.obstacles.gap(v.pose.x, v.pose.y) };
-        let open = gap - rules.obstacle_r <= reach
+        // Each concern that can end the run gives its own bound: the obstacles, the boundary,
+        // the target sensor (a new one adds its own here).
+        let open = rules.obstacles.may_sense_within(gap, reach)
             || zone.reaches_band(v.pose.x, v.pose.y, reach, b)
-            || nearest - rules.sensor_r <= reach;
+            || rules.sensor.may_sense_within(nearest, reach);
         if open {
             // the post-move position after j moves stays clear of the edge band (chk_bnd_area)
             j = j.min(zone.moves_clear_of_band(v.pose.x, v.pose.y, dx, dy, b));
             // the sensing position of second t + j (after j - 1 moves) is out of range of every target
-            j = j.min(1.0 + floor((nearest - rules.sensor_r - EPS) / s));
-            // ... and of every obstacle point (the sector ignored), and no move reaches a rock's circle
+            j = j.min(rules.sensor.quiet_s(nearest, s));
+            // ... and of every obstacle point, and no move reaches a rock's circle
             if !w.obstacles.is_empty() {
-                j = j.min(1.0 + floor((gap - rules.obstacle_r - EPS) / s)).min(floor((gap - EPS) / s));
+                j = j.min(rules.obstacles.quiet_s(gap, s));
             }
         }
         if j >= 1.0 {
             let j = j.min(1e6) as u32;
             self.moves_until = t + j;
             self.turns = j == turn;
-            self.until = t + j + if j == turn { rules.position_check_s } else { 0 };
+            self.until = t + j + if j == turn { rules.search.position_check_s } else { 0 };
         }
     }
 
@@ -146,7 +148,7 @@ impl Quiet {
     fn plan_transit(&mut self, v: &Vehicle, t: u32, w: &World, rules: &Rules) {
         let lane = &w.field.lane;
         let (dx, dy) = (v.pose.heading.x * v.pose.speed, v.pose.heading.y * v.pose.speed);
-        if rules.substeps != 1 || !w.obstacles.is_empty() || lane.shaped() || dx != 0.0 || dy <= 0.0 {
+        if !rules.motion.straight_runs() || !w.obstacles.is_empty() || lane.shaped() || dx != 0.0 || dy <= 0.0 {
             return;
         }
         // the k-th move stays short of the zone (plan.arrived: y >= its low edge) for k <= j

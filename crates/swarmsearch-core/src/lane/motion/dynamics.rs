@@ -71,7 +71,7 @@ impl Vehicle {
         };
         let err = d.nav.compass_error();
         let psi_com = d.nav.memo.angle(self.pose.heading);
-        let (nx, ny) = match rules.kinematics.model {
+        let (nx, ny) = match rules.motion.kinematics.model {
             KinModel::Ideal => {
                 // instant turn: the true heading is the command less the compass error
                 d.psi = wrap(psi_com - err);
@@ -79,7 +79,7 @@ impl Vehicle {
                 (self.pose.x + len * c, self.pose.y + len * s)
             }
             _ => {
-                let p = rules.kinematics.advance(Pose { x: self.pose.x, y: self.pose.y, psi: d.psi }, psi_com, err, self.pose.speed, len / self.pose.speed);
+                let p = rules.motion.kinematics.advance(Pose { x: self.pose.x, y: self.pose.y, psi: d.psi }, psi_com, err, self.pose.speed, len / self.pose.speed);
                 d.psi = p.psi;
                 (p.x, p.y)
             }

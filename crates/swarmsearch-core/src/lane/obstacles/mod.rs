@@ -8,10 +8,12 @@
 pub mod estimate;
 pub mod shapes;
 
+use crate::common::geometry::floor;
 use crate::common::grid::{Clearance, Grid};
 use crate::common::reader::FT;
 use crate::common::rng::Stream;
-use crate::lane::spec::Rock;
+use crate::lane::area::BOUND_EPS;
+use crate::lane::spec::{MappedCounts, MappingTargetStop, Rock, RockMapping, Scenario};
 use crate::lane::spec::Target;
 use crate::lane::spec::shapes::Shape;
 use shapes::ShapeSet;
@@ -318,6 +320,57 @@ impl Obstacles {
             hit |= d2 < r * r;
         });
         hit
+    }
+}
+
+/// The obstacles' rules: the obstacle sensor, mapping, the shared map and escape from pockets.
+#[derive(Debug, Clone)]
+pub struct ObstacleRules {
+    /// Obstacle sensor radius with the program's tolerance (srh_ob: ob_sensor + 0.00005).
+    pub r: f64,
+    pub shared_map: bool,
+    pub operational_d: f64,
+    pub max_mapping_s: u32,
+    pub mapped_counts: MappedCounts,
+    pub mapping_target_stop: MappingTargetStop,
+    /// Rocks are mapped by wall following (shapes always are; issue #15).
+    pub wall_follow_rocks: bool,
+    /// Escape from pockets: on, its disc radius and its time (issue #15).
+    pub escape: bool,
+    pub escape_r: f64,
+    pub escape_s: u32,
+}
+
+impl ObstacleRules {
+    pub fn new(sc: &Scenario) -> ObstacleRules {
+        ObstacleRules {
+            r: sc.sensor.obstacle_radius_m + 5e-5,
+            shared_map: sc.obstacles.shared_map,
+            operational_d: sc.obstacles.operational_diameter_m,
+            max_mapping_s: sc.obstacles.max_mapping_s,
+            mapped_counts: sc.obstacles.mapped_counts,
+            mapping_target_stop: sc.obstacles.mapping_target_stop,
+            wall_follow_rocks: sc.obstacles.mapping == RockMapping::WallFollow,
+            escape: sc.obstacles.escape_on(),
+            escape_r: sc.obstacles.escape_radius_m,
+            escape_s: sc.obstacles.escape_after_s,
+        }
+    }
+
+    /// The quick test of the quiet-run bound (lane/events/quiet.rs): whether an obstacle may
+    /// come within the obstacle sensor's range on a straight run of length `reach` from a point
+    /// `gap` (`Obstacles::gap`, a lower bound) from every rock's circle.
+    #[inline]
+    pub fn may_sense_within(&self, gap: f64, reach: f64) -> bool {
+        gap - self.r <= reach
+    }
+
+    /// The seconds certainly quiet for the obstacles (at most, as a float) on a straight run at
+    /// `speed` from a point `gap` from every rock's circle: the sensing position of the last is
+    /// out of range of every obstacle point (the sector ignored), and no move reaches a circle.
+    #[inline]
+    pub fn quiet_s(&self, gap: f64, speed: f64) -> f64 {
+        (1.0 + floor((gap - self.r - BOUND_EPS) / speed)).min(floor((gap - BOUND_EPS) / speed))
     }
 }
 

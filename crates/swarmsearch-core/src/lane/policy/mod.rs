@@ -6,8 +6,9 @@
 pub mod lawnmower;
 
 use crate::common::geometry::Heading;
-use crate::lane::spec::Policy;
-use crate::lane::zones::Lane;
+use crate::common::rng::Stream;
+use crate::lane::spec::{Policy, Scenario, TbhcClock};
+use crate::lane::zones::{Corner, Lane};
 use lawnmower::{Lawn, ON_TRACK};
 
 /// What a move or a block brought: hold the heading, turn to a new one, or the plan is done.
@@ -109,5 +110,48 @@ impl SearchPlan {
             SearchPlan::Random => None,
             SearchPlan::Lawnmower(l) => Some(l.blocked()),
         }
+    }
+}
+
+/// The search's rules: the policy, and random search's turns, stops and dispersal (II.C).
+#[derive(Debug, Clone)]
+pub struct SearchRules {
+    pub policy: Policy,
+    pub position_check_s: u32,
+    pub dispersal_s: u32,
+    /// Dispersal heading range from the left corner, radians.
+    pub dispersal: [f64; 2],
+    /// Random turns are uniform in [-turn_range, turn_range], radians.
+    pub turn_range: f64,
+    pub tbhc_s: u32,
+    pub tbhc_clock: TbhcClock,
+}
+
+impl SearchRules {
+    pub fn new(sc: &Scenario) -> SearchRules {
+        SearchRules {
+            policy: sc.search.policy,
+            position_check_s: sc.search.position_check_s,
+            dispersal_s: sc.search.dispersal_s,
+            dispersal: sc.search.dispersal_heading_deg.map(f64::to_radians),
+            turn_range: sc.search.turn_range_deg.to_radians(),
+            tbhc_s: sc.search.tbhc_s,
+            tbhc_clock: sc.search.tbhc_clock,
+        }
+    }
+
+    /// A random heading change, uniform in [-turn_range, +turn_range] (II.C; ch_dir, rand_pi(1|2)).
+    pub fn random_turn(&self, h: Heading, rng: &mut Stream) -> Heading {
+        h.rotated(rng.range(-self.turn_range, self.turn_range))
+    }
+
+    /// The dispersal heading at zone entry: uniform in the range from the left corner,
+    /// mirrored about the lane's axis from the right corner (II.C; chk_zone, rand_pi(3)).
+    pub fn dispersal_heading(&self, corner: Corner, rng: &mut Stream) -> Heading {
+        let a = rng.range(self.dispersal[0], self.dispersal[1]);
+        Heading::from_angle(match corner {
+            Corner::Left => a,
+            Corner::Right => std::f64::consts::PI - a,
+        })
     }
 }

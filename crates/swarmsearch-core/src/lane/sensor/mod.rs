@@ -2,10 +2,60 @@
 //! with a probability of correct classification (II.D; cl_pr).
 
 use crate::common::bits::has_bit;
+use crate::common::geometry::floor;
 use crate::common::rng::Stream;
+use crate::lane::area::BOUND_EPS;
 use crate::lane::rules::Rules;
-use crate::lane::spec::Memory;
+use crate::lane::spec::{Memory, NtoPass, OnDetection, Scenario};
 use crate::lane::world::{Board, Field};
+
+/// The target sensor's rules (sensor, and the memory of targets.memory).
+#[derive(Debug, Clone)]
+pub struct SensorRules {
+    /// Sensor radius with the program's tolerance (srh_tg: tg_sensor + 0.000005).
+    pub r: f64,
+    pub detection_p: f64,
+    pub pcc: f64,
+    pub classify_s: u32,
+    pub report_s: u32,
+    pub nto_pass: NtoPass,
+    pub nto_pass_s: u32,
+    pub on_detection: OnDetection,
+    pub memory: Memory,
+}
+
+impl SensorRules {
+    pub fn new(sc: &Scenario) -> SensorRules {
+        SensorRules {
+            r: sc.sensor.target_radius_m + 5e-6,
+            detection_p: sc.sensor.detection_p,
+            pcc: sc.sensor.pcc,
+            classify_s: sc.sensor.classify_s,
+            report_s: sc.sensor.report_s,
+            nto_pass: sc.sensor.nto_pass,
+            nto_pass_s: sc.sensor.nto_pass_s,
+            on_detection: sc.sensor.on_detection,
+            // counting in passing: a target called TO leaves everyone's search (detection removes it)
+            memory: if sc.sensor.on_detection == OnDetection::Count { Memory::Fleet } else { sc.targets.memory },
+        }
+    }
+
+    /// The quick test of the quiet-run bound (lane/events/quiet.rs): whether a target may come
+    /// within range on a straight run of length `reach` from a point `nearest` (a lower bound)
+    /// from every target.
+    #[inline]
+    pub fn may_sense_within(&self, nearest: f64, reach: f64) -> bool {
+        nearest - self.r <= reach
+    }
+
+    /// The seconds certainly quiet for the target sensor (at most; as a float, to be taken as a
+    /// bound's minimum) on a straight run at `speed` from a point `nearest` from every target:
+    /// the sensing position of the last (after one move fewer) is out of range of every target.
+    #[inline]
+    pub fn quiet_s(&self, nearest: f64, speed: f64) -> f64 {
+        1.0 + floor((nearest - self.r - BOUND_EPS) / speed)
+    }
+}
 
 /// A classification's outcome.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -27,10 +77,10 @@ pub struct Ignore<'a> {
 
 /// The nearest target in range that the vehicle may detect (ties: lowest index), honouring memory.
 pub fn nearest(field: &Field, board: &Board, rules: &Rules, x: f64, y: f64, ig: Ignore) -> Option<u32> {
-    let memory = rules.memory;
+    let memory = rules.sensor.memory;
     field
         .target_grid
-        .nearest(x, y, rules.sensor_r, |t| {
+        .nearest(x, y, rules.sensor.r, |t| {
             Some(t) != ig.passing
                 && Some(t) != ig.missed
                 && match memory {
@@ -55,7 +105,7 @@ pub fn classify(t: u32, field: &Field, board: &mut Board, rules: &Rules, rng: &m
     let i = t as usize;
     let threat = field.targets[i].threat;
     board.encounters[i] += 1;
-    let correct = rng.chance(rules.pcc);
+    let correct = rng.chance(rules.sensor.pcc);
     if threat == correct {
         board.to[i] += 1;
         board.reported[i] = true;
@@ -86,7 +136,7 @@ mod tests {
         let sc = Scenario::thesis_default();
         let rules = Rules::new(&sc);
         let targets = vec![Target { x: 1.0, y: 1.0, threat: true }, Target { x: 5.0, y: 1.0, threat: false }];
-        let field = Field::new(Lane::of(&sc), targets, rules.sensor_r);
+        let field = Field::new(Lane::of(&sc), targets, rules.sensor.r);
         let mut board = Board::new(2);
         let mut rng = Stream::new(7, 0);
         let n = 20_000;

@@ -60,20 +60,20 @@ impl Vehicle {
     /// The pocket check, at the end of each stop while searching (a position check or an edge
     /// stop): returns whether an escape began.
     pub(crate) fn pocket_check(&mut self, w: &World, rules: &Rules) -> bool {
-        if !rules.escape {
+        if !rules.obstacles.escape {
             return false;
         }
         let now = w.board.now;
         let (ax, ay, at) = self.wall.anchor;
-        if at == NO_ANCHOR || d2((self.pose.x, self.pose.y), (ax, ay)) > rules.escape_r * rules.escape_r {
+        if at == NO_ANCHOR || d2((self.pose.x, self.pose.y), (ax, ay)) > rules.obstacles.escape_r * rules.obstacles.escape_r {
             self.wall.anchor = (self.pose.x, self.pose.y, now);
             return false;
         }
-        if now - at < rules.escape_s {
+        if now - at < rules.obstacles.escape_s {
             return false;
         }
         self.wall.anchor = (self.pose.x, self.pose.y, NO_ANCHOR);
-        match w.obstacles.nearest_obstacle(self.pose.x, self.pose.y, 3.0 * rules.obstacle_r) {
+        match w.obstacles.nearest_obstacle(self.pose.x, self.pose.y, 3.0 * rules.obstacles.r) {
             Some(ob) => {
                 self.mode = Mode::Follow(Follow { ob, escape: true, start: (self.pose.x, self.pose.y), since: now, turned: 0.0, report: 0 });
                 true
@@ -96,7 +96,7 @@ impl Vehicle {
         let now = w.board.now;
         if f.report > 0 {
             f.report += 1;
-            if f.report <= rules.classify_s {
+            if f.report <= rules.sensor.classify_s {
                 self.mode = Mode::Follow(f);
                 return false;
             }
@@ -105,7 +105,7 @@ impl Vehicle {
             self.mode = Mode::PositionCheck { waited: 0 };
             return false;
         }
-        let limit = if f.escape { rules.escape_s } else { rules.max_mapping_s };
+        let limit = if f.escape { rules.obstacles.escape_s } else { rules.obstacles.max_mapping_s };
         if now.saturating_sub(f.since) > limit {
             if !f.escape && w.board.rocks[f.ob as usize].mapped_s < 0 {
                 w.board.rock_claimed[f.ob as usize] = false;
@@ -113,9 +113,9 @@ impl Vehicle {
             self.mode = Mode::PositionCheck { waited: 0 };
             return false;
         }
-        let len = self.pose.speed / rules.substeps as f64;
+        let len = self.pose.speed / rules.motion.substeps as f64;
         let mut moved = false;
-        for _ in 0..rules.substeps {
+        for _ in 0..rules.motion.substeps {
             match self.follow_step(&mut f, len, w, rules) {
                 Step::Moved => moved = true,
                 Step::Stuck => break,
@@ -126,7 +126,7 @@ impl Vehicle {
                     }
                 }
             }
-            if f.escape && d2((self.pose.x, self.pose.y), f.start) >= 4.0 * rules.escape_r * rules.escape_r {
+            if f.escape && d2((self.pose.x, self.pose.y), f.start) >= 4.0 * rules.obstacles.escape_r * rules.obstacles.escape_r {
                 self.mode = Mode::PositionCheck { waited: 0 };
                 return moved;
             }
@@ -141,7 +141,7 @@ impl Vehicle {
 
     /// Sense the obstacle's nearest point, steer, and step (turning left while blocked).
     fn follow_step(&mut self, f: &mut Follow, len: f64, w: &mut World, rules: &Rules) -> Step {
-        let r = rules.obstacle_r;
+        let r = rules.obstacles.r;
         let (q, d) = w.obstacles.nearest_on(f.ob, self.pose.x, self.pose.y);
         if !f.escape && d <= r && self.wall.trail.len() < MAX_TRAIL {
             let (ex, ey) = self.nav_error();
@@ -191,7 +191,7 @@ impl Vehicle {
                 est_x: e.centre.0,
                 est_y: e.centre.1,
                 est_d: e.size,
-                operational: e.size >= rules.operational_d,
+                operational: e.size >= rules.obstacles.operational_d,
                 partial,
                 iou: e.iou,
                 covered: e.covered,

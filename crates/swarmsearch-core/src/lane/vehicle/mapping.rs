@@ -85,7 +85,7 @@ impl Vehicle {
             w.mark_point(c.point);
             m.note(c, w, self.nav_error());
             self.pose.heading = Heading { x: c.dir.0, y: c.dir.1 }.rotated(LEFT_50);
-            match w.obstacles.sense(self.pose.x, self.pose.y, (self.pose.heading.x, self.pose.heading.y), rules.obstacle_r) {
+            match w.obstacles.sense(self.pose.x, self.pose.y, (self.pose.heading.x, self.pose.heading.y), rules.obstacles.r) {
                 None => return,
                 Some(next) => c = next,
             }
@@ -97,7 +97,7 @@ impl Vehicle {
 
     /// One second of circumnavigation.
     pub(crate) fn serve_mapping(&mut self, mut m: Mapping, w: &mut World, rules: &Rules, rng: &mut Stream) -> bool {
-        if w.board.now.saturating_sub(m.since) > rules.max_mapping_s {
+        if w.board.now.saturating_sub(m.since) > rules.obstacles.max_mapping_s {
             // corrected: give up, so that others may try (the program has no bound)
             if w.board.rocks[m.rock as usize].mapped_s < 0 {
                 w.board.rock_claimed[m.rock as usize] = false;
@@ -108,7 +108,7 @@ impl Vehicle {
         match &mut m.phase {
             Phase::Clear { waited } => {
                 *waited += 1;
-                if *waited <= rules.position_check_s {
+                if *waited <= rules.search.position_check_s {
                     self.mode = Mode::Circumnavigate(m);
                     return false;
                 }
@@ -126,7 +126,7 @@ impl Vehicle {
             }
             Phase::Report { waited } => {
                 *waited += 1;
-                if *waited < rules.classify_s {
+                if *waited < rules.sensor.classify_s {
                     self.mode = Mode::Circumnavigate(m);
                     return false;
                 }
@@ -141,8 +141,8 @@ impl Vehicle {
 
     /// After the report: one move in search mode, then the position check.
     fn step_off(&mut self, w: &mut World, rules: &Rules) -> bool {
-        let len = self.pose.speed / rules.substeps as f64;
-        if let Some(c) = w.obstacles.sense(self.pose.x, self.pose.y, (self.pose.heading.x, self.pose.heading.y), rules.obstacle_r) {
+        let len = self.pose.speed / rules.motion.substeps as f64;
+        if let Some(c) = w.obstacles.sense(self.pose.x, self.pose.y, (self.pose.heading.x, self.pose.heading.y), rules.obstacles.r) {
             w.mark_point(c.point);
             return false;
         }
@@ -155,10 +155,10 @@ impl Vehicle {
 
     /// Sense and step while circumnavigating.
     fn drive_mapping(&mut self, mut m: Mapping, w: &mut World, rules: &Rules, rng: &mut Stream) -> bool {
-        let len = self.pose.speed / rules.substeps as f64;
+        let len = self.pose.speed / rules.motion.substeps as f64;
         let mut moved = false;
-        for _ in 0..rules.substeps {
-            if let Some(c) = w.obstacles.sense(self.pose.x, self.pose.y, (self.pose.heading.x, self.pose.heading.y), rules.obstacle_r) {
+        for _ in 0..rules.motion.substeps {
+            if let Some(c) = w.obstacles.sense(self.pose.x, self.pose.y, (self.pose.heading.x, self.pose.heading.y), rules.obstacles.r) {
                 self.clear_left(c, &mut m, w, rules);
                 m.phase = Phase::Clear { waited: 0 };
                 break;
@@ -181,7 +181,7 @@ impl Vehicle {
             }
             moved = true;
             let (sx, sy) = m.start;
-            let r = rules.obstacle_r;
+            let r = rules.obstacles.r;
             if m.steps > 5 && (self.pose.x - sx).abs() < r && (self.pose.y - sy).abs() < r {
                 self.finish_mapping(&mut m, w, rules, false);
                 break;
@@ -206,7 +206,7 @@ impl Vehicle {
         let ahead = dx * self.pose.heading.x + dy * self.pose.heading.y >= d * std::f64::consts::FRAC_1_SQRT_2;
         let turn_away = |v: &mut Vehicle| v.pose.heading = Heading { x: dx / d, y: dy / d }.rotated(LEFT_50);
         if Some(t) == self.memory.last_to || Some(t) == self.memory.last_nto {
-            match rules.mapping_target_stop {
+            match rules.obstacles.mapping_target_stop {
                 MappingTargetStop::Ahead if !ahead => return false,
                 MappingTargetStop::Ahead => turn_away(self),
                 // the program: stop wherever it lies; turn only from the last TO target ahead (chk_tg_po)
@@ -239,7 +239,7 @@ impl Vehicle {
                 est_x: (x0 + x1) / 2.0,
                 est_y: (y0 + y1) / 2.0,
                 est_d,
-                operational: est_d >= rules.operational_d,
+                operational: est_d >= rules.obstacles.operational_d,
                 partial,
                 ..RockOutcome::default()
             };

@@ -85,7 +85,7 @@ impl Mode {
     pub fn waits_left(&self, rules: &Rules) -> u32 {
         match *self {
             // stopped while waited + 1 <= position_check_s
-            Mode::PositionCheck { waited } | Mode::EdgeStop { waited } => rules.position_check_s.saturating_sub(waited),
+            Mode::PositionCheck { waited } | Mode::EdgeStop { waited } => rules.search.position_check_s.saturating_sub(waited),
             // stopped while waited + 1 < wait
             Mode::Classify { waited, wait, .. } => wait.saturating_sub(waited + 1),
             _ => 0,
@@ -175,12 +175,12 @@ impl Vehicle {
         let up = Heading { x: 0.0, y: 1.0 }; // straight up the lane (psi = pi/2)
         Vehicle {
             id: i as u32,
-            pose: Pose { x: start.0, y: start.1, px: start.0, py: start.1, heading: up, speed: rules.transit_speed },
+            pose: Pose { x: start.0, y: start.1, px: start.0, py: start.1, heading: up, speed: rules.motion.transit_speed },
             mode: Mode::Queued,
             assignment: Assignment { zone, corner, transit_heading: up, plan: SearchPlan::Random },
             memory: Recall {
                 missed: None,
-                known: if rules.memory == Memory::Vehicle { vec![0; n_targets.div_ceil(64)] } else { Vec::new() },
+                known: if rules.sensor.memory == Memory::Vehicle { vec![0; n_targets.div_ceil(64)] } else { Vec::new() },
                 last_to: None,
                 last_nto: None,
                 mapped: Vec::new(),
@@ -196,11 +196,11 @@ impl Vehicle {
     pub fn searching(i: usize, zone: usize, at: (f64, f64), heading: Heading, n_targets: usize, n_rocks: usize, rules: &Rules) -> Vehicle {
         let mut v = Vehicle::new(i, zone, 0, at, Corner::Left, n_targets, rules);
         v.mode = Mode::Search;
-        v.pose.speed = rules.search_speed;
+        v.pose.speed = rules.motion.search_speed;
         v.pose.heading = heading;
         v.assignment.transit_heading = heading;
         v.clock.s = 0;
-        if !rules.shared_map {
+        if !rules.obstacles.shared_map {
             v.memory.mapped = vec![0; n_rocks.div_ceil(64)];
         }
         v
@@ -235,10 +235,10 @@ impl Vehicle {
     /// == 0; or, the text's rule, TBHC seconds of motion since the last turn).
     #[inline]
     pub(crate) fn heading_change_due(&self, rules: &Rules) -> bool {
-        match rules.tbhc_clock {
+        match rules.search.tbhc_clock {
             // (a 32-bit remainder: cheaper, and the clock is positive and small whenever searching)
-            TbhcClock::ZoneEntry => self.clock.s > 0 && (self.clock.s as u32).is_multiple_of(rules.tbhc_s),
-            TbhcClock::SinceTurn => self.clock.free_s >= rules.tbhc_s,
+            TbhcClock::ZoneEntry => self.clock.s > 0 && (self.clock.s as u32).is_multiple_of(rules.search.tbhc_s),
+            TbhcClock::SinceTurn => self.clock.free_s >= rules.search.tbhc_s,
         }
     }
 
@@ -246,8 +246,8 @@ impl Vehicle {
     /// second brings clock + k, free_s + k; `heading_change_due`'s rule).
     #[inline]
     pub fn seconds_to_turn(&self, rules: &Rules) -> u32 {
-        let tbhc = rules.tbhc_s;
-        match rules.tbhc_clock {
+        let tbhc = rules.search.tbhc_s;
+        match rules.search.tbhc_clock {
             // a searching vehicle's clock is positive (heading_change_due's 32-bit remainder)
             TbhcClock::ZoneEntry => tbhc - (self.clock.s as u32) % tbhc,
             TbhcClock::SinceTurn => tbhc.saturating_sub(self.clock.free_s).max(1),
@@ -291,7 +291,7 @@ impl Vehicle {
                 // the plan's heading, or a random turn (II.C: ch_dir)
                 self.pose.heading = match self.assignment.plan.track_heading() {
                     Some(h) => h,
-                    None => rules.random_turn(self.pose.heading, rng),
+                    None => rules.search.random_turn(self.pose.heading, rng),
                 };
                 self.clock.free_s = 0;
                 self.mode = Mode::Search;
@@ -328,9 +328,9 @@ impl Vehicle {
             }
             Mode::Pass { target, passed } => {
                 *passed += 1;
-                let done = match rules.nto_pass {
-                    NtoPass::Timed => *passed > rules.nto_pass_s,
-                    NtoPass::Clear => !sensor::within(w.field, *target, self.pose.x, self.pose.y, 2.0 * rules.sensor_r),
+                let done = match rules.sensor.nto_pass {
+                    NtoPass::Timed => *passed > rules.sensor.nto_pass_s,
+                    NtoPass::Clear => !sensor::within(w.field, *target, self.pose.x, self.pose.y, 2.0 * rules.sensor.r),
                 };
                 if done {
                     self.mode = Mode::Search;

@@ -14,12 +14,12 @@ impl Vehicle {
     /// Sense and move in sub-steps until something stops the vehicle or the second is over:
     /// the obstacle sensor first (srh_ob), then the target sensor (srh_tg), then the move.
     pub(super) fn drive(&mut self, w: &mut World, rules: &Rules, rng: &mut Stream) -> bool {
-        let len = self.pose.speed / rules.substeps as f64;
+        let len = self.pose.speed / rules.motion.substeps as f64;
         let mut moved = false;
-        for _ in 0..rules.substeps {
+        for _ in 0..rules.motion.substeps {
             if !w.obstacles.is_empty() {
                 let f = self.facing();
-                if let Some(c) = w.obstacles.sense(self.pose.x, self.pose.y, (f.x, f.y), rules.obstacle_r) {
+                if let Some(c) = w.obstacles.sense(self.pose.x, self.pose.y, (f.x, f.y), rules.obstacles.r) {
                     self.meet_obstacle(c, w, rules);
                     return moved;
                 }
@@ -63,13 +63,13 @@ impl Vehicle {
             if matches!(self.mode, Mode::Disperse) {
                 // The program checks no boundary while dispersing; we reflect without stopping.
                 w.field.lane.reflect(self.assignment.zone, self.pose.x, self.pose.y, &mut self.pose.heading);
-                if self.clock.s >= rules.dispersal_s as i64 {
+                if self.clock.s >= rules.search.dispersal_s as i64 {
                     self.mode = Mode::PositionCheck { waited: 0 };
                     return moved;
                 }
             } else {
                 let edge = w.field.lane.reflect(self.assignment.zone, self.pose.x, self.pose.y, &mut self.pose.heading);
-                if edge.stops(rules.edge_band_stop) {
+                if edge.stops(rules.boundary.edge_band_stop) {
                     self.mode = Mode::EdgeStop { waited: 0 };
                     return moved;
                 }
@@ -86,7 +86,7 @@ impl Vehicle {
         self.pose.heading = Heading { x: c.dir.0, y: c.dir.1 };
         if self.knows_rock(c.rock, w, rules) {
             self.mode = Mode::Avoid;
-        } else if rules.wall_follow_rocks || w.obstacles.shape_of(c.rock).is_some() {
+        } else if rules.obstacles.wall_follow_rocks || w.obstacles.shape_of(c.rock).is_some() {
             self.start_follow(c.rock, w);
         } else {
             self.start_mapping(c, w, rules);
@@ -95,7 +95,7 @@ impl Vehicle {
 
     /// Whether the vehicle knows the rock: from the shared map, or from its own.
     pub(crate) fn knows_rock(&self, rock: u32, w: &World, rules: &Rules) -> bool {
-        if rules.shared_map {
+        if rules.obstacles.shared_map {
             w.board.rock_claimed[rock as usize]
         } else {
             has_bit(&self.memory.mapped, rock)
@@ -105,12 +105,12 @@ impl Vehicle {
     /// Look for a target; on detection stop and classify it. Returns whether the vehicle stopped.
     fn sense(&mut self, w: &mut World, rules: &Rules, rng: &mut Stream) -> bool {
         // no target within range where the clearance bound says so (O(1); most calls)
-        if w.field.target_clearance.at(self.pose.x, self.pose.y) > rules.sensor_r + 1e-7 {
+        if w.field.target_clearance.at(self.pose.x, self.pose.y) > rules.sensor.r + 1e-7 {
             self.memory.missed = None;
             return false;
         }
         if let Some(m) = self.memory.missed {
-            if !sensor::within(w.field, m, self.pose.x, self.pose.y, rules.sensor_r) {
+            if !sensor::within(w.field, m, self.pose.x, self.pose.y, rules.sensor.r) {
                 self.memory.missed = None;
             }
         }
@@ -125,7 +125,7 @@ impl Vehicle {
         if !self.detects(t, rules, rng) {
             return false;
         }
-        if rules.on_detection == OnDetection::Count {
+        if rules.sensor.on_detection == OnDetection::Count {
             // classify in passing and drive on (idealised sensor): a TO call takes the target out
             // of everyone's search (memory = fleet), an NTO call is ignored until out of range
             if self.classify(t, w, rules, rng).0 == Call::Nto {
@@ -137,7 +137,7 @@ impl Vehicle {
         // The boundary check still runs at the stopping point (chk_bnd_area after cl_pr): it may
         // reflect the heading, and an NTO call in the edge band waits one second more (TC + 1).
         let edge = w.field.lane.reflect(self.assignment.zone, self.pose.x, self.pose.y, &mut self.pose.heading);
-        let extra = u32::from(call == Call::Nto && edge.stops(rules.edge_band_stop));
+        let extra = u32::from(call == Call::Nto && edge.stops(rules.boundary.edge_band_stop));
         self.mode = Mode::Classify { target: t, call, waited: 0, wait: wait + extra };
         true
     }
@@ -145,7 +145,7 @@ impl Vehicle {
     /// The detection roll for target `t` (detection p per encounter): a miss is remembered, and
     /// the target ignored until it leaves the sensor circle.
     pub(crate) fn detects(&mut self, t: u32, rules: &Rules, rng: &mut Stream) -> bool {
-        if rules.detection_p < 1.0 && !rng.chance(rules.detection_p) {
+        if rules.sensor.detection_p < 1.0 && !rng.chance(rules.sensor.detection_p) {
             self.memory.missed = Some(t);
             return false;
         }
@@ -158,14 +158,14 @@ impl Vehicle {
         match call {
             Call::To => {
                 self.memory.last_to = Some(t);
-                if rules.memory == Memory::Vehicle {
+                if rules.sensor.memory == Memory::Vehicle {
                     set_bit(&mut self.memory.known, t);
                 }
-                (call, rules.classify_s + rules.report_s)
+                (call, rules.sensor.classify_s + rules.sensor.report_s)
             }
             Call::Nto => {
                 self.memory.last_nto = Some(t);
-                (call, rules.classify_s)
+                (call, rules.sensor.classify_s)
             }
         }
     }

@@ -13,7 +13,7 @@ impl Vehicle {
     /// Leave the release corner: aim for the zone (the program: straight up the lane's edge).
     pub(crate) fn release(&mut self, w: &World, rules: &Rules, rng: &mut Stream) {
         self.mode = Mode::Transit;
-        if rules.transit == Transit::RandomHeading {
+        if rules.motion.transit == Transit::RandomHeading {
             // aim at a uniform point of the zone's seaward boundary (II.C text)
             let (lo, _) = w.field.lane.zone(self.assignment.zone);
             let (x0, x1) = w.field.lane.zone_entry[self.assignment.zone];
@@ -24,7 +24,7 @@ impl Vehicle {
             }
         }
         self.assignment.transit_heading = self.pose.heading;
-        if !rules.shared_map {
+        if !rules.obstacles.shared_map {
             self.memory.mapped = vec![0; w.obstacles.count().div_ceil(64)];
         }
     }
@@ -32,9 +32,9 @@ impl Vehicle {
     /// Transit to the zone at transit speed, sensing no target. The program drives through
     /// rocks; here the vehicle slides round them (`transit_detour`).
     pub(crate) fn drive_transit(&mut self, w: &mut World, rules: &Rules, rng: &mut Stream) -> bool {
-        let len = self.pose.speed / rules.substeps as f64;
+        let len = self.pose.speed / rules.motion.substeps as f64;
         let mut moved = false;
-        for _ in 0..rules.substeps {
+        for _ in 0..rules.motion.substeps {
             // a polygon's edges are slid along as rocks are (the rectangle's side is straight up)
             if !w.obstacles.is_empty() || w.field.lane.shaped() {
                 self.pose.heading = self.transit_detour(len, w);
@@ -91,7 +91,7 @@ impl Vehicle {
     /// Zone entry: search speed, the dispersal heading, the clock restarted (chk_zone).
     fn enter_zone(&mut self, rules: &Rules, rng: &mut Stream) {
         self.mode = Mode::Disperse;
-        self.pose.speed = rules.search_speed;
+        self.pose.speed = rules.motion.search_speed;
         self.clock.s = 1;
         if let Some(h) = self.assignment.plan.track_heading() {
             // lawnmower: straight on to the first leg, no dispersal
@@ -99,7 +99,7 @@ impl Vehicle {
             self.mode = Mode::Search;
             return;
         }
-        self.pose.heading = rules.dispersal_heading(self.assignment.corner, rng);
+        self.pose.heading = rules.search.dispersal_heading(self.assignment.corner, rng);
     }
 
 }
