@@ -6,7 +6,7 @@ use crate::lane::spec::Scenario;
 use serde_json::Value;
 use std::path::Path;
 
-pub use crate::lane::spec::KINDS;
+pub use crate::common::kind::KINDS;
 
 /// A scenario of either kind, chosen by the top-level `kind` key (absent: the lane).
 #[derive(Debug, Clone)]

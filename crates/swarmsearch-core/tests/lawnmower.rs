@@ -5,7 +5,7 @@ use serde_json::json;
 use std::path::Path;
 use swarmsearch_core::lane::policy::lawnmower::{assign, tracks};
 use swarmsearch_core::lane::vehicle::Mode;
-use swarmsearch_core::lane::zones::Lane;
+use swarmsearch_core::lane::lane::Lane;
 use swarmsearch_core::{Model, Scenario};
 
 fn scenario(v: serde_json::Value) -> Scenario {

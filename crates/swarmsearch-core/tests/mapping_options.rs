@@ -11,10 +11,10 @@ use swarmsearch_core::common::rng::Stream;
 use swarmsearch_core::lane::obstacles::{point_count, Obstacles};
 use swarmsearch_core::lane::rules::Rules;
 use swarmsearch_core::lane::spec::{Rock, Target};
-use swarmsearch_core::lane::vehicle::mapping::{Mapping, Phase};
+use swarmsearch_core::lane::vehicle::circumnavigate::{Mapping, Phase};
 use swarmsearch_core::lane::vehicle::{Mode, Vehicle};
 use swarmsearch_core::lane::world::{Field, World};
-use swarmsearch_core::lane::zones::{Corner, Lane};
+use swarmsearch_core::lane::lane::{Corner, Lane};
 use swarmsearch_core::{Model, Scenario};
 
 fn scenario(v: serde_json::Value) -> Scenario {

@@ -11,7 +11,7 @@ use swarmsearch_core::lane::rules::Rules;
 use swarmsearch_core::lane::spec::shapes::Shape;
 use swarmsearch_core::lane::vehicle::{Mode, Vehicle};
 use swarmsearch_core::lane::world::{Field, World};
-use swarmsearch_core::lane::zones::{Corner, Lane};
+use swarmsearch_core::lane::lane::{Corner, Lane};
 use swarmsearch_core::{Model, Scenario};
 
 fn scenario(v: serde_json::Value) -> Scenario {

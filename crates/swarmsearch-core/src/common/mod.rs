@@ -7,6 +7,7 @@ pub mod csv;
 pub mod error;
 pub mod geometry;
 pub mod grid;
+pub mod kind;
 pub mod kinematics;
 pub mod montecarlo;
 pub mod navigation;

@@ -17,7 +17,7 @@ use crate::lane::metrics::{Chunk, Replication, TargetTotals};
 use crate::lane::replication::Model;
 use crate::lane::spec::Layout;
 use crate::lane::vehicle::{Mode, Vehicle};
-use crate::lane::zones::Lane;
+use crate::lane::lane::Lane;
 use std::sync::Mutex;
 
 /// Never swept / never identified.

@@ -11,6 +11,8 @@ pub mod area;
 pub mod avoidance;
 pub mod coverage;
 pub mod events;
+#[allow(clippy::module_inception)] // the Lane type, in the file of its name (lane/lane.rs)
+pub mod lane;
 pub mod motion;
 pub mod metrics;
 pub mod obstacles;
@@ -22,4 +24,3 @@ pub mod spec;
 pub mod trace;
 pub mod vehicle;
 pub mod world;
-pub mod zones;

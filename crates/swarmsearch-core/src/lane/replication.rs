@@ -13,7 +13,7 @@ use crate::lane::rules::Rules;
 use crate::lane::spec::{Layout, MappedCounts, ObstacleLayout, Scenario, Start};
 use crate::lane::vehicle::Vehicle;
 use crate::lane::world::{Board, Field, World};
-use crate::lane::zones::{zone_assignment, Corner};
+use crate::lane::lane::{zone_assignment, Corner};
 use std::borrow::Cow;
 use std::sync::Mutex;
 
@@ -52,7 +52,7 @@ pub struct Model {
 impl Model {
     pub fn new(scenario: Scenario) -> Model {
         let rules = Rules::new(&scenario);
-        let lane = crate::lane::zones::Lane::of(&scenario);
+        let lane = crate::lane::lane::Lane::of(&scenario);
         let mut field = Field::new(lane, scenario.target_list.clone(), rules.sensor.r);
         // uniform targets are placed per replication (`field_of`); the count is known
         field.threats = scenario.threat_count();

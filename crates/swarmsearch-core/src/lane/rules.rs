@@ -44,7 +44,7 @@ mod tests {
     use super::*;
     use crate::common::geometry::Heading;
     use crate::common::rng::Stream;
-    use crate::lane::zones::Corner;
+    use crate::lane::lane::Corner;
 
     #[test]
     fn turn_range_is_uniform_within_bounds() {

@@ -4,7 +4,7 @@
 use crate::common::grid::{Clearance, Grid};
 use crate::lane::obstacles::Obstacles;
 use crate::lane::spec::targets::Target;
-use crate::lane::zones::Lane;
+use crate::lane::lane::Lane;
 
 /// What became of one obstacle in a replication (a new output: the thesis had none).
 #[derive(Debug, Clone, Copy, PartialEq)]

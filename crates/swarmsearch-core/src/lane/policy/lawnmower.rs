@@ -15,7 +15,7 @@
 
 use crate::common::geometry::Heading;
 use super::Turn;
-use crate::lane::zones::Lane;
+use crate::lane::lane::Lane;
 
 /// A step-over (or the transit to the first track) ends within this of the track's y, m.
 pub const ON_TRACK: f64 = 1e-3;

@@ -8,7 +8,7 @@ pub mod lawnmower;
 use crate::common::geometry::Heading;
 use crate::common::rng::Stream;
 use crate::lane::spec::{Policy, Scenario, TbhcClock};
-use crate::lane::zones::{Corner, Lane};
+use crate::lane::lane::{Corner, Lane};
 use lawnmower::{Lawn, ON_TRACK};
 
 /// What a move or a block brought: hold the heading, turn to a new one, or the plan is done.

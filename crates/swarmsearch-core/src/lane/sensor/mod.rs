@@ -125,7 +125,7 @@ pub fn classify(t: u32, field: &Field, board: &mut Board, rules: &Rules, rng: &m
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::lane::zones::Lane;
+    use crate::lane::lane::Lane;
     use crate::lane::spec::Scenario;
     use crate::lane::spec::targets::Target;
 

@@ -13,7 +13,7 @@ pub mod limits;
 pub mod motion;
 pub mod obstacles;
 pub mod sections;
-pub mod shape;
+pub mod area;
 pub mod shapes;
 pub mod targets;
 
@@ -23,6 +23,7 @@ pub use sections::*;
 pub use targets::Target;
 
 use crate::common::error::ScenarioError;
+use crate::common::kind::KINDS;
 use crate::common::reader::{top_level, Reader, Section};
 use serde::Serialize;
 use serde_json::Value;
@@ -86,8 +87,8 @@ impl Scenario {
             r.problem("search.policy", "\"lawnmower\"", "\"random\" when lane.polygon_m is given (the lawnmower's tracks run across a rectangle)");
         }
         if let Some(p) = &fleet.release_points_m {
-            let poly = shape::lane_polygon(lane.polygon_m.as_ref());
-            shape::check_release_points(p, poly.as_ref(), lane.width_m, lane.length_m, &r);
+            let poly = area::lane_polygon(lane.polygon_m.as_ref());
+            area::check_release_points(p, poly.as_ref(), lane.width_m, lane.length_m, &r);
         }
         top.finish();
         let mut sc = Scenario {
@@ -169,9 +170,6 @@ impl Scenario {
         (self.fleet.search_speed_mps / self.sensor.target_radius_m).floor() as u32 + 1
     }
 }
-
-/// The scenario kinds: the top-level `kind` key (absent: "lane"); `kind::AnyScenario` dispatches on it.
-pub const KINDS: [&str; 2] = ["lane", "land-puca"];
 
 /// This reader reads the lane; a land document belongs to `land::LandScenario`.
 fn read_kind(top: &Section) {

@@ -43,10 +43,10 @@ pub fn load(o: &ObstaclesSpec, lane: &LaneSpec, r: &Reader) -> Vec<Rock> {
         r.problem(&p.path, p.value, p.allowed);
     }
     // a polygon lane: every centre inside the polygon too
-    if let Some(poly) = super::shape::lane_polygon(lane.polygon_m.as_ref()) {
+    if let Some(poly) = super::area::lane_polygon(lane.polygon_m.as_ref()) {
         for (i, k) in rocks.iter().enumerate() {
             let in_box = (0.0..=lane.width_m).contains(&k.x) && (0.0..=lane.length_m).contains(&k.y);
-            if in_box && !poly.contains(k.x, k.y, super::shape::RELEASE_TOL) {
+            if in_box && !poly.contains(k.x, k.y, super::area::RELEASE_TOL) {
                 r.problem(&format!("obstacles[{i}]"), format!("({}, {})", k.x, k.y), "a centre inside the lane's polygon (lane.polygon_m)");
             }
         }

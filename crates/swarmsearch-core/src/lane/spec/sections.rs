@@ -12,7 +12,7 @@ pub struct LaneSpec {
     pub length_m: f64,
     /// Equal zones parallel to the beach, each searched by its own share of the fleet.
     pub zones: u32,
-    /// The lane as a simple polygon (lane frame, m; spec/shape.rs); absent: the rectangle.
+    /// The lane as a simple polygon (lane frame, m; spec/area.rs); absent: the rectangle.
     /// Its bounding box sets `width_m` and `length_m`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub polygon_m: Option<Vec<[f64; 2]>>,
@@ -328,16 +328,16 @@ pub(super) fn read_lane(s: &Section) -> LaneSpec {
         width_m: s.length("width", 45.72, 1e-3, 1e5),
         length_m: s.length("length", 384.048, 1e-3, 1e5),
         zones: s.uint("zones", 5, 1, 1000) as u32,
-        polygon_m: super::shape::read_polygon(s),
+        polygon_m: super::area::read_polygon(s),
         zone_polygons_m: None,
     };
     if s.has("polygon_m") && lane.polygon_m.is_none() {
         return lane;
     }
-    lane.zone_polygons_m = super::shape::read_zone_polygons(s, lane.zones, lane.polygon_m.is_some());
+    lane.zone_polygons_m = super::area::read_zone_polygons(s, lane.zones, lane.polygon_m.is_some());
     if let Some(p) = &lane.polygon_m {
         // the polygon's bounding box is the lane's: a width or length given must agree
-        let b = super::shape::lane_polygon(Some(p)).expect("a polygon").bbox();
+        let b = super::area::lane_polygon(Some(p)).expect("a polygon").bbox();
         for (given, key, v, extent) in [(width_given, "width_m", lane.width_m, b[2]), (length_given, "length_m", lane.length_m, b[3])] {
             if given && (v - extent).abs() > 1e-9 * extent.max(1.0) {
                 s.reader().problem(&s.path(key), format!("{v}"), format!("the polygon's extent {extent} m, or no {key} (lane.polygon_m sets the lane's bounding box)"));
@@ -365,7 +365,7 @@ pub(super) fn read_fleet(s: &Section) -> FleetSpec {
             "uniform" => Start::Uniform,
             _ => Start::Corners,
         },
-        release_points_m: super::shape::read_release_points(s),
+        release_points_m: super::area::read_release_points(s),
     }
 }
 

@@ -23,8 +23,8 @@ pub struct Target {
 
 /// The scenario's targets, or problems recorded in `r`.
 pub fn layout(t: &TargetsSpec, lane: &LaneSpec, r: &Reader) -> Vec<Target> {
-    let poly = super::shape::lane_polygon(lane.polygon_m.as_ref());
-    let inside = |x: f64, y: f64| super::shape::in_lane(poly.as_ref(), lane.width_m, lane.length_m, x, y);
+    let poly = super::area::lane_polygon(lane.polygon_m.as_ref());
+    let inside = |x: f64, y: f64| super::area::in_lane(poly.as_ref(), lane.width_m, lane.length_m, x, y);
     let (list, lines) = match t.layout {
         // a polygon lane: the bands over its bounding box, clipped to it
         Layout::Bands => {

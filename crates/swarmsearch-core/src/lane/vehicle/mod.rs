@@ -6,12 +6,12 @@
 //! moves in sub-steps, then checks what the move brought (zone entry, dispersal end, boundary).
 //!
 //! This file is the mode machine; the modes' work lives beside it: `transit` (release, transit,
-//! zone entry), `search` (sensing and moving in sub-steps, classification), `mapping`
-//! (circumnavigation), `follow` (wall following). How a move is made (kinematics, navigation
+//! zone entry), `search` (sensing and moving in sub-steps, classification), `circumnavigate`
+//! (circumnavigation and mapping), `follow` (wall following). How a move is made (kinematics, navigation
 //! error) is lane/motion's; what the search plan decides is asked of `plan` (lane/policy).
 
 pub mod follow;
-pub mod mapping;
+pub mod circumnavigate;
 pub mod search;
 pub mod transit;
 
@@ -24,9 +24,9 @@ use crate::lane::rules::Rules;
 use crate::lane::sensor::{self, Call};
 use crate::lane::spec::{Memory, NtoPass, TbhcClock};
 use crate::lane::world::World;
-use crate::lane::zones::Corner;
+use crate::lane::lane::Corner;
 use follow::{Follow, NO_ANCHOR};
-use mapping::Mapping;
+use circumnavigate::Mapping;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Mode {
@@ -49,7 +49,7 @@ pub enum Mode {
     /// Backing off an obstacle it knows: stopped this second; next, step back and turn 180 deg
     /// (trafic 2 with a 1 s wait; III.C).
     Avoid,
-    /// Circumnavigating and mapping an obstacle (hm_fl 4; III.C, Fig. 3.8): see mapping.rs.
+    /// Circumnavigating and mapping an obstacle (hm_fl 4; III.C, Fig. 3.8): see circumnavigate.rs.
     Circumnavigate(Mapping),
     /// Following an obstacle's wall: mapping a shape (or a rock, obstacles.mapping =
     /// "wall-follow"), or escaping a pocket (issue #15): see follow.rs.

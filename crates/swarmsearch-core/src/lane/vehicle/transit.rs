@@ -7,7 +7,7 @@ use crate::lane::rules::Rules;
 use crate::lane::spec::Transit;
 use crate::lane::vehicle::{Mode, Vehicle};
 use crate::lane::world::World;
-use crate::lane::zones::Corner;
+use crate::lane::lane::Corner;
 
 impl Vehicle {
     /// Leave the release corner: aim for the zone (the program: straight up the lane's edge).

@@ -3,7 +3,7 @@
 use crate::common::geometry::Heading;
 use crate::common::polygon::Polygon;
 use crate::lane::area::{Area, Edge};
-use crate::lane::spec::{shape, LaneSpec, Scenario};
+use crate::lane::spec::{self, LaneSpec, Scenario};
 use std::sync::Arc;
 
 /// Which release corner a vehicle starts from (the two buoys of II.C).
@@ -47,15 +47,15 @@ impl Lane {
             let zone_entry = vec![(0.0, width); z];
             return Lane { width, length, area: rect(0.0, length), zone_areas, zone_bounds, band, release, zone_entry };
         };
-        let lane_poly = shape::lane_polygon(Some(polygon)).expect("a polygon");
-        let zone_polys: Vec<Polygon> = (0..z).map(|k| Polygon::new(&shape::zone_rings(polygon, spec.zone_polygons_m.as_ref(), k))).collect();
+        let lane_poly = spec::area::lane_polygon(Some(polygon)).expect("a polygon");
+        let zone_polys: Vec<Polygon> = (0..z).map(|k| Polygon::new(&spec::area::zone_rings(polygon, spec.zone_polygons_m.as_ref(), k))).collect();
         // a random-heading transit aims at the zone's seaward side (just inside it)
         let zone_entry = zone_polys
             .iter()
             .zip(zone_bounds.windows(2))
             .map(|(p, b)| p.x_span_at(b[0] + (b[1] - b[0]) * 1e-6).unwrap_or((0.0, width)))
             .collect();
-        let release = shape::seaward_corners(polygon).iter().zip([Corner::Left, Corner::Right]).map(|(&p, c)| (p, c)).collect();
+        let release = spec::area::seaward_corners(polygon).iter().zip([Corner::Left, Corner::Right]).map(|(&p, c)| (p, c)).collect();
         let zone_areas = zone_polys.into_iter().map(|p| Area::Poly(Arc::new(p))).collect();
         Lane { width, length, area: Area::Poly(Arc::new(lane_poly)), zone_areas, zone_bounds, band, release, zone_entry }
     }
