@@ -6,15 +6,17 @@
 //! of an obstacle is made an estimate of its outline in estimate.rs.
 
 pub mod estimate;
+pub mod rocks;
+pub mod sensor;
 pub mod shapes;
+
+pub use rocks::{point_count, ring_points};
+pub use sensor::{Contact, NO_POINT};
 
 use crate::common::geometry::floor;
 use crate::common::grid::{Clearance, Grid};
-use crate::common::reader::FT;
-use crate::common::rng::Stream;
 use crate::lane::area::BOUND_EPS;
 use crate::lane::spec::{MappedCounts, MappingTargetStop, Rock, RockMapping, Scenario};
-use crate::lane::spec::Target;
 use crate::lane::spec::shapes::Shape;
 use shapes::ShapeSet;
 
@@ -34,43 +36,17 @@ pub struct Obstacles {
     pub shapes: ShapeSet,
 }
 
-/// Where an obstacle was sensed: the point, its obstacle (a rock, or a shape numbered after the
-/// rocks), the unit direction to it, its distance and the point's position.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Contact {
-    /// The rock's point obstacle (`NO_POINT` for a shape).
-    pub point: u32,
-    pub rock: u32,
-    pub at: (f64, f64),
-    pub dir: (f64, f64),
-    pub dist: f64,
-}
-
-/// `Contact::point` of a shape (no point obstacle).
-pub const NO_POINT: u32 = u32::MAX;
-
-const COS45: f64 = std::f64::consts::FRAC_1_SQRT_2;
-
 /// Margin on the clearance bound's fast paths against rounding, m (the bound is already a
 /// lower bound; this keeps a point at exactly the limit on the slow, exact path).
-const MARGIN: f64 = 1e-7;
-
-/// Points on the ring of a rock of diameter `d` (init_ob: floor(pi x d_ft) + 1; one for a point).
-pub fn ring_points(d: f64) -> usize {
-    if d == 0.0 { 1 } else { (std::f64::consts::PI * d / FT).floor() as usize + 1 }
-}
-
-/// Point obstacles of a set of rocks.
-pub fn point_count(rocks: &[Rock]) -> usize {
-    rocks.iter().map(|r| ring_points(r.diameter)).sum()
-}
+pub(super) const MARGIN: f64 = 1e-7;
 
 impl Obstacles {
     pub fn none(width: f64, length: f64) -> Obstacles {
         Obstacles::from_rocks(width, length, Vec::new())
     }
 
-    /// Rings of point obstacles: floor(pi x diameter_ft) + 1 points on each circle (init_ob).
+    /// Rings of point obstacles: floor(pi x diameter_ft) + 1 points on each circle (init_ob;
+    /// rocks.rs draws them).
     pub fn from_rocks(width: f64, length: f64, rocks: Vec<Rock>) -> Obstacles {
         Obstacles::with_shapes(width, length, rocks, Vec::new())
     }
@@ -101,31 +77,6 @@ impl Obstacles {
             o.clearance = Clearance::around(width, length, 1.0, 6.0, &circles);
         }
         o
-    }
-
-    /// `count` rocks of diameter uniform in [lo, hi], centres uniform in the lane, each redrawn
-    /// until no target lies in its box widened by one foot (init_ob) — nor, a correction, any of
-    /// the points in `keep_clear` (the release corners: the program could bury them); in a
-    /// polygon lane, also until the centre is `inside` it.
-    #[allow(clippy::too_many_arguments)]
-    pub fn random(width: f64, length: f64, count: u32, diameter: [f64; 2], targets: &[Target], keep_clear: &[(f64, f64)], inside: &dyn Fn(f64, f64) -> bool, rng: &mut Stream) -> Obstacles {
-        let mut rocks = Vec::with_capacity(count as usize);
-        for _ in 0..count {
-            let d = rng.range(diameter[0], diameter[1]);
-            let reach = d / 2.0 + FT;
-            let mut tries = 0;
-            loop {
-                let (x, y) = (rng.range(0.0, width), rng.range(0.0, length));
-                tries += 1;
-                let covers = targets.iter().any(|t| (t.x - x).abs() < reach && (t.y - y).abs() < reach)
-                    || keep_clear.iter().any(|p| (p.0 - x).abs() < reach && (p.1 - y).abs() < reach);
-                if (!covers || tries > 10_000) && inside(x, y) {
-                    rocks.push(Rock { x, y, diameter: d });
-                    break;
-                }
-            }
-        }
-        Obstacles::from_rocks(width, length, rocks)
     }
 
     pub fn is_empty(&self) -> bool {
@@ -211,51 +162,6 @@ impl Obstacles {
         self.shapes.blocking((x, y), (nx, ny)).map(|i| i + self.rocks.len() as u32)
     }
 
-    /// The nearest point obstacle within `r` in the +-45 deg sector ahead of `heading` (srh_ob).
-    #[inline]
-    pub fn sense(&self, x: f64, y: f64, heading: (f64, f64), r: f64) -> Option<Contact> {
-        let rock = self.sense_points(x, y, heading, r);
-        if self.shapes.is_empty() || self.shapes.clearance.at(x, y) > r + MARGIN {
-            return rock;
-        }
-        // the nearer of the rock point and the shape's surface point (the rock on a tie)
-        match self.shapes.sense(x, y, heading, r) {
-            Some((i, q, d)) if rock.is_none_or(|c| d < c.dist) => {
-                let dir = if d > 0.0 { ((q.0 - x) / d.max(1e-12), (q.1 - y) / d.max(1e-12)) } else { heading };
-                let n = dir.0.hypot(dir.1);
-                let dir = if n > 0.0 { (dir.0 / n, dir.1 / n) } else { heading };
-                Some(Contact { point: NO_POINT, rock: i + self.rocks.len() as u32, at: q, dir, dist: d })
-            }
-            _ => rock,
-        }
-    }
-
-    /// The nearest rock point in the sector (srh_ob).
-    #[inline]
-    fn sense_points(&self, x: f64, y: f64, heading: (f64, f64), r: f64) -> Option<Contact> {
-        // nothing within r where the clearance bound says so (O(1); most calls)
-        if self.points.is_empty() || self.clearance.at(x, y) > r + MARGIN {
-            return None;
-        }
-        let mut best: Option<(u32, f64)> = None;
-        let r2 = r * r;
-        self.point_grid.for_near(x, y, r, |id, d2| {
-            if d2 <= r2 && best.is_none_or(|(b, bd2)| d2 < bd2 || (d2 == bd2 && id < b)) {
-                let (px, py) = self.points[id as usize];
-                let (dx, dy) = (px - x, py - y);
-                if dx * heading.0 + dy * heading.1 >= d2.sqrt() * COS45 {
-                    best = Some((id, d2));
-                }
-            }
-        });
-        best.map(|(id, d2)| {
-            let (px, py) = self.points[id as usize];
-            let dist = d2.sqrt();
-            let dir = if dist > 0.0 { ((px - x) / dist, (py - y) / dist) } else { heading };
-            Contact { point: id, rock: self.point_rock[id as usize], at: (px, py), dir, dist }
-        })
-    }
-
     /// The rock whose circle holds (x, y), if any.
     pub fn rock_at(&self, x: f64, y: f64) -> Option<u32> {
         let mut found = None;
@@ -266,20 +172,6 @@ impl Obstacles {
             }
         });
         found
-    }
-
-    /// A contact from (x, y) with the nearest point of `rock`.
-    pub fn contact_with(&self, rock: u32, x: f64, y: f64) -> Contact {
-        if self.shape_of(rock).is_some() {
-            let (q, d) = self.nearest_on(rock, x, y);
-            let n = (q.0 - x).hypot(q.1 - y).max(1e-12);
-            return Contact { point: NO_POINT, rock, at: q, dir: ((q.0 - x) / n, (q.1 - y) / n), dist: d.max(0.0) };
-        }
-        let dist = |i: usize| (self.points[i].0 - x).hypot(self.points[i].1 - y);
-        let point = self.points_of(rock).min_by(|&a, &b| dist(a).total_cmp(&dist(b))).expect("a rock has points");
-        let d = dist(point).max(1e-12);
-        let (px, py) = self.points[point];
-        Contact { point: point as u32, rock, at: (px, py), dir: ((px - x) / d, (py - y) / d), dist: d }
     }
 
     /// Indices of a rock's points.
@@ -377,6 +269,8 @@ impl ObstacleRules {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::common::reader::FT;
+    use crate::common::rng::Stream;
 
     #[test]
     fn rings_have_the_programs_point_count() {

@@ -1,5 +1,8 @@
 //! The target sensor: cookie-cutter detection within a radius (II.D; srh_tg) and classification
-//! with a probability of correct classification (II.D; cl_pr).
+//! with a probability of correct classification (II.D; cl_pr); its section of the scenario
+//! (spec.rs), its rules, and its bound on the seconds a straight run is certainly quiet.
+
+pub mod spec;
 
 use crate::common::bits::has_bit;
 use crate::common::geometry::floor;

@@ -19,6 +19,7 @@ pub mod targets;
 
 pub use crate::common::kinematics::{KinModel, KinematicsSpec};
 pub use crate::common::navigation::{Gps, NavigationSpec};
+pub use crate::lane::sensor::spec::{NtoPass, OnDetection, SensorSpec};
 pub use sections::*;
 pub use targets::Target;
 
@@ -66,7 +67,7 @@ impl Scenario {
         let fleet = finished(top.table("fleet"), |s| read_fleet(s));
         let search = finished(top.table("search"), |s| read_search(s));
         let boundary = finished(top.table("boundary"), |s| read_boundary(s));
-        let sensor = finished(top.table("sensor"), |s| read_sensor(s));
+        let sensor = finished(top.table("sensor"), |s| crate::lane::sensor::spec::read_sensor(s));
         let targets = finished(top.table("targets"), |s| read_targets(s, base_dir));
         let obstacles = finished(top.table("obstacles"), |s| read_obstacles(s, base_dir));
         let avoidance = finished(top.table("avoidance"), |s| read_avoidance(s, sensor.target_radius_m));

@@ -1,0 +1,82 @@
+//! The obstacle sensor (srh_ob): the nearest obstacle point within its radius in the +-45 deg
+//! sector ahead, rock points and shapes' outlines alike, and the contact it reports.
+
+use super::{Obstacles, MARGIN};
+
+/// Where an obstacle was sensed: the point, its obstacle (a rock, or a shape numbered after the
+/// rocks), the unit direction to it, its distance and the point's position.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Contact {
+    /// The rock's point obstacle (`NO_POINT` for a shape).
+    pub point: u32,
+    pub rock: u32,
+    pub at: (f64, f64),
+    pub dir: (f64, f64),
+    pub dist: f64,
+}
+
+/// `Contact::point` of a shape (no point obstacle).
+pub const NO_POINT: u32 = u32::MAX;
+
+const COS45: f64 = std::f64::consts::FRAC_1_SQRT_2;
+
+impl Obstacles {
+    /// The nearest point obstacle within `r` in the +-45 deg sector ahead of `heading` (srh_ob).
+    #[inline]
+    pub fn sense(&self, x: f64, y: f64, heading: (f64, f64), r: f64) -> Option<Contact> {
+        let rock = self.sense_points(x, y, heading, r);
+        if self.shapes.is_empty() || self.shapes.clearance.at(x, y) > r + MARGIN {
+            return rock;
+        }
+        // the nearer of the rock point and the shape's surface point (the rock on a tie)
+        match self.shapes.sense(x, y, heading, r) {
+            Some((i, q, d)) if rock.is_none_or(|c| d < c.dist) => {
+                let dir = if d > 0.0 { ((q.0 - x) / d.max(1e-12), (q.1 - y) / d.max(1e-12)) } else { heading };
+                let n = dir.0.hypot(dir.1);
+                let dir = if n > 0.0 { (dir.0 / n, dir.1 / n) } else { heading };
+                Some(Contact { point: NO_POINT, rock: i + self.rocks.len() as u32, at: q, dir, dist: d })
+            }
+            _ => rock,
+        }
+    }
+
+    /// The nearest rock point in the sector (srh_ob).
+    #[inline]
+    fn sense_points(&self, x: f64, y: f64, heading: (f64, f64), r: f64) -> Option<Contact> {
+        // nothing within r where the clearance bound says so (O(1); most calls)
+        if self.points.is_empty() || self.clearance.at(x, y) > r + MARGIN {
+            return None;
+        }
+        let mut best: Option<(u32, f64)> = None;
+        let r2 = r * r;
+        self.point_grid.for_near(x, y, r, |id, d2| {
+            if d2 <= r2 && best.is_none_or(|(b, bd2)| d2 < bd2 || (d2 == bd2 && id < b)) {
+                let (px, py) = self.points[id as usize];
+                let (dx, dy) = (px - x, py - y);
+                if dx * heading.0 + dy * heading.1 >= d2.sqrt() * COS45 {
+                    best = Some((id, d2));
+                }
+            }
+        });
+        best.map(|(id, d2)| {
+            let (px, py) = self.points[id as usize];
+            let dist = d2.sqrt();
+            let dir = if dist > 0.0 { ((px - x) / dist, (py - y) / dist) } else { heading };
+            Contact { point: id, rock: self.point_rock[id as usize], at: (px, py), dir, dist }
+        })
+    }
+
+    /// A contact from (x, y) with the nearest point of `rock`.
+    pub fn contact_with(&self, rock: u32, x: f64, y: f64) -> Contact {
+        if self.shape_of(rock).is_some() {
+            let (q, d) = self.nearest_on(rock, x, y);
+            let n = (q.0 - x).hypot(q.1 - y).max(1e-12);
+            return Contact { point: NO_POINT, rock, at: q, dir: ((q.0 - x) / n, (q.1 - y) / n), dist: d.max(0.0) };
+        }
+        let dist = |i: usize| (self.points[i].0 - x).hypot(self.points[i].1 - y);
+        let point = self.points_of(rock).min_by(|&a, &b| dist(a).total_cmp(&dist(b))).expect("a rock has points");
+        let d = dist(point).max(1e-12);
+        let (px, py) = self.points[point];
+        Contact { point: point as u32, rock, at: (px, py), dir: ((px - x) / d, (py - y) / d), dist: d }
+    }
+}
