@@ -9,13 +9,6 @@
 
 use crate::lane::vehicle::Vehicle;
 
-/// Vehicle-to-vehicle avoidance's rules (avoidance).
-#[derive(Debug, Clone)]
-pub struct AvoidanceRules {
-    /// A vehicle this close to a higher-ranked one waits (0: off), m.
-    pub distance: f64,
-}
-
 /// Sort `o` by insertion, `after(a, b)` saying a belongs after b: a fleet sorted along the lane a
 /// second ago is nearly sorted now, and costs about one comparison a vehicle.
 #[inline]

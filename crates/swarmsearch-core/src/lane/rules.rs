@@ -1,9 +1,9 @@
 //! Behaviour rules, compiled from a scenario into the constants the step loop reads: one part
-//! per concern, each built by (and living beside) the concern that reads it.
+//! per concern, each built by (and living beside) the concern that reads it, in a file that
+//! imports no runtime module (so that every layer above may read the rules).
 
 use crate::lane::area::BoundaryRules;
-use crate::lane::avoidance::AvoidanceRules;
-use crate::lane::motion::MotionRules;
+use crate::lane::motion::model::MotionRules;
 use crate::lane::obstacles::ObstacleRules;
 use crate::lane::policy::SearchRules;
 use crate::lane::sensor::SensorRules;
@@ -20,10 +20,17 @@ pub struct Rules {
     pub search: SearchRules,
     /// The lane's boundary (lane/area.rs).
     pub boundary: BoundaryRules,
-    /// Vehicle-to-vehicle avoidance (lane/avoidance.rs).
+    /// Vehicle-to-vehicle avoidance (lane/avoidance.rs, lane/events/sweep.rs).
     pub avoidance: AvoidanceRules,
     /// The obstacle sensor, mapping and escape (lane/obstacles).
     pub obstacles: ObstacleRules,
+}
+
+/// Vehicle-to-vehicle avoidance's rules (avoidance; the rule is lane/avoidance.rs's).
+#[derive(Debug, Clone)]
+pub struct AvoidanceRules {
+    /// A vehicle this close to a higher-ranked one waits (0: off), m.
+    pub distance: f64,
 }
 
 impl Rules {

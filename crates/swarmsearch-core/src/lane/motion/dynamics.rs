@@ -8,14 +8,6 @@ use crate::lane::vehicle::Vehicle;
 use crate::lane::world::World;
 use super::MOVE_EPS;
 
-/// A vehicle's continuous state beyond the ideal model: its true heading and navigation errors.
-#[derive(Debug, Clone)]
-pub struct Dynamics {
-    /// True heading, rad (the vehicle's `heading` is the commanded one).
-    pub psi: f64,
-    pub nav: crate::common::navigation::Nav,
-}
-
 impl Vehicle {
     /// Where the vehicle believes it is: the truth plus its position-fix error.
     #[inline]

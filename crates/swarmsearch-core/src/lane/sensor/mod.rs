@@ -8,7 +8,6 @@ use crate::common::bits::has_bit;
 use crate::common::geometry::floor;
 use crate::common::rng::Stream;
 use crate::lane::area::BOUND_EPS;
-use crate::lane::rules::Rules;
 use crate::lane::spec::{Memory, NtoPass, OnDetection, Scenario};
 use crate::lane::world::{Board, Field};
 
@@ -79,11 +78,11 @@ pub struct Ignore<'a> {
 }
 
 /// The nearest target in range that the vehicle may detect (ties: lowest index), honouring memory.
-pub fn nearest(field: &Field, board: &Board, rules: &Rules, x: f64, y: f64, ig: Ignore) -> Option<u32> {
-    let memory = rules.sensor.memory;
+pub fn nearest(field: &Field, board: &Board, rules: &SensorRules, x: f64, y: f64, ig: Ignore) -> Option<u32> {
+    let memory = rules.memory;
     field
         .target_grid
-        .nearest(x, y, rules.sensor.r, |t| {
+        .nearest(x, y, rules.r, |t| {
             Some(t) != ig.passing
                 && Some(t) != ig.missed
                 && match memory {
@@ -104,11 +103,11 @@ pub fn within(field: &Field, t: u32, x: f64, y: f64, r: f64) -> bool {
 /// Classify target `t`: correct with probability PCC (cl_pr: drand48() <= tg_pcc). Counts the
 /// encounter and its outcome, marks a threat identified on its first TO and a non-threat's TO as a
 /// false alarm.
-pub fn classify(t: u32, field: &Field, board: &mut Board, rules: &Rules, rng: &mut Stream) -> Call {
+pub fn classify(t: u32, field: &Field, board: &mut Board, rules: &SensorRules, rng: &mut Stream) -> Call {
     let i = t as usize;
     let threat = field.targets[i].threat;
     board.encounters[i] += 1;
-    let correct = rng.chance(rules.sensor.pcc);
+    let correct = rng.chance(rules.pcc);
     if threat == correct {
         board.to[i] += 1;
         board.reported[i] = true;
@@ -128,6 +127,7 @@ pub fn classify(t: u32, field: &Field, board: &mut Board, rules: &Rules, rng: &m
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::lane::rules::Rules;
     use crate::lane::lane::Lane;
     use crate::lane::spec::Scenario;
     use crate::lane::spec::targets::Target;
@@ -144,8 +144,8 @@ mod tests {
         let mut rng = Stream::new(7, 0);
         let n = 20_000;
         for _ in 0..n {
-            classify(0, &field, &mut board, &rules, &mut rng);
-            classify(1, &field, &mut board, &rules, &mut rng);
+            classify(0, &field, &mut board, &rules.sensor, &mut rng);
+            classify(1, &field, &mut board, &rules.sensor, &mut rng);
         }
         let se = (0.6f64 * 0.4 / n as f64).sqrt();
         let f_threat = board.to[0] as f64 / n as f64;

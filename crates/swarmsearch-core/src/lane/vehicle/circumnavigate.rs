@@ -197,7 +197,7 @@ impl Vehicle {
     /// keeps its rule). Any other target is classified as usual.
     fn meet_target(&mut self, m: &mut Mapping, w: &mut World, rules: &Rules, rng: &mut Stream) -> bool {
         let ig = Ignore { passing: None, missed: self.memory.missed, known: &self.memory.known };
-        let Some(t) = sensor::nearest(w.field, &w.board, rules, self.pose.x, self.pose.y, ig) else {
+        let Some(t) = sensor::nearest(w.field, &w.board, &rules.sensor, self.pose.x, self.pose.y, ig) else {
             return false;
         };
         let tg = &w.field.targets[t as usize];

@@ -17,7 +17,7 @@ use crate::common::geometry::Heading;
 use crate::common::segment::d2;
 use crate::lane::obstacles::estimate::estimate;
 use crate::lane::rules::Rules;
-use crate::lane::motion::MOVE_EPS;
+use crate::lane::motion::model::MOVE_EPS;
 use crate::lane::vehicle::{Mode, Vehicle};
 use crate::lane::world::{RockOutcome, World};
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI, TAU};

@@ -18,7 +18,7 @@ pub mod transit;
 use crate::common::geometry::Heading;
 use crate::common::rng::Stream;
 use crate::lane::policy::SearchPlan;
-use crate::lane::motion::dynamics::Dynamics;
+use crate::lane::motion::model::Dynamics;
 use crate::lane::policy::Turn;
 use crate::lane::rules::Rules;
 use crate::lane::sensor::{self, Call};

@@ -119,7 +119,7 @@ impl Vehicle {
             _ => None,
         };
         let ig = Ignore { passing, missed: self.memory.missed, known: &self.memory.known };
-        let Some(t) = sensor::nearest(w.field, &w.board, rules, self.pose.x, self.pose.y, ig) else {
+        let Some(t) = sensor::nearest(w.field, &w.board, &rules.sensor, self.pose.x, self.pose.y, ig) else {
             return false;
         };
         if !self.detects(t, rules, rng) {
@@ -154,7 +154,7 @@ impl Vehicle {
 
     /// Classify target `t` (cl_pr), remember the call, and return it with the time it costs.
     pub(crate) fn classify(&mut self, t: u32, w: &mut World, rules: &Rules, rng: &mut Stream) -> (Call, u32) {
-        let call = sensor::classify(t, w.field, &mut w.board, rules, rng);
+        let call = sensor::classify(t, w.field, &mut w.board, &rules.sensor, rng);
         match call {
             Call::To => {
                 self.memory.last_to = Some(t);
