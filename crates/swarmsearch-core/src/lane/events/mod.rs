@@ -43,7 +43,7 @@ impl Model {
             q.until = if matches!(v.mode, Mode::Queued) { (-v.clock.s) as u32 } else { 0 };
             full.insert(i, q.until + 1, 0);
         }
-        let mut sweep = Sweep::new(rules.avoidance.distance, rules.motion.search_speed, rules.motion.transit_speed, fleet);
+        let mut sweep = Sweep::new(rules.avoidance.distance, &rules.motion, fleet);
         let duration = self.scenario.mission.duration_s;
         let mut end = duration;
         for t in 1..=duration {

@@ -18,6 +18,7 @@
 use super::quiet::Quiet;
 use super::wheel::Wheel;
 use crate::lane::avoidance::settle;
+use crate::lane::motion::MotionRules;
 use crate::lane::vehicle::Vehicle;
 
 /// The planned position of a quiet vehicle differs from its replayed one by rounding only: a
@@ -36,8 +37,9 @@ pub struct Sweep {
     /// (dist + MARGIN) and its square: the pairs tested exactly.
     near: f64,
     near2: f64,
-    /// The search speed, and the fastest a vehicle moves before it enters its zone (its
-    /// transit speed, if faster).
+    /// The search speed; the most a vehicle moves in a second at it, and before it enters its
+    /// zone (at its transit speed, if faster), as motion says (`MotionRules::reach`).
+    search: f64,
     slow: f64,
     fast: f64,
     /// The most any vehicle moves in a second from now on (no vehicle speeds up in its zone).
@@ -55,7 +57,7 @@ pub struct Sweep {
 
 impl Sweep {
     /// Off (`None`) when the avoidance distance is 0.
-    pub fn new(dist: f64, search_speed: f64, transit_speed: f64, fleet: &[Vehicle]) -> Option<Sweep> {
+    pub fn new(dist: f64, motion: &MotionRules, fleet: &[Vehicle]) -> Option<Sweep> {
         if dist <= 0.0 {
             return None;
         }
@@ -64,8 +66,9 @@ impl Sweep {
             d2: dist * dist,
             near,
             near2: near * near,
-            slow: search_speed,
-            fast: search_speed.max(transit_speed),
+            search: motion.search_speed,
+            slow: motion.reach(motion.search_speed),
+            fast: motion.reach(motion.search_speed.max(motion.transit_speed)),
             reach: f64::INFINITY,
             present: fleet.iter().map(|v| (-v.clock.s).max(0) as u32).collect(),
             spots: (0..fleet.len() as u32).map(|i| (f64::INFINITY, 0.0, i)).collect(),
@@ -101,7 +104,7 @@ impl Sweep {
         }
         if self.reach > self.slow {
             // a vehicle's speed, or the search speed it takes at zone entry if that is faster
-            self.reach = fleet.iter().map(|v| if v.pose.speed > self.slow { self.fast } else { self.slow }).fold(self.slow, f64::max);
+            self.reach = fleet.iter().map(|v| if v.pose.speed > self.search { self.fast } else { self.slow }).fold(self.slow, f64::max);
         }
         settle(&mut self.spots, |a, b| a.0 > b.0);
         let horizon = self.horizon.min(arrival.saturating_sub(t + 1));

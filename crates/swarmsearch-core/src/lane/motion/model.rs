@@ -50,6 +50,13 @@ impl MotionRules {
         !self.dynamic
     }
 
+    /// The most a vehicle moving at `speed` is displaced in a second (the avoidance sweep's
+    /// bound, lane/events/sweep.rs): its speed; a force acting on it would add its own.
+    #[inline]
+    pub fn reach(&self, speed: f64) -> f64 {
+        speed
+    }
+
     /// Whether a second's motion is one move, so that a quiet run is a straight run of equal
     /// moves (the planner's condition, lane/events/quiet.rs).
     #[inline]

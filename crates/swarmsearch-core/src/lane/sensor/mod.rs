@@ -94,6 +94,16 @@ pub fn nearest(field: &Field, board: &Board, rules: &SensorRules, x: f64, y: f64
         .map(|(t, _)| t)
 }
 
+/// The detection roll of a target in range: detected with probability `detection_p` per
+/// encounter (no draw when it is 1: the program's sensor).
+#[inline]
+pub fn detected(rules: &SensorRules, rng: &mut Stream) -> bool {
+    if rules.detection_p < 1.0 && !rng.chance(rules.detection_p) {
+        return false;
+    }
+    true
+}
+
 /// Whether the target is still within `r` of (x, y).
 pub fn within(field: &Field, t: u32, x: f64, y: f64, r: f64) -> bool {
     let tg = &field.targets[t as usize];

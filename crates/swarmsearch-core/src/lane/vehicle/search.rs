@@ -145,7 +145,7 @@ impl Vehicle {
     /// The detection roll for target `t` (detection p per encounter): a miss is remembered, and
     /// the target ignored until it leaves the sensor circle.
     pub(crate) fn detects(&mut self, t: u32, rules: &Rules, rng: &mut Stream) -> bool {
-        if rules.sensor.detection_p < 1.0 && !rng.chance(rules.sensor.detection_p) {
+        if !sensor::detected(&rules.sensor, rng) {
             self.memory.missed = Some(t);
             return false;
         }
