@@ -13,7 +13,7 @@
 //!   +-max_steer, so the tightest turn has radius L / (2 tan beta_max).
 //!
 //! Pure functions on plain state (`Pose`); the lane's vehicles drive through them in
-//! `lane/vehicle/dynamics.rs`. The continuous model is integrated with `STEPS` fixed Euler steps per move (deterministic).
+//! `lane/motion/dynamics.rs`. The continuous model is integrated with `STEPS` fixed Euler steps per move (deterministic).
 
 use crate::common::geometry::Heading;
 use serde::Serialize;

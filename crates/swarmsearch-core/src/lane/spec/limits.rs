@@ -3,7 +3,7 @@
 //! so that a scenario that cannot run is a problem (exit 2), not an allocation abort.
 //! docs/limits.md lists every bound and how the estimate is made.
 //!
-//! The estimate follows the allocations of lane/world.rs, lane/obstacles.rs, common/grid.rs,
+//! The estimate follows the allocations of lane/world.rs, lane/obstacles/, common/grid.rs,
 //! lane/vehicle and lane/replication.rs; it depends on plain data only (the spec never reads
 //! the runtime modules), so the formulas are repeated here and tests/limits.rs checks them
 //! against the runtime's own (`ring_points`, `size_of::<Vehicle>()`).
@@ -30,7 +30,7 @@ fn grid_cells(width: f64, length: f64, cell: f64) -> f64 {
     cells(width, length, cell.max(1e-6).max(width.max(length) / 4096.0))
 }
 
-/// Point obstacles on the ring of a rock of diameter `d` (lane/obstacles.rs ring_points).
+/// Point obstacles on the ring of a rock of diameter `d` (lane/obstacles/rocks.rs ring_points).
 pub fn ring_points(d: f64) -> f64 {
     if d == 0.0 { 1.0 } else { (std::f64::consts::PI * d / FT).floor() + 1.0 }
 }

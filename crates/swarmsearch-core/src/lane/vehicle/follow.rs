@@ -5,7 +5,7 @@
 //! point within the +-45 deg sector about its right-hand side: it heads along the tangent,
 //! turned up to 45 deg toward the obstacle when farther than half the obstacle sensor's radius
 //! and away when nearer; a blocked step turns it left 30 deg. The points sensed on the way are
-//! the estimate (lane/estimate.rs). Mapping ends when the heading has turned a full loop (back
+//! the estimate (lane/obstacles/estimate.rs). Mapping ends when the heading has turned a full loop (back
 //! near the start), or partly mapped at the lane's edge, or abandoned after
 //! `obstacles.max_mapping_s`.
 //!
