@@ -84,13 +84,25 @@ impl Mode {
     #[inline]
     pub fn waits_left(&self, rules: &Rules) -> u32 {
         match *self {
-            // stopped while waited + 1 <= position_check_s
-            Mode::PositionCheck { waited } | Mode::EdgeStop { waited } => rules.search.position_check_s.saturating_sub(waited),
-            // stopped while waited + 1 < wait
-            Mode::Classify { waited, wait, .. } => wait.saturating_sub(waited + 1),
+            Mode::PositionCheck { waited } | Mode::EdgeStop { waited } => check_waits_left(waited, rules),
+            Mode::Classify { waited, wait, .. } => classify_waits_left(waited, wait),
             _ => 0,
         }
     }
+}
+
+/// A position check's or an edge stop's seconds left only waiting, after `waited`: it stops
+/// while waited + 1 <= position_check_s.
+#[inline]
+fn check_waits_left(waited: u32, rules: &Rules) -> u32 {
+    rules.search.position_check_s.saturating_sub(waited)
+}
+
+/// A classification's seconds left only waiting, after `waited` of `wait`: it stops while
+/// waited + 1 < wait.
+#[inline]
+fn classify_waits_left(waited: u32, wait: u32) -> u32 {
+    wait.saturating_sub(waited + 1)
 }
 
 /// A vehicle, its state in a few parts (as rapier groups a rigid body's into position,
@@ -260,7 +272,6 @@ impl Vehicle {
             self.clock.yield_next = false;
             return false;
         }
-        let waiting = self.mode.waits_left(rules) > 0;
         match &mut self.mode {
             Mode::Transit => return self.drive_transit(w, rules, rng),
             Mode::Queued | Mode::Disperse | Mode::Search => {}
@@ -280,6 +291,7 @@ impl Vehicle {
                 return false;
             }
             Mode::PositionCheck { waited } => {
+                let waiting = check_waits_left(*waited, rules) > 0;
                 *waited += 1;
                 if waiting {
                     return false;
@@ -297,6 +309,7 @@ impl Vehicle {
                 self.mode = Mode::Search;
             }
             Mode::EdgeStop { waited } => {
+                let waiting = check_waits_left(*waited, rules) > 0;
                 *waited += 1;
                 if waiting {
                     return false;
@@ -306,7 +319,8 @@ impl Vehicle {
                     return self.serve(w, rules, rng);
                 }
             }
-            Mode::Classify { target, call, waited, .. } => {
+            Mode::Classify { target, call, waited, wait } => {
+                let waiting = classify_waits_left(*waited, *wait) > 0;
                 *waited += 1;
                 if waiting {
                     return false;
