@@ -1,6 +1,6 @@
 //! Behaviour rules, compiled from a scenario into the constants the step loop reads: one part
 //! per concern, each built by (and living beside) the concern that reads it, in a file that
-//! imports no runtime module (so that every layer above may read the rules).
+//! imports neither the vehicle nor the event engine (so that both may read the rules).
 
 use crate::lane::area::BoundaryRules;
 use crate::lane::motion::model::MotionRules;
