@@ -11,10 +11,10 @@ use swarmsearch_core::common::rng::Stream;
 use swarmsearch_core::lane::obstacles::{point_count, Obstacles};
 use swarmsearch_core::lane::rules::Rules;
 use swarmsearch_core::lane::spec::{Rock, Target};
-use swarmsearch_core::lane::vehicle::mapping::{Mapping, Phase};
+use swarmsearch_core::lane::vehicle::circumnavigate::{Mapping, Phase};
 use swarmsearch_core::lane::vehicle::{Mode, Vehicle};
 use swarmsearch_core::lane::world::{Field, World};
-use swarmsearch_core::lane::zones::{Corner, Lane};
+use swarmsearch_core::lane::lane::{Corner, Lane};
 use swarmsearch_core::{Model, Scenario};
 
 fn scenario(v: serde_json::Value) -> Scenario {
@@ -25,9 +25,9 @@ fn scenario(v: serde_json::Value) -> Scenario {
 fn searcher(x: f64, y: f64, n_targets: usize, rules: &Rules) -> Vehicle {
     let mut v = Vehicle::new(0, 0, 3, (x, y), Corner::Left, n_targets, rules);
     v.mode = Mode::Search;
-    v.speed = rules.search_speed;
-    v.clock = 1;
-    v.heading = Heading::from_angle(0.0);
+    v.pose.speed = rules.motion.search_speed;
+    v.clock.s = 1;
+    v.pose.heading = Heading::from_angle(0.0);
     v
 }
 
@@ -40,7 +40,7 @@ fn points_count_every_point_sensed_and_the_box_of_a_finished_circumnavigation() 
         for counts in ["rocks", "points"] {
             let sc = scenario(json!({"search": {"tbhc_s": 86400, "turn_range_deg": 0.0}, "obstacles": {"mapped_counts": counts}}));
             let rules = Rules::new(&sc);
-            let field = Field::new(Lane::of(&sc), vec![], rules.sensor_r);
+            let field = Field::new(Lane::of(&sc), vec![], rules.sensor.r);
             let d = d_ft * FT;
             let obs = Obstacles::from_rocks(45.72, 384.048, vec![Rock { x: 22.0, y: 40.0, diameter: d }]);
             let mut w = World::new(&field, &obs);
@@ -101,11 +101,11 @@ fn beside_its_last_target(stop: &str, secs: u32) -> (Vec<f64>, Mode) {
     let sc = scenario(json!({"obstacles": {"mapping_target_stop": stop}}));
     let rules = Rules::new(&sc);
     let target = Target { x: 20.0, y: 40.0 + 0.5, threat: true };
-    let field = Field::new(Lane::of(&sc), vec![target], rules.sensor_r);
+    let field = Field::new(Lane::of(&sc), vec![target], rules.sensor.r);
     let obs = Obstacles::from_rocks(45.72, 384.048, vec![Rock { x: 40.0, y: 300.0, diameter: 2.0 * FT }]);
     let mut w = World::new(&field, &obs);
     let mut v = searcher(20.0, 40.0, 1, &rules);
-    v.last_to = Some(0);
+    v.memory.last_to = Some(0);
     let m = Mapping { rock: 0, start: (30.0, 30.0), steps: 0, since: 0, phase: Phase::Hug, bbox: [39.7, 40.3, 299.7, 300.3] };
     v.mode = Mode::Circumnavigate(m);
     w.board.rock_claimed[0] = true;
@@ -114,7 +114,7 @@ fn beside_its_last_target(stop: &str, secs: u32) -> (Vec<f64>, Mode) {
     for t in 1..=secs {
         w.board.now = t;
         v.second(&mut w, &rules, &mut rng);
-        moved.push((v.x - 20.0).hypot(v.y - 40.0));
+        moved.push((v.pose.x - 20.0).hypot(v.pose.y - 40.0));
     }
     (moved, v.mode)
 }

@@ -9,7 +9,7 @@ use swarmsearch_core::lane::rules::Rules;
 use swarmsearch_core::lane::spec::Target;
 use swarmsearch_core::lane::vehicle::{Mode, Vehicle};
 use swarmsearch_core::lane::world::{Field, World};
-use swarmsearch_core::lane::zones::{Corner, Lane};
+use swarmsearch_core::lane::lane::{Corner, Lane};
 use swarmsearch_core::{Model, Scenario};
 
 fn scenario(v: serde_json::Value) -> Scenario {
@@ -20,9 +20,9 @@ fn scenario(v: serde_json::Value) -> Scenario {
 fn searcher(x: f64, y: f64, rules: &Rules) -> Vehicle {
     let mut v = Vehicle::new(0, 0, 3, (x, y), Corner::Left, 1, rules);
     v.mode = Mode::Search;
-    v.speed = rules.search_speed;
-    v.clock = 1;
-    v.heading = Heading::from_angle(0.0);
+    v.pose.speed = rules.motion.search_speed;
+    v.clock.s = 1;
+    v.pose.heading = Heading::from_angle(0.0);
     v
 }
 
@@ -43,11 +43,11 @@ fn release_two_at_a_time_every_three_seconds_from_the_corners() {
     let mut start = [(0.0, 0.0); 10];
     let fleet0 = model.fleet(1, 0, 0);
     for (i, v) in fleet0.iter().enumerate() {
-        start[i] = (v.x, v.y);
+        start[i] = (v.pose.x, v.pose.y);
     }
     model.replicate_with(1, 0, |t, fleet, _| {
         for (i, v) in fleet.iter().enumerate() {
-            if first_move[i] == 0 && (v.x, v.y) != start[i] {
+            if first_move[i] == 0 && (v.pose.x, v.pose.y) != start[i] {
                 first_move[i] = t;
             }
         }
@@ -58,7 +58,7 @@ fn release_two_at_a_time_every_three_seconds_from_the_corners() {
         assert_eq!(start[i], (expect, 0.0), "vehicle {i} corner");
     }
     // beachward zones first, two per zone
-    let zones: Vec<usize> = fleet0.iter().map(|v| v.zone).collect();
+    let zones: Vec<usize> = fleet0.iter().map(|v| v.assignment.zone).collect();
     assert_eq!(zones, vec![4, 4, 3, 3, 2, 2, 1, 1, 0, 0]);
 }
 
@@ -69,7 +69,7 @@ fn transit_is_straight_at_transit_speed_and_senses_nothing() {
     sc.target_list = vec![Target { x: 0.0, y: 180.0, threat: true }];
     let model = Model::new(sc);
     let mut ys = Vec::new();
-    let rep = model.replicate_with(1, 0, |_, fleet, _| ys.push((fleet[0].x, fleet[0].y, fleet[0].mode)));
+    let rep = model.replicate_with(1, 0, |_, fleet, _| ys.push((fleet[0].pose.x, fleet[0].pose.y, fleet[0].mode)));
     // vehicle 0 (zone 4, seaward bound 307.2 m) is still in transit at 400 s: 0.6096 m/s * 400 s = 243.8 m
     for (t, &(x, y, mode)) in ys.iter().enumerate() {
         assert_eq!(mode, Mode::Transit);
@@ -85,7 +85,7 @@ fn nto_call_passes_through_the_object() {
     // blind to that object for nto_pass_s + 1 moves (vh_pass_tm), and never meets it again.
     let sc = straight(json!({"sensor": {"pcc": 0.0}}));
     let rules = Rules::new(&sc);
-    let field = Field::new(Lane::of(&sc), vec![Target { x: 20.5, y: 40.0, threat: true }], rules.sensor_r);
+    let field = Field::new(Lane::of(&sc), vec![Target { x: 20.5, y: 40.0, threat: true }], rules.sensor.r);
     let none = Obstacles::none(45.72, 384.048);
     let mut w = World::new(&field, &none);
     let mut rng = Stream::new(1, 0);
@@ -93,7 +93,7 @@ fn nto_call_passes_through_the_object() {
     let mut xs = Vec::new();
     for _ in 0..40 {
         v.second(&mut w, &rules, &mut rng);
-        xs.push(v.x);
+        xs.push(v.pose.x);
     }
     assert_eq!(w.board.encounters[0], 1);
     assert_eq!(w.board.nto[0], 1);
@@ -103,7 +103,7 @@ fn nto_call_passes_through_the_object() {
     assert!((xs[39] - (20.0 + 30.0 * 0.3048)).abs() < 1e-9);
     // the first position at which it senses again (after nto_pass_s + 1 = 5 blind moves) is out of range
     let resume = 20.0 + 5.0 * 0.3048;
-    assert!(resume - 20.5 > rules.sensor_r);
+    assert!(resume - 20.5 > rules.sensor.r);
 }
 
 #[test]
@@ -112,7 +112,7 @@ fn nto_clear_rule_passes_until_out_of_circle_plus_a_radius() {
     // passing until it is two radii away does not.
     let sc = straight(json!({"sensor": {"pcc": 0.0, "target_radius_ft": 4.0, "nto_pass": "clear"}}));
     let rules = Rules::new(&sc);
-    let field = Field::new(Lane::of(&sc), vec![Target { x: 21.0, y: 40.0, threat: true }], rules.sensor_r);
+    let field = Field::new(Lane::of(&sc), vec![Target { x: 21.0, y: 40.0, threat: true }], rules.sensor.r);
     let none = Obstacles::none(45.72, 384.048);
     let mut w = World::new(&field, &none);
     let mut rng = Stream::new(1, 0);
@@ -138,7 +138,7 @@ fn to_call_reports_backs_up_and_turns_away() {
     // PCC 1: stop TC + TD = 20 s, step back one move, turn 180 deg, 1 s position check, then leave.
     let sc = straight(json!({"sensor": {"pcc": 1.0}}));
     let rules = Rules::new(&sc);
-    let field = Field::new(Lane::of(&sc), vec![Target { x: 21.0, y: 40.0, threat: true }], rules.sensor_r);
+    let field = Field::new(Lane::of(&sc), vec![Target { x: 21.0, y: 40.0, threat: true }], rules.sensor.r);
     let none = Obstacles::none(45.72, 384.048);
     let mut w = World::new(&field, &none);
     let mut rng = Stream::new(1, 0);
@@ -146,7 +146,7 @@ fn to_call_reports_backs_up_and_turns_away() {
     let mut xs = Vec::new();
     for _ in 0..40 {
         v.second(&mut w, &rules, &mut rng);
-        xs.push(v.x);
+        xs.push(v.pose.x);
     }
     // moves 1 (20.30, 0.70 from the target: out of range), 2 (20.61: in range at second 3)
     let x_detect = 20.0 + 2.0 * 0.3048;
@@ -164,16 +164,16 @@ fn to_call_reports_backs_up_and_turns_away() {
 fn heading_changes_every_tbhc_seconds_of_zone_clock() {
     let sc = scenario(json!({"search": {"tbhc_s": 9}}));
     let rules = Rules::new(&sc);
-    let field = Field::new(Lane::of(&sc), vec![], rules.sensor_r);
+    let field = Field::new(Lane::of(&sc), vec![], rules.sensor.r);
     let none = Obstacles::none(45.72, 384.048);
     let mut w = World::new(&field, &none);
     let mut rng = Stream::new(3, 0);
     let mut v = searcher(20.0, 40.0, &rules);
     let mut stops = Vec::new();
     for t in 0..60 {
-        let before = (v.x, v.y);
+        let before = (v.pose.x, v.pose.y);
         v.second(&mut w, &rules, &mut rng);
-        if (v.x, v.y) == before {
+        if (v.pose.x, v.pose.y) == before {
             stops.push(t + 2); // the vehicle's clock this second
         }
     }
@@ -218,9 +218,9 @@ fn lower_ranked_vehicle_waits_for_a_close_neighbour() {
     let mut fleet = vec![searcher(20.0, 40.0, &rules), searcher(20.5, 40.0, &rules), searcher(30.0, 40.0, &rules)];
     let mut crowd = swarmsearch_core::lane::avoidance::Crowd::new(0.6096, 3);
     crowd.apply(&mut fleet);
-    assert!(!fleet[0].yield_next, "the higher rank never waits");
-    assert!(fleet[1].yield_next, "within 0.61 m of vehicle 0");
-    assert!(!fleet[2].yield_next);
+    assert!(!fleet[0].clock.yield_next, "the higher rank never waits");
+    assert!(fleet[1].clock.yield_next, "within 0.61 m of vehicle 0");
+    assert!(!fleet[2].clock.yield_next);
     // the effect on a mission: turning avoidance off changes the result
     let a = Model::new(scenario(json!({"mission": {"duration_s": 3600}}))).replicate(4, 0);
     let b = Model::new(scenario(json!({"mission": {"duration_s": 3600}, "avoidance": {"vehicle_distance_m": 0.0}}))).replicate(4, 0);
@@ -250,9 +250,9 @@ fn large_fleets_are_zoned_and_released_as_init_veh_does() {
     for n in [25u32, 50, 75, 100] {
         let model = Model::new(scenario(json!({"fleet": {"vehicles": n}})));
         for (i, v) in model.fleet(1, 0, 0).iter().enumerate() {
-            assert_eq!(v.zone, 5 - (i / (n as usize / 5) + 1), "{n} vehicles: vehicle {i}");
-            assert_eq!(v.corner, if i % 2 == 0 { Corner::Left } else { Corner::Right });
-            assert_eq!(v.clock, -3 * (i as i64 / 2));
+            assert_eq!(v.assignment.zone, 5 - (i / (n as usize / 5) + 1), "{n} vehicles: vehicle {i}");
+            assert_eq!(v.assignment.corner, if i % 2 == 0 { Corner::Left } else { Corner::Right });
+            assert_eq!(v.clock.s, -3 * (i as i64 / 2));
         }
     }
 }
@@ -262,12 +262,12 @@ fn avoidance_follows_the_sensor_radius_and_a_waiting_vehicle_still_holds_those_a
     // bb_dist = ob_sensor, which the program sets with the target sensor (set_env): the default
     // distance is the target sensor radius
     let sc = scenario(json!({"sensor": {"target_radius_ft": 4}}));
-    assert!((Rules::new(&sc).vehicle_distance - 4.0 * 0.3048).abs() < 1e-12);
+    assert!((Rules::new(&sc).avoidance.distance - 4.0 * 0.3048).abs() < 1e-12);
     // bug_avoid tests every pair by rank, whether or not the higher-ranked one is waiting itself:
     // vehicle 2 is 1 m from vehicle 0 but 0.5 m from vehicle 1, which waits for vehicle 0
     let rules = Rules::new(&scenario(json!({})));
     let mut fleet = vec![searcher(20.0, 40.0, &rules), searcher(20.5, 40.0, &rules), searcher(21.0, 40.0, &rules)];
-    let mut crowd = swarmsearch_core::lane::avoidance::Crowd::new(rules.vehicle_distance, 3);
+    let mut crowd = swarmsearch_core::lane::avoidance::Crowd::new(rules.avoidance.distance, 3);
     crowd.apply(&mut fleet);
-    assert_eq!(fleet.iter().map(|v| v.yield_next).collect::<Vec<_>>(), vec![false, true, true]);
+    assert_eq!(fleet.iter().map(|v| v.clock.yield_next).collect::<Vec<_>>(), vec![false, true, true]);
 }

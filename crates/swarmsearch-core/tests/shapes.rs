@@ -11,7 +11,7 @@ use swarmsearch_core::lane::rules::Rules;
 use swarmsearch_core::lane::spec::shapes::Shape;
 use swarmsearch_core::lane::vehicle::{Mode, Vehicle};
 use swarmsearch_core::lane::world::{Field, World};
-use swarmsearch_core::lane::zones::{Corner, Lane};
+use swarmsearch_core::lane::lane::{Corner, Lane};
 use swarmsearch_core::{Model, Scenario};
 
 fn scenario(v: serde_json::Value) -> Scenario {
@@ -22,19 +22,19 @@ fn scenario(v: serde_json::Value) -> Scenario {
 fn map_alone(shape: Shape, at: (f64, f64), psi: f64) -> swarmsearch_core::lane::world::RockOutcome {
     let sc = scenario(json!({"search": {"tbhc_s": 86400, "turn_range_deg": 0.0}}));
     let rules = Rules::new(&sc);
-    let field = Field::new(Lane::of(&sc), vec![], rules.sensor_r);
+    let field = Field::new(Lane::of(&sc), vec![], rules.sensor.r);
     let obs = Obstacles::with_shapes(45.72, 384.048, vec![], vec![shape]);
     let mut w = World::new(&field, &obs);
     let mut v = Vehicle::new(0, 0, 3, at, Corner::Left, 0, &rules);
     v.mode = Mode::Search;
-    v.speed = rules.search_speed;
-    v.clock = 1;
-    v.heading = Heading::from_angle(psi);
+    v.pose.speed = rules.motion.search_speed;
+    v.clock.s = 1;
+    v.pose.heading = Heading::from_angle(psi);
     let mut rng = Stream::new(1, 0);
     for t in 1..=3600 {
         w.board.now = t;
         v.second(&mut w, &rules, &mut rng);
-        assert!(!obs.inside(v.x, v.y), "inside the shape at {t} s ({}, {})", v.x, v.y);
+        assert!(!obs.inside(v.pose.x, v.pose.y), "inside the shape at {t} s ({}, {})", v.pose.x, v.pose.y);
         if w.board.rocks[0].mapped_s >= 0 {
             break;
         }
@@ -87,15 +87,15 @@ fn invariants(seed: u64, reps: u64, doc: serde_json::Value) -> (u32, f64) {
         let mut anchor: Vec<(f64, f64, u32)> = Vec::new();
         let r = model.replicate_with(seed, rep, |t, fleet, _| {
             if anchor.is_empty() {
-                anchor = fleet.iter().map(|v| (v.x, v.y, t)).collect();
+                anchor = fleet.iter().map(|v| (v.pose.x, v.pose.y, t)).collect();
             }
             for (i, v) in fleet.iter().enumerate() {
-                assert!(!obs.inside(v.x, v.y), "seed {seed} rep {rep} t {t}: vehicle {i} inside an obstacle at ({}, {})", v.x, v.y);
-                assert!((0.0..=lane.width).contains(&v.x) && (0.0..=lane.length).contains(&v.y), "vehicle {i} left the lane");
+                assert!(!obs.inside(v.pose.x, v.pose.y), "seed {seed} rep {rep} t {t}: vehicle {i} inside an obstacle at ({}, {})", v.pose.x, v.pose.y);
+                assert!((0.0..=lane.width).contains(&v.pose.x) && (0.0..=lane.length).contains(&v.pose.y), "vehicle {i} left the lane");
                 let searching = matches!(v.mode, Mode::Search | Mode::PositionCheck { .. } | Mode::EdgeStop { .. } | Mode::Avoid | Mode::Disperse);
                 let a = &mut anchor[i];
-                if !searching || (v.x - a.0).hypot(v.y - a.1) > 2.0 {
-                    *a = (v.x, v.y, t);
+                if !searching || (v.pose.x - a.0).hypot(v.pose.y - a.1) > 2.0 {
+                    *a = (v.pose.x, v.pose.y, t);
                 }
                 longest = longest.max(t - a.2);
             }
@@ -132,7 +132,7 @@ fn shapes_leave_rocks_as_they_were_drawn() {
 #[test]
 fn quiet_seconds_stay_exact_with_shapes_and_escape() {
     // coasting (Stepping::Events) is bit-identical to the reference with shapes, and with escape on for rocks
-    use swarmsearch_core::lane::vehicle::coast::Stepping;
+    use swarmsearch_core::lane::replication::Stepping;
     for doc in [
         json!({"obstacles": {"count": 20, "hedgehogs": 10, "wires": 2}, "mission": {"duration_s": 3600}}),
         json!({"obstacles": {"count": 150, "escape": "on", "mapping": "wall-follow"}, "mission": {"duration_s": 3600}}),

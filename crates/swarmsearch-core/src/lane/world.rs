@@ -4,7 +4,7 @@
 use crate::common::grid::{Clearance, Grid};
 use crate::lane::obstacles::Obstacles;
 use crate::lane::spec::targets::Target;
-use crate::lane::zones::Lane;
+use crate::lane::lane::Lane;
 
 /// What became of one obstacle in a replication (a new output: the thesis had none).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -89,7 +89,7 @@ pub struct Field {
     pub lane: Lane,
     pub targets: Vec<Target>,
     pub target_grid: Grid,
-    /// Lower bounds on the distance to the nearest target (for quiet runs, lane/vehicle/coast.rs).
+    /// Lower bounds on the distance to the nearest target (for quiet runs, lane/events/quiet.rs).
     pub target_clearance: Clearance,
     pub threats: u32,
 }

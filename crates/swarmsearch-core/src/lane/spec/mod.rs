@@ -13,16 +13,18 @@ pub mod limits;
 pub mod motion;
 pub mod obstacles;
 pub mod sections;
-pub mod shape;
+pub mod area;
 pub mod shapes;
 pub mod targets;
 
 pub use crate::common::kinematics::{KinModel, KinematicsSpec};
 pub use crate::common::navigation::{Gps, NavigationSpec};
+pub use crate::lane::sensor::spec::{NtoPass, OnDetection, SensorSpec};
 pub use sections::*;
 pub use targets::Target;
 
 use crate::common::error::ScenarioError;
+use crate::common::kind::KINDS;
 use crate::common::reader::{top_level, Reader, Section};
 use serde::Serialize;
 use serde_json::Value;
@@ -65,7 +67,7 @@ impl Scenario {
         let fleet = finished(top.table("fleet"), |s| read_fleet(s));
         let search = finished(top.table("search"), |s| read_search(s));
         let boundary = finished(top.table("boundary"), |s| read_boundary(s));
-        let sensor = finished(top.table("sensor"), |s| read_sensor(s));
+        let sensor = finished(top.table("sensor"), |s| crate::lane::sensor::spec::read_sensor(s));
         let targets = finished(top.table("targets"), |s| read_targets(s, base_dir));
         let obstacles = finished(top.table("obstacles"), |s| read_obstacles(s, base_dir));
         let avoidance = finished(top.table("avoidance"), |s| read_avoidance(s, sensor.target_radius_m));
@@ -86,8 +88,8 @@ impl Scenario {
             r.problem("search.policy", "\"lawnmower\"", "\"random\" when lane.polygon_m is given (the lawnmower's tracks run across a rectangle)");
         }
         if let Some(p) = &fleet.release_points_m {
-            let poly = shape::lane_polygon(lane.polygon_m.as_ref());
-            shape::check_release_points(p, poly.as_ref(), lane.width_m, lane.length_m, &r);
+            let poly = area::lane_polygon(lane.polygon_m.as_ref());
+            area::check_release_points(p, poly.as_ref(), lane.width_m, lane.length_m, &r);
         }
         top.finish();
         let mut sc = Scenario {
@@ -169,9 +171,6 @@ impl Scenario {
         (self.fleet.search_speed_mps / self.sensor.target_radius_m).floor() as u32 + 1
     }
 }
-
-/// The scenario kinds: the top-level `kind` key (absent: "lane"); `kind::AnyScenario` dispatches on it.
-pub const KINDS: [&str; 2] = ["lane", "land-puca"];
 
 /// This reader reads the lane; a land document belongs to `land::LandScenario`.
 fn read_kind(top: &Section) {

@@ -12,7 +12,7 @@ pub struct LaneSpec {
     pub length_m: f64,
     /// Equal zones parallel to the beach, each searched by its own share of the fleet.
     pub zones: u32,
-    /// The lane as a simple polygon (lane frame, m; spec/shape.rs); absent: the rectangle.
+    /// The lane as a simple polygon (lane frame, m; spec/area.rs); absent: the rectangle.
     /// Its bounding box sets `width_m` and `length_m`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub polygon_m: Option<Vec<[f64; 2]>>,
@@ -111,47 +111,6 @@ pub struct BoundarySpec {
     /// "reflect": departure angle equals the angle of incidence (V.A; chk_bnd_area).
     pub policy: String,
     pub edge_band_stop: EdgeBandStop,
-}
-
-/// How far a vehicle drives through an object it classified NTO before it senses it again.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum NtoPass {
-    /// A fixed number of seconds (vh_pass_tm; the program's rule).
-    Timed,
-    /// Until the object is out of the sensor circle plus one more radius (II.C/III.C text).
-    Clear,
-}
-
-/// What a vehicle does when it detects a target.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum OnDetection {
-    /// Stop and classify (TC), report a TO (TD) and turn away, or pass an NTO (II.C) — the thesis.
-    Stop,
-    /// Classify in passing and drive on; a target called TO drops out of everyone's search (an
-    /// idealised sensor for checks against random-search theory, where detection removes a target).
-    Count,
-}
-
-#[derive(Debug, Clone, Serialize)]
-pub struct SensorSpec {
-    /// Cookie-cutter target sensor radius (tg_sensor).
-    pub target_radius_m: f64,
-    /// Probability of detecting a target when it enters the sensor circle (1 in the program).
-    pub detection_p: f64,
-    /// Probability of correct classification (tg_pcc; the thesis's tables call it "p").
-    pub pcc: f64,
-    /// Classification time TC (10 s in the code, 3 s in the text).
-    pub classify_s: u32,
-    /// Report time TD after a TO classification (10 s in the code).
-    pub report_s: u32,
-    pub nto_pass: NtoPass,
-    /// Pass time for `nto_pass = "timed"` (vh_pass_tm = 4).
-    pub nto_pass_s: u32,
-    /// Obstacle sensor radius over the +-45 deg sector ahead (ob_sensor: 4 ft in set_env).
-    pub obstacle_radius_m: f64,
-    pub on_detection: OnDetection,
 }
 
 /// What vehicles remember of identified targets.
@@ -328,16 +287,16 @@ pub(super) fn read_lane(s: &Section) -> LaneSpec {
         width_m: s.length("width", 45.72, 1e-3, 1e5),
         length_m: s.length("length", 384.048, 1e-3, 1e5),
         zones: s.uint("zones", 5, 1, 1000) as u32,
-        polygon_m: super::shape::read_polygon(s),
+        polygon_m: super::area::read_polygon(s),
         zone_polygons_m: None,
     };
     if s.has("polygon_m") && lane.polygon_m.is_none() {
         return lane;
     }
-    lane.zone_polygons_m = super::shape::read_zone_polygons(s, lane.zones, lane.polygon_m.is_some());
+    lane.zone_polygons_m = super::area::read_zone_polygons(s, lane.zones, lane.polygon_m.is_some());
     if let Some(p) = &lane.polygon_m {
         // the polygon's bounding box is the lane's: a width or length given must agree
-        let b = super::shape::lane_polygon(Some(p)).expect("a polygon").bbox();
+        let b = super::area::lane_polygon(Some(p)).expect("a polygon").bbox();
         for (given, key, v, extent) in [(width_given, "width_m", lane.width_m, b[2]), (length_given, "length_m", lane.length_m, b[3])] {
             if given && (v - extent).abs() > 1e-9 * extent.max(1.0) {
                 s.reader().problem(&s.path(key), format!("{v}"), format!("the polygon's extent {extent} m, or no {key} (lane.polygon_m sets the lane's bounding box)"));
@@ -365,7 +324,7 @@ pub(super) fn read_fleet(s: &Section) -> FleetSpec {
             "uniform" => Start::Uniform,
             _ => Start::Corners,
         },
-        release_points_m: super::shape::read_release_points(s),
+        release_points_m: super::area::read_release_points(s),
     }
 }
 
@@ -402,26 +361,6 @@ pub(super) fn read_boundary(s: &Section) -> BoundarySpec {
         edge_band_stop: match s.choice("edge_band_stop", "on-reflect", &["on-reflect", "always"]).as_str() {
             "always" => EdgeBandStop::Always,
             _ => EdgeBandStop::OnReflect,
-        },
-    }
-}
-
-pub(super) fn read_sensor(s: &Section) -> SensorSpec {
-    SensorSpec {
-        target_radius_m: s.length("target_radius", 0.6096, 1e-4, 1e3),
-        detection_p: s.f64("detection_p", 1.0, 0.0, 1.0),
-        pcc: s.f64("pcc", 0.6, 0.0, 1.0),
-        classify_s: s.uint("classify_s", 10, 1, 86_400) as u32,
-        report_s: s.uint("report_s", 10, 0, 86_400) as u32,
-        nto_pass: match s.choice("nto_pass", "timed", &["timed", "clear"]).as_str() {
-            "clear" => NtoPass::Clear,
-            _ => NtoPass::Timed,
-        },
-        nto_pass_s: s.uint("nto_pass_s", 4, 0, 86_400) as u32,
-        obstacle_radius_m: s.length("obstacle_radius", 1.2192, 1e-4, 1e3),
-        on_detection: match s.choice("on_detection", "stop", &["stop", "count"]).as_str() {
-            "count" => OnDetection::Count,
-            _ => OnDetection::Stop,
         },
     }
 }

@@ -3,20 +3,16 @@
 //!
 //! The plain loop finds the close pairs with `Crowd` (below): every second, the fleet kept
 //! sorted along the lane (y; an insertion sort of a nearly sorted order is O(vehicles)) and
-//! swept. The event engine finds the very same pairs with `Spacing` (spacing.rs) without
-//! replaying the quiet vehicles: from each vehicle's plan, and only once the closest pair may
-//! have closed in.
-
-mod spacing;
-
-pub use spacing::Spacing;
+//! swept. The event engine finds the very same pairs with its own sweep (lane/events/sweep.rs)
+//! without replaying the quiet vehicles: from each vehicle's quiet run, and only once the
+//! closest pair may have closed in.
 
 use crate::lane::vehicle::Vehicle;
 
 /// Sort `o` by insertion, `after(a, b)` saying a belongs after b: a fleet sorted along the lane a
 /// second ago is nearly sorted now, and costs about one comparison a vehicle.
 #[inline]
-fn settle<T>(o: &mut [T], after: impl Fn(&T, &T) -> bool) {
+pub(crate) fn settle<T>(o: &mut [T], after: impl Fn(&T, &T) -> bool) {
     for i in 1..o.len() {
         let mut k = i;
         while k > 0 && after(&o[k - 1], &o[k]) {
@@ -42,27 +38,27 @@ impl Crowd {
         if self.dist <= 0.0 {
             return;
         }
-        settle(&mut self.order, |a, b| vehicles[*a as usize].y > vehicles[*b as usize].y);
+        settle(&mut self.order, |a, b| vehicles[*a as usize].pose.y > vehicles[*b as usize].pose.y);
         let d2 = self.dist * self.dist;
         for a in 0..self.order.len() {
             let i = self.order[a] as usize;
             if !vehicles[i].present() {
                 continue;
             }
-            let (xi, yi) = (vehicles[i].x, vehicles[i].y);
+            let (xi, yi) = (vehicles[i].pose.x, vehicles[i].pose.y);
             for &j in &self.order[a + 1..] {
                 let j = j as usize;
-                let dy = vehicles[j].y - yi;
+                let dy = vehicles[j].pose.y - yi;
                 if dy > self.dist {
                     break;
                 }
                 if !vehicles[j].present() {
                     continue;
                 }
-                let dx = vehicles[j].x - xi;
+                let dx = vehicles[j].pose.x - xi;
                 if dx * dx + dy * dy <= d2 {
                     // the lower-ranked (higher-numbered) of the two waits
-                    vehicles[i.max(j)].yield_next = true;
+                    vehicles[i.max(j)].clock.yield_next = true;
                 }
             }
         }
