@@ -121,7 +121,7 @@ def zone_polygons(points: list[list[float]], zones: int) -> list[list[list[list[
         return None
     x0, y0, x1, length = poly.bounds
     dz = length / zones
-    bounds = [j * dz for j in range(zones)] + [length]  # as lane/zones.rs: j * (L / n)
+    bounds = [j * dz for j in range(zones)] + [length]  # as lane/lane.rs: j * (L / n)
     out = []
     for lo, hi in zip(bounds, bounds[1:]):
         piece = poly.intersection(box(x0 - 1.0, lo, x1 + 1.0, hi))

@@ -23,7 +23,7 @@ fn main() {
     let wall = t0.elapsed().as_secs_f64();
     let n = reps as f64;
     let r = &chunk.replications;
-    let mean = |f: &dyn Fn(&swarmsearch_core::Replication) -> f64| r.iter().map(f).sum::<f64>() / n;
+    let mean = |f: &dyn Fn(&swarmsearch_core::ReplicationSummary) -> f64| r.iter().map(f).sum::<f64>() / n;
     let end = mean(&|x| x.end_s as f64 / 60.0);
     let idf = mean(&|x| x.identified as f64);
     let sd = (r.iter().map(|x| (x.identified as f64 - idf).powi(2)).sum::<f64>() / (n - 1.0).max(1.0)).sqrt();

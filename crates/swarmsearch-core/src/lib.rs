@@ -15,6 +15,6 @@ pub mod lane;
 pub use common::error::{Problem, ScenarioError};
 pub use common::table::Table;
 pub use kind::AnyScenario;
-pub use lane::metrics::Replication;
+pub use lane::metrics::ReplicationSummary;
 pub use lane::replication::Model;
 pub use lane::spec::Scenario;

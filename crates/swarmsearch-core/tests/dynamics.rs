@@ -174,7 +174,7 @@ fn fnv(s: &str) -> u64 {
 fn defaults_are_bit_identical_to_before_dynamics() {
     // Recorded on main (commit 739a1f7, before this module) with the same probe: seed 7,
     // replications 0..3 of the bundled scenario and of a 50-rock lane, through both steppers:
-    // (end_s, identified, encounters, FNV-1a of the Debug text of the whole Replication).
+    // (end_s, identified, encounters, FNV-1a of the Debug text of the whole ReplicationSummary).
     let bundled = include_str!("../../../python/swarmsearch/scenarios/surf-zone-thesis.toml");
     let cases = [
         ("bundled", Scenario::from_toml_str(bundled, Path::new(".")).unwrap()),
@@ -198,8 +198,10 @@ fn defaults_are_bit_identical_to_before_dynamics() {
 const BASELINE: &str = include_str!("dynamics_baseline.txt");
 
 /// The Debug text as it was before issue #15 added fields (all empty or NaN without shapes):
-/// the obstacle outcomes' iou, covered and est_len, the board's hulls, the replication's shapes.
+/// the obstacle outcomes' iou, covered and est_len, the board's hulls, the replication's shapes;
+/// and before issue #23 renamed the record `Replication` to `ReplicationSummary`.
 fn before_shapes(text: &str) -> String {
+    let text = text.replacen("ReplicationSummary {", "Replication {", 1);
     let mut t = text.replace(", iou: NaN, covered: NaN, est_len: NaN", "").replace("shapes: [], ", "");
     if let Some(a) = t.find("hulls: [") {
         let b = a + t[a..].find("], mapped_count").expect("hulls precede mapped_count");

@@ -69,7 +69,8 @@ fn lines() -> Vec<String> {
                 }
             });
             let mut whole: u64 = 0xcbf2_9ce4_8422_2325;
-            fnv(&mut whole, format!("{r:?}").as_bytes());
+            // the record was named `Replication` when these digests were recorded
+            fnv(&mut whole, format!("{r:?}").replacen("ReplicationSummary {", "Replication {", 1).as_bytes());
             out.push(format!("{name} {rep} {} {} {whole:016x} {poses:016x}", r.identified, r.encounters));
         }
     }

@@ -13,7 +13,7 @@
 
 use crate::common::montecarlo;
 use crate::common::table::{Entry, Matrix, Table};
-use crate::lane::metrics::{Chunk, Replication, TargetTotals};
+use crate::lane::metrics::{Chunk, ReplicationSummary, TargetTotals};
 use crate::lane::replication::Model;
 use crate::lane::spec::Layout;
 use crate::lane::vehicle::{Mode, Vehicle};
@@ -230,7 +230,7 @@ impl CoverageTotals {
 
 impl Model {
     /// Replication `rep` of stream `seed` with its sweep of `grid` recorded.
-    pub fn replicate_covered(&self, seed: u64, rep: u64, grid: &CellGrid) -> (Replication, RepCoverage) {
+    pub fn replicate_covered(&self, seed: u64, rep: u64, grid: &CellGrid) -> (ReplicationSummary, RepCoverage) {
         let field = self.field_of(seed, rep);
         let r = self.rules.sensor.r;
         let mut cov = RepCoverage::new(grid, self.minutes(), field.targets.len());

@@ -10,7 +10,7 @@ use crate::lane::world::Board;
 
 /// One replication's summary, its clearance curve and its per-target counts.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Replication {
+pub struct ReplicationSummary {
     pub replication: u64,
     /// Mission end: the second every threat was identified, or the mission time.
     pub end_s: u32,
@@ -36,9 +36,9 @@ pub struct Replication {
     pub board: Board,
 }
 
-impl Replication {
+impl ReplicationSummary {
     pub fn from_board(replication: u64, end_s: u32, vehicle_steps: u64, threats: u32, curve: Vec<u32>, board: Board) -> Self {
-        Replication {
+        ReplicationSummary {
             replication,
             end_s,
             identified: board.identified_count,
@@ -90,7 +90,7 @@ impl TargetTotals {
 
 /// The replications of one chunk, in replication order, and their per-target sums.
 pub struct Chunk {
-    pub replications: Vec<Replication>,
+    pub replications: Vec<ReplicationSummary>,
     pub targets: TargetTotals,
 }
 
@@ -101,7 +101,7 @@ impl Chunk {
     /// With `points`, `obstacles` counts each replication's point obstacles (obstacles.mapped_counts).
     pub fn table(self, rows: &[Target], minutes: usize, threats: u32, points: bool) -> Table {
         let reps = &self.replications;
-        let col = |f: &dyn Fn(&Replication) -> u32| -> Vec<u32> { reps.iter().map(f).collect() };
+        let col = |f: &dyn Fn(&ReplicationSummary) -> u32| -> Vec<u32> { reps.iter().map(f).collect() };
         let summary = Table::new()
             .with("replication", reps.iter().map(|r| r.replication).collect::<Vec<u64>>())
             .with("end_s", reps.iter().map(|r| r.end_s as f64).collect::<Vec<f64>>())
@@ -116,13 +116,13 @@ impl Chunk {
             .with("obstacles", col(&|r| if points { point_count(&r.rocks) } else { r.rocks.len() + r.shapes.len() } as u32))
             .with("mapped", col(&|r| r.mapped))
             .with("circumnavigations", col(&|r| r.circumnavigations));
-        let curve = |f: &dyn Fn(&Replication) -> &[u32]| Matrix::from_rows(reps.len(), minutes + 1, reps.iter().flat_map(|r| f(r).iter().copied()).collect());
+        let curve = |f: &dyn Fn(&ReplicationSummary) -> &[u32]| Matrix::from_rows(reps.len(), minutes + 1, reps.iter().flat_map(|r| f(r).iter().copied()).collect());
         let curves = curve(&|r| &r.curve);
         let mapped_curves = curve(&|r| &r.mapped_curve);
         // one row per replication and obstacle: truth, estimate, when and by whom it was mapped
         // (rocks first, then shapes: kind, reference point, size; issue #15)
         let rows_of = || reps.iter().flat_map(|r| truth(r).zip(r.board.rocks.iter()).enumerate().map(move |(i, (k, o))| (r.replication, i, k, o)));
-        let hull_wkt = |r: &Replication, i: usize| r.board.hulls.get(i).map(|h| wkt_polygon(h)).unwrap_or_default();
+        let hull_wkt = |r: &ReplicationSummary, i: usize| r.board.hulls.get(i).map(|h| wkt_polygon(h)).unwrap_or_default();
         let obstacles = Table::new()
             .with("replication", rows_of().map(|(r, ..)| r).collect::<Vec<u64>>())
             .with("obstacle", rows_of().map(|(_, i, ..)| i as u32).collect::<Vec<u32>>())
@@ -155,7 +155,7 @@ impl Chunk {
 }
 
 /// Each obstacle of a replication: kind, reference point and size (rocks, then shapes).
-fn truth(r: &Replication) -> impl Iterator<Item = (&'static str, f64, f64, f64)> + '_ {
+fn truth(r: &ReplicationSummary) -> impl Iterator<Item = (&'static str, f64, f64, f64)> + '_ {
     let rocks = r.rocks.iter().map(|k| ("rock", k.x, k.y, k.diameter));
     rocks.chain(r.shapes.iter().map(|s| (s.kind.name(), s.centre.0, s.centre.1, s.size)))
 }

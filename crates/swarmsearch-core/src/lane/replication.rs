@@ -6,7 +6,7 @@ use crate::common::montecarlo;
 use crate::common::rng::Stream;
 use crate::common::table::Table;
 use crate::lane::avoidance::Crowd;
-use crate::lane::metrics::{Chunk, Replication, TargetTotals};
+use crate::lane::metrics::{Chunk, ReplicationSummary, TargetTotals};
 use crate::lane::obstacles::Obstacles;
 use crate::lane::policy;
 use crate::lane::rules::Rules;
@@ -160,17 +160,17 @@ impl Model {
     }
 
     /// Run replication `rep` of the stream `seed`; `watch` sees the fleet after every second.
-    pub fn replicate_with(&self, seed: u64, rep: u64, watch: impl FnMut(u32, &[Vehicle], &Board)) -> Replication {
+    pub fn replicate_with(&self, seed: u64, rep: u64, watch: impl FnMut(u32, &[Vehicle], &Board)) -> ReplicationSummary {
         self.replicate_on(&self.field_of(seed, rep), seed, rep, watch)
     }
 
     /// As `replicate_with`, on `field`, which must be `field_of(seed, rep)` (a caller that needs
     /// the field too builds it once).
-    pub fn replicate_on(&self, field: &Field, seed: u64, rep: u64, mut watch: impl FnMut(u32, &[Vehicle], &Board)) -> Replication {
+    pub fn replicate_on(&self, field: &Field, seed: u64, rep: u64, mut watch: impl FnMut(u32, &[Vehicle], &Board)) -> ReplicationSummary {
         self.replicate_watched(field, seed, rep, true, &mut watch)
     }
 
-    fn replicate_watched(&self, field: &Field, seed: u64, rep: u64, watching: bool, watch: &mut impl FnMut(u32, &[Vehicle], &Board)) -> Replication {
+    fn replicate_watched(&self, field: &Field, seed: u64, rep: u64, watching: bool, watch: &mut impl FnMut(u32, &[Vehicle], &Board)) -> ReplicationSummary {
         let mut rng = Stream::new(seed, rep);
         let obstacles = self.obstacles(field, seed, rep);
         let fleet = self.fleet(seed, rep, obstacles.count());
@@ -189,7 +189,7 @@ impl Model {
         rep: u64,
         watching: bool,
         watch: &mut impl FnMut(u32, &[Vehicle], &Board),
-    ) -> Replication {
+    ) -> ReplicationSummary {
         self.equip(&mut fleet, rng);
         let mut w = World::new(field, obstacles);
         if self.rules.obstacles.mapped_counts == MappedCounts::Points {
@@ -202,7 +202,7 @@ impl Model {
         };
         let units = w.mapped_units();
         let (curve, mapped) = tally.finish(end, &w);
-        let mut r = Replication::from_board(rep, end, fleet.len() as u64 * end as u64, field.threats, curve, w.board);
+        let mut r = ReplicationSummary::from_board(rep, end, fleet.len() as u64 * end as u64, field.threats, curve, w.board);
         r.mapped = units;
         r.mapped_curve = mapped;
         r.rocks = obstacles.rocks.clone();
@@ -253,7 +253,7 @@ impl Model {
         }
     }
 
-    pub fn replicate(&self, seed: u64, rep: u64) -> Replication {
+    pub fn replicate(&self, seed: u64, rep: u64) -> ReplicationSummary {
         self.replicate_watched(&self.field_of(seed, rep), seed, rep, false, &mut |_, _, _| {})
     }
 
@@ -267,7 +267,7 @@ impl Model {
     /// A finished replication's per-target counts added to `totals` (whole-number sums: the
     /// same whatever the order) and its row kept light (its rock outcomes and shape hulls stay),
     /// so that a chunk holds one board per running thread, not one per replication (issue #18).
-    pub fn summed(&self, mut rep: Replication, totals: &Mutex<TargetTotals>) -> Replication {
+    pub fn summed(&self, mut rep: ReplicationSummary, totals: &Mutex<TargetTotals>) -> ReplicationSummary {
         totals.lock().expect("no thread panicked while adding").add(&rep.board);
         let rocks = std::mem::take(&mut rep.board.rocks);
         let hulls = std::mem::take(&mut rep.board.hulls);
