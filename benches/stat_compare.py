@@ -38,6 +38,11 @@ LANE_CASES = {
                 "--set", "boundary.edge_band_stop=always", "--set", "sensor.nto_pass=clear"],
     "own-maps": ["--set", "obstacles.count=100", "--set", "obstacles.shared_map=false",
                  "--set", "sensor.target_radius_m=1.2"],
+    # beyond the digests' eight: the position fix read by the lawnmower and by mapping
+    "gps-lawnmower": ["--set", "search.policy=lawnmower", "--set", "navigation.gps=gauss-markov",
+                      "--set", "navigation.gps_sigma_m=1", "--set", "navigation.compass_noise_deg=2"],
+    "gps-rocks": ["--set", "obstacles.count=50", "--set", "navigation.gps=bounded",
+                  "--set", "navigation.gps_sigma_m=0.5", "--set", "navigation.gps_bound_m=1"],
 }
 LANE_MEANS = ["end_min", "identified", "encounters", "to_classifications", "nto_classifications",
               "false_alarms", "mapped_pct"]
@@ -64,15 +69,18 @@ def headline(d: dict, means: list[str], se_keys: list[str], p_key: str) -> dict:
     return rows
 
 
-def record(path: str, n: int, land_n: int, offset: int) -> None:
+def record(path: str, n: int, land_n: int, offset: int, only: list[str] | None = None) -> None:
     rec = {}
     for i, (name, extra) in enumerate(LANE_CASES.items()):
+        if only and name not in only:
+            continue
         t = time.perf_counter()
         d = run(["-n", str(n), "--seed", str(1000 + 10 * i + offset), *extra])
         rec[name] = {"n": n, "means": headline(d, LANE_MEANS, [], "p_all_identified")}
         print(f"{name:12s} {n} replications in {time.perf_counter() - t:6.1f} s", file=sys.stderr)
-    d = run(["land-puca-thesis", "-n", str(land_n), "--seed", str(2000 + offset)])
-    rec["land"] = {"n": land_n, "means": headline(d, LAND_MEANS, LAND_SE, "p_all_cleared")}
+    if not only or "land" in only:
+        d = run(["land-puca-thesis", "-n", str(land_n), "--seed", str(2000 + offset)])
+        rec["land"] = {"n": land_n, "means": headline(d, LAND_MEANS, LAND_SE, "p_all_cleared")}
     with open(path, "w") as f:
         json.dump(rec, f, indent=1)
     print(f"recorded {path}", file=sys.stderr)
@@ -83,7 +91,7 @@ def compare(before: str, after: str) -> int:
     worst = 0.0
     print(f"| case | measure | before | after | difference | SE of difference | z |")
     print("|---|---|---:|---:|---:|---:|---:|")
-    for case in a:
+    for case in (c for c in a if c in b):
         for k, (m0, s0) in a[case]["means"].items():
             m1, s1 = b[case]["means"][k]
             se = math.hypot(s0, s1)
@@ -103,9 +111,10 @@ def main() -> int:
     ap.add_argument("--land-n", type=int, default=1000, help="land replications (default 1000)")
     ap.add_argument("--seed-offset", type=int, default=0,
                     help="added to every seed; use another value for 'after' (default 0)")
+    ap.add_argument("--only", nargs="+", metavar="CASE", help="record only these cases (and 'land')")
     a = ap.parse_args()
     if a.record:
-        record(a.record, a.n, a.land_n, a.seed_offset)
+        record(a.record, a.n, a.land_n, a.seed_offset, a.only)
         return 0
     if len(a.files) != 2:
         ap.error("give BEFORE and AFTER, or --record FILE")

@@ -1,6 +1,7 @@
 //! Vehicle kinematics (chapter IV) and navigation error: the models on their own, then through
 //! whole replications. Statistical checks use fixed seeds and tolerances of 4 standard errors.
 
+use swarmsearch_core::common::math;
 use serde_json::json;
 use std::f64::consts::PI;
 use std::path::Path;
@@ -34,7 +35,7 @@ fn tracked_heading_error_decays_as_exp_minus_k_t() {
         let err = e0 - p.psi;
         let discrete = e0 * (1.0 - 0.5 * h).powi((t * kinematics::STEPS) as i32);
         assert!((err - discrete).abs() < 1e-12, "t {t}: {err} vs {discrete}");
-        assert!((err - e0 * (-0.5 * t as f64).exp()).abs() < 0.01, "t {t}: {err}");
+        assert!((err - e0 * math::exp(-0.5 * t as f64)).abs() < 0.01, "t {t}: {err}");
     }
     // settles: after 20 s the error is below 1e-4 rad
     for _ in 0..10 {
@@ -82,7 +83,7 @@ fn straight_line_with_no_error_is_exact() {
             p = k.advance(p, psi, 0.0, 0.3048, 1.0);
         }
         assert_eq!(p.psi, psi, "{model}");
-        let (s, c) = psi.sin_cos();
+        let (s, c) = math::sin_cos(psi);
         assert!((p.x - 1.0 - 30.48 * c).abs() < 1e-9 && (p.y - 2.0 - 30.48 * s).abs() < 1e-9, "{model}");
     }
 }
@@ -94,7 +95,7 @@ fn steered_turn_rate_is_u_over_r_with_r_from_fig_4_2() {
                         "heading_gain_per_s": 5}));
     assert_eq!(k.model, KinModel::Steered);
     let r_min = turning_radius(0.3, 30f64.to_radians());
-    assert!((r_min - 0.3 / (2.0 * 30f64.to_radians().tan())).abs() < 1e-15);
+    assert!((r_min - 0.3 / (2.0 * math::tan(30f64.to_radians()))).abs() < 1e-15);
     // a small command is met exactly (beta below the limit) ...
     let (_, r) = k.response(0.3, 0.1);
     assert!((r - 0.1).abs() < 1e-12);
@@ -107,7 +108,7 @@ fn steered_turn_rate_is_u_over_r_with_r_from_fig_4_2() {
     for _ in 0..20 {
         // command always 90 deg to the left of the current heading: saturated
         p = k.advance(p, p.psi + PI / 2.0, 0.0, 0.3, 0.5);
-        let rad = (p.x - cx).hypot(p.y - cy);
+        let rad = math::hypot(p.x - cx, p.y - cy);
         // Euler drift over 10 s with h = 0.05 s stays within 3 % of the radius
         assert!((rad - r_min).abs() < 0.03 * r_min, "{rad} vs {r_min}");
     }
@@ -128,7 +129,7 @@ fn gauss_markov_has_its_sd_and_autocorrelation() {
     let xs: Vec<f64> = (0..n).map(|_| m.step(&mut rng)).collect();
     let mean = xs.iter().sum::<f64>() / n as f64;
     let var = xs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n as f64;
-    let a = (-1.0f64 / tau).exp();
+    let a = math::exp(-1.0f64 / tau);
     let lag = |k: usize| xs.windows(k + 1).map(|w| (w[0] - mean) * (w[k] - mean)).sum::<f64>() / (n - k) as f64 / var;
     // AR(1): var(sample variance) ~ 2 s^4 (1 + a^2) / (1 - a^2) / n; var(r1) ~ (1 - a^2) / n
     let var_se = (2.0 * sigma.powi(4) * (1.0 + a * a) / (1.0 - a * a) / n as f64).sqrt();
@@ -171,10 +172,11 @@ fn fnv(s: &str) -> u64 {
 }
 
 #[test]
-fn defaults_are_bit_identical_to_before_dynamics() {
-    // Recorded on main (commit 739a1f7, before this module) with the same probe: seed 7,
-    // replications 0..3 of the bundled scenario and of a 50-rock lane, through both steppers:
-    // (end_s, identified, encounters, FNV-1a of the Debug text of the whole ReplicationSummary).
+fn replications_are_bit_identical_to_the_recorded_ones() {
+    // Recorded with the portable math of issue #24 (the last deliberate change of results) with
+    // the same probe: seed 7, replications 0..3 of the bundled scenario and of a 50-rock lane,
+    // through both steppers: (end_s, identified, encounters, FNV-1a of the Debug text of the
+    // whole ReplicationSummary). RECORD=1 prints the lines instead of comparing them.
     let bundled = include_str!("../../../python/swarmsearch/scenarios/surf-zone-thesis.toml");
     let cases = [
         ("bundled", Scenario::from_toml_str(bundled, Path::new(".")).unwrap()),
@@ -187,29 +189,19 @@ fn defaults_are_bit_identical_to_before_dynamics() {
             m.stepping = st;
             for rep in 0..3u64 {
                 let r = m.replicate(7, rep);
-                got.push(format!("{name} {st:?} {rep} {} {} {} {:016x}", r.end_s, r.identified, r.encounters, fnv(&before_shapes(&format!("{r:?}")))));
+                got.push(format!("{name} {st:?} {rep} {} {} {} {:016x}", r.end_s, r.identified, r.encounters, fnv(&format!("{r:?}"))));
             }
         }
+    }
+    if std::env::var_os("RECORD").is_some() {
+        println!("{}", got.join("\n"));
+        return;
     }
     let expected: Vec<&str> = BASELINE.lines().map(str::trim).filter(|l| !l.is_empty()).collect();
     assert_eq!(got, expected);
 }
 
 const BASELINE: &str = include_str!("dynamics_baseline.txt");
-
-/// The Debug text as it was before issue #15 added fields (all empty or NaN without shapes):
-/// the obstacle outcomes' iou, covered and est_len, the board's hulls, the replication's shapes;
-/// and before issue #23 renamed the record `Replication` to `ReplicationSummary`.
-fn before_shapes(text: &str) -> String {
-    let text = text.replacen("ReplicationSummary {", "Replication {", 1);
-    let mut t = text.replace(", iou: NaN, covered: NaN, est_len: NaN", "").replace("shapes: [], ", "");
-    if let Some(a) = t.find("hulls: [") {
-        let b = a + t[a..].find("], mapped_count").expect("hulls precede mapped_count");
-        assert!(t[a + 8..b].chars().all(|c| "[], ".contains(c)), "a hull without shapes");
-        t.replace_range(a..b + 3, "");
-    }
-    t
-}
 
 #[test]
 fn error_settings_use_the_plain_stepper_and_both_agree() {
@@ -242,8 +234,8 @@ fn compass_bias_turns_a_straight_run_by_the_bias() {
         bias = d.nav.bias;
         if let (Some((x, y, cmd)), Mode::Disperse | Mode::Search) = (last, v.mode) {
             let (dx, dy) = (v.pose.x - x, v.pose.y - y);
-            if dx.hypot(dy) > 0.3 && (v.pose.heading.angle() - cmd).abs() < 1e-12 {
-                assert!((wrap(dy.atan2(dx) - (cmd - bias))).abs() < 1e-9);
+            if math::hypot(dx, dy) > 0.3 && (v.pose.heading.angle() - cmd).abs() < 1e-12 {
+                assert!((wrap(math::atan2(dy, dx) - (cmd - bias))).abs() < 1e-9);
                 checked += 1;
             }
         }
@@ -286,10 +278,10 @@ fn sensing_uses_the_truth_not_the_belief() {
             if let Mode::Classify { target, waited: 0, .. } = v.mode {
                 if prev[i] != 6 {
                     let t = &targets[target as usize];
-                    assert!((t.x - v.pose.x).hypot(t.y - v.pose.y) <= r_s + 1e-9);
+                    assert!(math::hypot(t.x - v.pose.x, t.y - v.pose.y) <= r_s + 1e-9);
                     let (bx, by) = v.belief();
                     n += 1;
-                    belief_out += usize::from((t.x - bx).hypot(t.y - by) > r_s);
+                    belief_out += usize::from(math::hypot(t.x - bx, t.y - by) > r_s);
                 }
             }
             prev[i] = v.mode.code();
@@ -311,7 +303,7 @@ fn mapped_rock_centres_carry_the_gps_error() {
             let r = m.replicate(9, rep);
             for (rock, out) in r.rocks.iter().zip(&r.board.rocks) {
                 if out.mapped_s >= 0 && !out.partial {
-                    errs.push((out.est_x - rock.x).hypot(out.est_y - rock.y));
+                    errs.push(math::hypot(out.est_x - rock.x, out.est_y - rock.y));
                 }
             }
         }

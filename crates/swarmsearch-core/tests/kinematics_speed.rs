@@ -2,11 +2,12 @@
 //! whole replications of tracked, steered and navigation-error scenarios, and every vehicle's
 //! pose every second, against digests recorded before the change.
 //!
-//! The digests in `DIGESTS` were recorded from the engine of commit 8e9a538 (before the
-//! speed-up; this file was its first change) with `RECORD=1 cargo test --release -p
+//! The digests in `DIGESTS` were recorded with the portable math of issue #24 (the last
+//! deliberate change of results) with `RECORD=1 cargo test --release -p
 //! swarmsearch-core --test kinematics_speed -- --nocapture`: with RECORD set the digest test
 //! prints its lines instead of comparing them.
 
+use swarmsearch_core::common::math;
 use serde_json::json;
 use std::path::Path;
 use swarmsearch_core::common::kinematics::{forward, track_speeds, turning_radius, wrap, Kinematics};
@@ -69,8 +70,7 @@ fn lines() -> Vec<String> {
                 }
             });
             let mut whole: u64 = 0xcbf2_9ce4_8422_2325;
-            // the record was named `Replication` when these digests were recorded
-            fnv(&mut whole, format!("{r:?}").replacen("ReplicationSummary {", "Replication {", 1).as_bytes());
+            fnv(&mut whole, format!("{r:?}").as_bytes());
             out.push(format!("{name} {rep} {} {} {whole:016x} {poses:016x}", r.identified, r.encounters));
         }
     }
@@ -178,7 +178,7 @@ fn the_steered_response_gives_the_bits_of_the_formula_as_printed() {
         }
         for u in [0.3048, 1.5, 1e-6] {
             for &r in &rates {
-                let beta = (l * r / (2.0 * u)).atan().clamp(-k.max_steer, k.max_steer);
+                let beta = math::atan(l * r / (2.0 * u)).clamp(-k.max_steer, k.max_steer);
                 let want = (u, u / turning_radius(l, beta));
                 let got = k.response(u, r);
                 assert_eq!((got.0.to_bits(), got.1.to_bits()), (want.0.to_bits(), want.1.to_bits()), "u {u:e}, r {r:e}, L {l}");
@@ -188,34 +188,34 @@ fn the_steered_response_gives_the_bits_of_the_formula_as_printed() {
 }
 
 const DIGESTS: &str = "
-tracked 0 31 90 d24b87e179b8c057 471c00a314f188f0
-tracked 1 29 79 46232e23eefdb543 3e1640a58e86782c
-steered 0 31 90 d24b87e179b8c057 359351bcf91e1494
-steered 1 29 79 46232e23eefdb543 976141b222e8d579
-steered-limit 0 23 48 7047ab77dad081de 3bbc21cc074757d4
-steered-limit 1 21 37 00120cadf955fbf4 9d924bbc252a72cc
-tracked-settles 0 23 51 dd7c2dbbbf6f2013 e399d3fa52725ea1
-tracked-settles 1 21 59 1f48d4e0952dbe10 1487bd503fcd2b45
-tracked-slow 0 21 53 ce57cb7d80a09f15 c6584fa1f766fc8c
-tracked-slow 1 22 54 18e63469d636b955 0e5bb6909d3815e4
-ideal-gm 0 24 69 2115692dce99855f 8ca0a76c75eb669f
-ideal-gm 1 32 101 133279201c71c176 2a145298a4e1e49a
-ideal-bias 0 36 88 45171cdb458344e7 c7c24e8967eebb6e
-ideal-bias 1 34 96 94e7b2fecd8ebb1c eee3fde9d652bb3a
-ideal-bounded 0 33 75 31c93746ecb32b4c e450f5f030788897
-ideal-bounded 1 42 127 38d5cb82fb1c080c 70a92c49199799ce
-tracked-nav-lawnmower 0 30 61 e43a93cc42680456 934622081add1958
-tracked-nav-lawnmower 1 19 28 929ce20bcb40b8e2 259d3f866956ea75
-steered-rocks-gps 0 27 71 feba0847acf4044d 0a74b6b670aac3fa
-steered-rocks-gps 1 20 45 e84fd0c605f88f6d c2e2ac369a80e44d
-tracked-rocks-nav 0 28 53 7d1005b34a3a4b86 dccc7a2d2347de9d
-tracked-rocks-nav 1 15 36 b7695172aa474cfe 2a43149b2ac8ec14
-tracked-shapes 0 26 65 ed504f2a0efbf02b 2085efa936038f92
-tracked-shapes 1 28 70 0803a5a714216cca 2e7e6a36293c9f55
-ideal-nav-shapes 0 19 45 3062860296eef340 3f2159fdf5332b04
-ideal-nav-shapes 1 27 67 b0b2dca739e2c477 b0956558c1ffcbe7
-tracked-fast 0 43 152 9c974453aa9c5241 2143f1ea589c24f4
-tracked-fast 1 48 180 bf7b1beca776b5f3 7afa87e9ff6ef65b
-steered-fast-nav 0 46 152 c789f3ce719a8b57 baf8a5c16549ceba
-steered-fast-nav 1 41 149 1543f4b07fc31cc4 e4298067ebc485f7
+tracked 0 31 90 b85fc0abfb69bff9 1adfa5216434cf09
+tracked 1 29 79 8b067c3a9f7af755 7b58f08b8fdb81aa
+steered 0 31 90 b85fc0abfb69bff9 471c61f44b744d5b
+steered 1 29 79 8b067c3a9f7af755 5523ab2995b25bf5
+steered-limit 0 23 48 4ed3b1f58de215c4 fc5c232e4e53d434
+steered-limit 1 21 37 003c65235d9cee2e 82426187b63dfa79
+tracked-settles 0 23 51 667d076c2ca4e9cd 88d3285d6d1a7e3c
+tracked-settles 1 21 59 71f3dfa90d26afc6 7ad53184304441cc
+tracked-slow 0 21 53 244df4a17b4b39bf 540b7dc057d8c4b4
+tracked-slow 1 22 54 69a6f0e4a2c35f1b 633de9dd23bae719
+ideal-gm 0 35 94 721059e1e3b2f04e 67541c613c9550ed
+ideal-gm 1 30 81 c92e81782c6bb918 0f8c6fdab1da3b89
+ideal-bias 0 36 88 e10908ec3698b87d bf6ac2612457951f
+ideal-bias 1 34 96 fd18f7e18c1847b2 75d196e0f4e19a3b
+ideal-bounded 0 33 75 463a4cda49f905ea fd01fff5e24ecf28
+ideal-bounded 1 42 127 02fd738fc61fb8f6 e1e1e85132d7c64a
+tracked-nav-lawnmower 0 33 79 c0f26e1c921e3005 5087c9d35ab3be7e
+tracked-nav-lawnmower 1 19 46 36fa2dd23929f777 8b1ebe629a398024
+steered-rocks-gps 0 27 71 801fc508c4cb3005 594fe88eb3e4b368
+steered-rocks-gps 1 20 45 ef0370e4dd856de5 2c044090f373a964
+tracked-rocks-nav 0 28 53 69bf9cb9516577b8 7870df65381c7696
+tracked-rocks-nav 1 15 36 8dc2414886648790 6bc43292fc8ae358
+tracked-shapes 0 26 65 43cbc3708a8c9613 3b93993ed5abcb50
+tracked-shapes 1 28 70 bf7ff9bf28320d57 9b5d112d70bf0f54
+ideal-nav-shapes 0 19 45 7fcc9aaaa85c757b f3c796c7b257f060
+ideal-nav-shapes 1 27 67 a3f40c19d9ab7590 8d66de64fa1617cb
+tracked-fast 0 43 152 39250089a031d983 81473e936a2ced96
+tracked-fast 1 48 180 bdfd3c8e7961e2c1 4d5ae358d15eccc3
+steered-fast-nav 0 49 146 82c938e1190ac734 e1fcf6d08f435069
+steered-fast-nav 1 50 210 4ecf4ab68958731d 54db58b46692158c
 ";

@@ -1,6 +1,7 @@
 //! The land UXO field (PUCA): each behaviour rule on one vehicle, validation, determinism, and
 //! properties over whole replications (inside the fence, clear of obstacles, every load delivered).
 
+use swarmsearch_core::common::math;
 use serde_json::{json, Value};
 use std::f64::consts::FRAC_PI_2;
 use std::path::Path;
@@ -204,7 +205,7 @@ fn behaviour_based_rotates_away_from_the_sector_the_obstacle_is_in() {
         let mut v = vehicle((10.0, 10.0), 0.0, &r);
         v.second(&mut w, &r, 1, &mut Stream::new(1, 6));
         assert!(matches!(v.acted, Mode::Rotate { .. }));
-        let turned = v.heading.y.atan2(v.heading.x);
+        let turned = math::atan2(v.heading.y, v.heading.x);
         if left {
             assert!((turned - r.rotate).abs() < 1e-9, "detect in the right sector: rotate left");
         } else {

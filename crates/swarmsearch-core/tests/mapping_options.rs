@@ -3,6 +3,7 @@
 //! (`obstacles.mapping_target_stop`); each rule on a vehicle (quiet-second stepping under them is
 //! checked in tests/stepping.rs).
 
+use swarmsearch_core::common::math;
 use serde_json::json;
 use std::path::Path;
 use swarmsearch_core::common::geometry::Heading;
@@ -114,7 +115,7 @@ fn beside_its_last_target(stop: &str, secs: u32) -> (Vec<f64>, Mode) {
     for t in 1..=secs {
         w.board.now = t;
         v.second(&mut w, &rules, &mut rng);
-        moved.push((v.pose.x - 20.0).hypot(v.pose.y - 40.0));
+        moved.push(math::hypot(v.pose.x - 20.0, v.pose.y - 40.0));
     }
     (moved, v.mode)
 }

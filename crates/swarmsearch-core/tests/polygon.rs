@@ -2,6 +2,7 @@
 //! (V.A: angle in = angle out), and no vehicle ever leaves an L-shaped or a trapezoid lane, over
 //! many seeds, whatever the policy's options; every vehicle reaches its zone and searches it.
 
+use swarmsearch_core::common::math;
 use serde_json::{json, Value};
 use std::path::Path;
 use swarmsearch_core::common::geometry::Heading;
@@ -24,7 +25,7 @@ fn poly(points: &[[f64; 2]]) -> Area {
 fn angle_to(h: Heading, dir: (f64, f64)) -> f64 {
     let n = (dir.0 * dir.0 + dir.1 * dir.1).sqrt();
     let c = (h.x * dir.0 + h.y * dir.1) / n;
-    let a = c.clamp(-1.0, 1.0).acos();
+    let a = math::acos(c.clamp(-1.0, 1.0));
     a.min(std::f64::consts::PI - a)
 }
 

@@ -3,6 +3,7 @@
 //! entry equals pi A / P whatever the turn range and TBHC (Cauchy's mean-chord formula, extended
 //! to random walks by Blanco & Fournier, 2003). Each tolerance is stated with its test.
 
+use swarmsearch_core::common::math;
 use serde_json::json;
 use std::path::Path;
 use swarmsearch_core::{Model, Scenario};
@@ -24,7 +25,7 @@ fn idealised(width: f64, length: f64, vehicles: u32, turn_deg: f64, tbhc: u32, d
 /// Wilson–Hilferty: the standard normal deviate of a chi-square value with `df` degrees of freedom.
 fn chi_square_z(chi2: f64, df: f64) -> f64 {
     let c = 2.0 / (9.0 * df);
-    ((chi2 / df).powf(1.0 / 3.0) - (1.0 - c)) / c.sqrt()
+    (math::powf(chi2 / df, 1.0 / 3.0) - (1.0 - c)) / c.sqrt()
 }
 
 #[test]

@@ -1,5 +1,7 @@
 //! Geometry primitives: unit headings, an inline floor.
 
+use crate::common::math;
+
 /// A unit heading vector (cos psi, sin psi): trigonometry only when a vehicle turns.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Heading {
@@ -9,19 +11,19 @@ pub struct Heading {
 
 impl Heading {
     pub fn from_angle(psi: f64) -> Heading {
-        let (s, c) = psi.sin_cos();
+        let (s, c) = math::sin_cos(psi);
         Heading { x: c, y: s }
     }
 
     /// Angle in [0, 2 pi), as the thesis's psi.
     pub fn angle(self) -> f64 {
-        let a = self.y.atan2(self.x);
+        let a = math::atan2(self.y, self.x);
         if a < 0.0 { a + std::f64::consts::TAU } else { a }
     }
 
     /// Turn by `delta` radians (counter-clockwise positive), renormalised.
     pub fn rotated(self, delta: f64) -> Heading {
-        let (s, c) = delta.sin_cos();
+        let (s, c) = math::sin_cos(delta);
         let (x, y) = (self.x * c - self.y * s, self.x * s + self.y * c);
         let n = (x * x + y * y).sqrt();
         Heading { x: x / n, y: y / n }

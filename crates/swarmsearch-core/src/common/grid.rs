@@ -1,6 +1,7 @@
 //! A uniform grid over fixed points (targets, later obstacle points), so a sensor query costs
 //! O(points nearby) instead of O(all points). Compressed rows: the points of a cell are contiguous.
 
+
 #[derive(Debug, Clone)]
 pub struct Grid {
     /// 1 / cell: cell indices by multiplication (monotonic, so queries and cells agree).
@@ -180,12 +181,13 @@ impl Clearance {
 #[cfg(test)]
 mod clearance_tests {
     use super::*;
+    use crate::common::math;
 
     #[test]
     fn clearance_never_exceeds_the_true_distance() {
         let mut s = crate::common::rng::Stream::new(4, 0);
         let pts: Vec<(f64, f64, f64)> = (0..60).map(|_| (s.range(0.0, 45.0), s.range(0.0, 380.0), s.range(0.0, 1.5))).collect();
-        let true_d = |x: f64, y: f64| pts.iter().map(|p| (p.0 - x).hypot(p.1 - y) - p.2).fold(f64::INFINITY, f64::min);
+        let true_d = |x: f64, y: f64| pts.iter().map(|p| math::hypot(p.0 - x, p.1 - y) - p.2).fold(f64::INFINITY, f64::min);
         let c = Clearance::around(45.0, 380.0, 0.5, 6.0, &pts);
         for _ in 0..20_000 {
             let (x, y) = (s.range(0.0, 45.0), s.range(0.0, 380.0));

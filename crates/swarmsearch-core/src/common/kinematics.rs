@@ -15,6 +15,7 @@
 //! Pure functions on plain state (`Pose`); the lane's vehicles drive through them in
 //! `lane/motion/dynamics.rs`. The continuous model is integrated with `STEPS` fixed Euler steps per move (deterministic).
 
+use crate::common::math;
 use crate::common::geometry::Heading;
 use serde::Serialize;
 
@@ -91,12 +92,12 @@ impl Memo {
         self.angle
     }
 
-    /// `psi.sin_cos()`.
+    /// `math::sin_cos(psi)`.
     #[inline]
     pub fn sin_cos(&mut self, psi: f64) -> (f64, f64) {
         if self.psi != Some(psi.to_bits()) {
             self.psi = Some(psi.to_bits());
-            (self.sin, self.cos) = psi.sin_cos();
+            (self.sin, self.cos) = math::sin_cos(psi);
         }
         (self.sin, self.cos)
     }
@@ -165,7 +166,7 @@ pub fn forward(vl: f64, vr: f64, d: f64) -> (f64, f64) {
 
 /// Turning radius of the steered vehicle at steering angle beta (Fig. 4.2: R = L / (2 tan beta)).
 pub fn turning_radius(wheelbase: f64, beta: f64) -> f64 {
-    wheelbase / (2.0 * beta.tan())
+    wheelbase / (2.0 * math::tan(beta))
 }
 
 /// `r.clamp(-max, max)`, out of line.
@@ -235,12 +236,12 @@ impl Kinematics {
                 if u_com <= 0.0 {
                     return (0.0, 0.0);
                 }
-                let beta = (self.wheelbase * r_com / (2.0 * u_com)).atan();
+                let beta = math::atan(self.wheelbase * r_com / (2.0 * u_com));
                 // within the limit (most steps): a branch, not min/max, on the heading's chain
                 let beta = if beta >= -self.max_steer && beta <= self.max_steer { beta } else { limit(beta, self.max_steer) };
                 // turning_radius L / (2 tan beta) as (L / 2) / tan beta: the same quotient of
                 // the same exact values (halving L and doubling tan beta are exact)
-                (u_com, u_com / (0.5 * self.wheelbase / beta.tan()))
+                (u_com, u_com / (0.5 * self.wheelbase / math::tan(beta)))
             }
         }
     }
@@ -285,7 +286,7 @@ impl Kinematics {
                     ur
                 }
             };
-            let (s, c) = q.psi.sin_cos();
+            let (s, c) = math::sin_cos(q.psi);
             let (dx, dy) = (u * c * h, u * s * h);
             q.x += dx;
             q.y += dy;

@@ -6,10 +6,13 @@
 //! Gauss-Markov process (exponential autocorrelation, time constant tau).
 //!
 //! The vehicle steers by what it believes; sensing and metrics use the truth. All randomness is
-//! drawn from the vehicle's own navigation stream (`Stream::fork`), never from the replication's
-//! stream, so that a scenario with no error reproduces every earlier result bit for bit.
+//! drawn from the vehicle's own navigation streams (`Stream::fork`: one for the compass, one for
+//! the position fixes), never from the replication's stream, so that a scenario with no error
+//! reproduces every earlier result bit for bit.
 
+use crate::common::math;
 use crate::common::rng::Stream;
+use std::cell::RefCell;
 use serde::Serialize;
 
 /// How DGPS position fixes are corrupted.
@@ -51,7 +54,7 @@ impl NavigationSpec {
 pub fn gauss(rng: &mut Stream) -> f64 {
     let u1 = 1.0 - rng.uniform(); // (0, 1]
     let u2 = rng.uniform();
-    (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+    (-2.0 * math::ln(u1)).sqrt() * math::cos(std::f64::consts::TAU * u2)
 }
 
 /// Gaussian with s.d. `sigma`, redrawn until |e| <= `bound` (gps_vh_err).
@@ -81,7 +84,7 @@ impl Markov {
         if sigma <= 0.0 {
             return Markov { x: 0.0, a: 1.0, q: 0.0 };
         }
-        let a = (-dt / tau).exp();
+        let a = math::exp(-dt / tau);
         Markov { x: sigma * gauss(rng), a, q: sigma * (1.0 - a * a).sqrt() }
     }
 
@@ -93,6 +96,22 @@ impl Markov {
     }
 }
 
+/// Key of a vehicle's position-fix stream, forked from its navigation stream.
+const GPS: u64 = 0x0000_0000_4750_5346;
+
+/// The position-fix error, drawn only when a reading is used (the lawnmower and mapping read it;
+/// random search never does) and yet a pure function of the second, whoever reads it and when:
+/// a bounded fix is drawn from a stream keyed by its second; a Gauss-Markov error is caught up
+/// second by second, in order, from its own stream, so the k-th second always takes the k-th draws.
+#[derive(Debug, Clone)]
+struct Fixes {
+    rng: Stream,
+    /// The second of `ex`, `ey`.
+    t: i64,
+    ex: f64,
+    ey: f64,
+}
+
 /// One vehicle's navigation errors.
 #[derive(Debug, Clone)]
 pub struct Nav {
@@ -102,9 +121,9 @@ pub struct Nav {
     bound: f64,
     gx: Markov,
     gy: Markov,
-    /// Current position error, belief minus truth, m.
-    pub ex: f64,
-    pub ey: f64,
+    fixes: RefCell<Fixes>,
+    /// Seconds since the start (one position fix, one compass update each).
+    t: i64,
     /// Constant compass bias, rad.
     pub bias: f64,
     /// Time-varying compass error, rad.
@@ -116,46 +135,107 @@ pub struct Nav {
 
 impl Nav {
     pub fn new(spec: &NavigationSpec, mut rng: Stream) -> Nav {
+        let mut gps_rng = rng.fork(GPS);
         let bias = spec.compass_bias_deg.to_radians() * if spec.compass_bias_deg > 0.0 { gauss(&mut rng) } else { 0.0 };
         let noise = Markov::new(spec.compass_noise_deg.to_radians(), spec.compass_tau_s, 1.0, &mut rng);
         let (gx, gy) = match spec.gps {
             Gps::GaussMarkov => (
-                Markov::new(spec.gps_sigma_m, spec.gps_tau_s, 1.0, &mut rng),
-                Markov::new(spec.gps_sigma_m, spec.gps_tau_s, 1.0, &mut rng),
+                Markov::new(spec.gps_sigma_m, spec.gps_tau_s, 1.0, &mut gps_rng),
+                Markov::new(spec.gps_sigma_m, spec.gps_tau_s, 1.0, &mut gps_rng),
             ),
-            _ => (Markov::new(0.0, 1.0, 1.0, &mut rng), Markov::new(0.0, 1.0, 1.0, &mut rng)),
+            _ => (Markov::new(0.0, 1.0, 1.0, &mut gps_rng), Markov::new(0.0, 1.0, 1.0, &mut gps_rng)),
         };
-        let mut nav = Nav { rng, gps: spec.gps, sigma: spec.gps_sigma_m, bound: spec.gps_bound_m, gx, gy, ex: 0.0, ey: 0.0, bias, noise, memo: Default::default() };
-        nav.fix();
-        nav
+        let fixes = RefCell::new(Fixes { rng: gps_rng, t: -1, ex: 0.0, ey: 0.0 });
+        Nav { rng, gps: spec.gps, sigma: spec.gps_sigma_m, bound: spec.gps_bound_m, gx, gy, fixes, t: 0, bias, noise, memo: Default::default() }
     }
 
-    fn fix(&mut self) {
-        match self.gps {
-            Gps::None => {}
-            Gps::Bounded => {
-                self.ex = bounded_gauss(&mut self.rng, self.sigma, self.bound);
-                self.ey = bounded_gauss(&mut self.rng, self.sigma, self.bound);
-            }
-            Gps::GaussMarkov => {
-                self.ex = self.gx.x;
-                self.ey = self.gy.x;
-            }
+    /// The position-fix error now, belief minus truth, m.
+    pub fn position_error(&self) -> (f64, f64) {
+        if self.gps == Gps::None {
+            return (0.0, 0.0);
         }
+        let mut f = self.fixes.borrow_mut();
+        if f.t != self.t {
+            match self.gps {
+                Gps::None => {}
+                Gps::Bounded => {
+                    let mut at = f.rng.fork(self.t as u64);
+                    f.ex = bounded_gauss(&mut at, self.sigma, self.bound);
+                    f.ey = bounded_gauss(&mut at, self.sigma, self.bound);
+                }
+                Gps::GaussMarkov => {
+                    let (mut gx, mut gy) = if f.t < 0 { (self.gx, self.gy) } else { (Markov { x: f.ex, ..self.gx }, Markov { x: f.ey, ..self.gy }) };
+                    for _ in f.t.max(0)..self.t {
+                        gx.step(&mut f.rng);
+                        gy.step(&mut f.rng);
+                    }
+                    (f.ex, f.ey) = (gx.x, gy.x);
+                }
+            }
+            f.t = self.t;
+        }
+        (f.ex, f.ey)
     }
 
-    /// Advance the errors by one second (one position fix, one compass update).
+    /// Advance the errors by one second (one compass update; the position fix moves on too, drawn
+    /// when read).
     pub fn tick(&mut self) {
         self.noise.step(&mut self.rng);
-        if self.gps == Gps::GaussMarkov {
-            self.gx.step(&mut self.rng);
-            self.gy.step(&mut self.rng);
-        }
-        self.fix();
+        self.t += 1;
     }
 
     /// The compass error now (measured minus true heading), rad.
     pub fn compass_error(&self) -> f64 {
         self.bias + self.noise.x
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn spec(gps: Gps) -> NavigationSpec {
+        NavigationSpec { gps, gps_sigma_m: 1.0, gps_bound_m: 2.5, gps_tau_s: 30.0, compass_bias_deg: 0.0, compass_noise_deg: 2.0, compass_tau_s: 60.0 }
+    }
+
+    /// The fix at second t, read after ticking to t; `reads` are the seconds read on the way.
+    fn fixes(gps: Gps, reads: &[i64], until: i64) -> Vec<(i64, (f64, f64))> {
+        let mut nav = Nav::new(&spec(gps), Stream::new(3, 1));
+        let mut out = Vec::new();
+        for t in 0..=until {
+            if reads.contains(&t) {
+                out.push((t, nav.position_error()));
+            }
+            nav.tick();
+        }
+        out
+    }
+
+    #[test]
+    fn a_fix_depends_on_its_second_not_on_who_read_it_before() {
+        for gps in [Gps::Bounded, Gps::GaussMarkov] {
+            let every: Vec<i64> = (0..=400).collect();
+            let all = fixes(gps, &every, 400);
+            let sparse = fixes(gps, &[7, 50, 51, 399], 400);
+            for (t, e) in sparse {
+                assert_eq!(all[t as usize].1, e, "{gps:?} at {t}");
+            }
+            assert_ne!(all[1].1, all[2].1, "{gps:?}: the fix moves on each second");
+        }
+    }
+
+    #[test]
+    fn the_gauss_markov_fix_has_its_law() {
+        // sd sigma = 1 and lag-1 correlation a = exp(-1/30) = 0.967, read every 10th second over
+        // 200 000 s (20 000 reads, about 6 700 tau-independent ones): the sample variance's
+        // standard error is about sqrt(2 / 6 700) = 0.017 of sigma^2, the lag-10 correlation's
+        // (exp(-1/3) = 0.717) about 0.01; tolerances are 4 standard errors
+        let reads: Vec<i64> = (0..200_000).step_by(10).collect();
+        let xs: Vec<f64> = fixes(Gps::GaussMarkov, &reads, 200_000).into_iter().map(|(_, e)| e.0).collect();
+        let n = xs.len() as f64;
+        let var = xs.iter().map(|x| x * x).sum::<f64>() / n;
+        let lag = xs.windows(2).map(|w| w[0] * w[1]).sum::<f64>() / (n - 1.0) / var;
+        assert!((var - 1.0).abs() < 4.0 * 0.017, "variance {var}");
+        assert!((lag - crate::common::math::exp(-10.0 / 30.0)).abs() < 0.04, "lag-10 correlation {lag}");
     }
 }

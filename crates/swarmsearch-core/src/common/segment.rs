@@ -2,6 +2,7 @@
 //! distances, a grid over segments (a query costs O(segments nearby)), point in ring, convex
 //! hull, and the area overlap (IoU) of two convex polygons by clipping.
 
+
 pub type P = (f64, f64);
 
 /// The point of segment a-b nearest to p.
@@ -229,6 +230,7 @@ impl SegGrid {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::common::math;
 
     #[test]
     fn hull_area_and_iou_of_squares() {
@@ -247,14 +249,14 @@ mod tests {
             let a = (s.range(-2.0, 2.0), s.range(-2.0, 2.0));
             let b = (s.range(-2.0, 2.0), s.range(-2.0, 2.0));
             let th = s.range(-3.2, 3.2);
-            let h = (th.cos(), th.sin());
-            let got = closest_in_sector((0.0, 0.0), h, a, b).map(|q| q.0.hypot(q.1));
+            let h = (math::cos(th), math::sin(th));
+            let got = closest_in_sector((0.0, 0.0), h, a, b).map(|q| math::hypot(q.0, q.1));
             // brute force: the nearest of many points of the segment inside the sector
             let brute = (0..=4000)
                 .map(|k| k as f64 / 4000.0)
                 .map(|t| (a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1)))
-                .filter(|q| q.0 * h.0 + q.1 * h.1 >= q.0.hypot(q.1) * std::f64::consts::FRAC_1_SQRT_2 - 1e-12)
-                .map(|q| q.0.hypot(q.1))
+                .filter(|q| q.0 * h.0 + q.1 * h.1 >= math::hypot(q.0, q.1) * std::f64::consts::FRAC_1_SQRT_2 - 1e-12)
+                .map(|q| math::hypot(q.0, q.1))
                 .fold(f64::INFINITY, f64::min);
             match got {
                 Some(d) => assert!(d <= brute + 1e-9 && (brute.is_infinite() || brute - d < 2e-3), "{d} {brute}"),

@@ -1,5 +1,6 @@
 //! The land scenario compiled into the constants a vehicle's second reads.
 
+use crate::common::math;
 use super::spec::{AvoidancePolicy, BiasReset, BoundaryPolicy, LandScenario};
 
 /// The scenario compiled into step constants (radians, metres per second).
@@ -43,7 +44,7 @@ impl Rules {
             target_radius: sc.sensor.target_radius_m,
             detection_p: sc.sensor.detection_p,
             obstacle_radius: sc.sensor.obstacle_radius_m,
-            sector_cos: sc.sensor.obstacle_sector_deg.to_radians().cos(),
+            sector_cos: math::cos(sc.sensor.obstacle_sector_deg.to_radians()),
             boundary: sc.boundary.policy,
             fence_back_up: sc.boundary.back_up_m,
             fence_turn: sc.boundary.turn_deg.to_radians(),

@@ -8,14 +8,23 @@ use crate::lane::vehicle::Vehicle;
 use crate::lane::world::World;
 use super::MOVE_EPS;
 
+/// Where a vehicle at `pose` believes it is: the truth plus its position-fix error (read now).
+#[inline]
+pub(crate) fn believed(pose: &crate::lane::vehicle::Pose, dynamics: &Option<Box<crate::lane::motion::model::Dynamics>>) -> (f64, f64) {
+    match dynamics {
+        None => (pose.x, pose.y),
+        Some(d) => {
+            let (ex, ey) = d.nav.position_error();
+            (pose.x + ex, pose.y + ey)
+        }
+    }
+}
+
 impl Vehicle {
     /// Where the vehicle believes it is: the truth plus its position-fix error.
     #[inline]
     pub fn belief(&self) -> (f64, f64) {
-        match &self.dynamics {
-            None => (self.pose.x, self.pose.y),
-            Some(d) => (self.pose.x + d.nav.ex, self.pose.y + d.nav.ey),
-        }
+        believed(&self.pose, &self.dynamics)
     }
 
     /// Position-fix error now (belief minus truth).
@@ -23,7 +32,7 @@ impl Vehicle {
     pub fn nav_error(&self) -> (f64, f64) {
         match &self.dynamics {
             None => (0.0, 0.0),
-            Some(d) => (d.nav.ex, d.nav.ey),
+            Some(d) => d.nav.position_error(),
         }
     }
 

@@ -13,6 +13,7 @@ pub mod shapes;
 pub use rocks::{point_count, ring_points};
 pub use sensor::{Contact, NO_POINT};
 
+use crate::common::math;
 use crate::common::geometry::floor;
 use crate::common::grid::{Clearance, Grid};
 use crate::lane::area::BOUND_EPS;
@@ -60,7 +61,7 @@ impl Obstacles {
             let th = std::f64::consts::TAU / n as f64;
             for k in 0..n {
                 let a = k as f64 * th;
-                points.push((r.x + r.diameter / 2.0 * a.cos(), r.y + r.diameter / 2.0 * a.sin()));
+                points.push((r.x + r.diameter / 2.0 * math::cos(a), r.y + r.diameter / 2.0 * math::sin(a)));
                 point_rock.push(i as u32);
             }
         }
@@ -109,7 +110,7 @@ impl Obstacles {
             None => {
                 let r = &self.rocks[ob as usize];
                 let (dx, dy) = (x - r.x, y - r.y);
-                let d = dx.hypot(dy);
+                let d = math::hypot(dx, dy);
                 let k = if d > 0.0 { r.diameter / 2.0 / d } else { 0.0 };
                 ((r.x + dx * k, r.y + dy * k), d - r.diameter / 2.0)
             }
@@ -277,7 +278,7 @@ mod tests {
         let o = Obstacles::from_rocks(45.72, 384.0, vec![Rock { x: 10.0, y: 10.0, diameter: 4.0 * FT }]);
         assert_eq!(o.points.len(), (std::f64::consts::PI * 4.0).floor() as usize + 1);
         for &(px, py) in &o.points {
-            assert!(((px - 10.0).hypot(py - 10.0) - 2.0 * FT).abs() < 1e-12);
+            assert!((math::hypot(px - 10.0, py - 10.0) - 2.0 * FT).abs() < 1e-12);
         }
         assert!(o.inside(10.0, 10.0));
         assert!(!o.inside(10.0 + 2.1 * FT, 10.0));
@@ -290,7 +291,7 @@ mod tests {
         assert!(o.sense(9.0, 10.0, (1.0, 0.0), 1.2192).is_some());
         assert!(o.sense(11.0, 10.0, (1.0, 0.0), 1.2192).is_none());
         let a = 60f64.to_radians();
-        assert!(o.sense(10.0 - a.cos(), 10.0 - a.sin(), (1.0, 0.0), 1.2192).is_none());
+        assert!(o.sense(10.0 - math::cos(a), 10.0 - math::sin(a), (1.0, 0.0), 1.2192).is_none());
         assert!(o.sense(8.0, 10.0, (1.0, 0.0), 1.2192).is_none(), "out of range");
     }
 

@@ -1,6 +1,7 @@
 //! The obstacle sensor (srh_ob): the nearest obstacle point within its radius in the +-45 deg
 //! sector ahead, rock points and shapes' outlines alike, and the contact it reports.
 
+use crate::common::math;
 use super::{Obstacles, MARGIN};
 
 /// Where an obstacle was sensed: the point, its obstacle (a rock, or a shape numbered after the
@@ -32,7 +33,7 @@ impl Obstacles {
         match self.shapes.sense(x, y, heading, r) {
             Some((i, q, d)) if rock.is_none_or(|c| d < c.dist) => {
                 let dir = if d > 0.0 { ((q.0 - x) / d.max(1e-12), (q.1 - y) / d.max(1e-12)) } else { heading };
-                let n = dir.0.hypot(dir.1);
+                let n = math::hypot(dir.0, dir.1);
                 let dir = if n > 0.0 { (dir.0 / n, dir.1 / n) } else { heading };
                 Some(Contact { point: NO_POINT, rock: i + self.rocks.len() as u32, at: q, dir, dist: d })
             }
@@ -70,10 +71,10 @@ impl Obstacles {
     pub fn contact_with(&self, rock: u32, x: f64, y: f64) -> Contact {
         if self.shape_of(rock).is_some() {
             let (q, d) = self.nearest_on(rock, x, y);
-            let n = (q.0 - x).hypot(q.1 - y).max(1e-12);
+            let n = math::hypot(q.0 - x, q.1 - y).max(1e-12);
             return Contact { point: NO_POINT, rock, at: q, dir: ((q.0 - x) / n, (q.1 - y) / n), dist: d.max(0.0) };
         }
-        let dist = |i: usize| (self.points[i].0 - x).hypot(self.points[i].1 - y);
+        let dist = |i: usize| math::hypot(self.points[i].0 - x, self.points[i].1 - y);
         let point = self.points_of(rock).min_by(|&a, &b| dist(a).total_cmp(&dist(b))).expect("a rock has points");
         let d = dist(point).max(1e-12);
         let (px, py) = self.points[point];

@@ -3,6 +3,7 @@
 //! ring), the nearest point in the obstacle sensor's +-45 deg sector (III.C's sensor, applied to
 //! shapes), "would this move touch a shape", all O(segments nearby).
 
+use crate::common::math;
 use crate::common::grid::Clearance;
 use crate::common::segment::{self, closest, closest_in_sector, d2, in_ring, seg_dist2, SegGrid, P};
 use crate::lane::spec::shapes::{bbox, Shape};
@@ -59,7 +60,7 @@ impl ShapeSet {
     fn covering_circles(&self, spacing: f64) -> Vec<(f64, f64, f64)> {
         let mut out = Vec::new();
         for (k, &(a, b)) in self.segs.iter().enumerate() {
-            let len = (b.0 - a.0).hypot(b.1 - a.1);
+            let len = math::hypot(b.0 - a.0, b.1 - a.1);
             let n = (len / spacing).ceil().max(1.0) as usize;
             let step = len / n as f64;
             for i in 0..=n {
@@ -169,7 +170,7 @@ impl ShapeSet {
         for v in s.vertices() {
             for k in 0..16 {
                 let a = k as f64 * std::f64::consts::TAU / 16.0;
-                pts.push((v.0 + s.half_width * a.cos(), v.1 + s.half_width * a.sin()));
+                pts.push((v.0 + s.half_width * math::cos(a), v.1 + s.half_width * math::sin(a)));
             }
         }
         segment::convex_hull(&pts)

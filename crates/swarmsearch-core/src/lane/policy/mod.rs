@@ -69,12 +69,13 @@ impl SearchPlan {
     }
 
     /// Whether transit has brought the vehicle to its zone (random search: its true y at the
-    /// zone's seaward bound) or to its first track (lawnmower, by position fix).
+    /// zone's seaward bound) or to its first track (lawnmower, by position fix). The fix is read
+    /// only by a plan that uses it (common/navigation.rs draws it when read).
     #[inline]
-    pub fn arrived(&self, y: f64, believed_y: f64, zone_lo: f64) -> bool {
+    pub fn arrived(&self, y: f64, believed_y: impl FnOnce() -> f64, zone_lo: f64) -> bool {
         match self {
             SearchPlan::Random => y >= zone_lo,
-            SearchPlan::Lawnmower(l) => believed_y >= l.first_y() - ON_TRACK,
+            SearchPlan::Lawnmower(l) => believed_y() >= l.first_y() - ON_TRACK,
         }
     }
 
@@ -82,23 +83,26 @@ impl SearchPlan {
     /// track (in transit or stepping over) is cut short so as to end on it, not up to a move
     /// beyond it (which would open gaps of up to s + U between tracks).
     #[inline]
-    pub fn move_len(&self, len: f64, in_transit: bool, believed_y: f64) -> f64 {
+    pub fn move_len(&self, len: f64, in_transit: bool, believed_y: impl FnOnce() -> f64) -> f64 {
         let SearchPlan::Lawnmower(l) = self else { return len };
         let goal = match in_transit {
             true => l.first_y(),
             false if l.stepping => l.tracks[l.i + 1],
             false => return len,
         };
-        len.min((goal - believed_y).max(ON_TRACK))
+        len.min((goal - believed_y()).max(ON_TRACK))
     }
 
-    /// After a move to the believed position (bx, by): the lawnmower's turn at a leg's or a
-    /// step-over's end; None for random search (whose boundary rule applies).
+    /// After a move, given the believed position: the lawnmower's turn at a leg's or a
+    /// step-over's end; None for random search (whose boundary rule applies; no fix is read).
     #[inline]
-    pub fn after_move(&mut self, bx: f64, by: f64) -> Option<Turn> {
+    pub fn after_move(&mut self, belief: impl FnOnce() -> (f64, f64)) -> Option<Turn> {
         match self {
             SearchPlan::Random => None,
-            SearchPlan::Lawnmower(l) => Some(l.after_move(bx, by)),
+            SearchPlan::Lawnmower(l) => {
+                let (bx, by) = belief();
+                Some(l.after_move(bx, by))
+            }
         }
     }
 

@@ -3,6 +3,7 @@
 //! (a polyline of coils about 1 m wide) and polygons. As plain data: segments with a half-width
 //! (a polygon's ring has none and its inside counts). Random placement follows the rocks' rule.
 
+use crate::common::math;
 use serde::Serialize;
 use serde_json::Value;
 use crate::common::reader::{Reader, FT};
@@ -55,7 +56,7 @@ impl Shape {
         let segs = (0..3)
             .map(|k| {
                 let a = rotation + k as f64 * std::f64::consts::FRAC_PI_3;
-                let (dx, dy) = (size / 2.0 * a.cos(), size / 2.0 * a.sin());
+                let (dx, dy) = (size / 2.0 * math::cos(a), size / 2.0 * math::sin(a));
                 ((x - dx, y - dy), (x + dx, y + dy))
             })
             .collect();
@@ -65,7 +66,7 @@ impl Shape {
     /// Concertina wire along a polyline.
     pub fn wire(pts: &[P]) -> Shape {
         let segs = pts.windows(2).map(|w| (w[0], w[1])).collect();
-        let size = pts.windows(2).map(|w| (w[1].0 - w[0].0).hypot(w[1].1 - w[0].1)).sum();
+        let size = pts.windows(2).map(|w| math::hypot(w[1].0 - w[0].0, w[1].1 - w[0].1)).sum();
         Shape { kind: ShapeKind::Wire, segs, half_width: WIRE_HALF_WIDTH, ring: Vec::new(), size, centre: box_centre(pts) }
     }
 
@@ -115,11 +116,11 @@ pub fn random(width: f64, length: f64, hedgehogs: u32, size: [f64; 2], wires: u3
         }
     }
     for _ in 0..wires {
-        let l = rng.range(wire_len[0], wire_len[1]).min(width.hypot(length) * 0.99);
+        let l = rng.range(wire_len[0], wire_len[1]).min(math::hypot(width, length) * 0.99);
         for tries in 1.. {
             let (x, y) = (rng.range(0.0, width), rng.range(0.0, length));
             let a = rng.range(0.0, std::f64::consts::PI);
-            let (dx, dy) = (l / 2.0 * a.cos(), l / 2.0 * a.sin());
+            let (dx, dy) = (l / 2.0 * math::cos(a), l / 2.0 * math::sin(a));
             let (p, q) = ((x - dx, y - dy), (x + dx, y + dy));
             // its ends and points along it (a concave area can bend between two inside ends)
             let ends = [p, q].iter().all(|e| (0.0..=width).contains(&e.0) && (0.0..=length).contains(&e.1) && inside(e.0, e.1));
@@ -129,7 +130,7 @@ pub fn random(width: f64, length: f64, hedgehogs: u32, size: [f64; 2], wires: u3
             });
             let near = |c: P| {
                 let k = crate::common::segment::closest(c, p, q);
-                (k.0 - c.0).hypot(k.1 - c.1) < WIRE_HALF_WIDTH + FT
+                math::hypot(k.0 - c.0, k.1 - c.1) < WIRE_HALF_WIDTH + FT
             };
             if (inside && !clear_pts().any(near)) || tries > 10_000 {
                 out.push(Shape::wire(&[p, q]));

@@ -13,6 +13,7 @@
 //! mapped from the side seen (flagged partial); an unfinished circumnavigation is abandoned
 //! after `obstacles.max_mapping_s`.
 
+use crate::common::math;
 use crate::common::bits::set_bit;
 use crate::common::geometry::Heading;
 use crate::common::rng::Stream;
@@ -202,7 +203,7 @@ impl Vehicle {
         };
         let tg = &w.field.targets[t as usize];
         let (dx, dy) = (tg.x - self.pose.x, tg.y - self.pose.y);
-        let d = dx.hypot(dy).max(1e-12);
+        let d = math::hypot(dx, dy).max(1e-12);
         let ahead = dx * self.pose.heading.x + dy * self.pose.heading.y >= d * std::f64::consts::FRAC_1_SQRT_2;
         let turn_away = |v: &mut Vehicle| v.pose.heading = Heading { x: dx / d, y: dy / d }.rotated(LEFT_50);
         if Some(t) == self.memory.last_to || Some(t) == self.memory.last_nto {

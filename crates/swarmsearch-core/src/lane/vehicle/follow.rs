@@ -13,6 +13,7 @@
 //! `escape_radius_m` of one point for `escape_after_s`) follows the nearest obstacle's wall until
 //! it is twice that radius from where it began, or for `escape_after_s` at most.
 
+use crate::common::math;
 use crate::common::geometry::Heading;
 use crate::common::segment::d2;
 use crate::lane::obstacles::estimate::estimate;
@@ -83,7 +84,7 @@ impl Vehicle {
                 let (lo, hi) = w.field.lane.zone(self.assignment.zone);
                 let (dx, dy) = (w.field.lane.width / 2.0 - self.pose.x, (lo + hi) / 2.0 - self.pose.y);
                 if dx != 0.0 || dy != 0.0 {
-                    self.pose.heading = Heading::from_angle(dy.atan2(dx));
+                    self.pose.heading = Heading::from_angle(math::atan2(dy, dx));
                     self.sync_heading();
                 }
                 false

@@ -366,7 +366,7 @@ impl Vehicle {
     /// The length of the next move of `len`, as the plan cuts it (lane/policy).
     #[inline]
     pub(crate) fn move_len(&self, len: f64) -> f64 {
-        self.assignment.plan.move_len(len, matches!(self.mode, Mode::Transit), self.belief().1)
+        self.assignment.plan.move_len(len, matches!(self.mode, Mode::Transit), || self.belief().1)
     }
 
     /// Follow the plan's turn; returns whether the vehicle stops (its plan is done: random

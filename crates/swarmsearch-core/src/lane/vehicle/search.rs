@@ -9,6 +9,7 @@ use crate::lane::sensor::{self, Call, Ignore};
 use crate::lane::spec::{Memory, OnDetection};
 use crate::lane::world::World;
 use super::{Mode, Vehicle};
+use crate::lane::motion::dynamics::believed;
 
 impl Vehicle {
     /// Sense and move in sub-steps until something stops the vehicle or the second is over:
@@ -52,8 +53,8 @@ impl Vehicle {
                 return moved;
             }
             moved = true;
-            let (bx, by) = self.belief();
-            if let Some(turn) = self.assignment.plan.after_move(bx, by) {
+            let (pose, dynamics) = (&self.pose, &self.dynamics);
+            if let Some(turn) = self.assignment.plan.after_move(|| believed(pose, dynamics)) {
                 // the lawnmower turns at a leg's or a step-over's end, not at the zone's bounds
                 if self.follow(turn) {
                     return moved;

@@ -1,6 +1,7 @@
 //! Release and transit (II.C; init_veh, chk_zone): a vehicle leaves its seaward corner at its
 //! release time, drives to its zone at transit speed sensing nothing, and enters it.
 
+use crate::common::math;
 use crate::common::geometry::Heading;
 use crate::common::rng::Stream;
 use crate::lane::rules::Rules;
@@ -20,7 +21,7 @@ impl Vehicle {
             let tx = rng.range(x0, x1);
             let (dx, dy) = (tx - self.pose.x, lo - self.pose.y);
             if dx != 0.0 || dy != 0.0 {
-                self.pose.heading = Heading::from_angle(dy.atan2(dx));
+                self.pose.heading = Heading::from_angle(math::atan2(dy, dx));
             }
         }
         self.assignment.transit_heading = self.pose.heading;
@@ -43,7 +44,7 @@ impl Vehicle {
                 return moved;
             }
             moved = true;
-            if self.assignment.plan.arrived(self.pose.y, self.belief().1, w.field.lane.zone(self.assignment.zone).0) {
+            if self.assignment.plan.arrived(self.pose.y, || self.belief().1, w.field.lane.zone(self.assignment.zone).0) {
                 self.enter_zone(rules, rng);
                 return moved;
             }
