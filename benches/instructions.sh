@@ -30,4 +30,5 @@ done <<'CASES'
 1000-vehicles,0-rocks,1h 1 {"mission":{"end_when_all_identified":false,"duration_s":3600},"sensor":{"obstacle_radius_m":0.6096},"fleet":{"vehicles":1000}}
 tracked,25-vehicles,1h 2 {"mission":{"end_when_all_identified":false,"duration_s":3600},"sensor":{"obstacle_radius_m":0.6096},"kinematics":{"model":"tracked"}}
 steered,25-vehicles,1h 2 {"mission":{"end_when_all_identified":false,"duration_s":3600},"sensor":{"obstacle_radius_m":0.6096},"kinematics":{"model":"steered"}}
+gauss-markov-gps-1m,compass-2deg,1h 2 {"mission":{"end_when_all_identified":false,"duration_s":3600},"sensor":{"obstacle_radius_m":0.6096},"navigation":{"gps":"gauss-markov","gps_sigma_m":1,"compass_noise_deg":2}}
 CASES
