@@ -268,14 +268,16 @@ class Result:
             "vehicle_steps_per_s": self.vehicle_steps_per_s if self.wall_s > 0 else None,
         }
 
-    def save(self, out_dir: str | Path) -> Path:
+    def save(self, out_dir: str | Path, overwrite: bool = False) -> Path:
         """Write summary.parquet, curves.parquet, targets.csv (and .parquet), scenario.toml,
         run.json (versions, seed, replications, overrides, the scenario's hash, the command line,
         start and wall times: :mod:`swarmsearch.provenance`), clearance.png, and with obstacles
         obstacles.parquet and mapped.parquet. :meth:`load` reads the folder back. A result
         stored in ``out_dir`` (``run(..., out=out_dir)``) already has its per-replication tables
-        there: the rest is written (:mod:`swarmsearch.results_io`)."""
-        return results_io.save(self, out_dir)
+        there: the rest is written (:mod:`swarmsearch.results_io`). Any other folder that holds
+        files is refused (FolderInUseError) unless ``overwrite``; the new folder is written beside
+        it and swapped in whole once complete, so that the old files never mix with the new."""
+        return results_io.save(self, out_dir, overwrite)
 
     #: the per-replication tables also written as CSV
     CSV_TABLES: tuple[str, ...] = ()

@@ -17,7 +17,7 @@ from typing import TYPE_CHECKING
 
 import pandas as pd
 
-from . import coverage, kinds
+from . import coverage, folder_swap, kinds
 from .provenance import read_run_json, write_run_json
 from .scenario import Scenario
 
@@ -25,13 +25,25 @@ if TYPE_CHECKING:  # pragma: no cover
     from .result import Result
 
 
-def save(result: Result, out_dir: str | Path) -> Path:
+def save(result: Result, out_dir: str | Path, overwrite: bool = False) -> Path:
     """Write ``result``'s folder (see :meth:`swarmsearch.Result.save`); a result stored in
-    ``out_dir`` already has its per-replication tables there: the rest is written."""
+    ``out_dir`` already has its per-replication tables there: the rest is written. Any other
+    result is written beside ``out_dir`` and swapped in whole once complete
+    (:mod:`swarmsearch.folder_swap`); an ``out_dir`` holding files is refused unless ``overwrite``."""
+    out = Path(out_dir)
+    if result._folder is not None and result._folder == folder_swap.target(out):
+        _write(result, out)
+        return out
+    with folder_swap.ReplacedFolder(out, overwrite) as folder:
+        _write(result, folder.partial)
+        folder.complete()
+    return out
+
+
+def _write(result: Result, out: Path) -> None:
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
-    out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     if result._folder != out.resolve():
         for name, frame in result._replication_tables().items():
@@ -51,7 +63,6 @@ def save(result: Result, out_dir: str | Path) -> Path:
     if result.coverage_maps is not None:  # coverage.parquet, swept.parquet, coverage.png
         coverage.save(result, out)
     result.provenance = write_run_json(result, out)
-    return out
 
 
 def load(folder: str | Path, classes: Mapping[str, type[Result]]) -> Result:

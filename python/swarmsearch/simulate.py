@@ -20,7 +20,7 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Any, Callable
 
-from . import _native, models
+from . import _native, folder_swap, models
 from ._native import MAX_SEED, trace  # noqa: F401 - the engine's trace, as `swarmsearch.simulate.trace`
 from .errors import RunArgumentError, whole_number
 from .result import Result
@@ -196,7 +196,9 @@ def run(
     ``replications``, and every figure is the same, bit for bit. ``result.save(out)`` then
     writes the rest (targets, scenario.toml, run.json, clearance.png); :mod:`swarmsearch.stored`.
     A run with coverage maps is held in memory all the same (its per-replication swept curves
-    are not streamed).
+    are not streamed). A streamed run's ``out`` must be new or empty (FolderInUseError, before
+    the run: the old files would mix with the new; ``Result.save(DIR, overwrite=True)`` replaces
+    a saved result whole).
 
     ``coverage=CELL_M`` (a lane) also records the coverage maps on a grid of CELL_M-metre cells,
     at ``coverage_times`` (minutes; default every 30 min and the mission's end), with the residual
@@ -217,6 +219,9 @@ def run(
     maps = None
     if coverage is not None or coverage_times is not None or threat_density is not None:
         maps = coverage_request(model, resolved, coverage, coverage_times, threat_density)
+    if out is not None and maps is None and folder_swap.holds_files(out):
+        raise folder_swap.FolderInUseError(f"run(out={os.fspath(out)!r}): the folder already holds files; a "
+                                           "streamed run writes into a new or empty folder")
     started_at = now()
     started = time.perf_counter()
     with progress_bar(replications, label, progress) as advance:

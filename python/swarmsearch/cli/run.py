@@ -10,9 +10,11 @@ import sys
 import tempfile
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 from .. import models
 from ..errors import RunArgumentError
+from ..folder_swap import FolderInUseError, ReplacedFolder
 from ..kinds import DEFAULT_SCENARIO
 from ..limits import disk_problem, result_problem, threads_arg
 from ..scenario import Scenario, load as read_scenario, names as scenario_names
@@ -45,7 +47,10 @@ def register(commands: argparse._SubParsersAction) -> None:
     run_cmd.add_argument("--out", metavar="DIR",
                          help="write summary.parquet, curves.parquet, targets.csv, scenario.toml, run.json (seed, "
                               "replications, overrides, versions...), clearance.png "
-                              "(and mapping.png with obstacles)")
+                              "(and mapping.png with obstacles); a DIR that holds files is refused unless --force")
+    run_cmd.add_argument("--force", action="store_true",
+                         help="replace what --out DIR holds: the new result is written beside it and swapped in "
+                              "whole once complete (through a symlink, the folder it points to is replaced)")
     run_cmd.add_argument("--json", action="store_true",
                          help="print one JSON object with the results to stdout, nothing else")
     run_cmd.add_argument("--no-progress", action="store_true", help="never draw the progress bar")
@@ -78,17 +83,20 @@ def load_scenario(name: str, overrides: Sequence[str]) -> Scenario:
     return read_scenario(name).with_overrides(overrides)
 
 
-def check_out_dir(out: str) -> None:
-    """Make sure ``--out DIR`` is (or can become) a folder this process can write in."""
-    path = Path(out)
+def check_out_dir(out: str, force: bool = False) -> ReplacedFolder:
+    """Make sure ``--out DIR`` can become the run's folder: a folder that holds files only with
+    ``--force``, and a parent this process can write in (the new result is written beside DIR
+    and swapped in once complete: :mod:`swarmsearch.folder_swap`)."""
     try:
-        if path.exists() and not path.is_dir():
-            raise RunArgumentError(f"--out {out}: exists and is not a folder")
-        path.mkdir(parents=True, exist_ok=True)
-        with tempfile.TemporaryFile(dir=path):
+        folder = ReplacedFolder(out, overwrite=force, what="--out ")
+        folder.final.parent.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryFile(dir=folder.final.parent):
             pass
+    except FolderInUseError as err:
+        raise RunArgumentError(str(err)) from err
     except OSError as err:
         raise RunArgumentError(f"--out {out}: cannot write there ({err.strerror or err})") from err
+    return folder
 
 
 def _run(args: argparse.Namespace) -> int:
@@ -98,14 +106,14 @@ def _run(args: argparse.Namespace) -> int:
     if args.trace is not None and not 0 <= args.trace < args.replications:
         raise RunArgumentError(f"--trace K must be a replication of the run, 0 <= K < {args.replications} "
                                f"(got {args.trace})")
-    if args.out:
-        check_out_dir(args.out)  # before the run: a bad path must not lose its results
+    # before the run: a bad path must not lose its results
+    folder = check_out_dir(args.out, args.force) if args.out else None
     if isinstance(args.replications, int) and args.replications >= 1:
         # before the run: results too big for memory (or, streamed to --out, for its disk) must not
         # fail after computing everything
         resolved = scenario.resolved().to_dict()
         streamed = args.out and args.coverage is None  # (a run with coverage maps is held in memory)
-        problem = (disk_problem(resolved, args.replications, shutil.disk_usage(args.out).free) if streamed
+        problem = (disk_problem(resolved, args.replications, shutil.disk_usage(folder.final.parent).free) if streamed
                    else result_problem(resolved, args.replications, coverage=args.coverage is not None))
         if problem:
             raise RunArgumentError(problem)
@@ -118,21 +126,38 @@ def _run(args: argparse.Namespace) -> int:
         from ..coverage import parse_times
 
         times = parse_times(args.coverage_times)
-    result = run(scenario, replications=args.replications, seed=args.seed, threads=args.threads,
-                 progress=progress, out=args.out, coverage=args.coverage, coverage_times=times,
-                 threat_density=args.threat_density)
-    # provenance (run.json, --json): the --set overrides as given, the command line
-    result.provenance.update(overrides=scenario.overrides, command=list(sys.argv))
-    if args.out:
-        result.save(args.out)
+    if folder is None:
+        _report(args, model, _simulate(args, scenario, progress, times, None))
+        return 0
+    with folder:
+        result = _simulate(args, scenario, progress, times, folder.partial)
+        result.save(folder.partial)
         if result.has_mapping():  # with obstacles: the mapping figure beside clearance.png
             from ..plots.lane import save_mapping
 
-            save_mapping(result, f"{args.out}/mapping.png")
+            save_mapping(result, f"{folder.partial}/mapping.png")
         if args.trace is not None:
             from ..replay import save_trace
 
-            save_trace(result.scenario, args.seed, args.trace, args.out)
+            save_trace(result.scenario, args.seed, args.trace, folder.partial)
+        folder.complete()  # swapped in at --out on leaving, once the table (which reads it) is printed
+        _report(args, model, result)
+    print(f"results written to {args.out}", file=sys.stderr)
+    return 0
+
+
+def _simulate(args: argparse.Namespace, scenario: Scenario, progress: bool, times: list[float] | None,
+              out: Path | None) -> Any:
+    result = run(scenario, replications=args.replications, seed=args.seed, threads=args.threads,
+                 progress=progress, out=out, coverage=args.coverage, coverage_times=times,
+                 threat_density=args.threat_density)
+    # provenance (run.json, --json): the --set overrides as given, the command line
+    result.provenance.update(overrides=scenario.overrides, command=list(sys.argv))
+    return result
+
+
+def _report(args: argparse.Namespace, model: Any, result: Any) -> None:
+    """The table (or with --json the JSON object) on stdout."""
     if args.json:
         summary = result.to_json_dict()
         summary.update(overrides=result.provenance["overrides"], scenario_hash=result.provenance["scenario_hash"])
@@ -144,9 +169,6 @@ def _run(args: argparse.Namespace) -> int:
             cov = result.coverage_maps.json_dict()
             print(f"coverage: {cov['coverage_cells']:,} cells of {cov['coverage_cell_m']:g} m, "
                   f"{cov['mean_swept_pct']:.1f} ± {cov['ci95_swept_pct']:.1f} % swept by the mission end")
-    if args.out:
-        print(f"results written to {args.out}", file=sys.stderr)
-    return 0
 
 
 def _validate(args: argparse.Namespace) -> int:
