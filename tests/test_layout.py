@@ -121,3 +121,20 @@ def test_no_kind_name_is_compared_outside_models_and_kinds():
 def test_no_file_is_over_the_line_limit():
     long = [f"{p.name}: {n}" for p, _ in MODULES.values() if (n := len(p.read_text(encoding="utf-8").splitlines())) > MAX_LINES]
     assert long == []
+
+
+def test_each_dependency_is_listed_once_and_pinned():
+    """pyproject.toml's dependencies: each distribution once, with a lower and an upper bound."""
+    import re
+    try:
+        import tomllib
+    except ModuleNotFoundError:  # Python 3.10
+        import tomli as tomllib
+    project = tomllib.loads((ROOT.parents[1] / "pyproject.toml").read_text())["project"]
+    lists = {"dependencies": project["dependencies"], **project.get("optional-dependencies", {})}
+    for where, deps in lists.items():
+        names = [re.match(r"[A-Za-z0-9_.-]+", dep).group(0).lower().replace("_", "-") for dep in deps]
+        assert len(names) == len(set(names)), f"{where}: {sorted(n for n in names if names.count(n) > 1)} listed twice"
+    for dep in project["dependencies"]:
+        spec = dep.split(";")[0]
+        assert ">=" in spec and "<" in spec.replace("<=", ""), f"{dep!r} is not pinned as the others are"
