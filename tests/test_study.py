@@ -404,6 +404,24 @@ def test_optimize_commands():
     assert bad.returncode == 2 and "lo <= hi" in bad.stderr and "Traceback" not in bad.stderr
 
 
+def test_fleet_counts_agree_with_their_noun(monkeypatch, capsys):
+    from swarmsearch.cli import main
+    from swarmsearch.cli import optimize as cli_optimize
+    from swarmsearch.study.optimize import FleetSize, smallest_fleet
+
+    lines = []
+    smallest_fleet("surf-zone-thesis", lo=1, hi=3, probability=0.5, log=lines.append, evaluate=lambda v: v / 2)
+    assert lines == [f"{n}: P(95% identified within the mission) = {p}" for n, p in (("3 vehicles", "1.500"), ("1 vehicle", "0.500"))]
+    monkeypatch.setattr(cli_optimize, "smallest_fleet",
+                        lambda *a, **k: FleetSize(2, 1.0, (0.6, 1.0), 6, {1: 0.5, 2: 1.0}, 12))
+    assert main(["optimize", "fleet", "-q"]) == 0
+    out = capsys.readouterr().out
+    assert "smallest fleet: 2 vehicles: P(" in out and "\n1 vehicle: P = 0.500" in out, out
+    monkeypatch.setattr(cli_optimize, "smallest_fleet", lambda *a, **k: FleetSize(None, None, None, 6, {1: 0.1}, 6))
+    assert main(["optimize", "fleet", "--range", "1", "1", "-q"]) == 1
+    assert "no fleet of up to 1 vehicle reaches" in capsys.readouterr().out
+
+
 def test_bundled_obstacle_studies_validate():
     rocks = load_study("thesis-obstacles").validate()
     assert len(rocks.cells) == 12 and rocks.replications == 40 and rocks.group_by == ["search.tbhc_s"]

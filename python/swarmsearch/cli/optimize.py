@@ -9,7 +9,7 @@ from ..kinds import DEFAULT_SCENARIO
 from ..limits import at_least, threads_arg
 from ..scenario import ScenarioError
 from ..stats import GOAL_FRACTION
-from ..study.optimize import check_optimizable, optimize_tbhc, smallest_fleet
+from ..study.optimize import check_optimizable, optimize_tbhc, smallest_fleet, vehicles_text
 from .run import add_overrides, load_scenario
 
 
@@ -36,14 +36,14 @@ def _optimize_command(args: argparse.Namespace) -> int:
             size = smallest_fleet(scenario, lo, hi, replications=200 if args.replications is None else args.replications,
                                   probability=args.probability, seed=args.seed, threads=args.threads, log=log)
             if size.vehicles is None:
-                print(f"no fleet of up to {hi} vehicles reaches {GOAL_FRACTION:.0%} identified within the mission "
+                print(f"no fleet of up to {vehicles_text(hi)} reaches {GOAL_FRACTION:.0%} identified within the mission "
                       f"with probability >= {args.probability} (P = {size.evaluated[hi]:.3f} at {hi})")
                 return 1
             low, high = size.ci95 or (0.0, 1.0)
-            print(f"smallest fleet: {size.vehicles} vehicles: P({GOAL_FRACTION:.0%} identified within the mission) "
+            print(f"smallest fleet: {vehicles_text(size.vehicles)}: P({GOAL_FRACTION:.0%} identified within the mission) "
                   f"= {size.probability:.3f} (95% CI {low:.3f}-{high:.3f}, {size.replications} replications)")
             if size.vehicles - 1 in size.evaluated:
-                print(f"{size.vehicles - 1} vehicles: P = {size.evaluated[size.vehicles - 1]:.3f}")
+                print(f"{vehicles_text(size.vehicles - 1)}: P = {size.evaluated[size.vehicles - 1]:.3f}")
     except ValueError as err:
         if isinstance(err, ScenarioError):
             raise

@@ -27,7 +27,8 @@ from ..scenario import Scenario, load as load_scenario
 from ..simulate import run_replications
 from ..stats import mean_ci95, minute_goal_reached, time_to_goal, wilson_ci95
 
-__all__ = ["optimize_tbhc", "smallest_fleet", "TbhcOptimum", "FleetSize", "Halving", "goal_times", "wilson_ci95"]  # wilson_ci95: swarmsearch.stats
+__all__ = ["optimize_tbhc", "smallest_fleet", "TbhcOptimum", "FleetSize", "Halving", "goal_times", "vehicles_text",
+           "wilson_ci95"]  # wilson_ci95: swarmsearch.stats
 
 
 def check_optimizable(scenario: Scenario) -> None:
@@ -188,6 +189,11 @@ def optimize_tbhc(
     )
 
 
+def vehicles_text(count: int) -> str:
+    """``count`` and the noun in agreement: "1 vehicle", "30 vehicles"."""
+    return f"{count} vehicle{'' if count == 1 else 's'}"
+
+
 @dataclass
 class FleetSize:
     """The result of :func:`smallest_fleet`: ``vehicles`` is None when even ``hi`` falls short."""
@@ -237,7 +243,7 @@ def smallest_fleet(
                 runs.extend(vehicles, runs.variant("fleet.vehicles", vehicles).validate(), replications)
                 seen[vehicles] = float(runs.reached(vehicles, replications).mean())
             if log:
-                log(f"{vehicles} vehicles: P(95% identified within the mission) = {seen[vehicles]:.3f}")
+                log(f"{vehicles_text(vehicles)}: P(95% identified within the mission) = {seen[vehicles]:.3f}")
         return seen[vehicles]
 
     def result(vehicles: int | None) -> FleetSize:
