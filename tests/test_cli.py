@@ -111,6 +111,16 @@ def test_validate_and_scenarios():
     assert listed.returncode == 0 and "surf-zone-thesis" in listed.stdout
 
 
+def test_validate_defaults_to_the_scenario_run_defaults_to():
+    from swarmsearch.cli import build_parser
+    parser = build_parser()
+    assert parser.parse_args(["validate"]).scenario == parser.parse_args(["run"]).scenario
+    bad = cli("validate", "--set", "sensor.pcc=1.5")
+    assert bad.returncode == 2 and "sensor.pcc" in bad.stderr and "Traceback" not in bad.stderr
+    ok = cli("validate", "--set", "fleet.vehicles=50")
+    assert ok.returncode == 0 and ok.stdout.strip() == "ok", ok.stderr
+
+
 def test_unknown_scenario_name_exits_2():
     done = cli("run", "no-such-scenario", "-n", "1")
     assert done.returncode == 2

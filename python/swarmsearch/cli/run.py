@@ -65,7 +65,8 @@ def register(commands: argparse._SubParsersAction) -> None:
                          help="threats per m² of the residual map (default: the scenario's threats / the lane's area)")
 
     validate_cmd = commands.add_parser("validate", help="check a scenario and list every problem")
-    validate_cmd.add_argument("scenario", metavar="SCENARIO", help="a bundled scenario name or a .toml path")
+    validate_cmd.add_argument("scenario", nargs="?", default=DEFAULT_SCENARIO, metavar="SCENARIO",
+                              help=f"a bundled scenario name or a .toml path (default: {DEFAULT_SCENARIO})")
     add_overrides(validate_cmd)
 
     commands.add_parser("scenarios", help="list the bundled scenarios").set_defaults(func=_list)
