@@ -4,6 +4,11 @@ against the fleet size, one line per TBHC, and the results saved and read back.
 
     python examples/notebook_sweep.py                          # 200 replications per cell
     python examples/notebook_sweep.py -n 50 --figure /tmp/sweep.png --out /tmp/sweep
+    python examples/notebook_sweep.py --docs                   # regenerate docs/img/notebook_sweep.png
+
+The figure goes to ``notebook_sweep.png`` in a temporary folder unless ``--figure PATH`` says
+where; ``--docs`` writes it to the repository's ``docs/img/notebook_sweep.png`` (the README's
+figure), for regenerating the docs only.
 
 Each ``# %%`` block is a notebook cell (VS Code, Jupyter's jupytext, Spyder run them one by
 one). Every cell of the sweep is the bundled thesis lane (57 threats, 4-hour mission) with its
@@ -32,9 +37,18 @@ TBHC_S = [5, 9, 13, 17]
 parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
 parser.add_argument("-n", "--replications", type=int, default=200, help="replications per cell (200)")
 parser.add_argument("--seed", type=int, default=1)
-parser.add_argument("--figure", default="docs/img/notebook_sweep.png", help="where to write the figure")
+parser.add_argument("--figure", help="where to write the figure (default: notebook_sweep.png in a temporary folder)")
+parser.add_argument("--docs", action="store_true",
+                    help="write the figure to the repository's docs/img/notebook_sweep.png (regenerating the docs)")
 parser.add_argument("--out", help="where to save the sweep (default: a temporary folder)")
 args, _ = parser.parse_known_args()
+if args.docs and args.figure:
+    parser.error("--docs and --figure: give one")
+if args.docs:  # the repository's docs, wherever the script is run from (a notebook: from the repository)
+    repo = Path(__file__).resolve().parents[1] if "__file__" in globals() else Path.cwd()
+    args.figure = str(repo / "docs" / "img" / "notebook_sweep.png")
+elif not args.figure:
+    args.figure = str(Path(tempfile.mkdtemp(prefix="sweep-figure-")) / "notebook_sweep.png")
 
 # %% [the sweep: 6 fleet sizes x 4 TBHC = 24 cells, in memory, with a progress bar over the cells]
 started = time.perf_counter()

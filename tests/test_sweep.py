@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import os
 import sys
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -168,3 +170,19 @@ def test_the_documented_study_api_imports():
     from swarmsearch.study import load_study, open_study, run_study  # noqa: F401
 
     assert callable(run_study) and ss.open_study is not open_study  # ss.open_study gives a Sweep
+
+
+def test_notebook_sweep_run_bare_writes_nothing_into_the_repository_or_the_working_folder(tmp_path):
+    import re
+    import subprocess
+
+    repo = TESTS.parent
+    docs_png = repo / "docs" / "img" / "notebook_sweep.png"
+    before = docs_png.stat().st_mtime_ns
+    done = subprocess.run([sys.executable, str(repo / "examples" / "notebook_sweep.py"), "-n", "1"], cwd=tmp_path,
+                          capture_output=True, text=True, stdin=subprocess.DEVNULL, timeout=300)
+    assert done.returncode == 0, done.stderr
+    figure = re.search(r"^figure written to (.+)$", done.stdout, re.M).group(1)
+    assert figure.endswith("notebook_sweep.png") and os.path.isfile(figure)
+    assert list(tmp_path.iterdir()) == [] and docs_png.stat().st_mtime_ns == before
+    assert repo not in Path(figure).resolve().parents
