@@ -147,6 +147,18 @@ def test_the_page_is_self_contained(traced):
     assert page["format"] == "swarmsearch-replay" and page["compression"] == "gzip"
 
 
+def test_a_placeholder_in_the_scenario_name_is_only_text(traced):
+    import html
+    data = replay.load_trace(traced[0])
+    data["name"] = name = 'x __REPLAY_DATA__ <b>"&"</b> __REPLAY_TITLE__'
+    text = replay.render(data)
+    titles = re.findall(r"<title>(.*?)</title>", text, re.S)
+    assert titles == [html.escape(f"swarmsearch replay: {name}, seed {SEED}, replication {REP}")]
+    payloads = re.findall(r'<script type="application/json" id="replay-data">(.*?)</script>', text, re.S)
+    assert len(payloads) == 1 and text.count(payloads[0]) == 1
+    assert json.loads(payloads[0])["title"] == name
+
+
 # -- replay() for notebooks ---------------------------------------------------------------------
 def test_replay_of_a_result_and_of_a_folder(traced):
     scenario = short_scenario()

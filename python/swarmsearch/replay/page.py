@@ -20,6 +20,7 @@ import html
 import json
 import math
 import os
+import re
 from collections.abc import Mapping
 from importlib import resources
 from pathlib import Path
@@ -209,6 +210,9 @@ def folder_overlay(folder: str | os.PathLike) -> dict[str, Any] | None:
         raise TraceError(f"{path}: cannot read the coverage maps for the overlay ({err})") from None
 
 
+_PLACEHOLDER = re.compile(r"__REPLAY_(?:TITLE|DATA)__")  # the template's two; each filled once, in one pass
+
+
 def _template() -> str:
     return resources.files("swarmsearch.replay").joinpath("replay_template.html").read_text(encoding="utf-8")
 
@@ -222,8 +226,8 @@ def render(data: Mapping[str, Any], every_s: int = PAGE_EVERY_S, compress: bool 
         page["coverage"] = dict(coverage)
     payload = json.dumps(page, separators=(",", ":"), allow_nan=False).replace("<", "\\u003c")
     title = f"swarmsearch replay: {page['title']}, seed {page['seed']}, replication {page['replication']}"
-    text = _template()
-    return text.replace("__REPLAY_TITLE__", html.escape(title)).replace("__REPLAY_DATA__", payload)
+    values = {"__REPLAY_TITLE__": html.escape(title), "__REPLAY_DATA__": payload}
+    return _PLACEHOLDER.sub(lambda found: values[found.group(0)], _template())  # values are never re-scanned
 
 
 def write_page(data: Mapping[str, Any], path: str | os.PathLike, every_s: int = PAGE_EVERY_S,
