@@ -129,7 +129,10 @@ def test_plot_a_measure_against_an_axis(sw):
     line = ax.containers[0].lines[0]
     np.testing.assert_array_equal(line.get_xdata(), [10, 20])
     np.testing.assert_allclose(line.get_ydata(), sw.cells[sw.cells["search.tbhc_s"] == 5]["mean_t95_min"])
-    assert len(sw.plot("p_all_identified").containers) == 2
+    assert ax.get_title().endswith("replications per cell (mean, 95% CI)")
+    proportion = sw.plot("p_all_identified")
+    assert len(proportion.containers) == 2
+    assert proportion.get_title().endswith("replications per cell (proportion, Wilson 95% interval)")
     with pytest.raises(ValueError, match="no measure 'speed'"):
         sw.plot("speed")
     with pytest.raises(ValueError, match="search.tbhc_s has several values"):

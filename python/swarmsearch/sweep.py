@@ -352,10 +352,12 @@ def _measure_plot(sw: Sweep, measure: str, x: str | None, hue: str | None, where
     if f"mean_{measure}" in stats.columns:
         y = stats[f"mean_{measure}"].to_numpy(np.float64)
         err = np.vstack([stats[f"ci95_{measure}"].to_numpy(np.float64)] * 2)
+        bars = "mean, 95% CI"
     elif measure.startswith("p_") and measure in stats.columns:
         y = stats[measure].to_numpy(np.float64)
         bounds = [wilson_ci95(int(round(p * n)), int(n)) for p, n in zip(y, stats["n"])]
         err = np.array([[p - lo for p, (lo, _) in zip(y, bounds)], [hi - p for p, (_, hi) in zip(y, bounds)]])
+        bars = "proportion, Wilson 95% interval"
     else:
         known = sorted({c[5:] for c in stats.columns if c.startswith("mean_")} | {c for c in stats.columns
                                                                                 if c.startswith("p_")})
@@ -375,7 +377,7 @@ def _measure_plot(sw: Sweep, measure: str, x: str | None, hue: str | None, where
     found = "cleared" if sw.data.done_column == "cleared" else "identified"
     ax.set_xlabel(axis_label(x))
     ax.set_ylabel(_MEASURE_WORDS.get(measure, measure).format(found=found))
-    ax.set_title(f"{sw.name}: {sw.replications} replications per cell (mean, 95% CI)")
+    ax.set_title(f"{sw.name}: {sw.replications} replications per cell ({bars})")
     if hue is not None:
         ax.legend()
     return ax
