@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import os
 import sys
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -127,7 +129,10 @@ def test_plot_a_measure_against_an_axis(sw):
     line = ax.containers[0].lines[0]
     np.testing.assert_array_equal(line.get_xdata(), [10, 20])
     np.testing.assert_allclose(line.get_ydata(), sw.cells[sw.cells["search.tbhc_s"] == 5]["mean_t95_min"])
-    assert len(sw.plot("p_all_identified").containers) == 2
+    assert ax.get_title().endswith("replications per cell (mean, 95% CI)")
+    proportion = sw.plot("p_all_identified")
+    assert len(proportion.containers) == 2
+    assert proportion.get_title().endswith("replications per cell (proportion, Wilson 95% interval)")
     with pytest.raises(ValueError, match="no measure 'speed'"):
         sw.plot("speed")
     with pytest.raises(ValueError, match="search.tbhc_s has several values"):
@@ -168,3 +173,19 @@ def test_the_documented_study_api_imports():
     from swarmsearch.study import load_study, open_study, run_study  # noqa: F401
 
     assert callable(run_study) and ss.open_study is not open_study  # ss.open_study gives a Sweep
+
+
+def test_notebook_sweep_run_bare_writes_nothing_into_the_repository_or_the_working_folder(tmp_path):
+    import re
+    import subprocess
+
+    repo = TESTS.parent
+    docs_png = repo / "docs" / "img" / "notebook_sweep.png"
+    before = docs_png.stat().st_mtime_ns
+    done = subprocess.run([sys.executable, str(repo / "examples" / "notebook_sweep.py"), "-n", "1"], cwd=tmp_path,
+                          capture_output=True, text=True, stdin=subprocess.DEVNULL, timeout=300)
+    assert done.returncode == 0, done.stderr
+    figure = re.search(r"^figure written to (.+)$", done.stdout, re.M).group(1)
+    assert figure.endswith("notebook_sweep.png") and os.path.isfile(figure)
+    assert list(tmp_path.iterdir()) == [] and docs_png.stat().st_mtime_ns == before
+    assert repo not in Path(figure).resolve().parents
