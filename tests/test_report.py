@@ -175,6 +175,7 @@ def test_value_formatting():
     assert format_value("mission.duration_s", 21600) == "6 h"
     assert describe("mission.duration_s", 14400) == "4-hour mission"
     assert describe("fleet.vehicles", 25) == "25 vehicles"
+    assert describe("fleet.vehicles", 1) == "1 vehicle"
     assert describe("sensor.pcc", 0.8) == "p = 0.8"
 
 

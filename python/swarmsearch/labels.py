@@ -82,10 +82,15 @@ def format_value(path: str, value: Any) -> str:
     return _plain(value)
 
 
+def vehicles_text(count: int) -> str:
+    """``count`` and the noun in agreement: "1 vehicle", "30 vehicles"."""
+    return f"{count} vehicle{'' if count == 1 else 's'}"
+
+
 def describe(path: str, value: Any) -> str:
     """An axis value as words for a heading: ``25 vehicles``, ``4-hour mission``, ``p = 0.7``."""
     if path == "fleet.vehicles":
-        return f"{value} vehicles"
+        return vehicles_text(value)
     if path == "targets.count":
         return f"{value} targets"
     if path == "boundary.policy" and value in _BOUNDARY:

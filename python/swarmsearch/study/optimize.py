@@ -23,6 +23,7 @@ from typing import Any
 import numpy as np
 
 from .. import kinds
+from ..labels import vehicles_text
 from ..scenario import Scenario, load as load_scenario
 from ..simulate import run_replications
 from ..stats import mean_ci95, minute_goal_reached, time_to_goal, wilson_ci95
@@ -187,11 +188,6 @@ def optimize_tbhc(
         replications=count, runner_up=runner, difference_min=diff, difference_ci95_min=diff_ci,
         rounds=rounds, replications_run=runs.replications_run,
     )
-
-
-def vehicles_text(count: int) -> str:
-    """``count`` and the noun in agreement: "1 vehicle", "30 vehicles"."""
-    return f"{count} vehicle{'' if count == 1 else 's'}"
 
 
 @dataclass
