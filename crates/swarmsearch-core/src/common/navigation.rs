@@ -106,10 +106,13 @@ const GPS: u64 = 0x0000_0000_4750_5346;
 #[derive(Debug, Clone)]
 struct Fixes {
     rng: Stream,
-    /// The second of `ex`, `ey`.
+    /// The second of `e` (-1: no bounded fix drawn yet).
     t: i64,
-    ex: f64,
-    ey: f64,
+    /// The fix's error at second `t`, belief minus truth, m.
+    e: (f64, f64),
+    /// The Gauss-Markov errors at second `t`.
+    gx: Markov,
+    gy: Markov,
 }
 
 /// One vehicle's navigation errors.
@@ -119,8 +122,6 @@ pub struct Nav {
     gps: Gps,
     sigma: f64,
     bound: f64,
-    gx: Markov,
-    gy: Markov,
     fixes: RefCell<Fixes>,
     /// Seconds since the start (one position fix, one compass update each).
     t: i64,
@@ -145,8 +146,9 @@ impl Nav {
             ),
             _ => (Markov::new(0.0, 1.0, 1.0, &mut gps_rng), Markov::new(0.0, 1.0, 1.0, &mut gps_rng)),
         };
-        let fixes = RefCell::new(Fixes { rng: gps_rng, t: -1, ex: 0.0, ey: 0.0 });
-        Nav { rng, gps: spec.gps, sigma: spec.gps_sigma_m, bound: spec.gps_bound_m, gx, gy, fixes, t: 0, bias, noise, memo: Default::default() }
+        let t = if spec.gps == Gps::Bounded { -1 } else { 0 };
+        let fixes = RefCell::new(Fixes { rng: gps_rng, t, e: (gx.x, gy.x), gx, gy });
+        Nav { rng, gps: spec.gps, sigma: spec.gps_sigma_m, bound: spec.gps_bound_m, fixes, t: 0, bias, noise, memo: Default::default() }
     }
 
     /// The position-fix error now, belief minus truth, m.
@@ -160,21 +162,21 @@ impl Nav {
                 Gps::None => {}
                 Gps::Bounded => {
                     let mut at = f.rng.fork(self.t as u64);
-                    f.ex = bounded_gauss(&mut at, self.sigma, self.bound);
-                    f.ey = bounded_gauss(&mut at, self.sigma, self.bound);
+                    let ex = bounded_gauss(&mut at, self.sigma, self.bound);
+                    f.e = (ex, bounded_gauss(&mut at, self.sigma, self.bound));
                 }
                 Gps::GaussMarkov => {
-                    let (mut gx, mut gy) = if f.t < 0 { (self.gx, self.gy) } else { (Markov { x: f.ex, ..self.gx }, Markov { x: f.ey, ..self.gy }) };
-                    for _ in f.t.max(0)..self.t {
-                        gx.step(&mut f.rng);
-                        gy.step(&mut f.rng);
+                    let Fixes { rng, t, e, gx, gy } = &mut *f;
+                    for _ in *t..self.t {
+                        gx.step(rng);
+                        gy.step(rng);
                     }
-                    (f.ex, f.ey) = (gx.x, gy.x);
+                    *e = (gx.x, gy.x);
                 }
             }
             f.t = self.t;
         }
-        (f.ex, f.ey)
+        f.e
     }
 
     /// Advance the errors by one second (one compass update; the position fix moves on too, drawn
