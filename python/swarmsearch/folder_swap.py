@@ -57,11 +57,8 @@ def _exchange(a: Path, b: Path) -> bool:
 
 def swap_in(partial: Path, final: Path) -> None:
     """Put the complete folder ``partial`` at ``final``; the folder there before is removed."""
-    if not final.exists():
-        os.rename(partial, final)
-        return
-    if final.is_dir() and not any(True for _ in os.scandir(final)):
-        os.rename(partial, final)  # (onto an empty folder: one rename)
+    if not holds_files(final):
+        os.rename(partial, final)  # (nothing there, or an empty folder: one rename)
         return
     if _exchange(partial, final):
         shutil.rmtree(partial)  # (now the old folder)
