@@ -212,3 +212,16 @@ fn with_a_current_failures_and_limited_communication_together() {
                 "comms": {"range_m": 20.0, "station_range_m": 60.0}, "obstacles": {"count": 20},
                 "targets": {"memory": "fleet"}, "mission": {"duration_s": 3600}}), 1..3, 2);
 }
+
+#[test]
+fn the_one_pass_turn_second_at_its_limits() {
+    // issue #24 (lane/events/turn.rs serves the last second of a position check in open water):
+    // a heading change due right after the turn (TBHC 1 s, 2 s since the turn), a stop on
+    // entering the edge band, and pocket checks on in open water (escape "on": a vehicle that
+    // stayed within 3 m for 30 s heads for its zone's middle before it turns)
+    same(json!({"search": {"tbhc_s": 1}, "mission": {"duration_s": 1800}}), 1..3, 2);
+    same(json!({"search": {"tbhc_s": 2, "tbhc_clock": "since-turn"}, "boundary": {"edge_band_stop": "always"},
+                "mission": {"duration_s": 3600}}), 1..3, 2);
+    same(json!({"obstacles": {"escape": "on", "escape_radius_m": 3.0, "escape_after_s": 30}, "search": {"tbhc_s": 3},
+                "mission": {"duration_s": 3600}}), 1..3, 2);
+}

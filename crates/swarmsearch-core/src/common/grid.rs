@@ -117,15 +117,17 @@ mod tests {
 pub struct Clearance {
     /// 1 / cell side (a point on a cell's edge may get either cell: both bounds hold there).
     inv: f64,
+    /// Cells across (a row's length in `bound`).
     nx: usize,
-    ny: usize,
+    /// Cells across and along as floats, for the look-up's range test.
+    span: (f64, f64),
     bound: Vec<f32>,
 }
 
 impl Clearance {
     /// No objects: a bound of 0 everywhere (never used for a quiet run).
     pub fn none() -> Clearance {
-        Clearance { inv: 1.0, nx: 1, ny: 1, bound: vec![0.0] }
+        Clearance { inv: 1.0, nx: 1, span: (1.0, 1.0), bound: vec![0.0] }
     }
 
     /// Bounds for circles `(x, y, radius)` (radius 0: points): per cell, the distance from its
@@ -163,17 +165,20 @@ impl Clearance {
                 if f as f64 > b { f.next_down() } else { f }
             })
             .collect();
-        Clearance { inv: 1.0 / cell, nx, ny, bound }
+        Clearance { inv: 1.0 / cell, nx, span: (nx as f64, ny as f64), bound }
     }
 
     /// A lower bound on the distance from (x, y) to the nearest object (0 outside the rectangle).
     #[inline]
     pub fn at(&self, x: f64, y: f64) -> f64 {
-        let (i, j) = ((x * self.inv) as i64, (y * self.inv) as i64);
-        // outside the rectangle (x < 0 truncates to 0: caught by the sign test)
-        if x < 0.0 || y < 0.0 || i >= self.nx as i64 || j >= self.ny as i64 {
+        let (fx, fy) = (x * self.inv, y * self.inv);
+        // outside the rectangle (or not a number): no bound
+        if !(fx >= 0.0 && fy >= 0.0 && fx < self.span.0 && fy < self.span.1) {
             return 0.0;
         }
+        // SAFETY: 0 <= fx < nx and 0 <= fy < ny, so each truncation is in range (a plain `as`
+        // cast would add a saturating cast's checks to the engine's most frequent look-up).
+        let (i, j): (u32, u32) = unsafe { (fx.to_int_unchecked(), fy.to_int_unchecked()) };
         self.bound[j as usize * self.nx + i as usize] as f64
     }
 }
@@ -193,9 +198,13 @@ mod clearance_tests {
             let (x, y) = (s.range(0.0, 45.0), s.range(0.0, 380.0));
             assert!(c.at(x, y) <= true_d(x, y).max(0.0) + 1e-12);
         }
+        // outside the rectangle, on its far edges and for a position that is not a number: no bound
+        for (x, y) in [(-1e-9, 5.0), (5.0, -1e-9), (45.0, 5.0), (5.0, 380.0), (f64::NAN, 5.0), (5.0, f64::INFINITY)] {
+            assert_eq!(c.at(x, y), 0.0, "({x}, {y})");
+        }
         // and it is the cell-centre bound exactly: checked against all circles, cell by cell
         let hd = 0.5 * std::f64::consts::FRAC_1_SQRT_2;
-        for j in 0..c.ny {
+        for j in 0..c.bound.len() / c.nx {
             for i in 0..c.nx {
                 let (cx, cy) = ((i as f64 + 0.5) * 0.5, (j as f64 + 0.5) * 0.5);
                 let d = pts.iter().map(|p| ((p.0 - cx) * (p.0 - cx) + (p.1 - cy) * (p.1 - cy)).sqrt() - p.2).fold(6.0 + hd, f64::min);

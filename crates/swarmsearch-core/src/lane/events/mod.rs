@@ -13,6 +13,7 @@
 pub mod failures;
 pub mod quiet;
 pub mod sweep;
+pub mod turn;
 pub mod wheel;
 
 use crate::common::rng::Stream;
@@ -37,6 +38,7 @@ impl Model {
     ) -> u32 {
         let rules = &self.rules;
         let coasting = !self.needs_plain();
+        let open = coasting && turn::open(w, rules);
         let mut full = Wheel::new(fleet.len());
         let mut quiet = vec![Quiet::default(); fleet.len()];
         for (i, (v, q)) in fleet.iter().zip(quiet.iter_mut()).enumerate() {
@@ -62,12 +64,17 @@ impl Model {
                         continue;
                     }
                     q.catch_up(v, t - 1);
-                    v.second(w, rules, rng);
-                    q.synced = t;
-                    q.until = t;
-                    q.moves_until = t;
+                    // the common full second in one pass (turn.rs), else the mode machine's
+                    if !(open && q.serve_turn(v, t, w, rules, rng)) {
+                        v.second(w, rules, rng);
+                        q.synced = t;
+                        q.until = t;
+                        q.moves_until = t;
+                        if coasting {
+                            q.plan(v, t, w, rules);
+                        }
+                    }
                     if coasting {
-                        q.plan(v, t, w, rules);
                         if let Some(f) = failures.as_ref().filter(|_| !v.failed()) {
                             q.end_by(f.last_quiet(v, t));
                         }

@@ -267,6 +267,13 @@ impl Vehicle {
             self.release(w, rules, rng);
         }
         let moved = self.serve(w, rules, rng);
+        self.end_second(moved, w, rules);
+    }
+
+    /// What every second ends with, after the vehicle served its mode and moved (`moved`) or not:
+    /// the current's sweep, the free-motion count, the periodic heading change, the stuck watch.
+    #[inline]
+    pub(crate) fn end_second(&mut self, moved: bool, w: &World, rules: &Rules) {
         self.check_swept(w);
         if moved && matches!(self.mode, Mode::Search | Mode::Pass { .. }) {
             self.clock.free_s += 1;
@@ -276,6 +283,26 @@ impl Vehicle {
             self.mode = Mode::PositionCheck { waited: 0 };
         }
         self.clock.stint.after(self.mode.code(), w.board.now, &rules.stuck);
+    }
+
+    /// Whether this second is the last of a position check (it turns, then moves), and the
+    /// vehicle free to serve it: not yielding, not failing now, searching by a plan.
+    #[inline]
+    pub(crate) fn turns_now(&self, now: u32, rules: &Rules) -> bool {
+        matches!(self.mode, Mode::PositionCheck { waited } if check_waits_left(waited, rules) == 0)
+            && !self.clock.yield_next
+            && now < self.clock.fails_at
+    }
+
+    /// The turn that ends a position check: the plan's heading, or a random turn (II.C: ch_dir).
+    #[inline]
+    pub(crate) fn turn(&mut self, rules: &Rules, rng: &mut Stream) {
+        self.pose.heading = match self.assignment.plan.track_heading() {
+            Some(h) => h,
+            None => rules.search.random_turn(self.pose.heading, rng),
+        };
+        self.clock.free_s = 0;
+        self.mode = Mode::Search;
     }
 
     /// Whether it stayed in a watched mode longer than its bound (lane/stuck.rs), by the end of
@@ -310,7 +337,7 @@ impl Vehicle {
     }
 
     /// Serve the timed mode, then sense and move if free to; returns whether the vehicle moved.
-    fn serve(&mut self, w: &mut World, rules: &Rules, rng: &mut Stream) -> bool {
+    pub(crate) fn serve(&mut self, w: &mut World, rules: &Rules, rng: &mut Stream) -> bool {
         if self.clock.yield_next {
             self.clock.yield_next = false;
             return false;
@@ -344,13 +371,7 @@ impl Vehicle {
                 if self.pocket_check(w, rules) {
                     return self.serve(w, rules, rng);
                 }
-                // the plan's heading, or a random turn (II.C: ch_dir)
-                self.pose.heading = match self.assignment.plan.track_heading() {
-                    Some(h) => h,
-                    None => rules.search.random_turn(self.pose.heading, rng),
-                };
-                self.clock.free_s = 0;
-                self.mode = Mode::Search;
+                self.turn(rules, rng);
             }
             Mode::EdgeStop { waited } => {
                 let waiting = check_waits_left(*waited, rules) > 0;

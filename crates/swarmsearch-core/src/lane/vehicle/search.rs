@@ -14,7 +14,10 @@ use crate::lane::motion::dynamics::believed;
 impl Vehicle {
     /// Sense and move in sub-steps until something stops the vehicle or the second is over:
     /// the obstacle sensor first (srh_ob), then the target sensor (srh_tg), then the move.
-    pub(super) fn drive(&mut self, w: &mut World, rules: &Rules, rng: &mut Stream) -> bool {
+    pub(crate) fn drive(&mut self, w: &mut World, rules: &Rules, rng: &mut Stream) -> bool {
+        if let Some(moved) = self.drive_open(w, rules) {
+            return moved;
+        }
         let len = self.pose.speed / rules.motion.substeps as f64;
         let mut moved = false;
         for _ in 0..rules.motion.substeps {
@@ -80,6 +83,41 @@ impl Vehicle {
             }
         }
         moved
+    }
+
+    /// `drive` where none of its loop's checks can fire but the boundary's: one sub-step (a
+    /// quiet run's), ideal motion, random search, no obstacle, wreck or current, no target
+    /// within sensor range, the move inside the lane. None: not this case (nothing touched).
+    #[inline]
+    fn drive_open(&mut self, w: &World, rules: &Rules) -> Option<bool> {
+        if !rules.motion.straight_runs()
+            || self.dynamics.is_some()
+            || !matches!(self.mode, Mode::Search)
+            || !self.assignment.plan.turns_periodically()
+            || w.water.is_some()
+            || !w.obstacles.is_empty()
+            || !w.wrecks.is_empty()
+            || w.field.target_clearance.at(self.pose.x, self.pose.y) <= rules.sensor.r + 1e-7
+        {
+            return None;
+        }
+        // the sub-step's length, as drive's loop makes it (speed / 1)
+        let len = self.pose.speed / rules.motion.substeps as f64;
+        let (nx, ny) = self.ahead(self.pose.heading, len);
+        if w.field.lane.area.beyond(nx, ny, crate::lane::motion::MOVE_EPS) {
+            return None;
+        }
+        // sense: nothing in range; the move (try_move); the boundary check (chk_bnd_area)
+        self.memory.missed = None;
+        self.pose.px = self.pose.x;
+        self.pose.py = self.pose.y;
+        self.pose.x = nx;
+        self.pose.y = ny;
+        let edge = w.field.lane.reflect(self.assignment.zone, self.pose.x, self.pose.y, &mut self.pose.heading);
+        if edge.stops(rules.boundary.edge_band_stop) {
+            self.mode = Mode::EdgeStop { waited: 0 };
+        }
+        Some(true)
     }
 
     /// An obstacle in the sector while searching: face it; circumnavigate and map it if it is

@@ -1,0 +1,76 @@
+//! The common full second in one pass (issue #24): the last second of a position check in open
+//! water. At TBHC 9 s four of five full seconds are this one — the turn, the move, sensing, the
+//! boundary check, the next quiet run's plan — and `Vehicle::second` reaches it through the
+//! mode machine's dispatch, then `Quiet::plan` through the checks of every other case (a current,
+//! obstacles, wrecks, transit, a missed target). Here it is served in one pass that calls the same
+//! rule functions in the same order (`turn`, `drive`, `end_second`, vehicle/mod.rs), so results
+//! are bit-identical (`tests/stepping.rs` against `Stepping::Plain`, which never comes here).
+//!
+//! Open water is the replication's world without a current, obstacles or wrecks, moved by the
+//! ideal kinematics in one sub-step (a quiet run's); the engine asks `open` once and `serve`
+//! for each vehicle whose full second is due.
+
+use crate::common::rng::Stream;
+use crate::lane::rules::Rules;
+use crate::lane::vehicle::{Mode, Vehicle};
+use crate::lane::world::World;
+use super::quiet::Quiet;
+
+/// Whether a replication's world lets the one-pass second apply (wrecks, which appear as
+/// vehicles fail, are checked at each second).
+pub fn open(w: &World, rules: &Rules) -> bool {
+    w.water.is_none() && w.obstacles.is_empty() && rules.motion.straight_runs()
+}
+
+impl Quiet {
+    /// Serve `v`'s full second `t` in one pass if it is the last second of a position check in
+    /// open water (`open` holds), and plan the quiet run after it; returns whether it did (if
+    /// not, nothing was touched).
+    #[inline]
+    pub fn serve_turn(&mut self, v: &mut Vehicle, t: u32, w: &mut World, rules: &Rules, rng: &mut Stream) -> bool {
+        if !v.turns_now(t, rules) || v.dynamics.is_some() || !w.wrecks.is_empty() || v.clock.s < 0 {
+            return false;
+        }
+        // Vehicle::second for this case: the clock (a searching vehicle's is positive, the
+        // failure second is not now: turns_now), no navigation to tick (no dynamics), not queued;
+        // serve: not yielding, the position check's last second (its wait count is overwritten
+        // by the turn), the pocket check, the turn, the drive; the second's end.
+        v.clock.s += 1;
+        if v.pocket_check(w, rules) {
+            let moved = v.serve(w, rules, rng);
+            v.end_second(moved, w, rules);
+        } else {
+            v.turn(rules, rng);
+            let moved = v.drive(w, rules, rng);
+            v.end_second(moved, w, rules);
+        }
+        self.synced = t;
+        self.until = t;
+        self.moves_until = t;
+        self.plan_after_turn(v, t, w, rules);
+        true
+    }
+
+    /// The quiet run after a turn second in open water: with nothing within reach of any heading
+    /// (no target's sensor range, no edge band) it lasts to the next heading change, as
+    /// `Quiet::plan` finds it by the same bounds; anything else is planned by `Quiet::plan`.
+    #[inline]
+    fn plan_after_turn(&mut self, v: &Vehicle, t: u32, w: &World, rules: &Rules) {
+        if !matches!(v.mode, Mode::Search) || v.memory.missed.is_some() || !v.assignment.plan.turns_periodically() {
+            return self.plan(v, t, w, rules);
+        }
+        let s = v.pose.speed;
+        let turn = v.seconds_to_turn(rules);
+        // Quiet::plan's first test, and its margin
+        let reach = turn as f64 * s + 1e-6;
+        let zone = &w.field.lane.zone_areas[v.assignment.zone];
+        let nearest = w.field.target_clearance.at(v.pose.x, v.pose.y);
+        if zone.reaches_band(v.pose.x, v.pose.y, reach, w.field.lane.band) || rules.sensor.may_sense_within(nearest, reach) {
+            return self.plan(v, t, w, rules);
+        }
+        self.step = (v.pose.heading.x * s, v.pose.heading.y * s);
+        self.moves_until = t + turn;
+        self.turns = true;
+        self.until = t + turn + rules.search.position_check_s;
+    }
+}
