@@ -269,10 +269,12 @@ class Sweep:
     def sensitivity(self, measure: str = "t95_min") -> pd.DataFrame:
         """Main effects of each axis on ``measure`` (a cells' measure: ``t95_min``, ``end_min``,
         ``identified``, ``p_all_identified``...) and, for numeric axes, standardised regression
-        coefficients (:mod:`swarmsearch.study.sensitivity`); one row per axis, largest effect first."""
+        coefficients (:mod:`swarmsearch.study.sensitivity`); for a ``saltelli`` design also the
+        first-order and total Sobol indices; one row per axis, largest effect first."""
         from .study.sensitivity import sensitivity
 
-        return sensitivity(self.cells, self.axis_paths, measure, sampled=self.data.design is not None)
+        design = self.data.design
+        return sensitivity(self.cells, self.axis_paths, measure, sampled=design is not None, design=design)
 
     def plot_sensitivity(self, measure: str = "t95_min", ax: Axes | None = None) -> Axes:
         """The tornado plot of :meth:`sensitivity`: a bar per axis from its lowest to its highest main effect."""

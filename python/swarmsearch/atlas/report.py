@@ -1,6 +1,7 @@
 """An atlas's outputs: ``atlas.parquet`` (one row per grid point) and ``atlas.html`` (the facts,
-the table and one heatmap per chosen setting and of the objective over the grid; figures
-embedded as base64 PNG like the study report's, nothing fetched).
+the table and one heatmap per chosen setting and of the objective over the grid (a sampled
+grid: scatters, :mod:`.scatter`; a Saltelli grid also the Sobol indices of the objective);
+figures embedded as base64 PNG like the study report's, nothing fetched).
 
 The table's columns: the grid keys (by dotted path), ``best_<key>`` per optimize key,
 ``objective``, ``value`` with ``ci_low`` / ``ci_high`` (95%: mean ± 1.96 SE for ``t95``, Wilson
@@ -25,6 +26,8 @@ from ..plots.panels import png_base64
 from ..labels import axis_label, format_value
 from ..templating import render
 from ..study.store import atomic_write_bytes, atomic_write_table
+from .sampled import describe_grid, sobol_section
+from .scatter import scatter_figure
 from .spec import OBJECTIVES, Atlas
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -54,8 +57,9 @@ UNITS = {"t95": "min", "p95": "probability"}  # each objective's colour-bar unit
 
 def _heatmaps(atlas: Atlas, frame: pd.DataFrame, column: str, title: str, fmt: str, categories: bool = False,
               unit: str = "") -> str | None:
-    """:func:`heatmap_figure` as a PNG (base64), None without one."""
-    figure = heatmap_figure(atlas, frame, column, title, fmt, categories, unit)
+    """:func:`heatmap_figure` (a sampled grid: :func:`.scatter.scatter_figure`) as a PNG (base64), None without one."""
+    draw = scatter_figure if atlas.design is not None else heatmap_figure
+    figure = draw(atlas, frame, column, title, fmt, categories, unit)
     return None if figure is None else png_base64(figure)
 
 
@@ -165,8 +169,8 @@ def render_html(atlas: Atlas, summary: AtlasSummary, frame: pd.DataFrame, manife
     facts = [
         ("base scenario", str(manifest["content"]["scenario"].get("name", "")) or "–"),
         ("objective", f"{atlas.objective}: {OBJECTIVES[atlas.objective]}"),
-        ("grid", " × ".join(f"{axis_label(p)} [{', '.join(format_value(p, v) for v in vs)}]" for p, vs in atlas.grid)
-         or "none"),
+        ("grid", describe_grid(atlas.design) if atlas.design is not None else
+         " × ".join(f"{axis_label(p)} [{', '.join(format_value(p, v) for v in vs)}]" for p, vs in atlas.grid) or "none"),
         ("chosen", " × ".join(f"{axis_label(p)} [{', '.join(format_value(p, v) for v in vs)}]"
                               for p, vs in atlas.optimize)),
         ("search", f"successive halving over {summary.candidates} candidates per grid point, {atlas.first_round} "
@@ -200,8 +204,9 @@ def render_html(atlas: Atlas, summary: AtlasSummary, frame: pd.DataFrame, manife
     png = _heatmaps(atlas, frame, "value", f"{atlas.objective} of the best", ".3g", unit=UNITS.get(atlas.objective, ""))
     if png:
         figures.append((f"The objective ({OBJECTIVES[atlas.objective]}) at the best setting.", png))
+    sobol = sobol_section(atlas, frame)
     return render("atlas.html.j2", name=atlas.name, description=atlas.description, facts=facts, head=head,
-                  body=body, figures=figures)
+                  body=body, figures=figures + (sobol[1] if sobol else []), sobol=sobol[0] if sobol else None)
 
 
 def write_outputs(root: Path, atlas: Atlas, summary: AtlasSummary, manifest: dict[str, Any]) -> pd.DataFrame:

@@ -41,6 +41,8 @@ from .. import kinds
 from ..kinds import DEFAULT_SCENARIO
 from ..scenario import Scenario, ScenarioError, document_problems, load as load_scenario, looks_like_path
 from ..study.axes import flatten, is_range, norm_path, show_value, whole_setting
+from ..study.design import design_content, is_bound
+from .sampled import sample_problems
 from ..study.optimize import Halving
 from .._native import MAX_SEED
 from ..study.errors import StudyError
@@ -54,7 +56,7 @@ else:  # pragma: no cover - exercised on Python 3.10 only
 __all__ = ["Atlas", "AtlasError", "GridPoint", "OBJECTIVES", "CONFIRM_REPLICATIONS", "load_atlas", "atlas_names"]
 
 ATLAS_KEYS = ("name", "description", "scenario", "objective", "replications", "first_round", "seed", "set",
-              "grid", "optimize")
+              "grid", "optimize", "sample")
 OBJECTIVES = {
     "t95": "mean time to 95% identified (min; a replication that never gets there counts as the mission's "
            "length): the least wins",
@@ -169,7 +171,7 @@ class Atlas:
             if not isinstance(table, Mapping):
                 problems.append(f"{section}: expected a table (dotted path = value)")
                 continue
-            leaf = (lambda v: False) if section == "set" else is_range
+            leaf = (lambda v: False) if section == "set" else (lambda v: is_range(v) or is_bound(v))
             for path, value in flatten(table, "", leaf):
                 norm = norm_path(path)
                 if norm is None:
@@ -178,7 +180,9 @@ class Atlas:
                     problems.append(f"{section} {norm}: given twice")
                 else:
                     tables[section][norm] = value
-        if not tables["optimize"] and isinstance(data.get("optimize", {}), Mapping):
+        found = sample_problems(data, tables["grid"], tables["optimize"])  # a sampled grid: .sampled
+        problems += found
+        if not tables["optimize"] and isinstance(data.get("optimize", {}), Mapping) and not found:
             problems.append("optimize: expected at least one setting to choose (for example "
                             '"search.tbhc_s" = { start = 5, stop = 25, step = 2 })')
         for path in tables["grid"]:
@@ -198,8 +202,8 @@ class Atlas:
         axes = {p: tables["grid"][p] for p in self.grid_paths}
         axes.update({p: tables["optimize"][p] for p in self.optimize_paths})
         study_data = {"name": self.name, "replications": self.replications or 1, "seed": self.seed or 0,
-                      "set": tables["set"], "axes": axes}
-        self.study = Study(study_data, self.base_dir, self.source, base=base)
+                      "set": tables["set"], "axes": axes, **({"sample": data["sample"]} if "sample" in data else {})}
+        self.study = Study(study_data, self.base_dir, self.source, base=base, cross=True)
         problems += [self._translate(p) for p in self.study.problems]
 
     def _base(self, ref: Any) -> Scenario | None:
@@ -235,8 +239,14 @@ class Atlas:
         return [(a.path, a.values) for a in self.study.axes]
 
     @property
+    def design(self) -> dict[str, Any] | None:
+        """A sampled grid's design (method, points, ranges: as a study manifest records it), else None."""
+        assert self.study is not None
+        return design_content(self.study.design, self.study.bounds) if self.study.design is not None else None
+
+    @property
     def grid(self) -> list[tuple[str, tuple[Any, ...]]]:
-        """The grid keys and their values, in the file's order."""
+        """The grid keys and their values, in the file's order (a sampled grid: each point's)."""
         return [(p, v) for p, v in self._axes() if p in self.grid_paths]
 
     @property
@@ -246,7 +256,7 @@ class Atlas:
 
     @cached_property
     def points(self) -> list[GridPoint]:
-        """Every grid point (the product of the grid keys, the first slowest)."""
+        """Every grid point (the product of the grid keys, the first slowest; or the sampled points)."""
         count = len(self.candidates)
         cells = self.study.cells if self.study is not None else []
         paths = [p for p, _ in self.grid]

@@ -19,6 +19,7 @@ from .. import models
 from ..precision import Precision
 from ..scenario import Scenario
 from ..stats import Z95, clipped_band
+from .design import design_cells
 from .store import MANIFEST, StudyStore, StudyStoreError
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -90,7 +91,7 @@ def _check_cells(root: Path, manifest: Mapping[str, Any], chunks: list[tuple[int
         for _, values in axes:
             expected *= len(values)
         if isinstance(manifest["content"].get("design"), Mapping):  # a sampled design: one cell per point
-            expected = int(manifest["content"]["design"]["points"])
+            expected = design_cells(manifest["content"]["design"])
     except (TypeError, ValueError) as err:
         raise StudyStoreError(f"{where}: not a usable study manifest (malformed: content.axes)") from err
     cells = len(manifest["cells"])

@@ -4,7 +4,7 @@ A study file with a ``[sample]`` table gives each axis as ``{low, high}``; the c
 ``points`` points of the box, drawn by ``method``::
 
     [sample]
-    method = "lhs"          # "lhs" (Latin hypercube), "sobol" (scrambled Sobol) or "random"
+    method = "lhs"          # "lhs" (Latin hypercube), "sobol" (scrambled Sobol), "random" or "saltelli"
     points = 20
     [axes]
     "fleet.vehicles" = { low = 10, high = 50 }     # an integer key: whole numbers, each equally likely
@@ -17,10 +17,17 @@ gives the same points. A key whose value in the base scenario is a whole number 
 ``high - low + 1`` equal parts, one per whole number. The points are stored in the study's
 manifest (its axes list each cell's value), so a study folder keeps its design whatever scipy
 later draws, and resume, top-up and reports read it like a factorial study's.
+
+``method = "saltelli"`` (Saltelli et al. 2010, the layout of ``scipy.stats.sobol_indices``) lays
+out ``points`` (a power of 2) rows of two matrices A and B, from a scrambled Sobol sequence of
+twice the axes, then for each axis i the rows of A with axis i taken from B (AB_i): ``points x
+(axes + 2)`` cells, in that order, from which :mod:`.sobol` gives first-order and total Sobol
+indices. The atlas crosses a sampled grid with its candidates (``cross``: :func:`crossed`).
 """
 
 from __future__ import annotations
 
+import itertools
 import math
 import numbers
 import warnings
@@ -30,7 +37,7 @@ from typing import Any
 
 from .axes import MAX_CELLS, show_value, whole_setting
 
-METHODS = ("lhs", "sobol", "random")
+METHODS = ("lhs", "sobol", "random", "saltelli")
 SAMPLE_KEYS = ("method", "points")
 BOUND_KEYS = ("low", "high")
 
@@ -51,6 +58,15 @@ class Design:
 
     method: str
     points: int
+
+    def rows(self, dimensions: int) -> int:
+        """The sampled rows: ``points``, or ``points x (dimensions + 2)`` for the Saltelli layout."""
+        return self.points * (dimensions + 2) if self.method == "saltelli" else self.points
+
+
+def design_cells(content: Mapping[str, Any]) -> int:
+    """The rows of a design as a manifest records it (:func:`design_content`)."""
+    return Design(str(content.get("method")), int(content["points"])).rows(len(content.get("ranges") or []))
 
 
 def is_bound(value: Any) -> bool:
@@ -73,6 +89,9 @@ def read_design(table: Any) -> tuple[Design | None, list[str]]:
     else:
         points, found = whole_setting("sample.points", table["points"], 2, MAX_CELLS)
         problems += found
+    if method == "saltelli" and points is not None and points & (points - 1):
+        problems.append(f"sample.points = {points}: the saltelli design needs a power of 2 (16, 32, 64...), "
+                        "the balance of its Sobol sequence")
     if problems or points is None:
         return None, problems
     return Design(str(method), points), []
@@ -105,7 +124,8 @@ def read_bound(path: str, spec: Any, base_value: Any) -> tuple[Bound | None, lis
 
 
 def unit_points(design: Design, dimensions: int, seed: int):
-    """``design.points`` points of the unit cube (points x dimensions), from the study's seed."""
+    """``design.rows`` points of the unit cube (rows x dimensions), from the study's seed; for
+    ``saltelli`` the rows of A, B, then AB_1 .. AB_d (scipy's ``sample_A_B`` / ``sample_AB``)."""
     import numpy as np
 
     try:
@@ -116,13 +136,23 @@ def unit_points(design: Design, dimensions: int, seed: int):
     if design.method == "random":
         return rng.random((design.points, dimensions))
     make = qmc.LatinHypercube if design.method == "lhs" else qmc.Sobol
+    width = 2 * dimensions if design.method == "saltelli" else dimensions  # A and B side by side
     try:
-        sampler = make(d=dimensions, rng=rng)
+        sampler = make(d=width, rng=rng)
     except TypeError:  # scipy before 1.15 calls it seed
-        sampler = make(d=dimensions, seed=rng)
+        sampler = make(d=width, seed=rng)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # Sobol's balance warning for a count that is not a power of 2
-        return sampler.random(design.points)
+        unit = sampler.random(design.points)
+    if design.method != "saltelli":
+        return unit
+    a, b = unit[:, :dimensions], unit[:, dimensions:]
+    pages = [a, b]
+    for i in range(dimensions):  # AB_i: A with axis i from B
+        page = a.copy()
+        page[:, i] = b[:, i]
+        pages.append(page)
+    return np.vstack(pages)
 
 
 def scale(bound: Bound, u: float) -> int | float:
@@ -138,7 +168,15 @@ def sample_values(design: Design, bounds: list[Bound], seed: int) -> list[list[i
     if not bounds:
         return []
     unit = unit_points(design, len(bounds), seed)
-    return [[scale(bound, float(unit[i, k])) for i in range(design.points)] for k, bound in enumerate(bounds)]
+    return [[scale(bound, float(unit[i, k])) for i in range(len(unit))] for k, bound in enumerate(bounds)]
+
+
+def crossed(values: list[tuple[Any, ...]], sampled: int) -> list[tuple[Any, ...]]:
+    """Each cell's values: every row of the first ``sampled`` axes (each axis's values per row)
+    with every combination of the listed axes after them, the rows slowest (an atlas: point x
+    candidate)."""
+    rows = list(zip(*values[:sampled]))
+    return [row + combo for row in rows for combo in itertools.product(*values[sampled:])]
 
 
 def design_content(design: Design, bounds: list[Bound]) -> dict[str, Any]:

@@ -60,7 +60,8 @@ def build_section(data: StudyData, number: int, figures: bool = True, measure: s
         design = data.design
         ranges = " × ".join(f"{axis_label(p)} [{format_value(p, lo)} – {format_value(p, hi)}]"
                             for p, lo, hi, whole in design["ranges"])
-        facts[2] = ("sampled design", f"{design['method']}, {design['points']} points over {ranges}")
+        layout = f" ({len(data.params)} cells: A, B and AB per axis)" if design["method"] == "saltelli" else ""
+        facts[2] = ("sampled design", f"{design['method']}, {design['points']} points{layout} over {ranges}")
     if runs:
         total = sum(float(r.get("wall_s", 0)) for r in runs)
         facts.append(("compute time", f"{total:.1f} s in {len(runs)} run(s)"))

@@ -7,7 +7,7 @@ import math
 from typing import TYPE_CHECKING
 
 from ..labels import axis_label
-from ..report_tables import num
+from ..report_tables import num, pm
 from .sensitivity import measure_column, sensitivity
 from .store import StudyStoreError
 
@@ -48,15 +48,20 @@ def sensitivity_parts(data: StudyData, stats: pd.DataFrame, measure: str, table_
     if len(stats) < 2 or not varying or stats[column].dropna().empty:
         return None
     sampled = data.design is not None
-    table = sensitivity(stats, varying, measure, sampled=sampled)
+    table = sensitivity(stats, varying, measure, sampled=sampled, design=data.design)
     digits = 3 if column.startswith("p_") else 2
+    sobol = "s1" in table.columns
     rows = [[axis_label(r["axis"]), f"{r['at_low']} → {num(r['low'], digits)}", f"{r['at_high']} → {num(r['high'], digits)}",
-             num(r["effect"], digits), num(r["src"], 2)] for _, r in table.iterrows()]
+             num(r["effect"], digits), num(r["src"], 2)]
+            + ([pm(r["s1"], r["s1_ci95"]), pm(r["st"], r["st_ci95"])] if sobol else []) for _, r in table.iterrows()]
     r2 = table["r2"].iloc[0]
     how = "bins of equal count of the sampled points" if sampled else "the axis's values, over the other axes"
     title = (f"Table {table_no}. Sensitivity of {measure}: main effects (mean of the cells' {column} per value, "
              f"{how}) and standardised regression coefficients (fit R² {num(r2, 2)})")
-    header = ["axis", "lowest mean (at)", "highest mean (at)", "main effect", "SRC"]
+    if sobol:
+        title += (f"; first-order (S1) and total (ST) Sobol indices of the Saltelli design ({data.design['points']} "
+                  "rows of A and B; ± 95%, bootstrap over the rows; the cell means' noise counts as variance)")
+    header = ["axis", "lowest mean (at)", "highest mean (at)", "main effect", "SRC"] + (["S1", "ST"] if sobol else [])
     pictures = []
     if figures:
         from ..plots.tornado import tornado_png

@@ -9,6 +9,8 @@ regression coefficients, from the per-cell means (``Sweep.sensitivity``, the rep
   fit of the cell means on every numeric axis, both standardised (mean 0, sd 1): the change in the
   measure, in its sds, for one sd of the axis, the others held fixed. Their squares sum to about
   R² when the model is near linear (R² is given, to judge).
+* **Sobol indices** (a ``saltelli`` design only, :mod:`.sobol`): first-order ``s1`` and total
+  ``st``, each with a 95% half-width.
 
 Proportions (``p_all_identified``...) are read as they are; other measures as ``mean_<measure>``.
 """
@@ -16,10 +18,13 @@ Proportions (``p_all_identified``...) are read as they are; other measures as ``
 from __future__ import annotations
 
 import numbers
+from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
 import pandas as pd
+
+from .sobol import COLUMNS, is_saltelli, sobol_table
 
 BINS = 4  # a sampled design's main effect: bins of equal count per axis
 
@@ -57,12 +62,15 @@ def _levels(x: pd.Series, y: np.ndarray, sampled: bool) -> list[tuple[Any, float
     return out
 
 
-def sensitivity(cells: pd.DataFrame, axis_paths: list[str], measure: str, sampled: bool = False) -> pd.DataFrame:
+def sensitivity(cells: pd.DataFrame, axis_paths: list[str], measure: str, sampled: bool = False,
+                design: Mapping[str, Any] | None = None) -> pd.DataFrame:
     """Per axis: ``low`` and ``high`` (the lowest and highest main-effect means), ``effect``
     (high - low), the value (or bin) at each (``at_low``, ``at_high``), ``src`` (standardised
     regression coefficient; NaN for a non-numeric or constant axis) and ``r2`` (of the fit);
-    sorted by ``effect``, largest first. ``cells``: a sweep's ``cells`` table."""
+    with a Saltelli ``design`` (the manifest's), also ``s1``, ``s1_ci95``, ``st``, ``st_ci95`` (NaN
+    until every cell has run); sorted by ``effect``, largest first. ``cells``: a sweep's ``cells``."""
     column = measure_column(cells, measure)
+    every = cells.sort_values("cell")[column].to_numpy(np.float64) if "cell" in cells.columns else None
     cells = cells[cells["n"] > 0].dropna(subset=[column])
     y = cells[column].to_numpy(np.float64)
     rows = []
@@ -76,6 +84,10 @@ def sensitivity(cells: pd.DataFrame, axis_paths: list[str], measure: str, sample
     src, r2 = _src(cells, axis_paths, y)
     table["src"] = [src.get(path, np.nan) for path in axis_paths]
     table["r2"] = r2
+    if is_saltelli(design) and every is not None:
+        indices = sobol_table(every, design)
+        for key in COLUMNS:
+            table[key] = [indices.get(path, {}).get(key, np.nan) for path in axis_paths]
     table.attrs.update(measure=measure, column=column, mean=float(np.mean(y)) if len(y) else np.nan)
     return table.sort_values("effect", ascending=False, kind="stable").reset_index(drop=True)
 

@@ -25,12 +25,9 @@ docs/land.md). Each kind's study tables come from its adapter (:mod:`swarmsearch
 ``kind`` cannot be an axis.
 
 This module reads and checks the study file (axes, cells, hash); :mod:`swarmsearch.study.run`
-runs it. Each cell's replications are split into chunks; a chunk is one call of the engine, run on the
-local cores (rayon) or as a Dask task on a single-threaded engine. Results go to a study
-folder (:mod:`swarmsearch.study.store`) chunk by chunk, so a run that is stopped, by Ctrl-C or
-``kill -9`` or a lost worker, is resumed by running the same command again: only the missing
-replications are computed. A replication's random stream depends only on (seed, replication),
-so the numbers are the same locally and on Dask, with any chunk size and any worker count.
+runs it, chunk by chunk (one engine call: local cores or a Dask task) into a study folder
+(:mod:`swarmsearch.study.store`), so a stopped run resumes where it was. A replication's random
+stream depends only on (seed, replication): the same numbers locally and on Dask, any chunking.
 """
 
 from __future__ import annotations
@@ -54,7 +51,7 @@ from ..kinds import DEFAULT_SCENARIO
 from ..scenario import Scenario, ScenarioError, document_problems, load as load_scenario, looks_like_path
 from .. import precision as by_precision
 from .axes import MAX_CELLS, expand_axis, flatten, is_range, norm_path, show_value, whole_setting
-from .design import design_content, is_bound, read_sampled_axes
+from .design import crossed, design_content, is_bound, read_sampled_axes
 from .checks import cell_problems
 from .coverage import coverage_table
 from .errors import ChunkFailedError, DaskMissingError, StudyError
@@ -118,8 +115,10 @@ class Study:
         replications: int | None = None,
         seed: int | None = None,
         base: Scenario | None = None,
+        cross: bool = False,
     ):
         self.source = source
+        self._cross = cross  # a sampled design crosses its listed axes (the atlas's candidates)
         self._base_given = base  # a Scenario object instead of data["scenario"] (ss.sweep)
         self.base_dir = Path(base_dir).resolve()
         self.problems: list[str] = []
@@ -213,7 +212,7 @@ class Study:
                 continue
             if norm in self.fixed:
                 problems.append(f"axis {norm}: also fixed in [set]; give it in one place")
-            if "sample" in data:
+            if "sample" in data and (is_bound(spec) or not self._cross):
                 sampled.append((norm, spec))
                 continue
             if is_bound(spec):
@@ -227,8 +226,9 @@ class Study:
         if "sample" in data:
             self.design, self.bounds, points, found = read_sampled_axes(data["sample"], sampled, self.base, self.seed)
             problems += found
-            self.axes += [Axis(b.path, tuple(v)) for b, v in zip(self.bounds, points)]
-        cells = self.design.points if self.design else math.prod(len(a.values) for a in self.axes)
+            self.axes[:0] = [Axis(b.path, tuple(v)) for b, v in zip(self.bounds, points)]  # the rows first
+        cells = math.prod(len(a.values) for a in self.axes[len(self.bounds):])
+        cells *= self.design.rows(len(self.bounds)) if self.design else 1
         if cells > MAX_CELLS:
             problems.append(f"axes: {cells} cells; at most {MAX_CELLS} are allowed")
 
@@ -298,7 +298,7 @@ class Study:
     def combos(self) -> list[tuple[Any, ...]]:
         """Each cell's axis values: the product of the axes, or a sampled design's points."""
         if self.design is not None:
-            return list(zip(*(a.values for a in self.axes)))
+            return crossed([a.values for a in self.axes], len(self.bounds))
         return list(itertools.product(*(a.values for a in self.axes)))
 
     def check(self) -> list[str]:
