@@ -77,6 +77,8 @@ def test_sampled_atlas_points_are_the_sampled_designs_crossed_with_the_candidate
     grid = load_atlas(write(tmp_path / "g.toml", 'scenario = "surf-zone-thesis"\n[grid]\n"fleet.vehicles" = [5, 9]\n'
                                                  '[optimize]\n"search.tbhc_s" = [5, 9]\n'))
     assert grid.design is None and len(grid.points) == 2  # a listed grid is the product, as before
+    example = load_atlas(Path(__file__).resolve().parents[1] / "examples" / "atlas-sampled.toml")
+    assert example.check() == [] and len(example.points) == 20 and example.cost() == 20_000
 
 
 def test_sampled_atlas_runs_resumes_and_reports(tmp_path):
