@@ -41,7 +41,10 @@ impl Quiet {
             v.end_second(moved, w, rules);
         } else {
             v.turn(rules, rng);
-            let moved = v.drive(w, rules, rng);
+            let moved = match v.drive_open(w, rules) {
+                Some(moved) => moved,
+                None => v.drive(w, rules, rng),
+            };
             v.end_second(moved, w, rules);
         }
         self.synced = t;

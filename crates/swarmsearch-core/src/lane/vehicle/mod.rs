@@ -272,7 +272,7 @@ impl Vehicle {
 
     /// What every second ends with, after the vehicle served its mode and moved (`moved`) or not:
     /// the current's sweep, the free-motion count, the periodic heading change, the stuck watch.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn end_second(&mut self, moved: bool, w: &World, rules: &Rules) {
         self.check_swept(w);
         if moved && matches!(self.mode, Mode::Search | Mode::Pass { .. }) {

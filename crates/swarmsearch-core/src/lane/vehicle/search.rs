@@ -15,9 +15,6 @@ impl Vehicle {
     /// Sense and move in sub-steps until something stops the vehicle or the second is over:
     /// the obstacle sensor first (srh_ob), then the target sensor (srh_tg), then the move.
     pub(crate) fn drive(&mut self, w: &mut World, rules: &Rules, rng: &mut Stream) -> bool {
-        if let Some(moved) = self.drive_open(w, rules) {
-            return moved;
-        }
         let len = self.pose.speed / rules.motion.substeps as f64;
         let mut moved = false;
         for _ in 0..rules.motion.substeps {
@@ -88,8 +85,9 @@ impl Vehicle {
     /// `drive` where none of its loop's checks can fire but the boundary's: one sub-step (a
     /// quiet run's), ideal motion, random search, no obstacle, wreck or current, no target
     /// within sensor range, the move inside the lane. None: not this case (nothing touched).
+    /// (The one-pass turn second's, lane/events/turn.rs: drive itself stays as it was.)
     #[inline]
-    fn drive_open(&mut self, w: &World, rules: &Rules) -> Option<bool> {
+    pub(crate) fn drive_open(&mut self, w: &World, rules: &Rules) -> Option<bool> {
         if !rules.motion.straight_runs()
             || self.dynamics.is_some()
             || !matches!(self.mode, Mode::Search)
