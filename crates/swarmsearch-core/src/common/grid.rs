@@ -169,7 +169,7 @@ impl Clearance {
     }
 
     /// A lower bound on the distance from (x, y) to the nearest object (0 outside the rectangle).
-    #[inline]
+    #[inline(always)]
     pub fn at(&self, x: f64, y: f64) -> f64 {
         let (fx, fy) = (x * self.inv, y * self.inv);
         // outside the rectangle (or not a number): no bound

@@ -58,7 +58,7 @@ impl Area {
     }
 
     /// Whether (x, y) lies outside by more than `margin`.
-    #[inline]
+    #[inline(always)]
     pub fn beyond(&self, x: f64, y: f64, margin: f64) -> bool {
         match *self {
             Area::Rect { x0, y0, x1, y1 } => x < x0 - margin || y < y0 - margin || x > x1 + margin || y > y1 + margin,
