@@ -42,6 +42,8 @@ pub struct ReplicationSummary {
     pub vehicles_failed: Option<u32>,
     /// Vehicles swept out of the lane by a current (None: still water; motion/current.rs).
     pub swept_out: Option<u32>,
+    /// The corridor's threats and those left by each minute ([risk]; lane/risk.rs); None: no corridor.
+    pub corridor: Option<crate::lane::risk::CorridorTally>,
     pub board: Board,
 }
 
@@ -75,6 +77,9 @@ impl std::fmt::Debug for ReplicationSummary {
         if let Some(n) = &self.swept_out {
             d.field("swept_out", n);
         }
+        if let Some(c) = &self.corridor {
+            d.field("corridor", &(c.threats, &c.left));
+        }
         d.field("board", &self.board).finish()
     }
 }
@@ -101,6 +106,7 @@ impl ReplicationSummary {
             identified_onboard: None,
             vehicles_failed: None,
             swept_out: None,
+            corridor: None,
             board,
         }
     }
@@ -173,9 +179,13 @@ impl Chunk {
         let summary = if reps.iter().any(|r| r.vehicles_failed.is_some()) { summary.with("vehicles_failed", col(&|r| r.vehicles_failed.unwrap_or(0))) } else { summary };
         // with a current (issue #25): vehicles carried out of the lane
         let summary = if reps.iter().any(|r| r.swept_out.is_some()) { summary.with("swept_out", col(&|r| r.swept_out.unwrap_or(0))) } else { summary };
+        // with [risk] (issue #26): the corridor's threats, and those left by each minute
+        let corridor = reps.iter().any(|r| r.corridor.is_some());
+        let summary = if corridor { summary.with("corridor_threats", col(&|r| r.corridor.as_ref().map_or(0, |c| c.threats))) } else { summary };
         let curve = |f: &dyn Fn(&ReplicationSummary) -> &[u32]| Matrix::from_rows(reps.len(), minutes + 1, reps.iter().flat_map(|r| f(r).iter().copied()).collect());
         let curves = curve(&|r| &r.curve);
         let mapped_curves = curve(&|r| &r.mapped_curve);
+        let corridor_curves = curve(&|r| r.corridor.as_ref().map_or(&[][..], |c| &c.left[..]));
         // one row per replication and obstacle: truth, estimate, when and by whom it was mapped
         // (rocks first, then shapes: kind, reference point, size; issue #15)
         let rows_of = || reps.iter().flat_map(|r| truth(r).zip(r.board.rocks.iter()).enumerate().map(move |(i, (k, o))| (r.replication, i, k, o)));
@@ -200,14 +210,15 @@ impl Chunk {
             .with("est_hull_wkt", Entry::Names(reps.iter().flat_map(|r| (0..r.board.rocks.len()).map(move |i| hull_wkt(r, i))).collect()));
         let t = self.targets;
         let targets = target_table(rows).with("encounters", t.encounters).with("to", t.to).with("nto", t.nto).with("identified", t.identified);
-        Table::new()
+        let out = Table::new()
             .with("summary", summary)
             .with("curves", curves)
             .with("mapped_curves", mapped_curves)
             .with("obstacles", obstacles)
             .with("targets", targets)
             .with("minutes", Entry::Int(minutes as i64))
-            .with("threats", Entry::Int(threats as i64))
+            .with("threats", Entry::Int(threats as i64));
+        if corridor { out.with("corridor_curves", corridor_curves) } else { out }
     }
 }
 

@@ -22,6 +22,7 @@ pub mod motion;
 pub mod obstacles;
 pub mod policy;
 pub mod replication;
+pub mod risk;
 pub mod rules;
 pub mod sensor;
 pub mod spec;

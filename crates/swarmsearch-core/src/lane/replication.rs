@@ -240,14 +240,16 @@ impl Model {
             w.water = Some(c.water(rng, field.lane.width, self.scenario.mission.duration_s));
         }
         let mut tally = Tally::new(self.minutes());
+        tally.corridor = self.rules.risk.as_ref().map(|c| c.tally(&field.targets, self.minutes()));
         let end = match self.stepping {
             Stepping::Events => self.run_events(&mut w, &mut fleet, rng, &mut tally, watching, watch),
             Stepping::Plain => self.run_plain(&mut w, &mut fleet, rng, &mut tally, watch),
         };
         let units = w.mapped_units();
-        let (mut curve, mapped) = tally.finish(end, &w);
+        let (mut curve, mapped, mut corridor) = tally.finish(end, &w);
         if self.rules.failures.on && self.rules.failures.reporting == Reporting::OnRecovery {
-            failure::recover(&fleet, field, &mut w.board, &mut curve);
+            let first = failure::recover(&fleet, field, &mut w.board, &mut curve);
+            corridor.iter_mut().for_each(|c| c.from_first(&first));
         }
         let mut r = ReplicationSummary::from_board(rep, end, fleet.len() as u64 * end as u64, field.threats, curve, w.board);
         r.vehicles_failed = self.rules.failures.on.then(|| failure::failed_count(&fleet));
@@ -262,6 +264,7 @@ impl Model {
             r.swept_out = Some(fleet.iter().filter(|v| v.mode == Mode::SweptOut).count() as u32);
         }
         r.stuck = fleet.iter().filter(|v| v.stuck(end, &self.rules)).count() as u32;
+        r.corridor = corridor;
         r
     }
 
@@ -353,11 +356,13 @@ impl Model {
 pub(crate) struct Tally {
     curve: Vec<u32>,
     mapped: Vec<u32>,
+    /// The corridor's threats left by each minute ([risk]; lane/risk.rs).
+    corridor: Option<crate::lane::risk::CorridorTally>,
 }
 
 impl Tally {
     fn new(minutes: usize) -> Tally {
-        Tally { curve: vec![0; minutes + 1], mapped: vec![0; minutes + 1] }
+        Tally { curve: vec![0; minutes + 1], mapped: vec![0; minutes + 1], corridor: None }
     }
 
     /// After second `t`.
@@ -366,15 +371,21 @@ impl Tally {
         if t.is_multiple_of(60) {
             self.curve[(t / 60) as usize] = w.board.identified_count;
             self.mapped[(t / 60) as usize] = w.mapped_units();
+            if let Some(c) = &mut self.corridor {
+                c.read((t / 60) as usize, &w.board.identified);
+            }
         }
     }
 
     /// The final counts carried over the rest of the mission, the last partial minute included.
-    fn finish(mut self, end: u32, w: &World) -> (Vec<u32>, Vec<u32>) {
+    fn finish(mut self, end: u32, w: &World) -> (Vec<u32>, Vec<u32>, Option<crate::lane::risk::CorridorTally>) {
         for m in (end as usize / 60) + 1..self.curve.len() {
             self.curve[m] = w.board.identified_count;
             self.mapped[m] = w.mapped_units();
+            if let Some(c) = &mut self.corridor {
+                c.read(m, &w.board.identified);
+            }
         }
-        (self.curve, self.mapped)
+        (self.curve, self.mapped, self.corridor)
     }
 }

@@ -32,6 +32,8 @@ pub struct Rules {
     pub failures: FailureRules,
     /// How long a vehicle may stay in transit, an edge stop, circumnavigation or an escape (lane/stuck.rs).
     pub stuck: StuckRules,
+    /// The landing craft's corridor (lane/risk.rs); None: no transit risk.
+    pub risk: Option<crate::lane::risk::Corridor>,
 }
 
 /// Vehicle-to-vehicle avoidance's rules (avoidance; the rule is lane/avoidance.rs's).
@@ -76,6 +78,7 @@ impl Rules {
             comms: comms_rules(sc),
             failures: FailureRules::new(&sc.failures),
             stuck: StuckRules::new(sc),
+            risk: sc.risk.as_ref().map(crate::lane::risk::Corridor::new),
         }
     }
 }

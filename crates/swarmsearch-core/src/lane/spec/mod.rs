@@ -12,6 +12,7 @@
 pub mod failures;
 pub mod limits;
 pub mod motion;
+pub mod risk;
 pub mod obstacles;
 pub mod sections;
 pub mod area;
@@ -59,6 +60,9 @@ pub struct Scenario {
     /// Water moving the vehicles (issue #25; lane/motion/current.rs); left out when at its defaults.
     #[serde(skip_serializing_if = "CurrentSpec::is_default")]
     pub current: CurrentSpec,
+    /// The landing craft's corridor (issue #26; spec/risk.rs); absent: no transit risk.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub risk: Option<risk::RiskSpec>,
     /// The target layout, computed from `targets` (not written to scenario files).
     #[serde(skip)]
     pub target_list: Vec<Target>,
@@ -90,6 +94,10 @@ impl Scenario {
         let comms = finished(top.table("comms"), |s| crate::lane::comms::spec::read_comms(s));
         let failures = finished(top.table("failures"), |s| failures::read_failures(s));
         let current = finished(top.table("current"), |s| read_current(s, lane.length_m, mission.duration_s));
+        let risk = top.has("risk").then(|| {
+            let poly = area::lane_polygon(lane.polygon_m.as_ref());
+            finished(top.table("risk"), |s| risk::read_risk(s, poly.as_ref(), lane.width_m, lane.length_m))
+        });
         let mut search = search;
         if search.track_spacing_m.is_nan() {
             search.track_spacing_m = 2.0 * sensor.target_radius_m;
@@ -125,6 +133,7 @@ impl Scenario {
             comms,
             failures,
             current,
+            risk,
             target_list: Vec::new(),
         };
         // invalid fields were read as their defaults, so the layout can be checked as well

@@ -121,8 +121,9 @@ pub fn failed_count(fleet: &[Vehicle]) -> u32 {
 
 /// On-recovery reporting at the mission's end: the board's identifications, identified count
 /// and false alarms, and the clearance `curve` (threats identified by each whole minute),
-/// recounted from the TO calls of the delivered vehicles only.
-pub fn recover(fleet: &[Vehicle], field: &Field, board: &mut Board, curve: &mut [u32]) {
+/// recounted from the TO calls of the delivered vehicles only; returns each target's first
+/// delivered TO call (second; u32::MAX: none), from which [risk]'s corridor counts are recounted.
+pub fn recover(fleet: &[Vehicle], field: &Field, board: &mut Board, curve: &mut [u32]) -> Vec<u32> {
     let mut first = vec![u32::MAX; board.identified.len()];
     board.false_alarms = 0;
     for v in fleet.iter().filter(|v| delivered(v)) {
@@ -139,4 +140,5 @@ pub fn recover(fleet: &[Vehicle], field: &Field, board: &mut Board, curve: &mut 
     for (m, c) in curve.iter_mut().enumerate() {
         *c = first.iter().filter(|&&s| (s as u64) <= 60 * m as u64).count() as u32;
     }
+    first
 }
