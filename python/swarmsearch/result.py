@@ -20,6 +20,7 @@ import pandas as pd
 
 from . import kinds, results_io
 from .mapping import OBSTACLE_COLUMNS, SHAPE_COLUMNS, ObstacleMeasures, final_pct, mapping_json
+from .risk import LEFT, RiskMeasures
 from .scenario import Scenario
 from .stats import band95, clipped_band, mean_ci95, minute_goal_reached, row_blocks, t95_stats
 from .stored import StoredColumns, StoredMatrix
@@ -52,7 +53,7 @@ SAVED_FILES = ("summary.parquet", "curves.parquet", "targets.csv", "targets.parq
 RESULT_CLASSES: dict[str, type[Result]] = {}
 
 
-class Result(ObstacleMeasures):
+class Result(ObstacleMeasures, RiskMeasures):
     """What ``swarmsearch.run`` returns.
 
     Attributes: ``scenario`` (the resolved Scenario), ``seed``, ``replications``,
@@ -94,11 +95,13 @@ class Result(ObstacleMeasures):
         threats: int,
         mapped_curves: np.ndarray | None = None,
         obstacles: dict[str, np.ndarray] | None = None,
+        corridor_curves: np.ndarray | None = None,
     ):
         self._keep(scenario, seed, replications, wall_s, summary, curves, targets, minutes)
         self.threats = int(threats)
         self._mapped_curves = None if mapped_curves is None else _matrix(mapped_curves)
         self._obstacles = obstacles or {}
+        self._corridor = None if corridor_curves is None else _matrix(corridor_curves)  # [risk] (risk.py)
 
     def _keep(self, scenario: Scenario, seed: int, replications: int, wall_s: float,
               summary: dict[str, np.ndarray], curves: np.ndarray, targets: dict[str, Any], minutes: int) -> None:
@@ -135,13 +138,16 @@ class Result(ObstacleMeasures):
         """Long table (replication, minute, identified): threats identified by each minute
         (land: ``cleared``, targets at the pile)."""
         count, columns = self._curves.shape
-        return pd.DataFrame(
+        frame = pd.DataFrame(
             {
                 "replication": np.repeat(np.asarray(self._summary["replication"]), columns),
                 "minute": np.tile(np.arange(columns, dtype=np.uint32), count),
                 self.FOUND: np.asarray(self._curves).reshape(-1),
             }
         )
+        if self.has_risk():  # [risk]: the corridor's threats left by each minute
+            frame[LEFT] = np.asarray(self._corridor).reshape(-1)
+        return frame
 
     @cached_property
     def targets(self) -> pd.DataFrame:
@@ -228,6 +234,7 @@ class Result(ObstacleMeasures):
         if stuck is not None:  # the lane's stuck vehicles (docs/model.md, "Stuck vehicles")
             mean, ci95 = mean_ci95(stuck.astype(np.float64))
             out["stuck"] = {"mean": mean, "ci95": ci95}
+        out.update(self._risk_stats())  # [risk]: risk_by_minute, t_risk_min (risk.py)
         return out
 
     def stuck(self) -> np.ndarray | None:
@@ -270,6 +277,7 @@ class Result(ObstacleMeasures):
             out["mapped_pct_by_kind"] = by_kind
         if self.coverage_maps is not None:  # run with coverage: mean_swept_pct, swept_pct_by_minute
             out.update(self.coverage_maps.json_dict())
+        out.update(self._risk_json(stats))
         out.update(self._throughput(stats))
         return out
 
@@ -365,6 +373,8 @@ class Result(ObstacleMeasures):
             extra["mapped_curves"] = StoredMatrix(folder / "mapped.parquet", "mapped", replications, width)
         if (folder / "obstacles.parquet").exists():
             extra["obstacles"] = StoredColumns(folder / "obstacles.parquet")
+        if scenario.get("risk", None) is not None:
+            extra["corridor_curves"] = StoredMatrix(folder / "curves.parquet", LEFT, replications, width)
         result = cls(scenario, seed, replications, wall_s, StoredColumns(folder / "summary.parquet", ("end_min",)),
                      StoredMatrix(folder / "curves.parquet", cls.FOUND, replications, width), targets, minutes,
                      to_find, **extra)
@@ -391,6 +401,8 @@ class Result(ObstacleMeasures):
         if "obstacles" in parts:
             rows = parts["obstacles"]
             extra["obstacles"] = {k: rows[k].to_numpy() for k in [*OBSTACLE_COLUMNS, *SHAPE_COLUMNS] if k in rows}
+        if "corridor" in parts:  # [risk]
+            extra["corridor_curves"] = parts["corridor"]
         return cls(scenario, record["seed"], n, float(record.get("wall_s") or 0.0), parts["summary"],
                    parts["curves"], targets, record["minutes"], int(record["to_find"]), **extra)
 

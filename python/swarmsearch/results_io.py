@@ -20,6 +20,7 @@ import pandas as pd
 from . import coverage, folder_swap, geo_out, kinds
 from . import saved_checks as checks
 from .provenance import read_run_json, write_run_json
+from .risk import LEFT
 
 if TYPE_CHECKING:  # pragma: no cover
     from .result import Result
@@ -60,6 +61,11 @@ def _write(result: Result, out: Path) -> None:
     FigureCanvasAgg(figure)
     result.plot_clearance(ax=figure.add_subplot())
     figure.savefig(out / "clearance.png", dpi=120)
+    if result.has_risk():  # [risk]: the transit risk by minute
+        figure = Figure(figsize=(7, 4.5), layout="constrained")
+        FigureCanvasAgg(figure)
+        result.plot_risk(ax=figure.add_subplot())
+        figure.savefig(out / "risk.png", dpi=120)
     if result.coverage_maps is not None:  # coverage.parquet, swept.parquet, coverage.png
         coverage.save(result, out)
     geo_out.save(result, out)  # a GeoJSON lane's targets, obstacles and coverage in lon/lat
@@ -81,7 +87,8 @@ def load(folder: str | Path, classes: Mapping[str, type[Result]]) -> Result:
     summary = checks.read_table(folder / "summary.parquet", (*checks.SUMMARY_COLUMNS, found, f"all_{found}"))
     checks.check_summary(folder / "summary.parquet", summary, record)
     reps = summary["replication"].to_numpy()
-    curves = checks.read_table(folder / "curves.parquet", (found,))
+    risk = scenario.get("risk", None) is not None  # [risk]: the corridor's threats left, beside the curves
+    curves = checks.read_table(folder / "curves.parquet", (found, LEFT) if risk else (found,))
     checks.check_curves(folder / "curves.parquet", curves, reps, width)
     targets = checks.read_table(folder / "targets.parquet")
     checks.check_targets(folder / "targets.parquet", targets, record, kinds.lookup(kind).targets_per_replication)
@@ -95,6 +102,7 @@ def load(folder: str | Path, classes: Mapping[str, type[Result]]) -> Result:
     parts = {
         "summary": {k: summary[k].to_numpy() for k in summary.columns if k != "end_min"},
         "curves": curves[found].to_numpy().reshape(len(summary), -1),
+        **({"corridor": curves[LEFT].to_numpy().reshape(len(summary), -1)} if risk else {}),
         "targets": targets,
         **tables,
     }

@@ -69,6 +69,8 @@ class Lane(base.Model):
             mapped_curves=np.concatenate([np.asarray(c["mapped_curves"]) for c in chunks], axis=0),
             obstacles=base.concatenated(chunks, "obstacles"),
             minutes=int(first["minutes"]), threats=self.chunk_to_find(first),
+            corridor_curves=None if "corridor_curves" not in first else
+            np.concatenate([np.asarray(c["corridor_curves"]) for c in chunks], axis=0),
         )
 
     def summed_targets(self, total: dict[str, Any] | None, part: Result) -> dict[str, Any]:

@@ -1,0 +1,116 @@
+"""The transit risk to the landing craft (issue #26, ``[risk]``; swarmsearch.risk): what it
+measures against the clearance curves, that it never rises, a corridor away from the targets,
+its keys only with ``[risk]``, saved and streamed results, and its validation errors."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import swarmsearch as ss
+
+
+def thesis(**risk) -> ss.Scenario:
+    sc = ss.scenarios.load("surf-zone-thesis").set("mission.duration_s", 1500)
+    for key, value in risk.items():
+        sc = sc.set(f"risk.{key}", value)
+    return sc
+
+
+def whole_lane(**extra) -> ss.Scenario:
+    sc = thesis()
+    w, length = float(sc.resolved().get("lane.width_m")), float(sc.resolved().get("lane.length_m"))
+    return thesis(corridor_m=[[w / 2, 0.0], [w / 2, length]], width_m=2 * (w + length), **extra)
+
+
+def test_whole_lane_with_sure_actuation_is_one_minus_p_all_identified():
+    r = ss.run(whole_lane(actuation_p=1.0), replications=40, seed=3)
+    curves = r.curves.pivot(index="replication", columns="minute", values="identified").to_numpy()
+    p_all = (curves == r.threats).mean(axis=0)
+    risk = np.asarray(r.stats()["risk_by_minute"]["mean"])
+    np.testing.assert_allclose(risk, 1.0 - p_all, rtol=0, atol=1e-12)
+    assert r.stats()["corridor_threats"]["mean"] == r.threats
+    # the minute the risk first falls below the goal, read off that curve, censored as t95
+    below = np.flatnonzero(1.0 - p_all < 0.05)
+    t = r.stats()["t_risk_min"]
+    assert t["minute"] == (below[0] if below.size else r.minutes)
+    assert t["censored"] == (below.size == 0)
+
+
+def test_risk_never_rises_and_the_band_holds_the_mean():
+    r = ss.run(thesis(corridor="centre", width_m=30.0, actuation_p=0.3), replications=30, seed=5)
+    frame = r.risk()
+    assert np.all(np.diff(frame["risk"]) <= 0)
+    assert np.all((frame["ci95_low"] <= frame["risk"]) & (frame["risk"] <= frame["ci95_high"]))
+    assert frame["risk"].iloc[0] > frame["risk"].iloc[-1]
+    t = r.stats()["t_risk_min"]
+    assert t["low"] <= t["minute"] <= t["high"]
+
+
+def test_a_corridor_away_from_every_target_has_no_risk():
+    length = float(thesis().resolved().get("lane.length_m"))
+    r = ss.run(thesis(corridor_m=[[0.0, 0.0], [0.0, length]], width_m=0.5), replications=5, seed=1)
+    assert r.targets["x_m"].min() > 0.25  # the route along the lane's left edge misses them all
+    assert r.stats()["risk_by_minute"]["mean"] == [0.0] * (r.minutes + 1)
+    assert r.stats()["t_risk_min"]["minute"] == 0 and not r.stats()["t_risk_min"]["censored"]
+    # actuation_p = 0: no threat actuates, whatever is left
+    r = ss.run(whole_lane(actuation_p=0.0), replications=3, seed=1)
+    assert max(r.stats()["risk_by_minute"]["mean"]) == 0.0
+
+
+def test_keys_only_with_risk_and_the_rest_unchanged():
+    plain = ss.run(thesis(), replications=4, seed=2)
+    j = plain.to_json_dict()
+    assert not [k for k in j if "risk" in k or "corridor" in k]
+    assert "t_risk_min" not in plain.stats() and "corridor_left" not in plain.curves.columns
+    with pytest.raises(ValueError, match=r"\[risk\]"):
+        plain.risk()
+    on = ss.run(thesis(corridor="centre", width_m=10.0), replications=4, seed=2).to_json_dict()
+    assert {k: v for k, v in on.items() if k in j and k not in ("wall_s", "vehicle_steps_per_s")} == \
+        {k: v for k, v in j.items() if k not in ("wall_s", "vehicle_steps_per_s")}
+    assert {"risk_by_minute", "ci95_risk_by_minute", "t_risk_min", "t_risk_censored", "risk_goal"} <= set(on)
+
+
+def test_saved_and_streamed_results_keep_the_risk(tmp_path):
+    sc = thesis(corridor="centre", width_m=25.0, actuation_p=0.4, goal=0.2)
+    r = ss.run(sc, replications=12, seed=4)
+    r.save(tmp_path / "saved")
+    assert (tmp_path / "saved" / "risk.png").exists()
+    back = ss.Result.load(tmp_path / "saved")
+    streamed = ss.run(sc, replications=12, seed=4, out=tmp_path / "streamed", chunk=5)
+    for other in (back, streamed):
+        assert other.stats()["risk_by_minute"] == r.stats()["risk_by_minute"]
+        assert other.stats()["t_risk_min"] == r.stats()["t_risk_min"]
+
+
+def test_the_figure_draws_the_goal():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    r = ss.run(thesis(corridor="centre", width_m=25.0, goal=0.5), replications=6, seed=4)
+    ax = r.plot_risk()
+    assert any((line.get_gid() or "").startswith("swarmsearch-risk-goal") for line in ax.get_lines())
+    assert ax.get_ylim()[1] <= 1.05
+
+
+@pytest.mark.parametrize(
+    "risk, path",
+    [
+        ({"corridor": "centre"}, "risk.width_m"),
+        ({"corridor": "centre", "width_m": -1.0}, "risk.width_m"),
+        ({"corridor": "centre", "width_m": 5.0, "actuation_p": 2.0}, "risk.actuation_p"),
+        ({"corridor": "centre", "width_m": 5.0, "goal": 1.0}, "risk.goal"),
+        ({"corridor": "middle", "width_m": 5.0}, "risk.corridor"),
+        ({"width_m": 5.0}, "risk.corridor_m"),
+        ({"corridor_m": [[1.0, 1.0], [5000.0, 1.0]], "width_m": 5.0}, "risk.corridor_m[1]"),
+        ({"corridor_m": [[1.0, 1.0]], "width_m": 5.0}, "risk.corridor_m"),
+        ({"corridor_lonlat": [[0.0, 0.0], [0.0, 0.001]], "width_m": 5.0}, "risk.corridor_lonlat"),
+    ],
+)
+def test_bad_risk_keys_are_named(risk, path):
+    sc = ss.scenarios.load("surf-zone-thesis")
+    for key, value in risk.items():
+        sc = sc.set(f"risk.{key}", value)
+    with pytest.raises(ss.ScenarioError) as err:
+        sc.validate()
+    assert path in err.value.paths()
