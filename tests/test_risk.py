@@ -114,3 +114,34 @@ def test_bad_risk_keys_are_named(risk, path):
     with pytest.raises(ss.ScenarioError) as err:
         sc.validate()
     assert path in err.value.paths()
+
+
+def test_a_corridor_in_lonlat_is_the_same_corridor_in_metres(tmp_path):
+    """risk.corridor_lonlat: projected with the lane's own frame (as fleet.release_points_lonlat),
+    the same run as the same route in metres; refused without a lane in lon/lat or beside corridor_m."""
+    import json
+
+    from pyproj import Geod
+
+    from swarmsearch import area
+
+    g, bearing, lon0, lat0 = Geod(ellps="WGS84"), 120.0, -85.75, 30.15
+    lon1, lat1, _ = g.fwd(lon0, lat0, bearing + 90.0, 45.72)
+    lon2, lat2, _ = g.fwd(lon1, lat1, bearing, 384.048)
+    lon3, lat3, _ = g.fwd(lon0, lat0, bearing, 384.048)
+    ring = [[lon0, lat0], [lon1, lat1], [lon2, lat2], [lon3, lat3], [lon0, lat0]]
+    (tmp_path / "lane.geojson").write_text(json.dumps({"type": "Polygon", "coordinates": [ring]}))
+    base = {"lane": {"geojson": "lane.geojson", "approach_deg": bearing}, "mission": {"duration_s": 900}}
+    frame = area.frame_of(ss.Scenario(base, base_dir=tmp_path))
+    lon, lat = frame.to_lonlat([20.0, 25.0], [1.0, 380.0])
+    x, y = frame.to_lane(lon, lat)
+    given = ss.Scenario({**base, "risk": {"corridor_lonlat": [[lon[0], lat[0]], [lon[1], lat[1]]], "width_m": 20.0}},
+                        base_dir=tmp_path)
+    metres = ss.Scenario({**base, "risk": {"corridor_m": [[x[0], y[0]], [x[1], y[1]]], "width_m": 20.0}}, base_dir=tmp_path)
+    assert given.resolved().get("risk") == metres.resolved().get("risk")
+    a, b = ss.run(given, replications=3, seed=4), ss.run(metres, replications=3, seed=4)
+    assert a.stats()["risk_by_minute"] == b.stats()["risk_by_minute"]
+    both = {**base, "risk": {"corridor_lonlat": [[lon[0], lat[0]], [lon[1], lat[1]]], "corridor_m": [[1, 1], [2, 2]],
+                             "width_m": 5.0}}
+    problems = ss.Scenario(both, base_dir=tmp_path).check()
+    assert any(p["path"] == "risk.corridor_lonlat" and "only one of" in p["message"] for p in problems), problems

@@ -42,8 +42,10 @@ def shaped(data: Any) -> bool:
     in lon/lat)."""
     lane = data.get("lane") if isinstance(data, dict) else None
     fleet = data.get("fleet") if isinstance(data, dict) else None
+    risk = data.get("risk") if isinstance(data, dict) else None
     return (isinstance(lane, dict) and any(k in lane for k in ("polygon_m", "geojson", "approach_deg", "zone_polygons_m"))) \
-        or (isinstance(fleet, dict) and "release_points_lonlat" in fleet)
+        or (isinstance(fleet, dict) and "release_points_lonlat" in fleet) \
+        or (isinstance(risk, dict) and "corridor_lonlat" in risk)
 
 
 def read_geojson(value: Any, approach_deg: Any, base_dir: Path) -> tuple[list[list[float]] | None, list[Problem]]:
@@ -206,21 +208,23 @@ def _close(a: Any, b: Any) -> bool:
     return False
 
 
-def _release_lonlat(fleet: dict[str, Any], frame: LaneFrame | None) -> list[Problem]:
+def _release_lonlat(fleet: dict[str, Any], frame: LaneFrame | None, section: str = "fleet",
+                    key: str = "release_points", what: str = "release points") -> list[Problem]:
     """``fleet.release_points_lonlat`` ([lon, lat] pairs) turned into ``fleet.release_points_m``
-    in the lane's frame (the core then checks them as any release points); problems if refused."""
-    path, value = "fleet.release_points_lonlat", fleet.pop("release_points_lonlat")
+    in the lane's frame (the core then checks them as any release points); problems if refused.
+    The same for ``risk.corridor_lonlat`` into ``risk.corridor_m`` (``section``, ``key``, ``what``)."""
+    path, value = f"{section}.{key}_lonlat", fleet.pop(f"{key}_lonlat")
     if frame is None:
-        return [_problem(path, json.dumps(value), "release points in lon/lat only with a lane given in lon/lat (lane.geojson)")]
-    if "release_points_m" in fleet:
-        return [_problem(path, json.dumps(value), "only one of fleet.release_points_lonlat, fleet.release_points_m")]
+        return [_problem(path, json.dumps(value), f"{what} in lon/lat only with a lane given in lon/lat (lane.geojson)")]
+    if f"{key}_m" in fleet:
+        return [_problem(path, json.dumps(value), f"only one of {section}.{key}_lonlat, {section}.{key}_m")]
     ok = isinstance(value, list) and value and all(
         isinstance(p, list) and len(p) == 2 and all(isinstance(c, (int, float)) and not isinstance(c, bool) and math.isfinite(c)
                                                      for c in p) and -180 <= p[0] <= 180 and -90 <= p[1] <= 90 for p in value)
     if not ok:
         return [_problem(path, json.dumps(value), "a list of [longitude, latitude] pairs in degrees (WGS 84)")]
     x, y = frame.to_lane([p[0] for p in value], [p[1] for p in value])
-    fleet["release_points_m"] = [[a, b] for a, b in zip(x, y)]
+    fleet[f"{key}_m"] = [[a, b] for a, b in zip(x, y)]
     return []
 
 
@@ -230,6 +234,8 @@ def _prepare(data: dict[str, Any], base_dir: Path) -> tuple[dict[str, Any], list
     found: list[Problem] = []
     fleet = data.get("fleet")
     lonlat_points = isinstance(fleet, dict) and "release_points_lonlat" in fleet
+    risk = data.get("risk")
+    lonlat_corridor = isinstance(risk, dict) and "corridor_lonlat" in risk  # [risk] (issue #26)
     if "geojson" in lane:
         if "polygon_m" in lane:
             return data, [_problem("lane.geojson", json.dumps(lane["geojson"]), "only one of lane.geojson, lane.polygon_m")]
@@ -238,10 +244,17 @@ def _prepare(data: dict[str, Any], base_dir: Path) -> tuple[dict[str, Any], list
         if ring is None:
             return data, found
         lane["polygon_m"] = ring
-        if lonlat_points:  # the lane's own frame (the same projection as its ring)
-            found += _release_lonlat(fleet, LaneFrame.of_polygon(_lonlat(value, approach, base_dir)[0], float(approach)))
-    elif lonlat_points:
-        found += _release_lonlat(fleet, None)
+        frame = LaneFrame.of_polygon(_lonlat(value, approach, base_dir)[0], float(approach)) \
+            if lonlat_points or lonlat_corridor else None  # the lane's own frame (the same projection as its ring)
+        if lonlat_points:
+            found += _release_lonlat(fleet, frame)
+        if lonlat_corridor:
+            found += _release_lonlat(risk, frame, "risk", "corridor", "a corridor")
+    else:
+        if lonlat_points:
+            found += _release_lonlat(fleet, None)
+        if lonlat_corridor:
+            found += _release_lonlat(risk, None, "risk", "corridor", "a corridor")
     if "approach_deg" in lane:  # said once here, so taken away from the core (which would call it unknown)
         return data, [_problem("lane.approach_deg", json.dumps(lane.pop("approach_deg")), "no approach bearing without lane.geojson")]
     zones = lane.get("zones", DEFAULT_ZONES)

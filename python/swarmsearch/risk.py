@@ -74,6 +74,13 @@ def t_risk_text(t: dict[str, Any]) -> str:
     return f"{t['minute']} ({t['low']} to {high})"
 
 
+def t_risk_cells(t: dict[str, Any]) -> tuple[str, str, str]:
+    """A table's row of ``t_risk_min``: what it is, the minute ("≥" where censored), its 95% range."""
+    minute = f"≥ {t['minute']}" if t["censored"] else f"{t['minute']}"
+    high = f"≥ {t['high']}" if t["high_censored"] else f"{t['high']}"
+    return f"transit risk < {t['goal']:g} from (min)", minute, f"{t['low']} to {high}"
+
+
 def t_risk_of(left: Any, actuation_p: float, goal: float, censor_min: int) -> float:
     """The time to the goal (minutes, censored at ``censor_min``) of corridor curves: the
     objective ``t_risk`` of ``swarmsearch optimize`` and the atlas."""

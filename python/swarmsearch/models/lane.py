@@ -109,6 +109,10 @@ class Lane(base.Model):
             row("stuck vehicles", "stuck")
         table.add_row("P(all threats identified)", f"{stats['p_all_identified']:.3f}", "")
         base.t95_row(table, result, "identified")
+        if "t_risk_min" in stats:  # [risk]: the minute the transit risk first falls below the goal
+            from ..risk import t_risk_cells
+
+            table.add_row(*t_risk_cells(stats["t_risk_min"]))
 
         console = Console()
         console.print(table)
