@@ -81,13 +81,6 @@ def t_risk_cells(t: dict[str, Any]) -> tuple[str, str, str]:
     return f"transit risk < {t['goal']:g} from (min)", minute, f"{t['low']} to {high}"
 
 
-def t_risk_of(left: Any, actuation_p: float, goal: float, censor_min: int) -> float:
-    """The time to the goal (minutes, censored at ``censor_min``) of corridor curves: the
-    objective ``t_risk`` of ``swarmsearch optimize`` and the atlas."""
-    mean, half = by_minute(left, actuation_p)
-    return float(t_risk(mean, half, goal, censor_min)["minute"])
-
-
 class RiskMeasures:
     """The transit risk of a result with ``[risk]`` (its ``_corridor``: the corridor threats
     left, replication x minute, or None; its ``scenario``'s resolved ``risk`` section)."""
@@ -146,3 +139,44 @@ class RiskMeasures:
         from .plots.risk import plot_risk
 
         return plot_risk(self, ax, label=label, color=color)
+
+
+# -- the objective "t_risk" (swarmsearch optimize, the atlas) ---------------------------------
+def spec_of(scenario: Any) -> tuple[float, float] | None:
+    """(actuation_p, goal) of a scenario's resolved ``[risk]``, None without one."""
+    risk = scenario.resolved().get("risk", None)
+    return None if risk is None else (float(risk["actuation_p"]), float(risk["goal"]))
+
+
+def risk_rows(raw: dict[str, Any], actuation_p: float) -> np.ndarray:
+    """Per replication and minute of one engine chunk, the transit risk 1 − (1 − a)^L."""
+    return np.concatenate(list(risk_blocks(np.asarray(raw["corridor_curves"]), actuation_p)))
+
+
+def score(rows: np.ndarray, goal: float, censor_min: int) -> tuple[float, float]:
+    """The objective ``t_risk`` of per-replication risk rows: the first minute the mean risk is below
+    ``goal`` (censored at ``censor_min``), and, to break its ties (whole minutes), the mean risk
+    summed over the minutes (the less, the sooner the lane is safe)."""
+    mean = column_moments(lambda: [np.asarray(rows, dtype=np.float64)])[0]  # (as a run's risk_by_minute)
+    return float(first_below(mean, goal, censor_min)[0]), float(mean.sum())
+
+
+def band_of(rows: np.ndarray, goal: float, censor_min: int) -> dict[str, Any]:
+    """:func:`t_risk` of per-replication risk rows (its minute, 95% range, censoring)."""
+    mean, sd, n = column_moments(lambda: [np.asarray(rows, dtype=np.float64)])
+    return t_risk(mean, Z95 * sd / np.sqrt(n), goal, censor_min)
+
+
+def paired_gap(best: np.ndarray, other: np.ndarray, goal: float, censor_min: int, draws: int = 400,
+               seed: int = 0) -> tuple[float, float]:
+    """How much later ``other``'s t_risk is than ``best``'s (minutes), and the 95% half-width of that
+    difference by a paired bootstrap over the replications (the same resampled replications for
+    both: common random numbers; a fixed ``seed``, so the same numbers every time)."""
+    gap = score(other, goal, censor_min)[0] - score(best, goal, censor_min)[0]
+    rng = np.random.default_rng(seed)
+    n = best.shape[0]
+    diffs = np.empty(draws)
+    for k in range(draws):
+        pick = rng.integers(0, n, n)
+        diffs[k] = score(other[pick], goal, censor_min)[0] - score(best[pick], goal, censor_min)[0]
+    return gap, float(Z95 * diffs.std(ddof=1)) if draws > 1 else 0.0

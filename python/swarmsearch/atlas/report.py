@@ -49,7 +49,7 @@ def atlas_frame(atlas: Atlas, summary: AtlasSummary) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-UNITS = {"t95": "min", "p95": "probability"}  # each objective's colour-bar unit
+UNITS = {"t95": "min", "p95": "probability", "t_risk": "min"}  # each objective's colour-bar unit
 
 
 def _heatmaps(atlas: Atlas, frame: pd.DataFrame, column: str, title: str, fmt: str, categories: bool = False,
@@ -160,7 +160,7 @@ def _cell(value: Any, digits: int = 3) -> str:
 def render_html(atlas: Atlas, summary: AtlasSummary, frame: pd.DataFrame, manifest: dict[str, Any]) -> str:
     """The self-contained atlas page (templates/atlas.html.j2)."""
     keys = [p for p, _ in atlas.optimize]
-    unit = "min" if atlas.objective == "t95" else ""
+    unit = "min" if atlas.objective in ("t95", "t_risk") else ""
     runs = manifest.get("runs", [])
     facts = [
         ("base scenario", str(manifest["content"]["scenario"].get("name", "")) or "–"),

@@ -24,6 +24,7 @@ import numpy as np
 import pyarrow.parquet as pq
 
 from .. import provenance
+from .. import risk as transit
 from .._native import core_version
 from ..simulate import progress_bar, run_replications
 from ..stats import mean_ci95, time_to_goal, wilson_ci95
@@ -46,9 +47,17 @@ class _Values:
 
     def __init__(self) -> None:
         self.chunks: dict[int, dict[int, tuple[np.ndarray, np.ndarray]]] = {}
+        self.risk: dict[int, dict[int, np.ndarray]] = {}  # objective t_risk: per replication and minute
 
-    def put(self, cell: int, first: int, t95: np.ndarray, reached: np.ndarray) -> None:
+    def put(self, cell: int, first: int, t95: np.ndarray, reached: np.ndarray, risk: np.ndarray | None = None) -> None:
         self.chunks.setdefault(cell, {})[first] = (t95, reached)
+        if risk is not None:
+            self.risk.setdefault(cell, {})[first] = risk
+
+    def get_risk(self, cell: int, count: int) -> np.ndarray:
+        """The transit risk of replications 0 .. count - 1 of one cell (objective t_risk)."""
+        self.get(cell, count)  # (the same checks that they are all there)
+        return np.concatenate([v for _, v in sorted(self.risk[cell].items())], axis=0)[:count]
 
     def spans(self, cell: int) -> list[tuple[int, int]]:
         return [(first, len(v[0])) for first, v in self.chunks.get(cell, {}).items()]
@@ -65,8 +74,9 @@ class _Values:
         assert have >= count, f"cell {cell}: replications {have}..{count - 1} missing"
         return (np.concatenate([v[0] for v in parts])[:count], np.concatenate([v[1] for v in parts])[:count])
 
-    def load(self, store: StudyStore, chunks: list[tuple[int, int, int]]) -> None:
-        """The chunks already in the folder: t95_min (NaN: never) censored at the curves' last minute."""
+    def load(self, store: StudyStore, chunks: list[tuple[int, int, int]], actuation=None) -> None:
+        """The chunks already in the folder: t95_min (NaN: never) censored at the curves' last minute;
+        with ``actuation(cell)`` (objective t_risk) the transit risk from the curves' corridor column."""
         censor: dict[int, int] = {}
         for cell, first, count in chunks:
             name = chunk_name(cell, first, count)
@@ -74,7 +84,11 @@ class _Values:
                 censor[cell] = pq.read_metadata(store.table_dir("curves") / name).num_rows // count - 1
             table = pq.read_table(store.table_dir("replications") / name, columns=["t95_min"])
             minute = table.column("t95_min").to_numpy()
-            self.put(cell, first, time_to_goal(minute, censor[cell]), ~np.isnan(minute))
+            risk = None
+            if actuation is not None:
+                left = pq.read_table(store.table_dir("curves") / name, columns=[transit.LEFT]).column(0).to_numpy()
+                risk = transit.risk_rows({"corridor_curves": left.reshape(count, -1)}, actuation(cell))
+            self.put(cell, first, time_to_goal(minute, censor[cell]), ~np.isnan(minute), risk)
 
 
 def _prepare(store: StudyStore, atlas: Atlas, force: bool) -> tuple[dict[str, Any], bool]:
@@ -122,7 +136,19 @@ def _score(objective: str, t95: np.ndarray, reached: np.ndarray) -> float:
     return float(reached.mean()) if objective == "p95" else float(t95.mean())
 
 
-def _point_result(atlas: Atlas, values: _Values, point: int, halving: Halving) -> PointResult:
+def _risk_scores(atlas: Atlas, values: _Values, point: int, candidates: list[int], count: int,
+                 goals: dict[int, float]) -> dict[int, tuple[float, float]]:
+    """Objective t_risk: each candidate's (t_risk, mean risk over the minutes) on ``count`` replications."""
+    out = {}
+    for c in candidates:
+        cell = atlas.cell(point, c)
+        rows = values.get_risk(cell, count)
+        out[c] = transit.score(rows, goals[cell], rows.shape[1] - 1)
+    return out
+
+
+def _point_result(atlas: Atlas, values: _Values, point: int, halving: Halving,
+                  goals: dict[int, float] | None = None) -> PointResult:
     candidates = atlas.candidates
     count = halving.rounds[-1]["replications"]
     best, runner = halving.ranked[0], (halving.ranked[1] if len(halving.ranked) > 1 else None)
@@ -132,10 +158,22 @@ def _point_result(atlas: Atlas, values: _Values, point: int, halving: Halving) -
     if atlas.objective == "p95":
         value = p
         low, high = wilson_ci95(int(reached.sum()), count)
+    elif atlas.objective == "t_risk":
+        assert goals is not None
+        cell = atlas.cell(point, best)
+        rows = values.get_risk(cell, count)
+        band = transit.band_of(rows, goals[cell], rows.shape[1] - 1)
+        value, low, high = float(band["minute"]), float(band["low"]), float(band["high"])
     else:
         value, low, high = mean, mean - ci, mean + ci
     runner_value = gap = gap_ci = None
-    if runner is not None:
+    if runner is not None and atlas.objective == "t_risk":
+        assert goals is not None
+        cell, r_cell = atlas.cell(point, best), atlas.cell(point, runner)
+        rows, r_rows = values.get_risk(cell, count), values.get_risk(r_cell, count)
+        runner_value = transit.score(r_rows, goals[r_cell], r_rows.shape[1] - 1)[0]
+        gap, gap_ci = transit.paired_gap(rows, r_rows, goals[cell], rows.shape[1] - 1)
+    elif runner is not None:
         r_t95, r_reached = values.get(atlas.cell(point, runner), count)
         runner_value = _score(atlas.objective, r_t95, r_reached)
         # how much worse the runner-up is, paired over the same replications (common random numbers)
@@ -202,7 +240,9 @@ def run_atlas(
             print(f"swarmsearch: warning: {store.root}: {problem}; that chunk is recomputed", file=sys.stderr)
         store.clean(broken)
         values = _Values()
-        values.load(store, done)
+        specs = {i: transit.spec_of(c.scenario) for i, c in enumerate(cells)} if atlas.objective == "t_risk" else {}
+        goals = {i: s[1] for i, s in specs.items()}
+        values.load(store, done, (lambda cell: specs[cell][0]) if specs else None)
         size = min(atlas.first_round, MAX_CHUNK)
         run_log: dict[str, Any] = {"started": provenance.now("seconds"), "mode": "local" if dask is None else "dask",
                                    "chunks_before": len(done), "chunks_computed": 0, "replications_computed": 0}
@@ -211,7 +251,7 @@ def run_atlas(
 
         def accept(cell: int, first: int, count: int, raw: dict[str, Any]) -> None:
             store.write_chunk(cell, first, count, raw, model)
-            values.put(cell, first, *goal_times(raw))
+            values.put(cell, first, *goal_times(raw), transit.risk_rows(raw, specs[cell][0]) if specs else None)
             computed[0] += 1
             computed[1] += count
             if on_chunk is not None:
@@ -247,7 +287,10 @@ def run_atlas(
                             t95, reached = values.get(atlas.cell(point, candidate), halving.count)
                             scores[candidate] = _score(atlas.objective, t95, reached)
                             mean_t95[candidate] = float(t95.mean())
-                        if atlas.objective == "p95":
+                        if atlas.objective == "t_risk":
+                            both = _risk_scores(atlas, values, point, halving.candidates, halving.count, goals)
+                            halving.rank(lambda c: (*both[c], c), {c: both[c][0] for c in both})
+                        elif atlas.objective == "p95":
                             halving.rank(lambda c: (-scores[c], mean_t95[c], c), scores)
                         else:
                             halving.rank(lambda c: (scores[c], c), scores)
@@ -258,7 +301,7 @@ def run_atlas(
                            workers=workers, ended=provenance.now("seconds"), complete=complete)
             manifest.setdefault("runs", []).append(run_log)
             store.write_manifest(manifest)
-        results = [_point_result(atlas, values, point, h) for point, h in enumerate(halvings)]
+        results = [_point_result(atlas, values, point, h, goals) for point, h in enumerate(halvings)]
         summary = AtlasSummary(
             out=store.root, name=atlas.name, objective=atlas.objective, points=len(atlas.points),
             candidates=len(atlas.candidates), replications=atlas.replications, replications_planned=planned,

@@ -59,6 +59,8 @@ OBJECTIVES = {
     "t95": "mean time to 95% identified (min; a replication that never gets there counts as the mission's "
            "length): the least wins",
     "p95": "P(95% identified by the mission end): the highest wins (ties: the least mean time to 95%)",
+    "t_risk": "the first minute the mean transit risk to the landing craft is below risk.goal (min; never: the "
+              "mission's last minute; needs [risk]): the least wins (ties: the least mean risk over the minutes)",
 }
 DEFAULT_OBJECTIVE = "t95"
 DEFAULT_REPLICATIONS = 400
@@ -201,6 +203,9 @@ class Atlas:
                       "set": tables["set"], "axes": axes}
         self.study = Study(study_data, self.base_dir, self.source, base=base)
         problems += [self._translate(p) for p in self.study.problems]
+        if self.objective == "t_risk" and any(c.scenario.get("risk", None) is None for c in self.study.cells):
+            problems.append('objective = "t_risk": expected a scenario with a [risk] section (the craft\'s corridor: '
+                            "risk.corridor or risk.corridor_m, and risk.width_m), in the scenario or [set]")
 
     def _base(self, ref: Any) -> Scenario | None:
         if not isinstance(ref, str) or not ref:

@@ -23,7 +23,10 @@ def _optimize_command(args: argparse.Namespace) -> int:
             lo, hi = args.range or (1, 20)
             opt = optimize_tbhc(scenario, lo, hi, first_round=args.first_round,
                                 replications=400 if args.replications is None else args.replications, seed=args.seed, threads=args.threads,
-                                log=log)
+                                log=log, objective=args.objective)
+            if opt.t_risk is not None:  # objective t_risk: the transit risk to the landing craft
+                _print_t_risk(opt)
+                return 0
             print(f"best TBHC: {opt.tbhc_s} s: mean time to {GOAL_FRACTION:.0%} identified "
                   f"{opt.mean_t95_min:.1f} ± {opt.ci95_min:.1f} min (95% CI, {opt.replications} replications; "
                   f"P(reached within the mission) {opt.p_reached:.3f})")
@@ -52,6 +55,18 @@ def _optimize_command(args: argparse.Namespace) -> int:
     return 0
 
 
+def _print_t_risk(opt) -> None:
+    from ..risk import t_risk_cells
+
+    words, minute, span = t_risk_cells(opt.t_risk)
+    print(f"best TBHC: {opt.tbhc_s} s: {words} {minute} (95% range {span}; {opt.replications} replications; "
+          f"mean time to {GOAL_FRACTION:.0%} identified {opt.mean_t95_min:.1f} ± {opt.ci95_min:.1f} min)")
+    if opt.runner_up is not None:
+        print(f"runner-up: {opt.runner_up} s, {opt.difference_min:+.0f} ± {opt.difference_ci95_min:.1f} min later "
+              "(paired bootstrap over the same replications: common random numbers)")
+    print(f"{opt.replications_run} replications run in {len(opt.rounds)} rounds of successive halving")
+
+
 def register(commands: argparse._SubParsersAction) -> None:
     """Add ``swarmsearch optimize`` (tbhc | fleet) to the command's sub-parsers."""
     cmd = commands.add_parser(
@@ -71,6 +86,9 @@ def register(commands: argparse._SubParsersAction) -> None:
                      help="replications at the end (tbhc, default 400) or per fleet size (fleet, default 200)")
     cmd.add_argument("--first-round", type=at_least(1), default=25, metavar="N",
                      help="tbhc: replications per candidate in the first round (default: 25)")
+    cmd.add_argument("--objective", choices=("t95", "t_risk"), default="t95",
+                     help="tbhc: minimise the mean time to 95%% identified (t95, the default) or the first minute "
+                     "the mean transit risk to the landing craft is below risk.goal (t_risk; needs [risk])")
     cmd.add_argument("--probability", type=float, default=0.9, metavar="P",
                      help="fleet: the probability to reach (default: 0.9)")
     cmd.add_argument("--seed", type=int, default=1, metavar="S", help="random seed (default: 1)")

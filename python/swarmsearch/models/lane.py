@@ -15,6 +15,7 @@ import numpy as np
 from .. import kinds
 from ..report_tables import T95_NOTE
 from ..result import MEASURES, OPTIONAL_MEASURES, Result
+from ..risk import LEFT
 from ..stats import goal
 from . import base
 
@@ -151,6 +152,8 @@ class Lane(base.Model):
                 **{key: np.asarray(t[key], dtype=np.uint64) for key in TARGET_COUNTS},
             }
         )
+        if raw.get("corridor_curves") is not None:  # [risk]: the corridor's threats left by each minute
+            curve_cols[LEFT] = np.asarray(raw["corridor_curves"], dtype=np.uint32).reshape(-1)
         if raw.get("coverage") is not None:  # [coverage]: swept cells by each minute
             curve_cols["swept"] = np.asarray(raw["coverage"]["swept_curves"], dtype=np.uint32).reshape(-1)
         out = {"replications": replications, "curves": pa.table(curve_cols), "targets": targets}

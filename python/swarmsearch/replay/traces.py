@@ -73,6 +73,9 @@ def trace(scenario: Any, seed: int, replication: int, every_s: int = 1) -> dict[
         # where the vehicles wait at t = 0: the release points (a polygon's seaward ends, issue #27)
         first = zip(np.asarray(raw["x"]).reshape(-1)[: int(raw["vehicles"])], np.asarray(raw["y"]).reshape(-1)[: int(raw["vehicles"])])
         raw["lane"] = {**raw["lane"], "release_m": [list(p) for p in dict.fromkeys((float(x), float(y)) for x, y in first)]}
+    risk = json.loads(resolved.to_json()).get("risk")
+    if raw.get("lane") is not None and risk:  # [risk] (issue #26): the landing craft's corridor, drawn
+        raw["lane"] = {**raw["lane"], "corridor": {"points_m": risk["corridor_m"], "width_m": risk["width_m"]}}
     out = _normalise(raw)
     out.update(seed=seed, replication=replication, every_s=every_s, name=resolved.name or "",
                scenario_json=resolved.to_json())
@@ -114,6 +117,10 @@ def _normalise_lane(raw: Mapping[str, Any]) -> dict[str, Any]:
         out["lane"]["polygon_m"] = [[float(x), float(y)] for x, y in raw["lane"]["polygon_m"]]
     if raw["lane"].get("release_m"):  # where the fleet is released, when not the rectangle's corners
         out["lane"]["release_m"] = [[float(x), float(y)] for x, y in raw["lane"]["release_m"]]
+    corridor = raw["lane"].get("corridor")
+    if corridor:  # the landing craft's route and track width ([risk]), for the page
+        out["lane"]["corridor"] = {"points_m": [[float(x), float(y)] for x, y in corridor["points_m"]],
+                                   "width_m": float(corridor["width_m"])}
     current = raw["lane"].get("current")
     if current:  # a current's velocity per frame, its rips and band (issue #25), for the page's arrow
         out["lane"]["current"] = {key: ([float(v) for v in value] if np.ndim(value) else float(value))

@@ -7,6 +7,9 @@ on until one is left. All candidates run replications 0, 1, 2... of the same see
 random numbers), and a round only adds replications to those already run, so the comparison
 is paired and nothing is computed twice. A replication that never reaches 95% counts as the
 mission's last minute column (the time is censored there; swarmsearch.stats); P(95% reached) is reported beside it.
+With ``objective="t_risk"`` (a scenario with ``[risk]``) it minimises instead the first minute the
+mean transit risk to the landing craft is below ``risk.goal`` (swarmsearch.risk; ties broken by
+the mean risk summed over the minutes), the runner-up's difference with a paired bootstrap CI.
 
 ``smallest_fleet`` finds the smallest ``fleet.vehicles`` with P(95% of threats identified
 within the mission) >= a probability (0.9 by default), by bisection on the fleet size
@@ -23,6 +26,7 @@ from typing import Any
 import numpy as np
 
 from .. import kinds
+from .. import risk as transit
 from ..labels import vehicles_text
 from ..scenario import Scenario, load as load_scenario
 from ..simulate import run_replications
@@ -99,6 +103,7 @@ class _Runs:
         self.threads = threads
         self._t95: dict[Any, np.ndarray] = {}
         self._reached: dict[Any, np.ndarray] = {}
+        self._risk: dict[Any, np.ndarray] = {}  # [risk]: per replication and minute, the transit risk
         self.replications_run = 0
 
     def variant(self, path: str, value: Any) -> Scenario:
@@ -113,6 +118,9 @@ class _Runs:
         t95, reached = goal_times(raw)
         self._t95[key] = np.concatenate([have, t95])
         self._reached[key] = np.concatenate([self._reached.get(key, np.empty(0, dtype=bool)), reached])
+        if "corridor_curves" in raw:
+            rows = transit.risk_rows(raw, transit.spec_of(scenario)[0])
+            self._risk[key] = rows if key not in self._risk else np.concatenate([self._risk[key], rows])
         self.replications_run += count - have.size
 
     def t95(self, key: Any, count: int) -> np.ndarray:
@@ -120,6 +128,9 @@ class _Runs:
 
     def reached(self, key: Any, count: int) -> np.ndarray:
         return self._reached[key][:count]
+
+    def risk(self, key: Any, count: int) -> np.ndarray:
+        return self._risk[key][:count]
 
 
 @dataclass
@@ -136,6 +147,12 @@ class TbhcOptimum:
     difference_ci95_min: float | None
     rounds: list[dict[str, Any]] = field(default_factory=list)
     replications_run: int = 0
+    objective: str = "t95"
+    #: objective "t_risk": the best TBHC's t_risk_min (swarmsearch.risk.t_risk: minute, low, high, censored)
+    t_risk: dict[str, Any] | None = None
+
+
+OBJECTIVES = ("t95", "t_risk")
 
 
 def optimize_tbhc(
@@ -147,13 +164,15 @@ def optimize_tbhc(
     seed: int = 1,
     threads: int = 0,
     log: Callable[[str], None] | None = None,
+    objective: str = "t95",
 ) -> TbhcOptimum:
     """The TBHC in [lo, hi] (whole seconds) with the least mean time to 95% identified.
 
     Successive halving: ``first_round`` replications for every candidate, then the better
     half (rounded up, at least two) with twice as many, ... up to ``replications``; at that
     size the candidates left are ranked once more and the best wins, with the runner-up's
-    paired difference.
+    paired difference. ``objective="t_risk"`` ranks by the time until the mean transit risk is
+    below the goal instead (the scenario needs ``[risk]``); ``mean_t95_min`` is still the best's t95.
     """
     if isinstance(scenario, str):
         scenario = load_scenario(scenario)
@@ -163,14 +182,21 @@ def optimize_tbhc(
         raise ValueError(f"need whole seconds 1 <= lo <= hi, not lo={lo!r}, hi={hi!r}")
     if not (1 <= first_round <= replications):
         raise ValueError(f"need 1 <= first_round <= replications, not {first_round}, {replications}")
+    risk = _risk_objective(scenario, objective)
+    censor = -(-int(scenario.resolved().get("mission.duration_s")) // 60)  # the curves' last minute column
     runs = _Runs(scenario, seed, threads)
     halving = Halving(list(range(lo, hi + 1)), first_round, replications)
     while not halving.done:
         candidates, count = halving.candidates, halving.count
         for tbhc in candidates:
             runs.extend(tbhc, runs.variant("search.tbhc_s", tbhc), count)
-        means = {t: float(runs.t95(t, count).mean()) for t in candidates}
-        ranked = halving.rank(lambda t: (means[t], t), means)
+        if risk is None:
+            means = {t: float(runs.t95(t, count).mean()) for t in candidates}
+            ranked = halving.rank(lambda t: (means[t], t), means)
+        else:
+            scores = {t: transit.score(runs.risk(t, count), risk[1], censor) for t in candidates}
+            means = {t: scores[t][0] for t in candidates}
+            ranked = halving.rank(lambda t: (*scores[t], t), means)
         if log:
             shown = ", ".join(f"{t} s: {means[t]:.1f}" for t in ranked[:6])
             log(f"round {len(halving.rounds)}: {len(candidates)} candidates x {count} replications; best {shown}")
@@ -180,14 +206,31 @@ def optimize_tbhc(
     mean, ci = mean_ci95(values)
     runner = ranked[1] if len(ranked) > 1 else None
     diff = diff_ci = None
-    if runner is not None:
+    if runner is not None and risk is None:
         paired = runs.t95(runner, count) - values
         diff, diff_ci = mean_ci95(paired)
+    elif runner is not None:
+        diff, diff_ci = transit.paired_gap(runs.risk(best, count), runs.risk(runner, count), risk[1], censor)
     return TbhcOptimum(
         tbhc_s=best, mean_t95_min=mean, ci95_min=ci, p_reached=float(runs.reached(best, count).mean()),
         replications=count, runner_up=runner, difference_min=diff, difference_ci95_min=diff_ci,
-        rounds=rounds, replications_run=runs.replications_run,
+        rounds=rounds, replications_run=runs.replications_run, objective=objective,
+        t_risk=None if risk is None else transit.band_of(runs.risk(best, count), risk[1], censor),
     )
+
+
+def _risk_objective(scenario: Scenario, objective: str) -> tuple[float, float] | None:
+    """(actuation_p, goal) for the objective "t_risk", None for "t95"; a ValueError for another
+    objective or "t_risk" without ``[risk]``."""
+    if objective not in OBJECTIVES:
+        raise ValueError(f"objective must be one of {', '.join(OBJECTIVES)}, not {objective!r}")
+    if objective == "t95":
+        return None
+    spec = transit.spec_of(scenario)
+    if spec is None:
+        raise ValueError("objective t_risk needs a [risk] section (risk.corridor or risk.corridor_m, risk.width_m): "
+                         "the craft's corridor whose transit risk it minimises")
+    return spec
 
 
 @dataclass
