@@ -145,3 +145,45 @@ def test_a_corridor_in_lonlat_is_the_same_corridor_in_metres(tmp_path):
                              "width_m": 5.0}}
     problems = ss.Scenario(both, base_dir=tmp_path).check()
     assert any(p["path"] == "risk.corridor_lonlat" and "only one of" in p["message"] for p in problems), problems
+
+
+STUDY = """
+name = "risk-study"
+scenario = "surf-zone-thesis"
+replications = 8
+seed = 2
+[set]
+"fleet.vehicles" = 100
+"sensor.pcc" = 1.0
+"mission.duration_s" = 2400
+"risk.corridor" = "centre"
+"risk.width_m" = 6.0
+"risk.actuation_p" = 0.3
+"risk.goal" = 0.2
+[axes]
+"search.tbhc_s" = [5, 7]
+"""
+
+
+def test_a_study_reports_the_transit_risk(tmp_path):
+    """A study with [risk]: each cell's t_risk_min is its result's (as ss.run gives), the report's
+    table has its column and a transit-risk figure per group."""
+    from swarmsearch.study import load_study
+    from swarmsearch.study.data import open_study
+    from swarmsearch.study.report import write_report
+    from swarmsearch.study.run import run_study
+
+    (tmp_path / "risk.toml").write_text(STUDY, encoding="utf-8")
+    study = load_study(tmp_path / "risk.toml")
+    run_study(study, tmp_path / "out", chunk=4)
+    data = open_study(tmp_path / "out")
+    stats = data.cell_stats()
+    for cell in range(2):
+        direct = ss.run(study.cells[cell].scenario, replications=8, seed=2).stats()["t_risk_min"]
+        assert stats.loc[cell, "t_risk_min"] == direct["minute"] and stats.loc[cell, "t_risk_low_min"] == direct["low"]
+        assert data.result(cell).stats()["risk_by_minute"] == ss.run(study.cells[cell].scenario, replications=8,
+                                                                     seed=2).stats()["risk_by_minute"]
+    text = write_report([tmp_path / "out"], tmp_path / "report.md", "md")
+    assert "transit risk below its goal from (min; 95% range)" in text
+    html = write_report([tmp_path / "out"], tmp_path / "report.html", "html")
+    assert "transit risk to the landing craft" in html

@@ -179,6 +179,8 @@ class Lane(base.Model):
             **{k: targets[k].to_numpy(dtype=np.uint64) for k in TARGET_COUNTS},
         }
         extra: dict[str, Any] = {}
+        if LEFT in curves.columns and curves[LEFT].notna().all():  # [risk]: the corridor's threats left
+            extra["corridor_curves"] = curves[LEFT].to_numpy(dtype=np.uint32).reshape(n, -1)
         if "mapped" in curves.columns:
             extra["mapped_curves"] = curves["mapped"].to_numpy(dtype=np.uint32).reshape(n, -1)
             obstacles = data.obstacle_rows
@@ -212,6 +214,10 @@ class Lane(base.Model):
         record["p_all_identified"] = float(frame["all_identified"].astype(bool).mean())
         record["p_95_identified"] = float((frame["identified"].to_numpy() >= goal(threats)).mean())
         base.put_t95(record, data, cell, frame)
+        if LEFT in data.curves.columns and "corridor_threats" in frame.columns and frame["corridor_threats"].notna().all():
+            t = data.result(cell).stats()["t_risk_min"]  # [risk]: the first minute the risk is below the goal
+            record.update(t_risk_min=t["minute"], t_risk_low_min=t["low"], t_risk_high_min=t["high"],
+                          t_risk_censored=t["censored"], t_risk_high_censored=t["high_censored"], risk_goal=t["goal"])
         if data.has_coverage:  # [coverage]: percent of the lane swept at the mission end
             base.put_mean(record, "swept_pct", data.coverage_maps(cell).swept_pct()[:, -1])
         if "obstacles" in frame.columns and (frame["obstacles"] > 0).any():
@@ -239,11 +245,13 @@ class Lane(base.Model):
         threats = stats["threats"].dropna()
         of = f" (of {int(threats.iloc[0])})" if len(threats) else ""
         mapping = data.has_obstacles
+        risk = "t_risk_min" in stats.columns  # [risk]: the transit risk's time to its goal
         header = [axis_label(p) for p in others] + [
             "mean end time (min) ± 95% CI",
             f"mean threats identified{of} ± 95% CI",
             "mean time to 95% identified (min) ± 95% CI",
-        ] + (["mean % obstacles mapped ± 95% CI"] if mapping else []) + [
+        ] + (["mean % obstacles mapped ± 95% CI"] if mapping else []) + (
+            ["transit risk below its goal from (min; 95% range)"] if risk else []) + [
             "P(all identified)",
             "P(≥95% identified)",
             "replications",
@@ -257,6 +265,8 @@ class Lane(base.Model):
             ]
             if mapping:
                 cells.append(pm(row.get("mean_mapped_pct"), row.get("ci95_mapped_pct"), 1))
+            if risk:
+                cells.append(_t_risk_cell(row))
             return cells + [num(row["p_all_identified"], 3), num(row["p_95_identified"], 3)]
 
         return cell_rows(data, stats, group, others, header, measures)
@@ -292,6 +302,8 @@ class Lane(base.Model):
                 pictures.append((caption, curves_panel(f"{data.name}: {group.title}, obstacles mapped", lines, None,
                                                        column="mean_mapped_pct",
                                                        ylabel="obstacles mapped (%, mean, 95% band)", ymax=105)))
+        if "t_risk_min" in stats.columns:  # [risk]: the transit risk by minute, per group
+            pictures += _risk_panels(data, grouped, number, len(pictures))
         if data.has_coverage:  # [coverage]: each cell's maps
             from ..plots.coverage import study_panels
 
@@ -305,6 +317,41 @@ class Lane(base.Model):
                            "(the best cell of each group: most threats identified)")
                 pictures.append((caption, curves_panel(f"{data.name}: summary, all groups", best, threats_n)))
         return pictures
+
+
+def _t_risk_cell(row: pd.Series) -> str:
+    """A cell's t_risk_min with its 95% range ("≥" where censored); "–" for a cell without [risk]."""
+    from ..risk import t_risk_cells
+
+    value = row.get("t_risk_min")
+    if value is None or value != value:  # (NaN: a cell without [risk], or without replications)
+        return "–"
+    t = {"minute": int(value), "low": int(row["t_risk_low_min"]), "high": int(row["t_risk_high_min"]),
+         "censored": bool(row["t_risk_censored"]), "high_censored": bool(row["t_risk_high_censored"]),
+         "goal": float(row["risk_goal"])}
+    _, minute, span = t_risk_cells(t)
+    return f"{minute} ({span})"
+
+
+def _risk_panels(data: StudyData, grouped: list[Group], number: int, before: int) -> list[tuple[str, str]]:
+    """One panel per group: each cell's mean transit risk by minute with its 95% band."""
+    from ..plots.panels import curves_panel
+    from ..report_tables import line_label
+
+    pictures = []
+    for group in grouped:
+        lines = []
+        for c in group.cells:
+            if not (data.replication_rows["cell"] == c).any():
+                continue
+            frame = data.result(c).risk().rename(columns={"risk": "mean_risk"})
+            lines.append((line_label(data, c), frame))
+        if lines:
+            caption = (f"Figure {number}.{before + len(pictures) + 1}. {group.title}: transit risk to the landing craft "
+                       "(mean P(it meets an actuating threat) if it transits at that minute, 95% band)")
+            pictures.append((caption, curves_panel(f"{data.name}: {group.title}, transit risk", lines, None,
+                                                   column="mean_risk", ylabel="transit risk (mean, 95% band)", ymax=1.05)))
+    return pictures
 
 
 MODEL = Lane()
