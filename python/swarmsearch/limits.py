@@ -52,14 +52,15 @@ def _per_replication(resolved: Mapping[str, Any]) -> tuple[int, int, int, int]:
     table = resolved.get("obstacles", {})
     from_file = isinstance(table, Mapping) and table.get("layout") == "file"
     mapped = 2 if (obstacles or from_file) and kind.maps_obstacles else 1  # mapped obstacles: their curves too
+    mapped += 1 if isinstance(resolved.get("risk"), Mapping) else 0  # [risk]: the corridor curves too
     return (minutes, mapped, int(obstacles) if kind.maps_obstacles else 0,
             int(targets) if kind.targets_per_replication else 0)
 
 
 def result_bytes(resolved: Mapping[str, Any], replications: int) -> tuple[int, int]:
     """(bytes, minutes): an upper estimate of the memory a run's result takes, from the resolved
-    scenario and the replication count: per replication, the curves ((minutes + 1) x 4 bytes, twice
-    with obstacles: the mapped curves), the summary row (~128 bytes), the obstacle rows (lane) or
+    scenario and the replication count: per replication, the curves ((minutes + 1) x 4 bytes, once
+    more with obstacles, the mapped curves, and with [risk], the corridor curves), the summary row (~128 bytes), the obstacle rows (lane) or
     the per-target rows (land)."""
     minutes, mapped, obstacles, targets = _per_replication(resolved)
     per_rep = minutes * 4 * mapped + 128 + targets * 48 + obstacles * 64
