@@ -187,3 +187,15 @@ def test_a_study_reports_the_transit_risk(tmp_path):
     assert "transit risk below its goal from (min; 95% range)" in text
     html = write_report([tmp_path / "out"], tmp_path / "report.html", "html")
     assert "transit risk to the landing craft" in html
+
+
+def test_a_polygon_lane_s_centre_line_and_any_threads_or_chunks_give_the_same_risk():
+    sc = ss.scenarios.load("surf-zone-l-shaped").set("mission.duration_s", 1200).set("risk.corridor", "centre") \
+        .set("risk.width_m", 10.0).set("risk.actuation_p", 0.5)
+    route = sc.resolved().get("risk.corridor_m")
+    assert len(route) == 65 and route[0][1] < 1e-3 and route[-1][1] > float(sc.resolved().get("lane.length_m")) - 1e-3
+    one = ss.run(sc, replications=6, seed=1, threads=1)
+    other = ss.run(sc, replications=6, seed=1, threads=2, chunk=1)
+    assert one.stats()["corridor_threats"]["mean"] > 0
+    assert one.stats()["risk_by_minute"] == other.stats()["risk_by_minute"]
+    assert one.curves.equals(other.curves)
