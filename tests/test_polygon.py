@@ -136,9 +136,32 @@ def test_bad_polygon_settings_exit_2_naming_the_field(setting, path):
     assert path in done.stderr and "Traceback" not in done.stderr
 
 
-def test_the_lawnmower_is_refused_in_a_polygon():
-    done = cli("validate", "surf-zone-l-shaped", "--set", "search.policy=lawnmower")
-    assert done.returncode == 2 and "search.policy" in done.stderr and "rectangle" in done.stderr
+SLANTED = [[0, 0], [45.72, 8], [60, 384.048], [14, 384.048]]
+NOTCHED = [[0, 0], [45.72, 0], [45.72, 384.048], [30, 384.048], [30, 200], [15, 200], [15, 384.048], [0, 384.048]]
+
+
+def test_the_lawnmower_sweeps_polygon_lanes():
+    # issue #27: the lawnmower in a slanted lane, a notched one (its notched zones swept from both
+    # sides) and the bundled L, five zones each (the package clips the strips), one hour, fixed
+    # seed, 150 replications: the fraction of threats identified is no lower than the
+    # rectangle's by more than 3 standard errors of the difference, 3 sqrt(se_a^2 + se_b^2)
+    # (the notched and L lanes are smaller, so they may do better), and above random search's
+    # in the same lane by more than that.
+    def fraction(sc):
+        r = ss.run(sc.set("mission.duration_s", 3600), replications=150, seed=5)
+        x = r.summary["identified"].to_numpy(float) / r.threats
+        return x.mean(), x.std(ddof=1) / math.sqrt(len(x))
+
+    base = ss.scenarios.load("surf-zone-thesis").set("search.policy", "lawnmower")
+    rect, rect_se = fraction(base)
+    lanes = {"slanted": base.set("lane", {"polygon_m": SLANTED, "zones": 5}),
+             "notched": base.set("lane", {"polygon_m": NOTCHED, "zones": 5}),
+             "L": ss.scenarios.load("surf-zone-l-shaped").set("search.policy", "lawnmower")}
+    for name, sc in lanes.items():
+        m, se = fraction(sc)
+        assert m > rect - 3 * math.hypot(se, rect_se), (name, m, se, rect, rect_se)
+        rm, rse = fraction(sc.set("search.policy", "random"))
+        assert m > rm + 3 * math.hypot(se, rse), (name, m, rm)
 
 
 def test_the_trace_plot_draws_the_polygon_outline():

@@ -208,8 +208,8 @@ fn bad_polygons_are_refused_naming_the_field() {
     let err = Scenario::from_value(&json!({"lane": {"polygon_m": L, "zones": 1}, "fleet": {"release_points_m": [[0, 0], [30, 150]]}}), Path::new(".")).unwrap_err();
     assert_eq!(err.problems.len(), 1);
     assert_eq!(err.problems[0].path, "fleet.release_points_m[1]");
-    let err = Scenario::from_value(&json!({"lane": {"polygon_m": L, "zones": 1}, "search": {"policy": "lawnmower"}}), Path::new(".")).unwrap_err();
-    assert_eq!(err.problems[0].path, "search.policy");
+    // the lawnmower sweeps polygon lanes (issue #27; tests/lawnmower_polygon.rs)
+    assert!(Scenario::from_value(&json!({"lane": {"polygon_m": L, "zones": 1}, "search": {"policy": "lawnmower"}}), Path::new(".")).is_ok());
 }
 
 #[test]

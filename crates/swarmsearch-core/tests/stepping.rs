@@ -212,3 +212,14 @@ fn with_a_current_failures_and_limited_communication_together() {
                 "comms": {"range_m": 20.0, "station_range_m": 60.0}, "obstacles": {"count": 20},
                 "targets": {"memory": "fleet"}, "mission": {"duration_s": 3600}}), 1..3, 2);
 }
+
+#[test]
+fn the_lawnmower_in_polygon_lanes() {
+    // issue #27: a slanted lane (its step-overs run along the edges) and a notched one (its
+    // notched zones swept from both sides), with rocks and a position-fix error
+    for polygon in [json!([[0, 0], [45.72, 8], [60, 384.048], [14, 384.048]]),
+                    json!([[0, 0], [45.72, 0], [45.72, 384.048], [30, 384.048], [30, 200], [15, 200], [15, 384.048], [0, 384.048]])] {
+        same(json!({"lane": {"polygon_m": polygon, "zones": 1}, "search": {"policy": "lawnmower"}, "obstacles": {"count": 20},
+                    "navigation": {"gps": "bounded"}, "fleet": {"vehicles": 8}, "mission": {"duration_s": 3600}}), 1..3, 1);
+    }
+}

@@ -278,6 +278,19 @@ impl Polygon {
         b
     }
 
+    /// The intervals, left to right, in which the line y = `y` lies inside the polygon (by the
+    /// crossing rule: a concave notch splits the line into several; none if it misses).
+    pub fn x_intervals_at(&self, y: f64) -> Vec<(f64, f64)> {
+        let mut xs: Vec<f64> = self
+            .edges
+            .iter()
+            .filter(|e| (e.a.1 > y) != (e.b.1 > y))
+            .map(|e| e.a.0 + (y - e.a.1) / (e.b.1 - e.a.1) * (e.b.0 - e.a.0))
+            .collect();
+        xs.sort_by(f64::total_cmp);
+        xs.chunks_exact(2).map(|c| (c[0], c[1])).filter(|c| c.1 > c.0).collect()
+    }
+
     /// The lowest and highest x where the line y = `y` meets the polygon (None if it misses).
     pub fn x_span_at(&self, y: f64) -> Option<(f64, f64)> {
         let mut span: Option<(f64, f64)> = None;
@@ -339,6 +352,13 @@ mod tests {
         assert!((p.edge_distance(12.0, 12.0) - 2.0).abs() < 1e-12); // the concave corner's arms
         assert_eq!(p.x_span_at(5.0), Some((0.0, 20.0)));
         assert_eq!(p.x_span_at(20.0), Some((0.0, 10.0)));
+        assert_eq!(p.x_intervals_at(5.0), vec![(0.0, 20.0)]);
+        assert_eq!(p.x_intervals_at(20.0), vec![(0.0, 10.0)]);
+        assert!(p.x_intervals_at(31.0).is_empty());
+        // a U: a notch from the top splits the line through it in two
+        let u = Polygon::new(&[vec![(0.0, 0.0), (30.0, 0.0), (30.0, 20.0), (20.0, 20.0), (20.0, 5.0), (10.0, 5.0), (10.0, 20.0), (0.0, 20.0)]]);
+        assert_eq!(u.x_intervals_at(10.0), vec![(0.0, 10.0), (20.0, 30.0)]);
+        assert_eq!(u.x_intervals_at(2.0), vec![(0.0, 30.0)]);
         assert_eq!(p.bbox(), [0.0, 0.0, 20.0, 30.0]);
     }
 

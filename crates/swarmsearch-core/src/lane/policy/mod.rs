@@ -85,12 +85,11 @@ impl SearchPlan {
     #[inline]
     pub fn move_len(&self, len: f64, in_transit: bool, believed_y: impl FnOnce() -> f64) -> f64 {
         let SearchPlan::Lawnmower(l) = self else { return len };
-        let goal = match in_transit {
-            true => l.first_y(),
-            false if l.stepping => l.tracks[l.i + 1],
-            false => return len,
-        };
-        len.min((goal - believed_y()).max(ON_TRACK))
+        match in_transit {
+            true => len.min((l.first_y() - believed_y()).max(ON_TRACK)),
+            false if l.stepping => l.step_len(len, believed_y()),
+            false => len,
+        }
     }
 
     /// After a move, given the believed position: the lawnmower's turn at a leg's or a

@@ -100,9 +100,6 @@ impl Scenario {
         if search.policy == Policy::Lawnmower && fleet.start == Start::Uniform {
             r.problem("fleet.start", "\"uniform\"", "\"corners\" when search.policy = \"lawnmower\" (each vehicle's tracks start from its release corner)");
         }
-        if search.policy == Policy::Lawnmower && lane.polygon_m.is_some() {
-            r.problem("search.policy", "\"lawnmower\"", "\"random\" when lane.polygon_m is given (the lawnmower's tracks run across a rectangle)");
-        }
         if let Some(p) = &fleet.release_points_m {
             let poly = area::lane_polygon(lane.polygon_m.as_ref());
             area::check_release_points(p, poly.as_ref(), lane.width_m, lane.length_m, &r);
