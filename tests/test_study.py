@@ -428,3 +428,19 @@ def test_bundled_obstacle_studies_validate():
     assert rocks.base.get("obstacles.shared_map") is True and rocks.base.get("fleet.vehicles") == 25
     series = load_study("thesis-obstacles-tbhc").validate()
     assert list(series.axes[0].values) == list(range(5, 22, 2))
+
+
+def test_a_scenario_the_engine_refuses_is_a_clear_error_on_dask_too(tmp_path):
+    # issue #27: a wire longer than the lane finds no place; the engine refuses it as it runs.
+    # Locally and on Dask alike the study exits 2 naming the field (not a chunk's RuntimeError)
+    pytest.importorskip("distributed")
+    study = tmp_path / "refused.toml"
+    study.write_text('name = "refused"\nscenario = "surf-zone-thesis"\nreplications = 2\nseed = 1\n[set]\n'
+                     '"mission.duration_s" = 60\n"lane.width_m" = 8\n"lane.length_m" = 8\n"lane.zones" = 1\n'
+                     '"targets.layout" = "uniform"\n"targets.count" = 3\n"obstacles.wires" = 1\n'
+                     '"obstacles.wire_length_m" = [11, 11.3]\n[axes]\n"search.tbhc_s" = [5, 9]\n')
+    for extra in ([], ["--dask", "local:1"]):
+        done = cli("study", str(study), "--out", str(tmp_path / f"out{len(extra)}"), "--no-progress", "-q", *extra)
+        assert done.returncode == 2, done.stderr
+        last = done.stderr.strip().splitlines()[-2:]
+        assert "invalid scenario" in last[0] and "obstacles.wire_length_m" in last[1] and "found no place" in last[1], last

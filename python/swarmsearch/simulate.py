@@ -104,6 +104,19 @@ def run_replications(
     return list(iter_replications(scenario, seed, first, count, threads, size, advance, coverage))
 
 
+def scenario_problem(err: BaseException, source: str | None) -> ScenarioError | None:
+    """The ScenarioError that an engine error stands for (a scenario the engine refuses as it
+    runs: a random shape that found no place, issue #27), named after ``source``; else None."""
+    text = str(err)
+    if not isinstance(err, RuntimeError) or not text.startswith(PLACEMENT_PROBLEM):
+        return None
+    try:
+        problem = json.loads(text[len(PLACEMENT_PROBLEM):])
+    except ValueError:
+        return None
+    return ScenarioError([problem], source) if isinstance(problem, dict) else None
+
+
 def iter_replications(
     scenario: Scenario,
     seed: int,
@@ -122,8 +135,9 @@ def iter_replications(
         try:
             chunk = _native.run_chunk(text, base_dir, seed, start, n, threads, coverage)
         except RuntimeError as err:  # a replication's random shapes found no place (issue #27)
-            if str(err).startswith(PLACEMENT_PROBLEM):
-                raise ScenarioError([json.loads(str(err)[len(PLACEMENT_PROBLEM):])], scenario.name) from None
+            problem = scenario_problem(err, scenario.name)
+            if problem is not None:
+                raise problem from None
             raise
         if advance is not None:
             advance(n)

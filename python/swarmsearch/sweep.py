@@ -119,7 +119,7 @@ def sweep(scenario: Any, axes: Mapping[str, Any], replications: int | str = 1000
 
 def _run_in_memory(study: Any, threads: int, dask: Any, chunk: int | None, progress: bool) -> StudyData:
     """Every chunk of ``study`` run (locally or on Dask) into the tables a study folder would hold."""
-    from .simulate import progress_bar, run_replications
+    from .simulate import progress_bar, run_replications, scenario_problem
     from . import provenance
     from .study.run import chunk_task, dask_client, default_chunk, import_distributed, plan_chunks, study_manifest
 
@@ -148,7 +148,11 @@ def _run_in_memory(study: Any, threads: int, dask: Any, chunk: int | None, progr
                 try:
                     for fut in distributed.as_completed(list(futures)):
                         cell, first, count = futures.pop(fut)
-                        tables[(cell, first, count)] = model.chunk_tables(cell, fut.result())
+                        try:
+                            raw = fut.result()
+                        except RuntimeError as err:  # a scenario the engine refused, as a ScenarioError
+                            raise scenario_problem(err, f"cell {cell}") or err from None
+                        tables[(cell, first, count)] = model.chunk_tables(cell, raw)
                         left[cell] -= 1
                         if not left[cell]:
                             advance(1)

@@ -8,7 +8,7 @@ from contextlib import nullcontext
 from typing import TYPE_CHECKING, Any
 
 from .. import provenance
-from ..simulate import progress_bar, run_replications
+from ..simulate import progress_bar, run_replications, scenario_problem
 from .auto import CellValues, plan_auto
 from .run import chunk_task, dask_client, import_distributed, study_manifest
 
@@ -36,8 +36,11 @@ def run_by_precision(study: Study, threads: int, dask: Any, progress: bool
             if client is None:
                 raws = [run_replications(cells[c].scenario, seed, f, n, threads)[0] for c, f, n in todo]
             else:
-                raws = client.gather([client.submit(chunk_task, cells[c].scenario.to_json(), str(cells[c].scenario.base_dir),
-                                                    seed, f, n, retries=2) for c, f, n in todo])
+                try:
+                    raws = client.gather([client.submit(chunk_task, cells[c].scenario.to_json(), str(cells[c].scenario.base_dir),
+                                                        seed, f, n, retries=2) for c, f, n in todo])
+                except RuntimeError as err:  # a scenario the engine refused, as a ScenarioError
+                    raise scenario_problem(err, study.name) or err from None
             for (cell, first, count), raw in zip(todo, raws):
                 tables[(cell, first, count)] = model.chunk_tables(cell, raw)
                 values.add(cell, first, tables[(cell, first, count)]["replications"].to_pandas())

@@ -18,7 +18,7 @@ from typing import Any, Callable
 from .. import provenance
 from .._native import core_version, run_chunk
 from ..scenario import Scenario
-from ..simulate import progress_bar, run_replications
+from ..simulate import progress_bar, run_replications, scenario_problem
 from .auto import CellValues, plan_auto
 from .data import open_study
 from .errors import ChunkFailedError, DaskMissingError, StudyError
@@ -293,9 +293,9 @@ def gather(distributed: Any, client: Any, futures: dict[Any, tuple[int, int, int
             cell, first, count = futures.pop(fut)
             try:
                 raw = fut.result()
-            except Exception as err:  # a task's own error, re-raised here by Dask
-                raise ChunkFailedError(f"chunk {first}..{first + count - 1} of {what} {cell} failed on Dask: "
-                                       f"{type(err).__name__}: {err}") from err
+            except Exception as err:  # a task's own error, re-raised here by Dask (a scenario refused: its own)
+                raise scenario_problem(err, f"{what} {cell}") or ChunkFailedError(
+                    f"chunk {first}..{first + count - 1} of {what} {cell} failed on Dask: {type(err).__name__}: {err}") from err
             handle(cell, first, count, raw)
             fut.release()
             advance(1)
