@@ -48,6 +48,15 @@ def test_a_limited_station_reports_both_counts():
     assert r.scenario.get("comms.range_m") == 10.0
 
 
+def test_on_recovery_to_a_deaf_station_identifies_nothing():
+    # issue #25: with on-recovery reporting the station learns at recovery what the vehicles it
+    # reaches then found; a station range of 0 reaches none, however many threats were called TO
+    r = run(failures__rate_per_h=0.5, failures__reporting="on-recovery", comms__range_m=10.0, comms__station_range_m=0.0)
+    s = r.summary
+    assert (s["identified"] == 0).all() and s["identified_onboard"].sum() > 0
+    assert headline(r)["mean_identified"] == 0
+
+
 def test_bad_comms_keys_are_named():
     p = subprocess.run(["swarmsearch", "validate", "--set", "comms.range_m=-1", "--set", "comms.loss_p=2",
                         "--set", "comms.station_m=[1]"], capture_output=True, text=True)

@@ -223,3 +223,14 @@ fn the_lawnmower_in_polygon_lanes() {
                     "navigation": {"gps": "bounded"}, "fleet": {"vehicles": 8}, "mission": {"duration_s": 3600}}), 1..3, 1);
     }
 }
+
+#[test]
+fn on_recovery_reporting_to_a_limited_station() {
+    // issue #25: the finds counted at recovery, of the vehicles the station reaches then (a
+    // chain of lossy links), with and without failures
+    for rate in [1.5, 0.0] {
+        same(json!({"failures": {"rate_per_h": rate, "reporting": "on-recovery"},
+                    "comms": {"range_m": 15.0, "period_s": 10, "loss_p": 0.2, "station_range_m": 80.0},
+                    "fleet": {"vehicles": 15}, "mission": {"duration_s": 3600}}), 1..3, 2);
+    }
+}

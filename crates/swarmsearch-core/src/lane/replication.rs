@@ -11,7 +11,7 @@ use crate::lane::metrics::{Chunk, ReplicationSummary, TargetTotals};
 use crate::lane::obstacles::Obstacles;
 use crate::lane::policy;
 use crate::lane::rules::Rules;
-use crate::lane::spec::{Layout, MappedCounts, ObstacleLayout, Reporting, Scenario, Start};
+use crate::lane::spec::{Layout, MappedCounts, ObstacleLayout, Scenario, Start};
 use crate::lane::motion::model::Force;
 use crate::lane::vehicle::{failure, Mode, Vehicle};
 use crate::lane::world::{Board, Field, World};
@@ -246,8 +246,9 @@ impl Model {
         };
         let units = w.mapped_units();
         let (mut curve, mapped) = tally.finish(end, &w);
-        if self.rules.failures.on && self.rules.failures.reporting == Reporting::OnRecovery {
-            failure::recover(&fleet, field, &mut w.board, &mut curve);
+        if self.rules.failures.recovers {
+            let reached = w.recovered(fleet.iter().map(Vehicle::radio));
+            failure::recover(&fleet, &reached, field, &mut w.board, &mut curve);
         }
         let mut r = ReplicationSummary::from_board(rep, end, fleet.len() as u64 * end as u64, field.threats, curve, w.board);
         r.vehicles_failed = self.rules.failures.on.then(|| failure::failed_count(&fleet));

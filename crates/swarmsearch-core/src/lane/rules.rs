@@ -51,11 +51,15 @@ pub struct FailureRules {
     pub release_p: f64,
     pub on_failure: OnFailure,
     pub reporting: Reporting,
+    /// Whether finds are counted at recovery (`vehicle::failure::recover`): on-recovery
+    /// reporting with failures on, or with a limited station range (lane/comms).
+    pub recovers: bool,
 }
 
 impl FailureRules {
-    fn new(f: &FailuresSpec) -> FailureRules {
-        FailureRules { on: f.on(), rate_per_s: f.rate_per_h / 3600.0, release_p: f.release_p, on_failure: f.on_failure, reporting: f.reporting }
+    fn new(f: &FailuresSpec, station_limited: bool) -> FailureRules {
+        let recovers = f.reporting == Reporting::OnRecovery && (f.on() || station_limited);
+        FailureRules { on: f.on(), rate_per_s: f.rate_per_h / 3600.0, release_p: f.release_p, on_failure: f.on_failure, reporting: f.reporting, recovers }
     }
 
     /// Whether a failed vehicle stays as an obstacle that every other vehicle's plan must heed.
@@ -74,7 +78,7 @@ impl Rules {
             avoidance: AvoidanceRules { distance: sc.avoidance.vehicle_distance_m },
             obstacles: ObstacleRules::new(sc),
             comms: comms_rules(sc),
-            failures: FailureRules::new(&sc.failures),
+            failures: FailureRules::new(&sc.failures, sc.comms.station_limited()),
             stuck: StuckRules::new(sc),
         }
     }

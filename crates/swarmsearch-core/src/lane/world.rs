@@ -203,6 +203,16 @@ impl<'a> World<'a> {
         }
     }
 
+    /// Recovery at the mission's end, the fleet's radios at `pos` (on-recovery reporting): the
+    /// vehicles the station reaches (lane/comms `Net::recovered`); every one with an unlimited
+    /// station or no communication limits.
+    pub fn recovered(&mut self, pos: impl ExactSizeIterator<Item = Option<(f64, f64)>>) -> Vec<bool> {
+        match self.comms.as_deref_mut() {
+            Some(net) => net.recovered(pos.enumerate().map(|(i, p)| p.unwrap_or_else(|| crate::lane::comms::out_of_range(i)))),
+            None => vec![true; pos.len()],
+        }
+    }
+
     /// Count point obstacles found rather than rocks mapped (obstacles.mapped_counts = "points").
     pub fn count_points(&mut self) {
         self.point_found = vec![false; self.obstacles.points.len()];

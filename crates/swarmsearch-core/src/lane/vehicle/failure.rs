@@ -14,7 +14,8 @@
 //! as an abandoned one is.
 //!
 //! With `reporting = "on-recovery"`, what a vehicle found reaches the planner only if it is
-//! delivered (`delivered`: still working at the mission's end): the identified count, the
+//! delivered (`delivered`: still working at the mission's end, and with a limited station range
+//! reached by the station then, lane/comms `Net::recovered`): the identified count, the
 //! per-target identifications, the clearance curve and the false alarms are recounted from the
 //! delivered vehicles' own TO calls (`recover`), so that every identification counted is one a
 //! delivered vehicle made. During the mission the board still coordinates the fleet as the
@@ -24,7 +25,7 @@ use crate::common::geometry::floor;
 use crate::common::math;
 use crate::common::rng::Stream;
 use crate::lane::rules::{FailureRules, Rules};
-use crate::lane::spec::{OnFailure, Reporting};
+use crate::lane::spec::OnFailure;
 use crate::lane::world::{Board, Field, World};
 use super::{Mode, Vehicle};
 
@@ -101,17 +102,17 @@ impl Vehicle {
     /// Keep a TO call on target `t` for reporting at recovery (only then).
     #[inline]
     pub(super) fn log_find(&mut self, t: u32, w: &World, rules: &Rules) {
-        if rules.failures.on && rules.failures.reporting == Reporting::OnRecovery {
+        if rules.failures.recovers {
             self.memory.finds.push((t, w.board.now));
         }
     }
 }
 
 /// Whether what `v` found reaches the planner under on-recovery reporting: it is still working
-/// at the mission's end. (The one rule of delivery: a communication model, issue #25 [comms],
-/// would make it "what the station has learnt of it".)
-pub fn delivered(v: &Vehicle) -> bool {
-    !v.failed()
+/// at the mission's end and the station reaches it then (`reached`: through a chain of links,
+/// with a limited station range, lane/comms `Net::recovered`; always, with an unlimited one).
+pub fn delivered(v: &Vehicle, reached: bool) -> bool {
+    !v.failed() && reached
 }
 
 /// Vehicles failed by the mission's end.
@@ -121,11 +122,12 @@ pub fn failed_count(fleet: &[Vehicle]) -> u32 {
 
 /// On-recovery reporting at the mission's end: the board's identifications, identified count
 /// and false alarms, and the clearance `curve` (threats identified by each whole minute),
-/// recounted from the TO calls of the delivered vehicles only.
-pub fn recover(fleet: &[Vehicle], field: &Field, board: &mut Board, curve: &mut [u32]) {
+/// recounted from the TO calls of the delivered vehicles only (`reached[i]`: the station
+/// reaches vehicle i at recovery).
+pub fn recover(fleet: &[Vehicle], reached: &[bool], field: &Field, board: &mut Board, curve: &mut [u32]) {
     let mut first = vec![u32::MAX; board.identified.len()];
     board.false_alarms = 0;
-    for v in fleet.iter().filter(|v| delivered(v)) {
+    for v in fleet.iter().zip(reached).filter(|&(v, &r)| delivered(v, r)).map(|(v, _)| v) {
         for &(t, s) in &v.memory.finds {
             if field.targets[t as usize].threat {
                 first[t as usize] = first[t as usize].min(s);
