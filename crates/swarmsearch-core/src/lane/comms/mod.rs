@@ -14,6 +14,7 @@
 //! This file knows positions and views only: the engines hand it the fleet's positions after
 //! a second (`exchange`), the vehicles tell it their news (through `lane::world::World`).
 
+pub mod recovery;
 pub mod spec;
 
 use crate::common::bits::{has_bit, set_bit};
@@ -355,42 +356,6 @@ impl Net {
     }
 }
 
-impl Net {
-    /// Whether the station hears a vehicle at `p`: within its range, the link not lost (a draw
-    /// only then).
-    #[inline]
-    fn station_hears(&mut self, p: (f64, f64)) -> bool {
-        let (sx, sy, r) = (self.rules.station.0, self.rules.station.1, self.rules.station_range);
-        let (dx, dy) = (p.0 - sx, p.1 - sy);
-        !(dx * dx + dy * dy >= r * r || (self.rules.loss_p > 0.0 && self.rng.chance(self.rules.loss_p)))
-    }
-
-    /// Recovery at the mission's end (`failures.reporting = "on-recovery"`), the fleet at `pos`
-    /// (silent radios out of range): the vehicles the station reaches, each through a chain of
-    /// links within the range (an exchange's links, each lost with `loss_p`) to a vehicle within
-    /// its range (that link lost with `loss_p` too). Views are not merged and nothing is
-    /// credited: what the recovered vehicles found is counted by `vehicle::failure::recover`.
-    /// With an unlimited station range every vehicle is reached (and nothing is drawn).
-    pub fn recovered(&mut self, pos: impl Iterator<Item = (f64, f64)>) -> Vec<bool> {
-        if !self.rules.station_range.is_finite() {
-            return vec![true; self.n];
-        }
-        let mut at = std::mem::take(&mut self.pos);
-        at.clear();
-        at.extend(pos);
-        self.link(&at);
-        self.components();
-        for (i, &p) in at.iter().enumerate() {
-            let g = self.group[i] as usize;
-            if !self.heard[g] && self.station_hears(p) {
-                self.heard[g] = true;
-            }
-        }
-        self.pos = at;
-        (0..self.n).map(|i| self.heard[self.group[i] as usize]).collect()
-    }
-}
-
 /// Whether vehicle `a` sorts after `b`: by y, along the lane, its long side (ties: by rank, so
 /// the order is the same on every run).
 #[inline]
@@ -431,7 +396,7 @@ mod tests {
         assert!((0..3).all(|v| has_bit(net.targets_of(v), 2)));
     }
 
-    fn rules(range: f64, period_s: u32, loss_p: f64, station_range: f64) -> CommsRules {
+    pub(super) fn rules(range: f64, period_s: u32, loss_p: f64, station_range: f64) -> CommsRules {
         CommsRules { range, period_s, loss_p, station: (0.0, 0.0), station_range, rocks: true, targets: true }
     }
 
@@ -473,19 +438,6 @@ mod tests {
         lost.exchange(pos.iter().copied(), &mut |_| {});
         lost.call_to(0, 0, &mut |_| {});
         assert!(!has_bit(lost.targets_of(1), 0));
-    }
-
-    #[test]
-    fn at_recovery_the_station_reaches_the_chains_to_it() {
-        // station at the origin hearing 5 m; 0 at 3 m, 1 linked to 0, 2 alone, 3 silent (failed)
-        let pos = [(3.0, 0.0), (12.0, 0.0), (40.0, 0.0), out_of_range(3)];
-        let mut net = Net::new(&rules(10.0, 0, 0.0, 5.0), 4, &[true], 0, &Stream::new(1, 0));
-        assert_eq!(net.recovered(pos.iter().copied()), [true, true, false, false]);
-        // a station range of 0 reaches no one; an unlimited one every vehicle
-        let mut none = Net::new(&rules(10.0, 0, 0.0, 0.0), 4, &[true], 0, &Stream::new(1, 0));
-        assert_eq!(none.recovered([(0.0, 0.0); 4].into_iter()), [false; 4]);
-        let mut all = Net::new(&rules(10.0, 0, 0.0, f64::INFINITY), 4, &[true], 0, &Stream::new(1, 0));
-        assert_eq!(all.recovered(pos.iter().copied()), [true; 4]);
     }
 
     #[test]
