@@ -225,3 +225,25 @@ fn the_one_pass_turn_second_at_its_limits() {
     same(json!({"obstacles": {"escape": "on", "escape_radius_m": 3.0, "escape_after_s": 30}, "search": {"tbhc_s": 3},
                 "mission": {"duration_s": 3600}}), 1..3, 2);
 }
+
+#[test]
+fn the_lawnmower_in_polygon_lanes() {
+    // issue #27: a slanted lane (its step-overs run along the edges) and a notched one (its
+    // notched zones swept from both sides), with rocks and a position-fix error
+    for polygon in [json!([[0, 0], [45.72, 8], [60, 384.048], [14, 384.048]]),
+                    json!([[0, 0], [45.72, 0], [45.72, 384.048], [30, 384.048], [30, 200], [15, 200], [15, 384.048], [0, 384.048]])] {
+        same(json!({"lane": {"polygon_m": polygon, "zones": 1}, "search": {"policy": "lawnmower"}, "obstacles": {"count": 20},
+                    "navigation": {"gps": "bounded"}, "fleet": {"vehicles": 8}, "mission": {"duration_s": 3600}}), 1..3, 1);
+    }
+}
+
+#[test]
+fn on_recovery_reporting_to_a_limited_station() {
+    // issue #25: the finds counted at recovery, of the vehicles the station reaches then (a
+    // chain of lossy links), with and without failures
+    for rate in [1.5, 0.0] {
+        same(json!({"failures": {"rate_per_h": rate, "reporting": "on-recovery"},
+                    "comms": {"range_m": 15.0, "period_s": 10, "loss_p": 0.2, "station_range_m": 80.0},
+                    "fleet": {"vehicles": 15}, "mission": {"duration_s": 3600}}), 1..3, 2);
+    }
+}

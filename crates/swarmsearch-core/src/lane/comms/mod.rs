@@ -14,6 +14,7 @@
 //! This file knows positions and views only: the engines hand it the fleet's positions after
 //! a second (`exchange`), the vehicles tell it their news (through `lane::world::World`).
 
+pub mod recovery;
 pub mod spec;
 
 use crate::common::bits::{has_bit, set_bit};
@@ -336,14 +337,9 @@ impl Net {
         if !self.rules.station_range.is_finite() {
             return;
         }
-        let (sx, sy, r) = (self.rules.station.0, self.rules.station.1, self.rules.station_range);
-        for (i, p) in pos.iter().enumerate() {
+        for (i, &p) in pos.iter().enumerate() {
             let g = self.group[i] as usize;
-            if self.heard[g] {
-                continue;
-            }
-            let (dx, dy) = (p.0 - sx, p.1 - sy);
-            if dx * dx + dy * dy >= r * r || (self.rules.loss_p > 0.0 && self.rng.chance(self.rules.loss_p)) {
+            if self.heard[g] || !self.station_hears(p) {
                 continue;
             }
             self.heard[g] = true;
@@ -400,7 +396,7 @@ mod tests {
         assert!((0..3).all(|v| has_bit(net.targets_of(v), 2)));
     }
 
-    fn rules(range: f64, period_s: u32, loss_p: f64, station_range: f64) -> CommsRules {
+    pub(super) fn rules(range: f64, period_s: u32, loss_p: f64, station_range: f64) -> CommsRules {
         CommsRules { range, period_s, loss_p, station: (0.0, 0.0), station_range, rocks: true, targets: true }
     }
 
