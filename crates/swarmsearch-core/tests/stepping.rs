@@ -212,3 +212,34 @@ fn with_a_current_failures_and_limited_communication_together() {
                 "comms": {"range_m": 20.0, "station_range_m": 60.0}, "obstacles": {"count": 20},
                 "targets": {"memory": "fleet"}, "mission": {"duration_s": 3600}}), 1..3, 2);
 }
+
+#[test]
+fn levy_walks_of_each_exponent() {
+    // flights ended by reflection and by their length; uniform new headings or within +-60 deg
+    same(json!({"search": {"policy": "levy", "levy_mu": 1.5, "turn_range_deg": 180}, "mission": {"duration_s": 5400}}), 1..3, 2);
+    same(json!({"search": {"policy": "levy", "levy_mu": 2.0, "levy_min_m": 1.0, "turn_range_deg": 60},
+                "fleet": {"vehicles": 10}, "mission": {"duration_s": 5400}}), 1..3, 2);
+    same(json!({"search": {"policy": "levy", "levy_mu": 3.0}, "obstacles": {"count": 20}, "sensor": {"detection_p": 0.8},
+                "mission": {"duration_s": 3600}}), 1..3, 1);
+}
+
+#[test]
+fn correlated_random_walks() {
+    same(json!({"search": {"policy": "crw", "turn_sd_deg": 30}, "mission": {"duration_s": 5400}}), 1..3, 2);
+    same(json!({"search": {"policy": "crw", "turn_sd_deg": 200, "tbhc_s": 4, "tbhc_clock": "since-turn"},
+                "obstacles": {"count": 20}, "fleet": {"vehicles": 50}, "mission": {"duration_s": 3600}}), 1..3, 1);
+}
+
+#[test]
+fn expanding_squares() {
+    same(json!({"search": {"policy": "spiral"}, "mission": {"duration_s": 5400}}), 1..3, 2);
+    same(json!({"search": {"policy": "spiral", "track_spacing_m": 2.0}, "fleet": {"vehicles": 12}, "obstacles": {"count": 20},
+                "mission": {"duration_s": 3600}}), 1..3, 1);
+}
+
+#[test]
+fn strategies_in_a_longshore_current() {
+    for policy in [json!({"policy": "levy", "levy_mu": 2.0, "turn_range_deg": 180}), json!({"policy": "crw"}), json!({"policy": "spiral"})] {
+        same(json!({"search": policy, "current": {"longshore_mps": 0.2}, "mission": {"duration_s": 3600}}), 1..2, 2);
+    }
+}

@@ -13,7 +13,7 @@ fn mix(mut z: u64) -> u64 {
 }
 
 /// The random stream of one replication.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Stream(Xoshiro256PlusPlus);
 
 impl Stream {

@@ -308,7 +308,7 @@ impl Model {
         }
         let zones: Vec<usize> = fleet.iter().map(|v| v.assignment.zone).collect();
         let left: Vec<bool> = fleet.iter().map(|v| v.assignment.corner == Corner::Left).collect();
-        let plans = policy::for_fleet(self.rules.search.policy, &self.field.lane, &zones, &left, self.scenario.search.track_spacing_m);
+        let plans = policy::for_fleet(&self.rules.search, &self.field.lane, &zones, &left, self.scenario.search.track_spacing_m, rng);
         for (v, p) in fleet.iter_mut().zip(plans) {
             v.assignment.plan = p;
         }

@@ -16,6 +16,7 @@ pub mod obstacles;
 pub mod sections;
 pub mod area;
 pub mod shapes;
+pub mod strategies;
 pub mod targets;
 
 pub use crate::common::kinematics::{KinModel, KinematicsSpec};
@@ -25,6 +26,7 @@ pub use crate::lane::sensor::spec::{NtoPass, OnDetection, SensorSpec};
 pub use crate::lane::comms::spec::CommsSpec;
 pub use failures::{FailuresSpec, OnFailure, Reporting};
 pub use sections::*;
+pub use strategies::{Policy, StrategySpec};
 pub use targets::Target;
 
 use crate::common::error::ScenarioError;
@@ -93,6 +95,12 @@ impl Scenario {
         let mut search = search;
         if search.track_spacing_m.is_nan() {
             search.track_spacing_m = 2.0 * sensor.target_radius_m;
+        }
+        if search.policy == Policy::Spiral && fleet.start == Start::Uniform {
+            r.problem("fleet.start", "\"uniform\"", "\"corners\" when search.policy = \"spiral\" (each vehicle drives from its zone's entry to its spiral's start)");
+        }
+        if search.policy == Policy::Spiral && lane.polygon_m.is_some() {
+            r.problem("search.policy", "\"spiral\"", "another policy when lane.polygon_m is given (the spiral's squares are laid in a rectangle)");
         }
         if search.policy == Policy::Lawnmower && fleet.transit != Transit::Straight {
             r.problem("fleet.transit", "\"random-heading\"", "\"straight\" when search.policy = \"lawnmower\" (vehicles transit up the lane's side to their first track)");

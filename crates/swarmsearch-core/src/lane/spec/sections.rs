@@ -3,6 +3,7 @@
 
 use crate::common::reader::Section;
 use serde::Serialize;
+use super::strategies::Policy;
 use std::path::{Path, PathBuf};
 
 /// The approach lane (II.C, Fig. 2.3): seaward edge at y = 0, beach at y = length.
@@ -82,18 +83,13 @@ pub struct SearchSpec {
     /// Dispersal heading range from the left corner, degrees from the x axis (rand_pi(3));
     /// mirrored (180 - angle) for vehicles from the right corner.
     pub dispersal_heading_deg: [f64; 2],
-    /// "random" (the thesis) or "lawnmower" (lane/policy/lawnmower.rs).
+    /// "random" (the thesis), "lawnmower", "levy", "crw" or "spiral" (lane/policy/).
     pub policy: Policy,
-    /// Lawnmower track spacing (2 x the target sensor radius unless given).
+    /// Lawnmower and spiral track spacing (2 x the target sensor radius unless given).
     pub track_spacing_m: f64,
-}
-
-/// The search policy (`search.policy`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Policy {
-    Random,
-    Lawnmower,
+    /// The Lévy walk's and the correlated random walk's keys (spec/strategies.rs).
+    #[serde(flatten)]
+    pub strategy: super::strategies::StrategySpec,
 }
 
 /// When a vehicle in the edge band of its zone stops for a second.
@@ -342,7 +338,7 @@ pub(super) fn read_fleet(s: &Section) -> FleetSpec {
 }
 
 pub(super) fn read_search(s: &Section) -> SearchSpec {
-    let (policy, track_spacing_m) = read_policy(s);
+    let (policy, track_spacing_m, strategy) = super::strategies::read_policy(s);
     SearchSpec {
         turn_range_deg: s.f64("turn_range_deg", 90.0, 0.0, 180.0),
         tbhc_s: s.uint("tbhc_s", 9, 1, 86_400) as u32,
@@ -355,17 +351,8 @@ pub(super) fn read_search(s: &Section) -> SearchSpec {
         dispersal_heading_deg: s.pair("dispersal_heading_deg", [10.0, 80.0], 0.0, 90.0),
         policy,
         track_spacing_m,
+        strategy,
     }
-}
-
-/// `search.policy` and its track spacing.
-fn read_policy(s: &Section) -> (Policy, f64) {
-    let policy = match s.choice("policy", "random", &["random", "lawnmower"]).as_str() {
-        "lawnmower" => Policy::Lawnmower,
-        _ => Policy::Random,
-    };
-    // NaN: not given, 2 x the sensor radius once that is known
-    (policy, s.length("track_spacing", f64::NAN, 1e-3, 1e4))
 }
 
 pub(super) fn read_boundary(s: &Section) -> BoundarySpec {

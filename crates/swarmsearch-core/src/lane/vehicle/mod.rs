@@ -290,6 +290,9 @@ impl Vehicle {
     /// == 0; or, the text's rule, TBHC seconds of motion since the last turn).
     #[inline]
     pub(crate) fn heading_change_due(&self, rules: &Rules) -> bool {
+        if let Some(f) = self.assignment.plan.flight_s() {
+            return self.clock.free_s >= f; // a Lévy flight's end (lane/policy/levy.rs)
+        }
         match rules.search.tbhc_clock {
             // (a 32-bit remainder: cheaper, and the clock is positive and small whenever searching)
             TbhcClock::ZoneEntry => self.clock.s > 0 && (self.clock.s as u32).is_multiple_of(rules.search.tbhc_s),
@@ -301,6 +304,9 @@ impl Vehicle {
     /// second brings clock + k, free_s + k; `heading_change_due`'s rule).
     #[inline]
     pub fn seconds_to_turn(&self, rules: &Rules) -> u32 {
+        if let Some(f) = self.assignment.plan.flight_s() {
+            return f.saturating_sub(self.clock.free_s).max(1); // a Lévy flight's end
+        }
         let tbhc = rules.search.tbhc_s;
         match rules.search.tbhc_clock {
             // a searching vehicle's clock is positive (heading_change_due's 32-bit remainder)
@@ -344,8 +350,8 @@ impl Vehicle {
                 if self.pocket_check(w, rules) {
                     return self.serve(w, rules, rng);
                 }
-                // the plan's heading, or a random turn (II.C: ch_dir)
-                self.pose.heading = match self.assignment.plan.track_heading() {
+                // the plan's heading or its own turn, or a random turn (II.C: ch_dir)
+                self.pose.heading = match self.assignment.plan.new_heading(self.pose.heading) {
                     Some(h) => h,
                     None => rules.search.random_turn(self.pose.heading, rng),
                 };
@@ -410,7 +416,7 @@ impl Vehicle {
     /// The length of the next move of `len`, as the plan cuts it (lane/policy).
     #[inline]
     pub(crate) fn move_len(&self, len: f64) -> f64 {
-        self.assignment.plan.move_len(len, matches!(self.mode, Mode::Transit), || self.belief().1)
+        self.assignment.plan.move_len(len, matches!(self.mode, Mode::Transit), || self.belief())
     }
 
     /// Follow the plan's turn; returns whether the vehicle stops (its plan is done: random

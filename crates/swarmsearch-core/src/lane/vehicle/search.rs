@@ -4,6 +4,7 @@
 use crate::common::bits::{has_bit, set_bit};
 use crate::common::geometry::Heading;
 use crate::common::rng::Stream;
+use crate::lane::area::Edge;
 use crate::lane::rules::Rules;
 use crate::lane::sensor::{self, Call, Ignore};
 use crate::lane::spec::{Memory, OnDetection};
@@ -50,6 +51,7 @@ impl Vehicle {
                                 area.mirror_off(self.pose.x, self.pose.y, nx, ny, &mut self.pose.heading);
                             }
                             self.mode = Mode::EdgeStop { waited: 0 };
+                            self.flight_reflected();
                         }
                     },
                 }
@@ -73,6 +75,9 @@ impl Vehicle {
                 }
             } else {
                 let edge = w.field.lane.reflect(self.assignment.zone, self.pose.x, self.pose.y, &mut self.pose.heading);
+                if edge == (Edge::Band { reflected: true }) {
+                    self.flight_reflected();
+                }
                 if edge.stops(rules.boundary.edge_band_stop) {
                     self.mode = Mode::EdgeStop { waited: 0 };
                     return moved;
@@ -80,6 +85,14 @@ impl Vehicle {
             }
         }
         moved
+    }
+
+    /// The zone's edge reflected the heading: a Lévy flight ends, the next begins from here
+    /// (lane/policy/levy.rs).
+    fn flight_reflected(&mut self) {
+        if self.assignment.plan.reflected() {
+            self.clock.free_s = 0;
+        }
     }
 
     /// An obstacle in the sector while searching: face it; circumnavigate and map it if it is
@@ -146,6 +159,9 @@ impl Vehicle {
         // reflect the heading, and an NTO call in the edge band waits one second more (TC + 1).
         let edge = w.field.lane.reflect(self.assignment.zone, self.pose.x, self.pose.y, &mut self.pose.heading);
         let extra = u32::from(call == Call::Nto && edge.stops(rules.boundary.edge_band_stop));
+        if edge == (Edge::Band { reflected: true }) {
+            self.flight_reflected();
+        }
         self.mode = Mode::Classify { target: t, call, waited: 0, wait: wait + extra };
         true
     }

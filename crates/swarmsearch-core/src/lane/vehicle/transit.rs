@@ -114,8 +114,9 @@ impl Vehicle {
         self.mode = Mode::Disperse;
         self.pose.speed = rules.motion.search_speed;
         self.clock.s = 1;
-        if let Some(h) = self.assignment.plan.track_heading() {
-            // lawnmower: straight on to the first leg, no dispersal
+        let (pose, dynamics) = (&self.pose, &self.dynamics);
+        if let Some(h) = self.assignment.plan.enter(|| crate::lane::motion::dynamics::believed(pose, dynamics)) {
+            // lawnmower: straight on to the first leg; spiral: to its start; no dispersal
             self.pose.heading = h;
             self.mode = Mode::Search;
             return;
