@@ -330,7 +330,7 @@ fn mapped_rock_centres_carry_the_gps_error() {
 fn bad_kinematics_and_navigation_settings_are_reported_together() {
     let v = json!({"kinematics": {"model": "hover", "track_slip": 1.5, "heading_gain_per_s": 0, "wheels": 4},
                    "navigation": {"gps": "loran", "compass_bias_deg": -1},
-                   "search": {"policy": "spiral", "track_spacing_m": -1}});
+                   "search": {"policy": "zigzag", "track_spacing_m": -1}});
     let e = Scenario::from_value(&v, Path::new(".")).unwrap_err();
     let paths: Vec<&str> = e.problems.iter().map(|p| p.path.as_str()).collect();
     for p in ["kinematics.model", "kinematics.track_slip", "kinematics.heading_gain_per_s", "kinematics.wheels",

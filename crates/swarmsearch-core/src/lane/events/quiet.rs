@@ -168,8 +168,9 @@ impl Quiet {
         if j >= 1.0 {
             let j = j.min(1e6) as u32;
             self.moves_until = t + j;
-            self.turns = j == turn;
-            self.until = t + j + if j == turn { rules.search.position_check_s } else { 0 };
+            // (a plan without periodic turns, the spiral, gives its leg's quiet seconds as `turn`)
+            self.turns = j == turn && v.assignment.plan.turns_periodically();
+            self.until = t + j + if self.turns { rules.search.position_check_s } else { 0 };
         }
     }
 

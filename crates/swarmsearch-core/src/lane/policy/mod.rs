@@ -49,9 +49,10 @@ pub fn for_fleet(rules: &SearchRules, lane: &Lane, zones: &[usize], left: &[bool
 
 /// Whether quiet-second skipping is exact under `policy` (a quiet run assumes straight runs
 /// between heading changes whose second the plan knows in advance: random search, the Lévy
-/// walk's flights, the CRW's TBHC; the lawnmower's and the spiral's legs end by position fix).
+/// walk's flights, the CRW's TBHC, the spiral's legs (`Spiral::quiet_s`); the lawnmower's legs
+/// and step-overs end by position fix).
 pub fn coasts(policy: Policy) -> bool {
-    matches!(policy, Policy::Random | Policy::Levy | Policy::Crw)
+    !matches!(policy, Policy::Lawnmower)
 }
 
 #[derive(Debug, Clone, PartialEq)]

@@ -6,7 +6,8 @@
 //! and the pitch is d = n s (s the track spacing), so their rings lie s apart. A leg whose corner
 //! lies beyond the zone stops at the zone's edge (the next leg runs along it), so the rings go on
 //! as rows across the zone; when a corner lies beyond the zone on both axes the square has covered
-//! the zone and the vehicle searches at random. Legs go by position fix, as the lawnmower's.
+//! the zone and the vehicle searches at random. Legs go by position fix, as the lawnmower's; with
+//! exact navigation the quiet-run planner knows how many seconds a leg has left (`quiet_s`).
 
 use crate::common::geometry::Heading;
 use super::Turn;
@@ -81,6 +82,15 @@ impl Spiral {
     #[inline]
     pub fn left(&self, bx: f64, by: f64) -> f64 {
         (self.goal.0 - bx) * self.dir.x + (self.goal.1 - by) * self.dir.y
+    }
+
+    /// Whole seconds of moves of at most `reach` m from (x, y) that certainly neither reach the
+    /// leg's goal nor are cut short to end on it (the quiet-run planner's bound, with a margin of
+    /// two moves); 0: none.
+    #[inline]
+    pub fn quiet_s(&self, x: f64, y: f64, reach: f64) -> u32 {
+        let k = crate::common::geometry::floor(self.left(x, y) / reach) - 2.0;
+        if k >= 1.0 { k.min(1e6) as u32 } else { 0 }
     }
 
     /// The next leg: its corner, its goal in the zone; Done once the corner lies beyond the zone

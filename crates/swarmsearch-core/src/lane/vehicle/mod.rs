@@ -307,6 +307,10 @@ impl Vehicle {
         if let Some(f) = self.assignment.plan.flight_s() {
             return f.saturating_sub(self.clock.free_s).max(1); // a Lévy flight's end
         }
+        if let Some(s) = self.assignment.plan.spiral() {
+            // the seconds the spiral's leg certainly has left (no turn falls due: `turns_periodically`)
+            return s.quiet_s(self.pose.x, self.pose.y, rules.motion.reach(self.pose.speed));
+        }
         let tbhc = rules.search.tbhc_s;
         match rules.search.tbhc_clock {
             // a searching vehicle's clock is positive (heading_change_due's 32-bit remainder)
