@@ -142,7 +142,8 @@ fn a_zones_spirals_interleave_and_end_once_beyond_the_zone() {
     loop {
         let (gx, gy) = s.goal;
         assert!((x0..=x1).contains(&gx) && (y0..=y1).contains(&gy));
-        match s.after_move(gx, gy) {
+        let step = (s.dir.x, s.dir.y);
+        match s.after_move(gx, gy, step) {
             Turn::Done => break,
             Turn::Turn(_) => legs += 1,
             Turn::Hold => unreachable!("at the goal"),

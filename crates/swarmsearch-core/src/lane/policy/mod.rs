@@ -187,11 +187,11 @@ impl SearchPlan {
         len.min((goal - believed_y()).max(ON_TRACK))
     }
 
-    /// After a move, given the believed position: the lawnmower's or the spiral's turn at a
-    /// leg's (or a step-over's) end; None for the walks (whose boundary rule applies; no fix is
-    /// read).
+    /// After a move (`step`, its true displacement), given the believed position: the
+    /// lawnmower's or the spiral's turn at a leg's (or a step-over's) end; None for the walks
+    /// (whose boundary rule applies; no fix is read).
     #[inline]
-    pub fn after_move(&mut self, belief: impl FnOnce() -> (f64, f64)) -> Option<Turn> {
+    pub fn after_move(&mut self, belief: impl FnOnce() -> (f64, f64), step: (f64, f64)) -> Option<Turn> {
         match self {
             SearchPlan::Lawnmower(l) => {
                 let (bx, by) = belief();
@@ -199,7 +199,7 @@ impl SearchPlan {
             }
             SearchPlan::Spiral(s) => {
                 let (bx, by) = belief();
-                Some(s.after_move(bx, by))
+                Some(s.after_move(bx, by, step))
             }
             _ => None,
         }

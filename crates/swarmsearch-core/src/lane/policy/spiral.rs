@@ -68,14 +68,20 @@ impl Spiral {
 
     /// At zone entry, at the believed (bx, by): head for the start point.
     pub fn enter(&mut self, bx: f64, by: f64) -> Heading {
-        let (dx, dy) = (self.start.0 - bx, self.start.1 - by);
-        let d = crate::common::math::hypot(dx, dy);
-        if d <= ON_TRACK {
-            self.next_leg();
-        } else {
-            self.dir = Heading { x: dx / d, y: dy / d };
+        match self.aim(bx, by) {
+            Some(h) => self.dir = h,
+            None => {
+                self.next_leg();
+            }
         }
         self.dir
+    }
+
+    /// The heading from the believed (bx, by) to the start point; None there (within ON_TRACK).
+    fn aim(&self, bx: f64, by: f64) -> Option<Heading> {
+        let (dx, dy) = (self.start.0 - bx, self.start.1 - by);
+        let d = crate::common::math::hypot(dx, dy);
+        (d > ON_TRACK).then(|| Heading { x: dx / d, y: dy / d })
     }
 
     /// What is left of the leg along its heading from the believed (bx, by), m.
@@ -86,15 +92,15 @@ impl Spiral {
 
     /// Whole seconds of moves of at most `reach` m from (x, y) that certainly neither reach the
     /// leg's goal nor are cut short to end on it (the quiet-run planner's bound, with a margin of
-    /// two moves); 0: none.
+    /// two moves); 0: none (and none on the way to the start, re-aimed after every move).
     #[inline]
     pub fn quiet_s(&self, x: f64, y: f64, reach: f64) -> u32 {
         let k = crate::common::geometry::floor(self.left(x, y) / reach) - 2.0;
-        if k >= 1.0 { k.min(1e6) as u32 } else { 0 }
+        if k >= 1.0 && self.leg > 0 { k.min(1e6) as u32 } else { 0 }
     }
 
     /// The next leg: its corner, its goal in the zone; Done once the corner lies beyond the zone
-    /// on both axes.
+    /// on both axes. The legs' corners are the square's, wherever the last leg ended.
     fn next_leg(&mut self) -> Turn {
         let k = self.leg as usize;
         self.leg += 1;
@@ -114,9 +120,23 @@ impl Spiral {
         Turn::Turn(self.dir)
     }
 
-    /// After a move to the believed (bx, by): the next leg at the goal.
-    pub fn after_move(&mut self, bx: f64, by: f64) -> Turn {
-        if self.left(bx, by) <= ON_TRACK { self.next_leg() } else { Turn::Hold }
+    /// After a move of true displacement `step` to the believed (bx, by): the next leg at the
+    /// goal, or where the leg made no headway (a current holding the vehicle: the move cut to end
+    /// on the goal, less the drift, would repeat for ever); on the way to the start, re-aimed
+    /// at it.
+    pub fn after_move(&mut self, bx: f64, by: f64, step: (f64, f64)) -> Turn {
+        let headway = step.0 * self.dir.x + step.1 * self.dir.y;
+        if self.leg == 0 {
+            return match self.aim(bx, by) {
+                Some(h) if headway >= ON_TRACK / 2.0 => {
+                    self.dir = h;
+                    self.goal = self.start;
+                    Turn::Turn(h)
+                }
+                _ => self.next_leg(),
+            };
+        }
+        if self.left(bx, by) <= ON_TRACK || headway < ON_TRACK / 2.0 { self.next_leg() } else { Turn::Hold }
     }
 
     /// The way is blocked (the lane's edge, a known rock): the next leg.

@@ -59,7 +59,8 @@ impl Vehicle {
             }
             moved = true;
             let (pose, dynamics) = (&self.pose, &self.dynamics);
-            if let Some(turn) = self.assignment.plan.after_move(|| believed(pose, dynamics)) {
+            let step = (pose.x - pose.px, pose.y - pose.py);
+            if let Some(turn) = self.assignment.plan.after_move(|| believed(pose, dynamics), step) {
                 // the lawnmower turns at a leg's or a step-over's end, not at the zone's bounds
                 if self.follow(turn) {
                     return moved;
