@@ -50,6 +50,10 @@ def axis_label(path: str) -> str:
 
 
 def _plain(value: Any) -> str:
+    if isinstance(value, dict) and "policy" in value:
+        # a [search] section given whole (the search-strategies study's axis): "levy (levy_mu 2, ...)"
+        rest = ", ".join(f"{k} {_plain(v)}" for k, v in value.items() if k != "policy")
+        return f"{value['policy']} ({rest})" if rest else str(value["policy"])
     if isinstance(value, bool):
         return "yes" if value else "no"
     if isinstance(value, float):
