@@ -55,7 +55,7 @@ def test_each_setting_runs_deterministically_and_finds_threats(settings):
 
 def test_bad_settings_are_all_reported():
     sc = thesis(kinematics__model="hover", kinematics__track_width_m=-1, navigation__gps="loran",
-                navigation__gps_tau_s=0, search__policy="spiral", navigation__wobble=1)
+                navigation__gps_tau_s=0, search__policy="zigzag", navigation__wobble=1)
     with pytest.raises(ss.ScenarioError) as err:
         ss.run(sc, replications=1)
     paths = err.value.paths()
