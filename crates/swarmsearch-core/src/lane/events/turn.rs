@@ -11,6 +11,7 @@
 //! for each vehicle whose full second is due.
 
 use crate::common::rng::Stream;
+use crate::lane::policy::SearchPlan;
 use crate::lane::rules::Rules;
 use crate::lane::vehicle::{Mode, Vehicle};
 use crate::lane::world::World;
@@ -28,7 +29,8 @@ impl Quiet {
     /// not, nothing was touched).
     #[inline]
     pub fn serve_turn(&mut self, v: &mut Vehicle, t: u32, w: &mut World, rules: &Rules, rng: &mut Stream) -> bool {
-        if !v.turns_now(t, rules) || v.dynamics.is_some() || !w.wrecks.is_empty() || v.clock.s < 0 {
+        // (random search: the Lévy walk's and the CRW's seconds go through the mode machine)
+        if !v.turns_now(t, rules) || v.dynamics.is_some() || !w.wrecks.is_empty() || v.clock.s < 0 || !matches!(v.assignment.plan, SearchPlan::Random) {
             return false;
         }
         // Vehicle::second for this case: the clock (a searching vehicle's is positive, the
@@ -59,7 +61,7 @@ impl Quiet {
     /// `Quiet::plan` finds it by the same bounds; anything else is planned by `Quiet::plan`.
     #[inline]
     fn plan_after_turn(&mut self, v: &Vehicle, t: u32, w: &World, rules: &Rules) {
-        if !matches!(v.mode, Mode::Search) || v.memory.missed.is_some() || !v.assignment.plan.turns_periodically() {
+        if !matches!(v.mode, Mode::Search) || v.memory.missed.is_some() {
             return self.plan(v, t, w, rules);
         }
         let s = v.pose.speed;

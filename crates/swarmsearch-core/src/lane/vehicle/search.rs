@@ -4,12 +4,14 @@
 use crate::common::bits::{has_bit, set_bit};
 use crate::common::geometry::Heading;
 use crate::common::rng::Stream;
+use crate::lane::area::Edge;
 use crate::lane::rules::Rules;
 use crate::lane::sensor::{self, Call, Ignore};
 use crate::lane::spec::{Memory, OnDetection};
 use crate::lane::world::World;
 use super::{Mode, Vehicle};
 use crate::lane::motion::dynamics::believed;
+use crate::lane::policy::SearchPlan;
 
 impl Vehicle {
     /// Sense and move in sub-steps until something stops the vehicle or the second is over:
@@ -50,6 +52,7 @@ impl Vehicle {
                                 area.mirror_off(self.pose.x, self.pose.y, nx, ny, &mut self.pose.heading);
                             }
                             self.mode = Mode::EdgeStop { waited: 0 };
+                            self.flight_reflected();
                         }
                     },
                 }
@@ -57,7 +60,8 @@ impl Vehicle {
             }
             moved = true;
             let (pose, dynamics) = (&self.pose, &self.dynamics);
-            if let Some(turn) = self.assignment.plan.after_move(|| believed(pose, dynamics)) {
+            let step = (pose.x - pose.px, pose.y - pose.py);
+            if let Some(turn) = self.assignment.plan.after_move(|| believed(pose, dynamics), step) {
                 // the lawnmower turns at a leg's or a step-over's end, not at the zone's bounds
                 if self.follow(turn) {
                     return moved;
@@ -73,6 +77,9 @@ impl Vehicle {
                 }
             } else {
                 let edge = w.field.lane.reflect(self.assignment.zone, self.pose.x, self.pose.y, &mut self.pose.heading);
+                if edge == (Edge::Band { reflected: true }) {
+                    self.flight_reflected();
+                }
                 if edge.stops(rules.boundary.edge_band_stop) {
                     self.mode = Mode::EdgeStop { waited: 0 };
                     return moved;
@@ -91,7 +98,7 @@ impl Vehicle {
         if !rules.motion.straight_runs()
             || self.dynamics.is_some()
             || !matches!(self.mode, Mode::Search)
-            || !self.assignment.plan.turns_periodically()
+            || !matches!(self.assignment.plan, SearchPlan::Random)
             || w.water.is_some()
             || !w.obstacles.is_empty()
             || !w.wrecks.is_empty()
@@ -112,10 +119,21 @@ impl Vehicle {
         self.pose.x = nx;
         self.pose.y = ny;
         let edge = w.field.lane.reflect(self.assignment.zone, self.pose.x, self.pose.y, &mut self.pose.heading);
+        if edge == (Edge::Band { reflected: true }) {
+            self.flight_reflected();
+        }
         if edge.stops(rules.boundary.edge_band_stop) {
             self.mode = Mode::EdgeStop { waited: 0 };
         }
         Some(true)
+    }
+
+    /// The zone's edge reflected the heading: a Lévy flight ends, the next begins from here
+    /// (lane/policy/levy.rs).
+    fn flight_reflected(&mut self) {
+        if self.assignment.plan.reflected() {
+            self.clock.free_s = 0;
+        }
     }
 
     /// An obstacle in the sector while searching: face it; circumnavigate and map it if it is
@@ -182,6 +200,9 @@ impl Vehicle {
         // reflect the heading, and an NTO call in the edge band waits one second more (TC + 1).
         let edge = w.field.lane.reflect(self.assignment.zone, self.pose.x, self.pose.y, &mut self.pose.heading);
         let extra = u32::from(call == Call::Nto && edge.stops(rules.boundary.edge_band_stop));
+        if edge == (Edge::Band { reflected: true }) {
+            self.flight_reflected();
+        }
         self.mode = Mode::Classify { target: t, call, waited: 0, wait: wait + extra };
         true
     }
