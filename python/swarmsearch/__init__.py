@@ -18,10 +18,11 @@ files through each model kind's adapter (``models/``), and runs studies (``study
 from . import scenarios, theory
 from ._version import __version__
 from .land_result import LandResult
+from .lateral import lateral_range
 from .result import Result
 from .scenario import Scenario, ScenarioError
 from .simulate import run
 from .layouts import LayoutSpread, layout_spread
 from .sweep import Sweep, open_study, sweep
 
-__all__ = ["run", "sweep", "Sweep", "open_study", "layout_spread", "LayoutSpread", "Scenario", "ScenarioError", "Result", "LandResult", "scenarios", "theory", "__version__"]
+__all__ = ["run", "sweep", "Sweep", "open_study", "layout_spread", "LayoutSpread", "lateral_range", "Scenario", "ScenarioError", "Result", "LandResult", "scenarios", "theory", "__version__"]

@@ -41,8 +41,9 @@ MEASURES = (
 # Measures only some runs report, each when its summary column is there: limited communication
 # (identified_onboard, the threats called TO on board, beside identified, those the station heard
 # of), failures (vehicles_failed, vehicles failed by the mission's end) and a current (swept_out,
-# vehicles carried out of the lane; issue #25).
-OPTIONAL_MEASURES = ("identified_onboard", "vehicles_failed", "swept_out")
+# vehicles carried out of the lane; issue #25); clutter (clutter_false_alarms, the TO calls of
+# clutter objects, which false_alarms counts too; issue #26).
+OPTIONAL_MEASURES = ("identified_onboard", "vehicles_failed", "swept_out", "clutter_false_alarms")
 
 SAVED_FILES = ("summary.parquet", "curves.parquet", "targets.csv", "targets.parquet", "scenario.toml", "run.json",
                "clearance.png")

@@ -1,13 +1,16 @@
 """Search theory to hold simulated clearance against (II.B, eqs. 2.1–2.3; Washburn, *Search and
 Detection*; Gage's coordinated-search gain).
 
-Random search: q(t) = n0 (1 - exp(-alpha t)), alpha = U 2 r p N / A (eq. 2.3).
-Exhaustive (lawnmower) search: q(t) = n0 U 2 r p N t / A until it is complete at A / (U 2 r p N).
+Random search: q(t) = n0 (1 - exp(-alpha t)), alpha = U W p N / A (eq. 2.3, W = 2r for the
+definite sensor; Koopman's random search with any lateral range curve of sweep width W).
+Exhaustive (lawnmower) search: q(t) = n0 U W p N t / A until it is complete at A / (U W p N).
 
-The figures come from the scenario itself: U its search speed, r its target sensor radius, N its
+The figures come from the scenario itself: U its search speed, W its sensor's sweep width (2r,
+the target sensor radius's twice, or a graded law's ``sensor.sweep_width_m``: issue #26), N its
 fleet, A the lane's area, n0 its threats. swarmsearch identifies a threat on a correct TO call,
 so p here is the probability of an identification per encounter: detection_p x PCC (an
-approximation: a re-encounter gives a threat another chance).
+approximation: a re-encounter gives a threat another chance); a graded law's W already holds
+its detection, so there p is the PCC.
 """
 
 from __future__ import annotations
@@ -19,6 +22,7 @@ import numpy as np
 import pandas as pd
 
 from . import _native
+from .lateral import nominal_sweep_width
 from .scenario import Scenario
 
 
@@ -32,15 +36,22 @@ class SearchFigures:
     vehicles: int
     area_m2: float
     threats: int
+    #: the sensor's sweep width W (2 r for the definite sensor)
+    sweep_width_m: float = math.nan
+
+    @property
+    def width_m(self) -> float:
+        """W: ``sweep_width_m``, or 2 r where it is not given."""
+        return 2 * self.radius_m if math.isnan(self.sweep_width_m) else self.sweep_width_m
 
     @property
     def alpha_per_s(self) -> float:
-        """The characteristic clearance rate alpha = U 2 r p N / A, per second."""
-        return self.speed_mps * 2 * self.radius_m * self.p * self.vehicles / self.area_m2
+        """The characteristic clearance rate alpha = U W p N / A, per second."""
+        return self.speed_mps * self.width_m * self.p * self.vehicles / self.area_m2
 
     @property
     def exhaustive_s(self) -> float:
-        """Time for an exhaustive search to sweep the area once: A / (U 2 r p N), s."""
+        """Time for an exhaustive search to sweep the area once: A / (U W p N), s."""
         return math.inf if self.alpha_per_s == 0 else 1.0 / self.alpha_per_s
 
 
@@ -51,13 +62,15 @@ def figures(scenario: Scenario) -> SearchFigures:
 
 def _figures(scenario: Scenario, d: dict) -> SearchFigures:
     threats = int(d["targets"]["count"]) if d["targets"]["layout"] in ("bands", "uniform") else _threats(scenario)
+    sensor = d["sensor"]
     return SearchFigures(
         speed_mps=float(d["fleet"]["search_speed_mps"]),
-        radius_m=float(d["sensor"]["target_radius_m"]),
-        p=float(d["sensor"]["detection_p"]) * float(d["sensor"]["pcc"]),
+        radius_m=float(sensor["target_radius_m"]),
+        p=float(sensor["detection_p"]) * float(sensor["pcc"]),
         vehicles=int(d["fleet"]["vehicles"]),
         area_m2=float(d["lane"]["width_m"]) * float(d["lane"]["length_m"]),
         threats=threats,
+        sweep_width_m=nominal_sweep_width(sensor),
     )
 
 

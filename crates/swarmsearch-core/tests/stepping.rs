@@ -212,3 +212,17 @@ fn with_a_current_failures_and_limited_communication_together() {
                 "comms": {"range_m": 20.0, "station_range_m": 60.0}, "obstacles": {"count": 20},
                 "targets": {"memory": "fleet"}, "mission": {"duration_s": 3600}}), 1..3, 2);
 }
+
+#[test]
+fn under_a_graded_sensor_with_clutter() {
+    // the inverse-cube law (issue #26): draws only with a candidate within max_range_m, so quiet
+    // runs stay exact; a short range, a long one (past the clearance map's usual 3 m cap), with
+    // clutter and fleet memory, and counting in passing with uniform targets
+    same(json!({"sensor": {"detection": "inverse-cube", "sweep_width_m": 1.5, "max_range_m": 2.0},
+                "mission": {"duration_s": 5400}}), 1..3, 2);
+    same(json!({"sensor": {"detection": "inverse-cube", "sweep_width_m": 3.0, "max_range_m": 6.0, "clutter_to_p": 0.3},
+                "targets": {"clutter": 40, "memory": "fleet"}, "obstacles": {"count": 20}, "mission": {"duration_s": 5400}}), 1..3, 2);
+    same(json!({"lane": {"zones": 1}, "fleet": {"start": "uniform", "vehicles": 10},
+                "sensor": {"detection": "inverse-cube", "sweep_width_m": 2.0, "on_detection": "count", "pcc": 0.7},
+                "targets": {"layout": "uniform", "count": 100, "clutter": 30}, "mission": {"duration_s": 3600}}), 1..3, 2);
+}

@@ -30,3 +30,9 @@ pub fn trace(py: Python<'_>, sc: Scenario, seed: u64, replication: u64, every_s:
     let table = engine(py, || model.trace_table(seed, replication, every_s))?;
     dict(py, table)
 }
+
+/// Of `passes` straight passes at each lateral offset, those that detected the target
+/// (lane/lateral.rs); bad offsets or passes are a ValueError.
+pub fn lateral_range(py: Python<'_>, sc: Scenario, offsets: Vec<f64>, passes: u64, seed: u64, threads: usize) -> PyResult<Vec<u64>> {
+    engine(py, || Model::lateral_range(&sc, &offsets, passes, seed, threads))?.map_err(PyValueError::new_err)
+}

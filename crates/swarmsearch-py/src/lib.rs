@@ -91,6 +91,17 @@ fn trace<'py>(py: Python<'py>, scenario_json: &str, base_dir: &str, seed: u64, r
     }
 }
 
+/// The lateral range curve's raw counts: of `passes` straight passes past one target at each
+/// of `offsets` (m), those that detected it (a lane scenario's sensor; lane/lateral.rs).
+#[pyfunction]
+#[pyo3(signature = (scenario_json, base_dir, offsets, passes, seed, threads=0))]
+fn lateral_range(py: Python<'_>, scenario_json: &str, base_dir: &str, offsets: Vec<f64>, passes: u64, seed: u64, threads: usize) -> PyResult<Vec<u64>> {
+    match AnyScenario::from_json_str(scenario_json, Path::new(base_dir)).map_err(invalid)? {
+        AnyScenario::Lane(sc) => lane::lateral_range(py, *sc, offsets, passes, seed, threads),
+        AnyScenario::Land(_) => Err(PyValueError::new_err("lateral_range: only a lane scenario has a target sensor's passes")),
+    }
+}
+
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     // load numpy's C API now, so a later signal cannot interrupt its first use
@@ -101,5 +112,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(targets, m)?)?;
     m.add_function(wrap_pyfunction!(run_chunk, m)?)?;
     m.add_function(wrap_pyfunction!(trace, m)?)?;
+    m.add_function(wrap_pyfunction!(lateral_range, m)?)?;
     Ok(())
 }

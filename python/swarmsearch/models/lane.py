@@ -101,6 +101,8 @@ class Lane(base.Model):
         row("  threat-object (TO)", "to_classifications", 1)
         row("  non-threat-object (NTO)", "nto_classifications", 1)
         row("false alarms", "false_alarms")
+        if "clutter_false_alarms" in stats:  # with clutter: those on clutter objects (issue #26)
+            row("  on clutter", "clutter_false_alarms")
         if "mapped_pct" in stats:  # with obstacles: the percent mapped at the mission end
             row("obstacles mapped (%)", "mapped_pct", 1)
         if "stuck" in stats:  # vehicles stuck in one mode longer than its bound (docs/model.md)

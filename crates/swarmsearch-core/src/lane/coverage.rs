@@ -232,7 +232,8 @@ impl Model {
     /// Replication `rep` of stream `seed` with its sweep of `grid` recorded.
     pub fn replicate_covered(&self, seed: u64, rep: u64, grid: &CellGrid) -> (ReplicationSummary, RepCoverage) {
         let field = self.field_of(seed, rep);
-        let r = self.rules.sensor.r;
+        // the disc the sensor sweeps: its radius, or a graded law's W / 2
+        let r = self.rules.sensor.footprint_r;
         let mut cov = RepCoverage::new(grid, self.minutes(), field.targets.len());
         // where each vehicle stood after the last second, if it was sweeping
         let mut last: Vec<Option<(f64, f64)>> = Vec::new();

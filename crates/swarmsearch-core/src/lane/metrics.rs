@@ -42,6 +42,8 @@ pub struct ReplicationSummary {
     pub vehicles_failed: Option<u32>,
     /// Vehicles swept out of the lane by a current (None: still water; motion/current.rs).
     pub swept_out: Option<u32>,
+    /// Clutter objects called TO (targets.clutter > 0; lane/sensor/clutter.rs); None otherwise.
+    pub clutter_false_alarms: Option<u32>,
     pub board: Board,
 }
 
@@ -75,6 +77,9 @@ impl std::fmt::Debug for ReplicationSummary {
         if let Some(n) = &self.swept_out {
             d.field("swept_out", n);
         }
+        if let Some(n) = &self.clutter_false_alarms {
+            d.field("clutter_false_alarms", n);
+        }
         d.field("board", &self.board).finish()
     }
 }
@@ -101,6 +106,7 @@ impl ReplicationSummary {
             identified_onboard: None,
             vehicles_failed: None,
             swept_out: None,
+            clutter_false_alarms: None,
             board,
         }
     }
@@ -173,6 +179,8 @@ impl Chunk {
         let summary = if reps.iter().any(|r| r.vehicles_failed.is_some()) { summary.with("vehicles_failed", col(&|r| r.vehicles_failed.unwrap_or(0))) } else { summary };
         // with a current (issue #25): vehicles carried out of the lane
         let summary = if reps.iter().any(|r| r.swept_out.is_some()) { summary.with("swept_out", col(&|r| r.swept_out.unwrap_or(0))) } else { summary };
+        // with clutter (issue #26): the false alarms on it (counted in false_alarms too)
+        let summary = if reps.iter().any(|r| r.clutter_false_alarms.is_some()) { summary.with("clutter_false_alarms", col(&|r| r.clutter_false_alarms.unwrap_or(0))) } else { summary };
         let curve = |f: &dyn Fn(&ReplicationSummary) -> &[u32]| Matrix::from_rows(reps.len(), minutes + 1, reps.iter().flat_map(|r| f(r).iter().copied()).collect());
         let curves = curve(&|r| &r.curve);
         let mapped_curves = curve(&|r| &r.mapped_curve);

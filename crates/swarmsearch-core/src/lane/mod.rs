@@ -17,6 +17,7 @@ pub mod coverage;
 pub mod events;
 #[allow(clippy::module_inception)] // the Lane type, in the file of its name (lane/lane.rs)
 pub mod lane;
+pub mod lateral;
 pub mod metrics;
 pub mod motion;
 pub mod obstacles;

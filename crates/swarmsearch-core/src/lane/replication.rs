@@ -11,6 +11,7 @@ use crate::lane::metrics::{Chunk, ReplicationSummary, TargetTotals};
 use crate::lane::obstacles::Obstacles;
 use crate::lane::policy;
 use crate::lane::rules::Rules;
+use crate::lane::sensor;
 use crate::lane::spec::{Layout, MappedCounts, ObstacleLayout, Reporting, Scenario, Start};
 use crate::lane::motion::model::Force;
 use crate::lane::vehicle::{failure, Mode, Vehicle};
@@ -75,7 +76,8 @@ impl Model {
         let sc = &self.scenario;
         let zones = zone_assignment(sc.fleet.vehicles, sc.lane.zones);
         let lane = &self.field.lane;
-        let n_targets = self.target_slots();
+        // the targets and the clutter (lane/sensor/clutter.rs) a vehicle's memory can hold
+        let n_targets = self.target_slots() + sc.targets.clutter as usize;
         let mut rng = Stream::new(seed ^ STARTS, rep);
         zones
             .iter()
@@ -121,14 +123,21 @@ impl Model {
     /// The field of replication `rep`: the scenario's, or one with targets placed anew
     /// (`targets.layout = "uniform"`, from its own stream).
     pub fn field_of(&self, seed: u64, rep: u64) -> Cow<'_, Field> {
+        let clutter = self.scenario.targets.clutter;
         if self.scenario.targets.layout != Layout::Uniform {
-            return Cow::Borrowed(&self.field);
+            return match clutter {
+                0 => Cow::Borrowed(&self.field),
+                n => Cow::Owned(sensor::clutter::field_with(&self.field, self.field.targets.clone(), n, seed, rep, self.rules.sensor.r)),
+            };
         }
         let mut rng = Stream::new(seed ^ TARGETS, rep);
         let lane = &self.field.lane;
         let inside = |x: f64, y: f64| lane.area.contains(x, y);
         let targets = crate::lane::spec::targets::uniform(lane.width, lane.length, self.scenario.targets.count, &inside, &mut rng);
-        Cow::Owned(Field::new(lane.clone(), targets, self.rules.sensor.r))
+        match clutter {
+            0 => Cow::Owned(Field::new(lane.clone(), targets, self.rules.sensor.r)),
+            n => Cow::Owned(sensor::clutter::field_with(&self.field, targets, n, seed, rep, self.rules.sensor.r)),
+        }
     }
 
     /// Whether the mission ends with second `t`: the mission time, or every threat identified
@@ -149,7 +158,7 @@ impl Model {
             ObstacleLayout::Random => {
                 let mut rng = Stream::new(seed ^ ROCKS, rep);
                 let inside = |x: f64, y: f64| lane.area.contains(x, y);
-                Obstacles::random(lane.width, lane.length, o.count, o.diameter_range_m, &field.targets, &corners, &inside, &mut rng)
+                Obstacles::random(lane.width, lane.length, o.count, o.diameter_range_m, field.real_targets(), &corners, &inside, &mut rng)
             }
         };
         if !o.has_shapes() {
@@ -173,7 +182,7 @@ impl Model {
         let corners: Vec<(f64, f64)> = lane.release.iter().map(|r| r.0).collect();
         let mut rng = Stream::new(seed ^ SHAPES, rep);
         let inside = |x: f64, y: f64| lane.area.contains(x, y);
-        crate::lane::spec::shapes::random(lane.width, lane.length, o.hedgehogs, o.hedgehog_size_m, o.wires, o.wire_length_m, &field.targets, &corners, &inside, &mut rng)
+        crate::lane::spec::shapes::random(lane.width, lane.length, o.hedgehogs, o.hedgehog_size_m, o.wires, o.wire_length_m, field.real_targets(), &corners, &inside, &mut rng)
     }
 
     /// The first replication of `first .. first + count` whose random shapes find no place
@@ -224,6 +233,7 @@ impl Model {
     ) -> ReplicationSummary {
         self.equip(&mut fleet, rng);
         let mut w = World::new(field, obstacles);
+        w.detect = sensor::detection_stream(&self.rules.sensor, rng);
         if self.rules.obstacles.mapped_counts == MappedCounts::Points {
             w.count_points();
         }
@@ -262,6 +272,7 @@ impl Model {
             r.swept_out = Some(fleet.iter().filter(|v| v.mode == Mode::SweptOut).count() as u32);
         }
         r.stuck = fleet.iter().filter(|v| v.stuck(end, &self.rules)).count() as u32;
+        r.clutter_false_alarms = (field.clutter > 0).then(|| sensor::clutter::to_calls(field, &r.board.to));
         r
     }
 

@@ -121,6 +121,8 @@ pub struct Field {
     /// Lower bounds on the distance to the nearest target (for quiet runs, lane/events/quiet.rs).
     pub target_clearance: Clearance,
     pub threats: u32,
+    /// How many of `targets`, at their end, are clutter (targets.clutter; lane/sensor/clutter.rs).
+    pub clutter: u32,
 }
 
 impl Field {
@@ -129,8 +131,21 @@ impl Field {
         let target_grid = Grid::new(lane.width, lane.length, sensor_r.max(0.25), &pts);
         let threats = targets.iter().filter(|t| t.threat).count() as u32;
         let points: Vec<(f64, f64, f64)> = targets.iter().map(|t| (t.x, t.y, 0.0)).collect();
-        let target_clearance = Clearance::around(lane.width, lane.length, 0.5, 3.0, &points);
-        Field { lane, targets, target_grid, target_clearance, threats }
+        // capped 2 m past the sensor's reach (at least 3 m): a graded law's range can be long
+        let target_clearance = Clearance::around(lane.width, lane.length, 0.5, 3.0f64.max(sensor_r + 2.0), &points);
+        Field { lane, targets, target_grid, target_clearance, threats, clutter: 0 }
+    }
+
+    /// The targets without the clutter (the rocks and shapes are placed clear of these only, so
+    /// that clutter leaves them where they were).
+    pub fn real_targets(&self) -> &[Target] {
+        &self.targets[..self.targets.len() - self.clutter as usize]
+    }
+
+    /// Whether object `t` is clutter, not a target.
+    #[inline]
+    pub fn is_clutter(&self, t: u32) -> bool {
+        (t as usize) >= self.targets.len() - self.clutter as usize
     }
 }
 
@@ -157,12 +172,14 @@ pub struct World<'a> {
     pub wrecks: crate::lane::obstacles::wrecks::Wrecks,
     /// This replication's current (lane/motion/current.rs); None: still water.
     pub water: Option<crate::lane::motion::current::Water>,
+    /// The graded sensor's detection draws (lane/sensor/graded.rs); None: the definite sensor.
+    pub detect: Option<crate::common::rng::Stream>,
 }
 
 impl<'a> World<'a> {
     pub fn new(field: &'a Field, obstacles: &'a Obstacles) -> World<'a> {
         let board = Board::with_rocks(field.targets.len(), obstacles.count());
-        World { field, obstacles, board, point_found: Vec::new(), points_found: 0, comms: None, wrecks: Default::default(), water: None }
+        World { field, obstacles, board, point_found: Vec::new(), points_found: 0, comms: None, wrecks: Default::default(), water: None, detect: None }
     }
 
     /// Vehicle `id` called target `t` TO: its view learns it (a no-op on the shared board).

@@ -1,7 +1,10 @@
-//! The target sensor: cookie-cutter detection within a radius (II.D; srh_tg) and classification
-//! with a probability of correct classification (II.D; cl_pr); its section of the scenario
-//! (spec.rs), its rules, and its bound on the seconds a straight run is certainly quiet.
+//! The target sensor: cookie-cutter detection within a radius (II.D; srh_tg) or a graded law
+//! (graded.rs, issue #26), and classification with a probability of correct classification
+//! (II.D; cl_pr); its section of the scenario (spec.rs), its rules, and its bound on the seconds
+//! a straight run is certainly quiet.
 
+pub mod clutter;
+pub mod graded;
 pub mod spec;
 
 use crate::common::bits::has_bit;
@@ -10,12 +13,28 @@ use crate::common::rng::Stream;
 use crate::lane::area::BOUND_EPS;
 use crate::lane::spec::{Memory, NtoPass, OnDetection, Scenario};
 use crate::lane::world::{Board, Field};
+use graded::InverseCube;
+
+/// How the sensor detects a target in range.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum SensorLaw {
+    /// Within the radius `r`, with probability `detection_p` per encounter (the thesis).
+    Definite,
+    /// A detection rate drawn per sub-step within `r` = max_range_m (graded.rs).
+    InverseCube(InverseCube),
+}
 
 /// The target sensor's rules (sensor, and the memory of targets.memory).
 #[derive(Debug, Clone)]
 pub struct SensorRules {
-    /// Sensor radius with the program's tolerance (srh_tg: tg_sensor + 0.000005).
+    /// Sensor radius with the program's tolerance (srh_tg: tg_sensor + 0.000005); with a graded
+    /// law its range (`max_range_m`): no target farther is a candidate.
     pub r: f64,
+    pub law: SensorLaw,
+    /// The radius of the swept disc that coverage maps draw: r, or a graded law's W / 2.
+    pub footprint_r: f64,
+    /// The probability that a clutter object is called TO (lane/sensor/spec.rs).
+    pub clutter_to_p: f64,
     pub detection_p: f64,
     pub pcc: f64,
     pub classify_s: u32,
@@ -28,8 +47,19 @@ pub struct SensorRules {
 
 impl SensorRules {
     pub fn new(sc: &Scenario) -> SensorRules {
+        let s = &sc.sensor;
+        let (r, law, footprint_r) = match s.detection {
+            spec::Detection::Definite => (s.target_radius_m + 5e-6, SensorLaw::Definite, s.target_radius_m + 5e-6),
+            spec::Detection::InverseCube => {
+                let law = InverseCube::new(s.sweep_width_m, s.max_range_m, sc.fleet.search_speed_mps, sc.substeps());
+                (s.max_range_m, SensorLaw::InverseCube(law), s.sweep_width_m / 2.0)
+            }
+        };
         SensorRules {
-            r: sc.sensor.target_radius_m + 5e-6,
+            r,
+            law,
+            footprint_r,
+            clutter_to_p: s.clutter_to(),
             detection_p: sc.sensor.detection_p,
             pcc: sc.sensor.pcc,
             classify_s: sc.sensor.classify_s,
@@ -63,6 +93,15 @@ impl SensorRules {
     }
 }
 
+/// Key of the graded sensor's detection stream (forked from the replication's without advancing
+/// it, so a definite sensor's scenario draws what it always drew).
+const DETECT: u64 = 0x0026_DE7E_C700_0026;
+
+/// The replication's detection stream: a graded law's own, None for the definite sensor.
+pub fn detection_stream(rules: &SensorRules, rng: &Stream) -> Option<Stream> {
+    matches!(rules.law, SensorLaw::InverseCube(_)).then(|| rng.fork(DETECT))
+}
+
 /// A classification's outcome.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Call {
@@ -83,19 +122,20 @@ pub struct Ignore<'a> {
 
 /// The nearest target in range that the vehicle may detect (ties: lowest index), honouring memory.
 pub fn nearest(field: &Field, board: &Board, rules: &SensorRules, x: f64, y: f64, ig: Ignore) -> Option<u32> {
-    let memory = rules.memory;
-    field
-        .target_grid
-        .nearest(x, y, rules.r, |t| {
-            Some(t) != ig.passing
-                && Some(t) != ig.missed
-                && match memory {
-                    Memory::None => true,
-                    Memory::Vehicle | Memory::Linked => !has_bit(ig.known, t),
-                    Memory::Fleet => !board.reported[t as usize],
-                }
-        })
-        .map(|(t, _)| t)
+    field.target_grid.nearest(x, y, rules.r, |t| eligible(board, rules, ig, t)).map(|(t, _)| t)
+}
+
+/// Whether target `t` may be detected now: not the object passed, not one just missed, not one
+/// the memory holds.
+#[inline]
+pub(crate) fn eligible(board: &Board, rules: &SensorRules, ig: Ignore, t: u32) -> bool {
+    Some(t) != ig.passing
+        && Some(t) != ig.missed
+        && match rules.memory {
+            Memory::None => true,
+            Memory::Vehicle | Memory::Linked => !has_bit(ig.known, t),
+            Memory::Fleet => !board.reported[t as usize],
+        }
 }
 
 /// The detection roll of a target in range: detected with probability `detection_p` per
@@ -121,7 +161,8 @@ pub fn classify(t: u32, field: &Field, board: &mut Board, rules: &SensorRules, r
     let i = t as usize;
     let threat = field.targets[i].threat;
     board.encounters[i] += 1;
-    let correct = rng.chance(rules.pcc);
+    // clutter (issue #26): called TO with its own probability, never a threat
+    let correct = if field.is_clutter(t) { !rng.chance(rules.clutter_to_p) } else { rng.chance(rules.pcc) };
     if threat == correct {
         board.to[i] += 1;
         board.reported[i] = true;

@@ -25,6 +25,23 @@ pub enum OnDetection {
     Count,
 }
 
+/// The target sensor's detection law (issue #26; docs/model.md, "Graded detection").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Detection {
+    /// The cookie cutter: every target within `target_radius_m` (the thesis's sensor; W = 2R).
+    Definite,
+    /// Koopman's inverse-cube law: a detection rate k / r^3 within `max_range_m`, k set so that a
+    /// straight pass's lateral range curve integrates to `sweep_width_m` (lane/sensor/graded.rs).
+    InverseCube,
+}
+
+impl Detection {
+    fn is_definite(&self) -> bool {
+        *self == Detection::Definite
+    }
+}
+
 #[derive(Debug, Clone, Serialize)]
 pub struct SensorSpec {
     /// Cookie-cutter target sensor radius (tg_sensor).
@@ -43,10 +60,49 @@ pub struct SensorSpec {
     /// Obstacle sensor radius over the +-45 deg sector ahead (ob_sensor: 4 ft in set_env).
     pub obstacle_radius_m: f64,
     pub on_detection: OnDetection,
+    /// The detection law, and a graded law's sweep width W and the range beyond which it sees
+    /// nothing (both NaN, and none of the three written, for the definite sensor).
+    #[serde(skip_serializing_if = "Detection::is_definite")]
+    pub detection: Detection,
+    #[serde(skip_serializing_if = "unset")]
+    pub sweep_width_m: f64,
+    #[serde(skip_serializing_if = "unset")]
+    pub max_range_m: f64,
+    /// Probability that a clutter object (`targets.clutter`) is called TO (written only when given).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub clutter_to_p: Option<f64>,
 }
 
+impl SensorSpec {
+    /// Whether the law is a graded one (a detection rate, not a circle).
+    pub fn graded(&self) -> bool {
+        self.detection != Detection::Definite
+    }
+
+    /// The probability that a clutter object is called TO (0.4 unless given: 1 minus the
+    /// default PCC, as often as a non-threat target).
+    pub fn clutter_to(&self) -> f64 {
+        self.clutter_to_p.unwrap_or(CLUTTER_TO_P)
+    }
+}
+
+fn unset(v: &f64) -> bool {
+    v.is_nan()
+}
+
+/// The default of `sensor.clutter_to_p`.
+pub const CLUTTER_TO_P: f64 = 0.4;
+/// The largest sweep width a graded law may have against its range: its rate cut off at
+/// `max_range_m` can sweep at most 2 x that (a cookie cutter of that radius); near it the rate's
+/// constant grows without bound (docs/limits.md).
+pub const MAX_WIDTH_PER_RANGE: f64 = 1.8;
+
 pub(crate) fn read_sensor(s: &Section) -> SensorSpec {
-    SensorSpec {
+    let detection = match s.choice("detection", "definite", &["definite", "inverse-cube"]).as_str() {
+        "inverse-cube" => Detection::InverseCube,
+        _ => Detection::Definite,
+    };
+    let mut spec = SensorSpec {
         target_radius_m: s.length("target_radius", 0.6096, 1e-4, 1e3),
         detection_p: s.f64("detection_p", 1.0, 0.0, 1.0),
         pcc: s.f64("pcc", 0.6, 0.0, 1.0),
@@ -62,5 +118,35 @@ pub(crate) fn read_sensor(s: &Section) -> SensorSpec {
             "count" => OnDetection::Count,
             _ => OnDetection::Stop,
         },
+        detection,
+        sweep_width_m: f64::NAN,
+        max_range_m: f64::NAN,
+        clutter_to_p: s.has("clutter_to_p").then(|| s.f64("clutter_to_p", CLUTTER_TO_P, 0.0, 1.0)),
+    };
+    read_graded(s, &mut spec);
+    spec
+}
+
+/// A graded law's sweep width and range (defaults: the definite sensor's W = 2R, and a range of
+/// 3 W); for the definite sensor neither key may be given (it would be ignored).
+fn read_graded(s: &Section, spec: &mut SensorSpec) {
+    if !spec.graded() {
+        for base in ["sweep_width", "max_range"] {
+            let v = s.length(base, f64::NAN, 1e-4, 1e3);
+            if !v.is_nan() {
+                s.reader().problem(&s.path(&format!("{base}_m")), format!("{v} m"), "no value while sensor.detection = \"definite\" (it would be ignored): set sensor.detection = \"inverse-cube\"");
+            }
+        }
+        return;
     }
+    let w = s.length("sweep_width", 2.0 * spec.target_radius_m, 1e-4, 1e3);
+    let r = s.length("max_range", (3.0 * w).min(1e3), 1e-4, 1e3);
+    if w > MAX_WIDTH_PER_RANGE * r {
+        s.reader().problem(&s.path("sweep_width_m"), format!("{w} m with sensor.max_range_m = {r} m"), format!("a sweep width at most {MAX_WIDTH_PER_RANGE} x sensor.max_range_m (a rate cut off at the range sweeps less than 2 x the range; docs/limits.md)"));
+    }
+    if spec.detection_p != 1.0 {
+        s.reader().problem(&s.path("detection_p"), spec.detection_p.to_string(), "1 with a graded sensor.detection (the law's rate is the detection; sensor.sweep_width_m sets it)");
+    }
+    spec.sweep_width_m = w;
+    spec.max_range_m = r;
 }

@@ -160,6 +160,14 @@ pub struct TargetsSpec {
     /// CSV path (absolute once resolved); empty unless layout = "file".
     pub file: String,
     pub memory: Memory,
+    /// Benign mine-like objects placed uniformly anew in every replication, from their own
+    /// stream (issue #26; lane/sensor/clutter.rs): sensed like targets, never threats.
+    #[serde(skip_serializing_if = "is_zero")]
+    pub clutter: u32,
+}
+
+fn is_zero(n: &u32) -> bool {
+    *n == 0
 }
 
 /// An obstacle: a rock (a circle, or a point of diameter 0).
@@ -420,6 +428,7 @@ pub(super) fn read_targets(s: &Section, base_dir: &Path) -> TargetsSpec {
             "fleet" => Memory::Fleet,
             _ => Memory::None,
         },
+        clutter: s.uint("clutter", 0, 0, 1_000_000) as u32,
     }
 }
 

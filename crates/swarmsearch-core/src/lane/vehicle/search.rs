@@ -5,7 +5,7 @@ use crate::common::bits::{has_bit, set_bit};
 use crate::common::geometry::Heading;
 use crate::common::rng::Stream;
 use crate::lane::rules::Rules;
-use crate::lane::sensor::{self, Call, Ignore};
+use crate::lane::sensor::{self, Call, Ignore, SensorLaw};
 use crate::lane::spec::{Memory, OnDetection};
 use crate::lane::world::World;
 use super::{Mode, Vehicle};
@@ -126,11 +126,22 @@ impl Vehicle {
             Mode::Pass { target, .. } => Some(target),
             _ => None,
         };
+        // a graded law's stream, out of the world while the memory's view is borrowed from it
+        let mut draws = w.detect.take();
         let ig = Ignore { passing, missed: self.memory.missed, known: self.known_targets(w, rules) };
-        let Some(t) = sensor::nearest(w.field, &w.board, &rules.sensor, self.pose.x, self.pose.y, ig) else {
+        let found = match &rules.sensor.law {
+            SensorLaw::Definite => sensor::nearest(w.field, &w.board, &rules.sensor, self.pose.x, self.pose.y, ig),
+            // this sub-step's draw from the detection stream (lane/sensor/graded.rs)
+            SensorLaw::InverseCube(law) => {
+                let stream = draws.as_mut().expect("a graded sensor's world has its detection stream");
+                law.detect(w.field, &w.board, &rules.sensor, (self.pose.x, self.pose.y), ig, stream)
+            }
+        };
+        w.detect = draws;
+        let Some(t) = found else {
             return false;
         };
-        if !self.detects(t, rules, rng) {
+        if rules.sensor.law == SensorLaw::Definite && !self.detects(t, rules, rng) {
             return false;
         }
         if rules.sensor.on_detection == OnDetection::Count {
