@@ -68,6 +68,54 @@ def test_the_inverse_cube_laws_sweep_width_is_the_one_set(w, max_range):
     assert p[len(p) // 2] == 1.0 and p[0] == 0.0 and 0.05 < p[len(p) // 4] < 0.95
 
 
+TABLE = [[0.0, 0.95], [0.5, 0.9], [1.0, 0.6], [1.5, 0.3], [2.0, 0.1], [3.0, 0.0]]
+
+
+def test_a_tabulated_curve_is_the_sensors_curve():
+    sc = thesis().set("sensor.detection", "table").set("sensor.lateral_range_m", TABLE)
+    lr = ss.lateral_range(sc, passes=1000, seed=4)
+    table = np.asarray(TABLE)
+    w = 2 * np.sum(np.diff(table[:, 0]) * (table[:-1, 1] + table[1:, 1]) / 2)
+    assert lr.attrs["nominal_sweep_width_m"] == pytest.approx(w) and theory.figures(sc).width_m == pytest.approx(w)
+    assert abs(lr.attrs["sweep_width_m"] - w) < 0.02 * w, lr.attrs
+    # the curve is the table's straight lines between its points: within 4 binomial SE everywhere
+    x, p = lr["lateral_m"].to_numpy(), lr["p_detect"].to_numpy()
+    want = np.interp(np.abs(x), table[:, 0], table[:, 1])
+    se = np.sqrt(np.clip(want * (1 - want), 1e-4, None) / 1000)
+    assert np.all(np.abs(p - want) < 4.5 * se + 1e-9), np.max(np.abs(p - want) / se)
+
+
+@pytest.mark.parametrize("table", [
+    [[0.0, 0.9]],  # one point
+    [[0.1, 0.9], [1.0, 0.0]],  # not from 0
+    [[0.0, 0.5], [1.0, 0.6], [2.0, 0.0]],  # rising
+    [[0.0, 1.0], [1.0, 0.0]],  # certain (an infinite rate)
+    [[0.0, 0.9], [1.0, 0.1]],  # not 0 at the range
+    [[0.0, 0.9], [1.0, 0.5], [1.0, 0.0]],  # offsets not rising strictly
+    [[0.0, 0.9], [2000.0, 0.0]],  # beyond 1000 m
+    [[0.0, "a"], [1.0, 0.0]],
+    "steep",
+])
+def test_a_bad_table_is_refused_naming_its_key(table):
+    with pytest.raises(ss.ScenarioError) as err:
+        thesis().set("sensor.detection", "table").set("sensor.lateral_range_m", table).validate()
+    assert err.value.paths() == ["sensor.lateral_range_m"]
+
+
+def test_a_table_needs_its_curve_and_only_a_table_takes_one():
+    with pytest.raises(ss.ScenarioError) as err:
+        thesis().set("sensor.detection", "table").validate()
+    assert err.value.paths() == ["sensor.lateral_range_m"]
+    with pytest.raises(ss.ScenarioError) as err:
+        thesis().set("sensor.lateral_range_m", TABLE).validate()
+    assert err.value.paths() == ["sensor.lateral_range_m"]
+    with pytest.raises(ss.ScenarioError) as err:  # the table sets W and the range
+        thesis().set("sensor.detection", "table").set("sensor.lateral_range_m", TABLE).set("sensor.max_range_m", 3.0).validate()
+    assert err.value.paths() == ["sensor.max_range_m"]
+    d = thesis().set("sensor.detection", "table").set("sensor.lateral_range_m", TABLE).resolved().to_dict()["sensor"]
+    assert d["detection"] == "table" and d["lateral_range_m"] == TABLE and "sweep_width_m" not in d
+
+
 def test_lateral_range_at_given_offsets_and_its_errors():
     lr = ss.lateral_range(thesis(), passes=50, seed=1, offsets=[0.7, -0.7, 0.0, 0.3])
     assert list(lr["lateral_m"]) == [-0.7, 0.0, 0.3, 0.7]

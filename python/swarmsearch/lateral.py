@@ -31,14 +31,22 @@ MAX_SEED = 2**64 - 1
 
 
 def nominal_sweep_width(sensor: dict) -> float:
-    """The sweep width a resolved ``[sensor]`` section states: W for a graded law, else 2R."""
-    if sensor.get("detection", "definite") != "definite":
+    """The sweep width a resolved ``[sensor]`` section states: W for the inverse-cube law, twice
+    the trapezoid integral of a table's points, else 2R."""
+    law = sensor.get("detection", "definite")
+    if law == "table":
+        pts = np.asarray(sensor["lateral_range_m"], dtype=np.float64)
+        return float(2 * np.sum(np.diff(pts[:, 0]) * (pts[:-1, 1] + pts[1:, 1]) / 2))
+    if law != "definite":
         return float(sensor["sweep_width_m"])
     return 2.0 * float(sensor["target_radius_m"])
 
 
 def _reach(sensor: dict) -> float:
-    if sensor.get("detection", "definite") != "definite":
+    law = sensor.get("detection", "definite")
+    if law == "table":
+        return float(sensor["lateral_range_m"][-1][0])
+    if law != "definite":
         return float(sensor["max_range_m"])
     return 1.25 * float(sensor["target_radius_m"])
 

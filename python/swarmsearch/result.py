@@ -212,7 +212,8 @@ class Result(ObstacleMeasures):
         ``t95_min``, the time to 95% found: ``mean`` and ``ci95`` with a replication that never got
         there counted as :attr:`minutes` (the curves' last minute: :mod:`swarmsearch.stats`) and
         ``censored_frac``, the share of such replications; with limited communication, failures or a
-        current ``identified_onboard``, ``vehicles_failed``, ``swept_out``."""
+        current ``identified_onboard``, ``vehicles_failed``, ``swept_out``; with clutter
+        ``clutter_false_alarms`` (issue #26)."""
         out: dict[str, Any] = {}
         for name in self._measures():
             mean, ci95 = mean_ci95(self._measure(name))

@@ -225,4 +225,7 @@ fn under_a_graded_sensor_with_clutter() {
     same(json!({"lane": {"zones": 1}, "fleet": {"start": "uniform", "vehicles": 10},
                 "sensor": {"detection": "inverse-cube", "sweep_width_m": 2.0, "on_detection": "count", "pcc": 0.7},
                 "targets": {"layout": "uniform", "count": 100, "clutter": 30}, "mission": {"duration_s": 3600}}), 1..3, 2);
+    // a tabulated lateral range curve (lane/sensor/table.rs)
+    same(json!({"sensor": {"detection": "table", "lateral_range_m": [[0.0, 0.9], [0.6, 0.7], [1.5, 0.2], [2.5, 0.0]]},
+                "targets": {"memory": "vehicle"}, "mission": {"duration_s": 5400}}), 1..3, 2);
 }

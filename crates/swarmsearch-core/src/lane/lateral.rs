@@ -51,7 +51,8 @@ impl Model {
         if passes == 0 || passes > MAX_PASSES {
             return Err(format!("passes: {passes} is not a whole number in [1, {MAX_PASSES}]"));
         }
-        let reach = user.sensor.max_range_m.max(user.sensor.target_radius_m).max(0.0) + 1.0;
+        // out of the sensor's reach (its radius, or a graded law's range) by 1 m
+        let reach = sensor::SensorRules::new(user).r + 1.0;
         let widest = offsets.iter().fold(0.0f64, |m, x| m.max(x.abs()));
         let (width, length) = (2.0 * (widest + reach + MARGIN), 2.0 * (reach + MARGIN));
         let speed = user.fleet.search_speed_mps;

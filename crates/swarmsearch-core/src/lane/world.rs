@@ -131,8 +131,9 @@ impl Field {
         let target_grid = Grid::new(lane.width, lane.length, sensor_r.max(0.25), &pts);
         let threats = targets.iter().filter(|t| t.threat).count() as u32;
         let points: Vec<(f64, f64, f64)> = targets.iter().map(|t| (t.x, t.y, 0.0)).collect();
-        // capped 2 m past the sensor's reach (at least 3 m): a graded law's range can be long
-        let target_clearance = Clearance::around(lane.width, lane.length, 0.5, 3.0f64.max(sensor_r + 2.0), &points);
+        // capped 2 m past the sensor's reach (at least 3 m, at most 30: a graded law's range can
+        // be long; past 28 m it has no quiet runs, each target stamping (120 cells)^2 at most)
+        let target_clearance = Clearance::around(lane.width, lane.length, 0.5, (sensor_r + 2.0).clamp(3.0, 30.0), &points);
         Field { lane, targets, target_grid, target_clearance, threats, clutter: 0 }
     }
 

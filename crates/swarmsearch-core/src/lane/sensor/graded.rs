@@ -1,4 +1,5 @@
-//! Graded detection (issue #26): Koopman's inverse-cube law (Koopman, *Search and Screening*,
+//! Graded detection (issue #26): a detection rate by range drawn per sub-step (`Graded`), for
+//! Koopman's inverse-cube law here and a tabulated lateral range curve (table.rs). The inverse-cube law (Koopman, *Search and Screening*,
 //! 1946, ch. 3; Washburn, *Search and Detection*, 2002, §2.2). A target at range r is detected at
 //! the instantaneous rate gamma(r) = k / r^3 while r < R (`sensor.max_range_m`), drawn once per
 //! sub-step of length dt = 1 / substeps s from the detection stream: with candidates at r_i in
@@ -18,11 +19,10 @@ use crate::common::rng::Stream;
 use crate::lane::world::{Board, Field};
 use super::{eligible, Ignore, SensorRules};
 
-/// The inverse-cube law of one scenario.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct InverseCube {
-    /// The rate constant: gamma(r) = k / r^3 per second (m^3/s).
-    pub k: f64,
+/// A graded law of one scenario: its detection rate by range, cut off at a range.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Graded {
+    pub rate: Rate,
     /// The range R beyond which nothing is detected, and its square.
     pub range: f64,
     pub range2: f64,
@@ -30,16 +30,38 @@ pub struct InverseCube {
     pub dt: f64,
 }
 
+/// The detection rate (per second) at a range.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Rate {
+    /// gamma(r) = k / r^3 (k in m^3/s).
+    InverseCube { k: f64 },
+    /// A rate constant on each annulus [edge_j, edge_j+1) of a tabulated lateral range curve
+    /// (table.rs): the squared edges, from 0 to R^2, and the rates.
+    Annuli { edges2: Vec<f64>, rates: Vec<f64> },
+}
+
 /// The closest a target counts as being (its rate k / r^3 stays finite: detection is then certain
 /// to rounding).
 const MIN_R2: f64 = 1e-12;
 
-impl InverseCube {
-    /// The law of sweep width `w` cut off at `range` for a vehicle at `speed` m/s taking
-    /// `substeps` looks a second (w < 2 range: spec/limits bound it).
-    pub fn new(w: f64, range: f64, speed: f64, substeps: u32) -> InverseCube {
+impl Graded {
+    /// The inverse-cube law of sweep width `w` cut off at `range` for a vehicle at `speed` m/s
+    /// taking `substeps` looks a second (w < 2 range: spec/limits bound it).
+    pub fn inverse_cube(w: f64, range: f64, speed: f64, substeps: u32) -> Graded {
         let a = solve_a(w / (2.0 * range));
-        InverseCube { k: a * speed * range * range / 2.0, range, range2: range * range, dt: 1.0 / substeps as f64 }
+        Graded { rate: Rate::InverseCube { k: a * speed * range * range / 2.0 }, range, range2: range * range, dt: 1.0 / substeps as f64 }
+    }
+
+    /// The rate at squared range `d2` (< range2).
+    #[inline]
+    pub fn rate(&self, d2: f64) -> f64 {
+        match &self.rate {
+            Rate::InverseCube { k } => {
+                let d2 = d2.max(MIN_R2);
+                k / (d2 * d2.sqrt())
+            }
+            Rate::Annuli { edges2, rates } => rates[(edges2.partition_point(|e| *e <= d2) - 1).min(rates.len() - 1)],
+        }
     }
 
     /// The detection draw of one sub-step at `at`: the target detected, if any, among the
@@ -77,42 +99,53 @@ impl InverseCube {
     fn for_candidates(&self, field: &Field, board: &Board, rules: &SensorRules, (x, y): (f64, f64), ig: Ignore, mut f: impl FnMut(u32, f64)) {
         field.target_grid.for_near(x, y, self.range, |t, d2| {
             if d2 < self.range2 && eligible(board, rules, ig, t) {
-                let d2 = d2.max(MIN_R2);
-                f(t, self.k / (d2 * d2.sqrt()));
+                f(t, self.rate(d2));
             }
         });
     }
 
-    /// The lateral range curve of a continuous straight pass at `speed` (what `new` integrates).
+    /// The lateral range curve of a continuous straight pass at `speed` (what `inverse_cube`
+    /// integrates; table.rs has the annuli's).
     pub fn lateral(&self, x: f64, speed: f64) -> f64 {
         let x = x.abs();
         if x >= self.range {
             return 0.0;
         }
-        let x2 = x.max(1e-9).powi(2);
-        1.0 - math::exp(-(2.0 * self.k / (speed * x2)) * (1.0 - x2 / self.range2).sqrt())
+        match &self.rate {
+            Rate::InverseCube { k } => {
+                let x2 = x.max(1e-9).powi(2);
+                1.0 - math::exp(-(2.0 * k / (speed * x2)) * (1.0 - x2 / self.range2).sqrt())
+            }
+            Rate::Annuli { edges2, rates } => 1.0 - math::exp(-super::table::exposure(edges2, rates, x, speed)),
+        }
     }
 }
 
-/// f(a) = W / 2R for the cut-off inverse-cube law (Simpson's rule in theta, smooth at both ends).
+/// f(a) = W / 2R for the cut-off inverse-cube law: Simpson's rule in u = ln(theta), where the
+/// integrand is smooth whether a is small (it lives below theta ~ sqrt(a)) or not; below
+/// theta_0 = 1e-4 min(1, sqrt(a)) it is 1 to 1e-8, so that part is theta_0.
 pub fn width_fraction(a: f64) -> f64 {
-    const N: usize = 2000;
-    let h = std::f64::consts::FRAC_PI_2 / N as f64;
-    let g = |th: f64| {
+    const N: usize = 4000;
+    let t0 = 1e-4 * a.sqrt().min(1.0);
+    let (u0, u1) = (math::ln(t0), math::ln(std::f64::consts::FRAC_PI_2));
+    let h = (u1 - u0) / N as f64;
+    let g = |u: f64| {
+        let th = math::exp(u);
         let (s, c) = math::sin_cos(th);
-        if s <= 0.0 { c } else { (1.0 - math::exp(-a * c / (s * s))) * c }
+        (1.0 - math::exp(-a * c / (s * s))) * c * th
     };
-    let mut sum = g(0.0) + g(std::f64::consts::FRAC_PI_2);
+    let mut sum = g(u0) + g(u1);
     for i in 1..N {
-        sum += g(i as f64 * h) * if i % 2 == 1 { 4.0 } else { 2.0 };
+        sum += g(u0 + i as f64 * h) * if i % 2 == 1 { 4.0 } else { 2.0 };
     }
-    sum * h / 3.0
+    t0 + sum * h / 3.0
 }
 
 /// The a with f(a) = `fraction` (0 < fraction < 1): bisection in log a.
 fn solve_a(fraction: f64) -> f64 {
     let (mut lo, mut hi) = (-60.0f64, 60.0f64);
-    for _ in 0..200 {
+    // 80 halvings of 120 in ln(a): far below one part in 1e15
+    for _ in 0..80 {
         let mid = 0.5 * (lo + hi);
         if width_fraction(math::exp(mid)) < fraction { lo = mid } else { hi = mid }
     }
@@ -126,9 +159,9 @@ mod tests {
     #[test]
     fn the_lateral_range_curve_integrates_to_the_sweep_width() {
         // a fine trapezoid of the continuous curve against W, for ranges near and far
-        for (w, range) in [(1.2192, 3.6576), (2.0, 5.0), (3.0, 2.0), (0.5, 20.0)] {
-            let law = InverseCube::new(w, range, 0.3048, 1);
-            let n = 200_000;
+        for (w, range) in [(1.2192, 3.6576), (2.0, 5.0), (3.0, 2.0), (3.6, 2.0), (0.5, 20.0), (0.05, 100.0)] {
+            let law = Graded::inverse_cube(w, range, 0.3048, 1);
+            let n = 2_000_000;
             let h = range / n as f64;
             let integral: f64 = (0..n).map(|i| law.lateral((i as f64 + 0.5) * h, 0.3048) * h).sum::<f64>() * 2.0;
             assert!((integral - w).abs() < 1e-4 * w, "W {w} R {range}: {integral}");
@@ -139,8 +172,8 @@ mod tests {
     fn far_from_the_cut_off_it_is_koopmans_constant() {
         // R >> W: W = 2 sqrt(2 pi k / v), k = v W^2 / (8 pi)
         let (w, v) = (1.0, 0.5);
-        let law = InverseCube::new(w, 1000.0, v, 1);
+        let Rate::InverseCube { k } = Graded::inverse_cube(w, 1000.0, v, 1).rate else { unreachable!() };
         let koopman = v * w * w / (8.0 * std::f64::consts::PI);
-        assert!((law.k / koopman - 1.0).abs() < 2e-3, "{} vs {koopman}", law.k);
+        assert!((k / koopman - 1.0).abs() < 2e-3, "{k} vs {koopman}");
     }
 }

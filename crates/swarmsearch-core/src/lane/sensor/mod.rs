@@ -6,6 +6,7 @@
 pub mod clutter;
 pub mod graded;
 pub mod spec;
+pub mod table;
 
 use crate::common::bits::has_bit;
 use crate::common::geometry::floor;
@@ -13,15 +14,16 @@ use crate::common::rng::Stream;
 use crate::lane::area::BOUND_EPS;
 use crate::lane::spec::{Memory, NtoPass, OnDetection, Scenario};
 use crate::lane::world::{Board, Field};
-use graded::InverseCube;
+use graded::Graded;
 
 /// How the sensor detects a target in range.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum SensorLaw {
     /// Within the radius `r`, with probability `detection_p` per encounter (the thesis).
     Definite,
-    /// A detection rate drawn per sub-step within `r` = max_range_m (graded.rs).
-    InverseCube(InverseCube),
+    /// A detection rate drawn per sub-step within `r`, the law's range (graded.rs): the
+    /// inverse-cube law or a tabulated lateral range curve's (table.rs).
+    Graded(Graded),
 }
 
 /// The target sensor's rules (sensor, and the memory of targets.memory).
@@ -51,8 +53,13 @@ impl SensorRules {
         let (r, law, footprint_r) = match s.detection {
             spec::Detection::Definite => (s.target_radius_m + 5e-6, SensorLaw::Definite, s.target_radius_m + 5e-6),
             spec::Detection::InverseCube => {
-                let law = InverseCube::new(s.sweep_width_m, s.max_range_m, sc.fleet.search_speed_mps, sc.substeps());
-                (s.max_range_m, SensorLaw::InverseCube(law), s.sweep_width_m / 2.0)
+                let law = Graded::inverse_cube(s.sweep_width_m, s.max_range_m, sc.fleet.search_speed_mps, sc.substeps());
+                (s.max_range_m, SensorLaw::Graded(law), s.sweep_width_m / 2.0)
+            }
+            spec::Detection::Table => {
+                let points = s.lateral_range_m.as_deref().unwrap_or(&[[0.0, 0.0], [1.0, 0.0]]);
+                let law = table::law(points, sc.fleet.search_speed_mps, sc.substeps());
+                (law.range, SensorLaw::Graded(law), s.table_width() / 2.0)
             }
         };
         SensorRules {
@@ -99,7 +106,7 @@ const DETECT: u64 = 0x0026_DE7E_C700_0026;
 
 /// The replication's detection stream: a graded law's own, None for the definite sensor.
 pub fn detection_stream(rules: &SensorRules, rng: &Stream) -> Option<Stream> {
-    matches!(rules.law, SensorLaw::InverseCube(_)).then(|| rng.fork(DETECT))
+    matches!(rules.law, SensorLaw::Graded(_)).then(|| rng.fork(DETECT))
 }
 
 /// A classification's outcome.

@@ -34,6 +34,9 @@ pub enum Detection {
     /// Koopman's inverse-cube law: a detection rate k / r^3 within `max_range_m`, k set so that a
     /// straight pass's lateral range curve integrates to `sweep_width_m` (lane/sensor/graded.rs).
     InverseCube,
+    /// A lateral range curve given as points (`lateral_range_m`), its rate solved per annulus
+    /// (lane/sensor/table.rs).
+    Table,
 }
 
 impl Detection {
@@ -71,6 +74,9 @@ pub struct SensorSpec {
     /// Probability that a clutter object (`targets.clutter`) is called TO (written only when given).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub clutter_to_p: Option<f64>,
+    /// The table law's curve: [lateral offset m, probability] from 0 to its range.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub lateral_range_m: Option<Vec<[f64; 2]>>,
 }
 
 impl SensorSpec {
@@ -84,7 +90,15 @@ impl SensorSpec {
     pub fn clutter_to(&self) -> f64 {
         self.clutter_to_p.unwrap_or(CLUTTER_TO_P)
     }
+
+    /// The table's sweep width: twice the trapezoid integral of its points (0 without a table).
+    pub fn table_width(&self) -> f64 {
+        self.lateral_range_m.as_deref().unwrap_or(&[]).windows(2).map(|w| (w[1][0] - w[0][0]) * (w[0][1] + w[1][1])).sum()
+    }
 }
+
+/// The most points of a `sensor.lateral_range_m` table.
+pub const MAX_TABLE_POINTS: usize = 1000;
 
 fn unset(v: &f64) -> bool {
     v.is_nan()
@@ -98,8 +112,9 @@ pub const CLUTTER_TO_P: f64 = 0.4;
 pub const MAX_WIDTH_PER_RANGE: f64 = 1.8;
 
 pub(crate) fn read_sensor(s: &Section) -> SensorSpec {
-    let detection = match s.choice("detection", "definite", &["definite", "inverse-cube"]).as_str() {
+    let detection = match s.choice("detection", "definite", &["definite", "inverse-cube", "table"]).as_str() {
         "inverse-cube" => Detection::InverseCube,
+        "table" => Detection::Table,
         _ => Detection::Definite,
     };
     let mut spec = SensorSpec {
@@ -122,21 +137,37 @@ pub(crate) fn read_sensor(s: &Section) -> SensorSpec {
         sweep_width_m: f64::NAN,
         max_range_m: f64::NAN,
         clutter_to_p: s.has("clutter_to_p").then(|| s.f64("clutter_to_p", CLUTTER_TO_P, 0.0, 1.0)),
+        lateral_range_m: None,
     };
     read_graded(s, &mut spec);
     spec
 }
 
 /// A graded law's sweep width and range (defaults: the definite sensor's W = 2R, and a range of
-/// 3 W); for the definite sensor neither key may be given (it would be ignored).
+/// 3 W), or a table's curve; a key the law does not read may not be given (it would be ignored).
 fn read_graded(s: &Section, spec: &mut SensorSpec) {
-    if !spec.graded() {
+    let table = s.value("lateral_range_m");
+    if spec.detection == Detection::Table {
+        spec.lateral_range_m = read_table(s, table);
+    } else if let Some(v) = table {
+        s.reader().problem(&s.path("lateral_range_m"), v.to_string(), "no value unless sensor.detection = \"table\" (it would be ignored)");
+    }
+    if spec.detection != Detection::InverseCube {
         for base in ["sweep_width", "max_range"] {
             let v = s.length(base, f64::NAN, 1e-4, 1e3);
             if !v.is_nan() {
-                s.reader().problem(&s.path(&format!("{base}_m")), format!("{v} m"), "no value while sensor.detection = \"definite\" (it would be ignored): set sensor.detection = \"inverse-cube\"");
+                let why = if spec.graded() { "no value with sensor.detection = \"table\" (the table's points set the sweep width and the range)" } else { "no value while sensor.detection = \"definite\" (it would be ignored): set sensor.detection = \"inverse-cube\"" };
+                s.reader().problem(&s.path(&format!("{base}_m")), format!("{v} m"), why);
             }
         }
+    }
+    if !spec.graded() {
+        return;
+    }
+    if spec.detection_p != 1.0 {
+        s.reader().problem(&s.path("detection_p"), spec.detection_p.to_string(), "1 with a graded sensor.detection (the law's rate is the detection)");
+    }
+    if spec.detection == Detection::Table {
         return;
     }
     let w = s.length("sweep_width", 2.0 * spec.target_radius_m, 1e-4, 1e3);
@@ -144,9 +175,37 @@ fn read_graded(s: &Section, spec: &mut SensorSpec) {
     if w > MAX_WIDTH_PER_RANGE * r {
         s.reader().problem(&s.path("sweep_width_m"), format!("{w} m with sensor.max_range_m = {r} m"), format!("a sweep width at most {MAX_WIDTH_PER_RANGE} x sensor.max_range_m (a rate cut off at the range sweeps less than 2 x the range; docs/limits.md)"));
     }
-    if spec.detection_p != 1.0 {
-        s.reader().problem(&s.path("detection_p"), spec.detection_p.to_string(), "1 with a graded sensor.detection (the law's rate is the detection; sensor.sweep_width_m sets it)");
-    }
     spec.sweep_width_m = w;
     spec.max_range_m = r;
+}
+
+/// `sensor.lateral_range_m`: 2 to 1000 points [x m, p], x from 0 rising strictly to the range
+/// (at most 1000 m), p in [0, 1) never rising, 0 at the range.
+fn read_table(s: &Section, v: Option<&serde_json::Value>) -> Option<Vec<[f64; 2]>> {
+    let path = s.path("lateral_range_m");
+    let Some(v) = v else {
+        s.reader().problem(&path, "(none)", "a lateral range curve, [[x_m, p], ...], with sensor.detection = \"table\"");
+        return None;
+    };
+    let points: Option<Vec<[f64; 2]>> = v.as_array().and_then(|a| {
+        a.iter()
+            .map(|p| match p.as_array().map(|xy| xy.iter().map(serde_json::Value::as_f64).collect::<Option<Vec<f64>>>()) {
+                Some(Some(xy)) if xy.len() == 2 && xy.iter().all(|z| z.is_finite()) => Some([xy[0], xy[1]]),
+                _ => None,
+            })
+            .collect()
+    });
+    let ok = points.as_ref().is_some_and(|p| {
+        (2..=MAX_TABLE_POINTS).contains(&p.len())
+            && p[0][0] == 0.0
+            && p.windows(2).all(|w| w[1][0] > w[0][0] && w[1][1] <= w[0][1])
+            && p.iter().all(|q| (0.0..1.0).contains(&q[1]))
+            && p[p.len() - 1][0] <= 1e3
+            && p[p.len() - 1][1] == 0.0
+    });
+    if !ok {
+        s.reader().problem(&path, v.to_string(), format!("2 to {MAX_TABLE_POINTS} points [x_m, p]: x from 0 rising strictly to the range (at most 1000 m), p in [0, 1) never rising, 0 at the range"));
+        return None;
+    }
+    points
 }

@@ -60,6 +60,10 @@ pub fn memory_needs(sc: &Scenario) -> Vec<Need> {
     // per target: position, grid entry, board counts, totals
     let target_field = if sc.targets.layout == Layout::File { "targets.file" } else { "targets.count" };
     out.push(Need { fields: target_field, what: "the targets", bytes: targets * 80.0 });
+    if sc.targets.clutter > 0 {
+        // clutter objects are targets to the sensor (lane/sensor/clutter.rs)
+        out.push(Need { fields: "targets.clutter", what: "the clutter objects", bytes: sc.targets.clutter as f64 * 80.0 });
+    }
     // rocks: the file's, or `count` of the largest diameter drawn
     let (rocks, points) = match sc.obstacles.layout {
         ObstacleLayout::File => {

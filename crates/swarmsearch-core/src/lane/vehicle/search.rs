@@ -132,7 +132,7 @@ impl Vehicle {
         let found = match &rules.sensor.law {
             SensorLaw::Definite => sensor::nearest(w.field, &w.board, &rules.sensor, self.pose.x, self.pose.y, ig),
             // this sub-step's draw from the detection stream (lane/sensor/graded.rs)
-            SensorLaw::InverseCube(law) => {
+            SensorLaw::Graded(law) => {
                 let stream = draws.as_mut().expect("a graded sensor's world has its detection stream");
                 law.detect(w.field, &w.board, &rules.sensor, (self.pose.x, self.pose.y), ig, stream)
             }
