@@ -128,6 +128,8 @@ def test_lateral_range_at_given_offsets_and_its_errors():
         ss.lateral_range(thesis(), offsets=[0.0, 1e9])
     with pytest.raises(ss.ScenarioError, match="sensor.max_range_m"):
         ss.lateral_range(thesis().set("sensor.max_range_m", 3.0))
+    with pytest.raises(ValueError, match="only a lane scenario"):
+        ss.lateral_range("land-puca-thesis")
     # the same seed gives the same curve
     a = ss.lateral_range(graded(thesis(), 2.0, 5.0), passes=40, seed=9)
     b = ss.lateral_range(graded(thesis(), 2.0, 5.0), passes=40, seed=9)

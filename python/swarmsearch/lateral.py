@@ -66,6 +66,7 @@ def lateral_range(scenario: ScenarioLike, passes: int = 400, seed: int = 1,
     sensor = sc.resolved().to_dict().get("sensor")
     if not isinstance(sensor, dict) or "target_radius_m" not in sensor:
         raise ScenarioError([{"path": "sensor", "value": "(none)", "allowed": "a lane scenario's target sensor"}])
+    # (a land field's sensor is refused by the engine: only a lane scenario has these passes)
     if offsets is None:
         reach = _reach(sensor)
         xs = np.linspace(-reach, reach, GRID_POINTS)
