@@ -225,5 +225,5 @@ def test_clutter_leaves_the_targets_and_rocks_where_they_were():
     a = _native.trace(sc, 4, 2, 60)
     b = _native.trace(sc.set("targets.clutter", 25), 4, 2, 60)
     assert np.array_equal(b["targets"]["x_m"][:30], a["targets"]["x_m"])
-    assert len(b["targets"]["x_m"]) == 55 and list(b["targets"]["kind"][30:]) == ["non-threat"] * 25
+    assert len(b["targets"]["x_m"]) == 55 and list(b["targets"]["kind"][30:]) == ["clutter"] * 25
     assert len(a["rocks"]["x_m"]) == 10 and np.array_equal(a["rocks"]["x_m"], b["rocks"]["x_m"])

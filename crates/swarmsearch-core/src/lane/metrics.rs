@@ -236,8 +236,15 @@ pub fn wkt_polygon(h: &[(f64, f64)]) -> String {
 
 /// Targets as a table: x_m, y_m, kind ("threat" or "non-threat").
 pub fn target_table(t: &[Target]) -> Table {
+    target_table_with_clutter(t, 0)
+}
+
+/// As `target_table`, the last `clutter` rows of kind "clutter" (a trace's; lane/sensor/clutter.rs).
+pub fn target_table_with_clutter(t: &[Target], clutter: usize) -> Table {
+    let first = t.len() - clutter.min(t.len());
+    let kind = |(i, t): (usize, &Target)| if i >= first { "clutter" } else if t.threat { "threat" } else { "non-threat" };
     Table::new()
         .with("x_m", t.iter().map(|t| t.x).collect::<Vec<f64>>())
         .with("y_m", t.iter().map(|t| t.y).collect::<Vec<f64>>())
-        .with("kind", Entry::Names(t.iter().map(|t| if t.threat { "threat" } else { "non-threat" }.to_string()).collect()))
+        .with("kind", Entry::Names(t.iter().enumerate().map(|p| kind(p).to_string()).collect()))
 }

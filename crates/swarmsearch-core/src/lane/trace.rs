@@ -2,7 +2,7 @@
 //! `every` seconds), and when each target was first met and identified — for plots and replays.
 
 use crate::common::table::{Entry, Matrix, Table};
-use crate::lane::metrics::{target_table, wkt_polygon};
+use crate::lane::metrics::{target_table_with_clutter, wkt_polygon};
 use crate::lane::replication::Model;
 use crate::lane::vehicle::failure::FAILED_CODE;
 use crate::lane::vehicle::MODE_NAMES;
@@ -101,7 +101,8 @@ impl Model {
             .with("mapped_s", (0..tr.shapes.len()).map(|i| outcome(i).mapped_s).collect::<Vec<i64>>())
             .with("iou", (0..tr.shapes.len()).map(|i| outcome(i).iou).collect::<Vec<f64>>())
             .with("est_hull_wkt", Entry::Names((0..tr.shapes.len()).map(|i| tr.hulls.get(nr + i).map(|h| wkt_polygon(h)).unwrap_or_default()).collect()));
-        let targets = target_table(&tr.targets).with("first_encounter_s", tr.first_encounter_s).with("identified_s", tr.identified_s);
+        // clutter, after the targets, by its kind (lane/sensor/clutter.rs)
+        let targets = target_table_with_clutter(&tr.targets, self.scenario.targets.clutter as usize).with("first_encounter_s", tr.first_encounter_s).with("identified_s", tr.identified_s);
         let lane = &self.field.lane;
         let lane = Table::new()
             .with("width_m", Entry::Float(lane.width))
