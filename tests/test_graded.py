@@ -131,9 +131,10 @@ def test_lateral_range_at_given_offsets_and_its_errors():
     with pytest.raises(ValueError, match="only a lane scenario"):
         ss.lateral_range("land-puca-thesis")
     # the same seed gives the same curve
-    a = ss.lateral_range(graded(thesis(), 2.0, 5.0), passes=40, seed=9)
-    b = ss.lateral_range(graded(thesis(), 2.0, 5.0), passes=40, seed=9)
-    assert a.equals(b)
+    a = ss.lateral_range(graded(thesis(), 2.0, 5.0), passes=40, seed=9, threads=1)
+    b = ss.lateral_range(graded(thesis(), 2.0, 5.0), passes=40, seed=9, threads=3)
+    assert a.equals(b)  # ... whatever the thread count
+    assert not a.equals(ss.lateral_range(graded(thesis(), 2.0, 5.0), passes=40, seed=10))
 
 
 def test_a_graded_random_search_follows_koopman_with_its_sweep_width():
