@@ -137,11 +137,14 @@ def test_lateral_range_at_given_offsets_and_its_errors():
     assert not a.equals(ss.lateral_range(graded(thesis(), 2.0, 5.0), passes=40, seed=10))
 
 
-def test_a_graded_random_search_follows_koopman_with_its_sweep_width():
-    # test_theory_validation's idealised search and tolerance, the sensor graded: W = 2R, the
-    # inverse-cube law's tail reaching to 2W (docs/theory.md: the walls' share of the bias grows with W)
-    sc = graded(idealised(60), 1.2192, 2.4384)
-    assert theory.figures(sc).width_m == pytest.approx(1.2192)
+@pytest.mark.parametrize("w, duration_s", [(0.9, 22_500), (1.6, 16_500)])
+def test_a_graded_random_search_follows_koopman_with_its_sweep_width(w, duration_s):
+    # test_theory_validation's idealised search and tolerance, the sensor graded with W below and
+    # above the definite sensor's 2R = 1.2192 m (so a theory on 2R would fail), the inverse-cube
+    # law's tail reaching to 2W (docs/theory.md: the walls' share of the bias grows with the reach);
+    # the mission long enough to reach 3/alpha
+    sc = graded(idealised(60), w, 2 * w).set("mission.duration_s", duration_s)
+    assert theory.figures(sc).width_m == pytest.approx(w)
     for sim, q, se in compare(sc):
         tol = max(3 * se, 0.02 * q)
         assert abs(sim - q) < tol, f"simulated {sim:.2f} vs theory {q:.2f} (SE {se:.2f})"
