@@ -50,3 +50,15 @@ fn clutter_is_drawn_from_its_own_stream() {
     let f = c.field_of(1, 0);
     assert_eq!(f.targets[..57], c.field.targets[..]);
 }
+
+#[test]
+fn a_circumnavigating_vehicle_senses_by_the_law_not_the_range() {
+    // a sensor that almost never detects (W = 1 mm) but reaches 5 m: vehicles mapping rocks come
+    // within 5 m of targets often, and must not classify them for being in range
+    let m = model(json!({"sensor": {"detection": "inverse-cube", "sweep_width_m": 0.001, "max_range_m": 5.0},
+                         "obstacles": {"count": 100}, "mission": {"duration_s": 3600}}));
+    let reps: Vec<_> = (0..4).map(|r| m.replicate(2, r)).collect();
+    assert!(reps.iter().map(|r| r.circumnavigations).sum::<u32>() > 20);
+    // expected about 0.1 an hour: 25 vehicles x 0.3 m/s x 1 mm x 3600 s over 57 targets in 17 559 m^2
+    assert!(reps.iter().map(|r| r.encounters).sum::<u32>() <= 3, "{:?}", reps.iter().map(|r| r.encounters).collect::<Vec<_>>());
+}

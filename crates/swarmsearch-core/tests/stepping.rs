@@ -225,6 +225,9 @@ fn under_a_graded_sensor_with_clutter() {
     same(json!({"lane": {"zones": 1}, "fleet": {"start": "uniform", "vehicles": 10},
                 "sensor": {"detection": "inverse-cube", "sweep_width_m": 2.0, "on_detection": "count", "pcc": 0.7},
                 "targets": {"layout": "uniform", "count": 100, "clutter": 30}, "mission": {"duration_s": 3600}}), 1..3, 2);
+    // circumnavigating vehicles sense by the law too (a draw, not the circle)
+    same(json!({"sensor": {"detection": "inverse-cube", "sweep_width_m": 2.0, "max_range_m": 3.0},
+                "obstacles": {"count": 50, "mapping_target_stop": "in-range"}, "mission": {"duration_s": 5400}}), 1..3, 2);
     // a tabulated lateral range curve (lane/sensor/table.rs)
     same(json!({"sensor": {"detection": "table", "lateral_range_m": [[0.0, 0.9], [0.6, 0.7], [1.5, 0.2], [2.5, 0.0]]},
                 "targets": {"memory": "vehicle"}, "mission": {"duration_s": 5400}}), 1..3, 2);

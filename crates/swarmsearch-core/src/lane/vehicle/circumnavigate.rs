@@ -19,7 +19,7 @@ use crate::common::geometry::Heading;
 use crate::common::rng::Stream;
 use crate::lane::obstacles::Contact;
 use crate::lane::rules::Rules;
-use crate::lane::sensor::{self, Ignore};
+use crate::lane::sensor::SensorLaw;
 use crate::lane::spec::MappingTargetStop;
 use crate::lane::vehicle::{Mode, Vehicle};
 use crate::lane::world::{RockNews, RockOutcome, World};
@@ -199,8 +199,8 @@ impl Vehicle {
     /// the program stopped every second, for ever; `obstacles.mapping_target_stop = "in-range"`
     /// keeps its rule). Any other target is classified as usual.
     fn meet_target(&mut self, m: &mut Mapping, w: &mut World, rules: &Rules, rng: &mut Stream) -> bool {
-        let ig = Ignore { passing: None, missed: self.memory.missed, known: self.known_targets(w, rules) };
-        let Some(t) = sensor::nearest(w.field, &w.board, &rules.sensor, self.pose.x, self.pose.y, ig) else {
+        // the nearest in range, or a graded law's draw (issue #26): what the search's sensing finds
+        let Some(t) = self.candidate(w, rules, None) else {
             return false;
         };
         let tg = &w.field.targets[t as usize];
@@ -219,7 +219,7 @@ impl Vehicle {
             m.phase = Phase::Clear { waited: 0 };
             return true;
         }
-        if !self.detects(t, rules, rng) {
+        if rules.sensor.law == SensorLaw::Definite && !self.detects(t, rules, rng) {
             return false;
         }
         let (_, wait) = self.classify(t, w, rules, rng);

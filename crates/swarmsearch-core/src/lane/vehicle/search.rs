@@ -126,19 +126,7 @@ impl Vehicle {
             Mode::Pass { target, .. } => Some(target),
             _ => None,
         };
-        // a graded law's stream, out of the world while the memory's view is borrowed from it
-        let mut draws = w.detect.take();
-        let ig = Ignore { passing, missed: self.memory.missed, known: self.known_targets(w, rules) };
-        let found = match &rules.sensor.law {
-            SensorLaw::Definite => sensor::nearest(w.field, &w.board, &rules.sensor, self.pose.x, self.pose.y, ig),
-            // this sub-step's draw from the detection stream (lane/sensor/graded.rs)
-            SensorLaw::Graded(law) => {
-                let stream = draws.as_mut().expect("a graded sensor's world has its detection stream");
-                law.detect(w.field, &w.board, &rules.sensor, (self.pose.x, self.pose.y), ig, stream)
-            }
-        };
-        w.detect = draws;
-        let Some(t) = found else {
+        let Some(t) = self.candidate(w, rules, passing) else {
             return false;
         };
         if rules.sensor.law == SensorLaw::Definite && !self.detects(t, rules, rng) {
@@ -159,6 +147,24 @@ impl Vehicle {
         let extra = u32::from(call == Call::Nto && edge.stops(rules.boundary.edge_band_stop));
         self.mode = Mode::Classify { target: t, call, waited: 0, wait: wait + extra };
         true
+    }
+
+    /// The target the sensor finds now, if any (`passing`: the object it is passing, ignored):
+    /// the nearest eligible one in range (the definite sensor, its roll still to come), or a
+    /// graded law's draw of this sub-step from the detection stream (lane/sensor/graded.rs).
+    pub(crate) fn candidate(&self, w: &mut World, rules: &Rules, passing: Option<u32>) -> Option<u32> {
+        // a graded law's stream, out of the world while the memory's view is borrowed from it
+        let mut draws = w.detect.take();
+        let ig = Ignore { passing, missed: self.memory.missed, known: self.known_targets(w, rules) };
+        let found = match &rules.sensor.law {
+            SensorLaw::Definite => sensor::nearest(w.field, &w.board, &rules.sensor, self.pose.x, self.pose.y, ig),
+            SensorLaw::Graded(law) => {
+                let stream = draws.as_mut().expect("a graded sensor's world has its detection stream");
+                law.detect(w.field, &w.board, &rules.sensor, (self.pose.x, self.pose.y), ig, stream)
+            }
+        };
+        w.detect = draws;
+        found
     }
 
     /// The targets its memory holds as called TO: its own calls, or its view of the fleet's
