@@ -23,6 +23,11 @@ pub fn field_with(field: &Field, mut targets: Vec<Target>, count: u32, seed: u64
     out
 }
 
+/// No clutter (`targets.clutter` is then not written).
+pub fn none(n: &u32) -> bool {
+    *n == 0
+}
+
 /// The TO calls of clutter in a replication: its false alarms on clutter (board.to past the targets).
 pub fn to_calls(field: &Field, to: &[u32]) -> u32 {
     to[field.targets.len() - field.clutter as usize..].iter().sum()

@@ -160,14 +160,9 @@ pub struct TargetsSpec {
     /// CSV path (absolute once resolved); empty unless layout = "file".
     pub file: String,
     pub memory: Memory,
-    /// Benign mine-like objects placed uniformly anew in every replication, from their own
-    /// stream (issue #26; lane/sensor/clutter.rs): sensed like targets, never threats.
-    #[serde(skip_serializing_if = "is_zero")]
+    /// Benign mine-like objects placed anew per replication (issue #26; lane/sensor/clutter.rs).
+    #[serde(skip_serializing_if = "crate::lane::sensor::clutter::none")]
     pub clutter: u32,
-}
-
-fn is_zero(n: &u32) -> bool {
-    *n == 0
 }
 
 /// An obstacle: a rock (a circle, or a point of diameter 0).
