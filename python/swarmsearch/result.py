@@ -42,8 +42,9 @@ MEASURES = (
 # Measures only some runs report, each when its summary column is there: limited communication
 # (identified_onboard, the threats called TO on board, beside identified, those the station heard
 # of), failures (vehicles_failed, vehicles failed by the mission's end) and a current (swept_out,
-# vehicles carried out of the lane; issue #25).
-OPTIONAL_MEASURES = ("identified_onboard", "vehicles_failed", "swept_out")
+# vehicles carried out of the lane; issue #25); clutter (clutter_false_alarms, the TO calls of
+# clutter objects, which false_alarms counts too; issue #26).
+OPTIONAL_MEASURES = ("identified_onboard", "vehicles_failed", "swept_out", "clutter_false_alarms")
 
 SAVED_FILES = ("summary.parquet", "curves.parquet", "targets.csv", "targets.parquet", "scenario.toml", "run.json",
                "clearance.png")
@@ -217,7 +218,8 @@ class Result(ObstacleMeasures, RiskMeasures):
         ``t95_min``, the time to 95% found: ``mean`` and ``ci95`` with a replication that never got
         there counted as :attr:`minutes` (the curves' last minute: :mod:`swarmsearch.stats`) and
         ``censored_frac``, the share of such replications; with limited communication, failures or a
-        current ``identified_onboard``, ``vehicles_failed``, ``swept_out``."""
+        current ``identified_onboard``, ``vehicles_failed``, ``swept_out``; with clutter
+        ``clutter_false_alarms`` (issue #26)."""
         out: dict[str, Any] = {}
         for name in self._measures():
             mean, ci95 = mean_ci95(self._measure(name))

@@ -44,6 +44,8 @@ pub struct ReplicationSummary {
     pub swept_out: Option<u32>,
     /// The corridor's threats and those left by each minute ([risk]; lane/risk.rs); None: no corridor.
     pub corridor: Option<crate::lane::risk::CorridorTally>,
+    /// Clutter objects called TO (targets.clutter > 0; lane/sensor/clutter.rs); None otherwise.
+    pub clutter_false_alarms: Option<u32>,
     pub board: Board,
 }
 
@@ -80,6 +82,9 @@ impl std::fmt::Debug for ReplicationSummary {
         if let Some(c) = &self.corridor {
             d.field("corridor", &(c.threats, &c.left));
         }
+        if let Some(n) = &self.clutter_false_alarms {
+            d.field("clutter_false_alarms", n);
+        }
         d.field("board", &self.board).finish()
     }
 }
@@ -107,6 +112,7 @@ impl ReplicationSummary {
             vehicles_failed: None,
             swept_out: None,
             corridor: None,
+            clutter_false_alarms: None,
             board,
         }
     }
@@ -182,6 +188,8 @@ impl Chunk {
         // with [risk] (issue #26): the corridor's threats, and those left by each minute
         let corridor = reps.iter().any(|r| r.corridor.is_some());
         let summary = if corridor { summary.with("corridor_threats", col(&|r| r.corridor.as_ref().map_or(0, |c| c.threats))) } else { summary };
+        // with clutter (issue #26): the false alarms on it (counted in false_alarms too)
+        let summary = if reps.iter().any(|r| r.clutter_false_alarms.is_some()) { summary.with("clutter_false_alarms", col(&|r| r.clutter_false_alarms.unwrap_or(0))) } else { summary };
         let curve = |f: &dyn Fn(&ReplicationSummary) -> &[u32]| Matrix::from_rows(reps.len(), minutes + 1, reps.iter().flat_map(|r| f(r).iter().copied()).collect());
         let curves = curve(&|r| &r.curve);
         let mapped_curves = curve(&|r| &r.mapped_curve);
@@ -239,8 +247,15 @@ pub fn wkt_polygon(h: &[(f64, f64)]) -> String {
 
 /// Targets as a table: x_m, y_m, kind ("threat" or "non-threat").
 pub fn target_table(t: &[Target]) -> Table {
+    target_table_with_clutter(t, 0)
+}
+
+/// As `target_table`, the last `clutter` rows of kind "clutter" (a trace's; lane/sensor/clutter.rs).
+pub fn target_table_with_clutter(t: &[Target], clutter: usize) -> Table {
+    let first = t.len() - clutter.min(t.len());
+    let kind = |(i, t): (usize, &Target)| if i >= first { "clutter" } else if t.threat { "threat" } else { "non-threat" };
     Table::new()
         .with("x_m", t.iter().map(|t| t.x).collect::<Vec<f64>>())
         .with("y_m", t.iter().map(|t| t.y).collect::<Vec<f64>>())
-        .with("kind", Entry::Names(t.iter().map(|t| if t.threat { "threat" } else { "non-threat" }.to_string()).collect()))
+        .with("kind", Entry::Names(t.iter().enumerate().map(|p| kind(p).to_string()).collect()))
 }

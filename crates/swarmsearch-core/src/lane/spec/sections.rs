@@ -156,6 +156,9 @@ pub struct TargetsSpec {
     /// CSV path (absolute once resolved); empty unless layout = "file".
     pub file: String,
     pub memory: Memory,
+    /// Benign mine-like objects placed anew per replication (issue #26; lane/sensor/clutter.rs).
+    #[serde(skip_serializing_if = "crate::lane::sensor::clutter::none")]
+    pub clutter: u32,
 }
 
 /// An obstacle: a rock (a circle, or a point of diameter 0).
@@ -407,6 +410,7 @@ pub(super) fn read_targets(s: &Section, base_dir: &Path) -> TargetsSpec {
             "fleet" => Memory::Fleet,
             _ => Memory::None,
         },
+        clutter: s.uint("clutter", 0, 0, 1_000_000) as u32,
     }
 }
 
