@@ -296,11 +296,15 @@ impl Vehicle {
 
     /// The turn that ends a position check: the plan's heading or its own turn, or a random
     /// turn (II.C: ch_dir).
-    #[inline]
+    #[inline(always)]
     pub(crate) fn turn(&mut self, rules: &Rules, rng: &mut Stream) {
-        self.pose.heading = match self.assignment.plan.new_heading(self.pose.heading) {
-            Some(h) => h,
-            None => rules.search.random_turn(self.pose.heading, rng),
+        self.pose.heading = match &mut self.assignment.plan {
+            // (random search first: the common case, without the call to the plan's own turn)
+            SearchPlan::Random => rules.search.random_turn(self.pose.heading, rng),
+            plan => match plan.new_heading(self.pose.heading) {
+                Some(h) => h,
+                None => rules.search.random_turn(self.pose.heading, rng),
+            },
         };
         self.clock.free_s = 0;
         self.mode = Mode::Search;

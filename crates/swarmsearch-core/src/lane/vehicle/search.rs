@@ -93,7 +93,7 @@ impl Vehicle {
     /// quiet run's), ideal motion, random search, no obstacle, wreck or current, no target
     /// within sensor range, the move inside the lane. None: not this case (nothing touched).
     /// (The one-pass turn second's, lane/events/turn.rs: drive itself stays as it was.)
-    #[inline]
+    #[inline(always)]
     pub(crate) fn drive_open(&mut self, w: &World, rules: &Rules) -> Option<bool> {
         if !rules.motion.straight_runs()
             || self.dynamics.is_some()
