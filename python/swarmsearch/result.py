@@ -39,11 +39,9 @@ MEASURES = (
     "false_alarms",
 )
 
-# Measures only some runs report, each when its summary column is there: limited communication
-# (identified_onboard, the threats called TO on board, beside identified, those the station heard
-# of), failures (vehicles_failed, vehicles failed by the mission's end) and a current (swept_out,
-# vehicles carried out of the lane; issue #25); clutter (clutter_false_alarms, the TO calls of
-# clutter objects, which false_alarms counts too; issue #26).
+# Measures only some runs report, each when its summary column is there (docs/environment.md,
+# docs/model.md): limited communication, failures, a current, clutter (its TO calls, which
+# false_alarms counts too).
 OPTIONAL_MEASURES = ("identified_onboard", "vehicles_failed", "swept_out", "clutter_false_alarms")
 
 SAVED_FILES = ("summary.parquet", "curves.parquet", "targets.csv", "targets.parquet", "scenario.toml", "run.json",
