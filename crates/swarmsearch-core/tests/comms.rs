@@ -4,38 +4,9 @@
 
 use serde_json::{json, Value};
 use std::path::Path;
-use swarmsearch_core::lane::metrics::ReplicationSummary;
-use swarmsearch_core::{Model, Scenario};
-
-fn model(v: &Value) -> Model {
-    Model::new(Scenario::from_value(v, Path::new(".")).expect("valid scenario"))
-}
-
-/// Replications 0..reps of `seed`, each as Debug text (NaN estimates print alike); the on-board
-/// count (an output of limited communication only) left out, to compare with today's runs.
-fn runs(v: &Value, seed: u64, reps: u64) -> Vec<String> {
-    let m = model(v);
-    (0..reps)
-        .map(|r| {
-            let mut s: ReplicationSummary = m.replicate(seed, r);
-            s.identified_onboard = None;
-            s.board.onboard = None;
-            format!("{s:?}")
-        })
-        .collect()
-}
-
-/// `base` with the sections of `extra` merged in, key by key.
-fn with(base: &Value, extra: Value) -> Value {
-    let mut out = base.clone();
-    for (section, keys) in extra.as_object().unwrap() {
-        let entry = out.as_object_mut().unwrap().entry(section.clone()).or_insert(json!({}));
-        for (k, v) in keys.as_object().unwrap() {
-            entry[k] = v.clone();
-        }
-    }
-    out
-}
+use swarmsearch_core::Scenario;
+mod common;
+use common::{model, problems, runs, with};
 
 fn rocks_and_memory() -> Value {
     json!({"obstacles": {"count": 50}, "targets": {"memory": "fleet"}, "fleet": {"vehicles": 12},
@@ -124,13 +95,6 @@ fn the_station_hears_only_what_reaches_it() {
     for r in 0..3 {
         let s = free.replicate(4, r);
         assert_eq!(s.identified_onboard, Some(s.identified));
-    }
-}
-
-fn problems(v: Value) -> Vec<(String, String)> {
-    match Scenario::from_value(&v, Path::new(".")) {
-        Ok(_) => Vec::new(),
-        Err(e) => e.problems.into_iter().map(|p| (p.path, p.allowed)).collect(),
     }
 }
 

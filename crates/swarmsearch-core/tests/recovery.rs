@@ -5,38 +5,8 @@
 //! finds are lost. Its limits, bit for bit, and the rule checked against the fleet's last second.
 
 use serde_json::{json, Value};
-use std::path::Path;
-use swarmsearch_core::lane::metrics::ReplicationSummary;
-use swarmsearch_core::{Model, Scenario};
-
-fn model(v: &Value) -> Model {
-    Model::new(Scenario::from_value(v, Path::new(".")).expect("valid scenario"))
-}
-
-/// `base` with the sections of `extra` merged in, key by key.
-fn with(base: &Value, extra: Value) -> Value {
-    let mut out = base.clone();
-    for (section, keys) in extra.as_object().unwrap() {
-        let entry = out.as_object_mut().unwrap().entry(section.clone()).or_insert(json!({}));
-        for (k, v) in keys.as_object().unwrap() {
-            entry[k] = v.clone();
-        }
-    }
-    out
-}
-
-/// Replications as Debug text, the on-board count (an output of limited communication) left out.
-fn runs(v: &Value, seed: u64, reps: u64) -> Vec<String> {
-    let m = model(v);
-    (0..reps)
-        .map(|r| {
-            let mut s: ReplicationSummary = m.replicate(seed, r);
-            s.identified_onboard = None;
-            s.board.onboard = None;
-            format!("{s:?}")
-        })
-        .collect()
-}
+mod common;
+use common::{model, runs, with};
 
 /// A vehicle at the last second: silent (failed or swept out), where, its TO calls (target, second).
 type LastSecond = (bool, (f64, f64), Vec<(u32, u32)>);

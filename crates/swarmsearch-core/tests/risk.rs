@@ -6,16 +6,11 @@ use std::path::Path;
 use swarmsearch_core::lane::replication::Stepping;
 use swarmsearch_core::lane::metrics::ReplicationSummary;
 use swarmsearch_core::{Model, Scenario};
+mod common;
+use common::problems;
 
 fn scenario(v: Value) -> Scenario {
     Scenario::from_value(&v, Path::new(".")).expect("valid scenario")
-}
-
-fn problems(v: Value) -> Vec<(String, String)> {
-    match Scenario::from_value(&v, Path::new(".")) {
-        Ok(_) => Vec::new(),
-        Err(e) => e.problems.into_iter().map(|p| (p.path, p.allowed)).collect(),
-    }
 }
 
 fn base() -> Value {

@@ -5,16 +5,11 @@ use serde_json::{json, Value};
 use std::path::Path;
 use swarmsearch_core::lane::spec::targets::Target;
 use swarmsearch_core::Scenario;
+mod common;
+use common::problems;
 
 fn targets(v: Value) -> Vec<Target> {
     Scenario::from_value(&v, Path::new(".")).unwrap().target_list
-}
-
-fn problems(v: Value) -> Vec<(String, String)> {
-    match Scenario::from_value(&v, Path::new(".")) {
-        Ok(_) => Vec::new(),
-        Err(e) => e.problems.into_iter().map(|p| (p.path, p.allowed)).collect(),
-    }
 }
 
 #[test]

@@ -3,13 +3,8 @@
 use serde_json::json;
 use std::path::Path;
 use swarmsearch_core::Scenario;
-
-fn problems(v: serde_json::Value) -> Vec<(String, String)> {
-    match Scenario::from_value(&v, Path::new(".")) {
-        Ok(_) => Vec::new(),
-        Err(e) => e.problems.into_iter().map(|p| (p.path, p.allowed)).collect(),
-    }
-}
+mod common;
+use common::problems;
 
 #[test]
 fn every_problem_at_once() {
