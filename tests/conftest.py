@@ -51,6 +51,19 @@ def kill_study_midway(study: Path, out: Path, chunks: int = 3) -> None:
     assert proc.returncode == -signal.SIGKILL, "the study ended before it could be killed"
 
 
+def stop_after(chunks: int):
+    """An ``on_chunk`` callback for a study or an atlas that presses Ctrl-C (raises
+    KeyboardInterrupt) when its ``chunks``-th chunk is done."""
+    done = []
+
+    def stop(cell, first, count):
+        done.append(cell)
+        if len(done) == chunks:
+            raise KeyboardInterrupt
+
+    return stop
+
+
 @pytest.fixture
 def short_thesis() -> ss.Scenario:
     """The bundled surf-zone scenario with a 30-minute mission."""

@@ -12,7 +12,7 @@ import pandas as pd
 import pytest
 
 import swarmsearch as ss
-from conftest import cli
+from conftest import cli, stop_after
 from swarmsearch.atlas import load_atlas
 from swarmsearch.study import StudyError, load_study
 from swarmsearch.study.data import StudyStoreError, open_study
@@ -89,15 +89,8 @@ def test_lhs_points_are_stratified_seeded_and_rounded(tmp_path):
 def test_sampled_study_runs_resumes_tops_up_and_reports(tmp_path):
     path = write(tmp_path / "lhs.toml", LHS.format(reps=1))
     out = tmp_path / "out"
-    seen = []
-
-    def stop(cell, first, count):
-        seen.append(cell)
-        if len(seen) == 7:
-            raise KeyboardInterrupt
-
     with pytest.raises(KeyboardInterrupt):
-        run_study(load_study(path), out, threads=1, on_chunk=stop)
+        run_study(load_study(path), out, threads=1, on_chunk=stop_after(7))
     summary = run_study(load_study(path), out, threads=1)
     assert summary.chunks_before == 7 and summary.complete
     write(path, LHS.format(reps=2))
@@ -181,15 +174,8 @@ def test_auto_resumes_and_tops_up_along_the_same_sequence(tmp_path):
     loose = write(tmp_path / "loose.toml", AUTO.format(width=2.0))
     tight = write(tmp_path / "tight.toml", AUTO.format(width=1.0))
     out = tmp_path / "out"
-    seen = []
-
-    def stop(cell, first, count):
-        seen.append(cell)
-        if len(seen) == 3:
-            raise KeyboardInterrupt
-
     with pytest.raises(KeyboardInterrupt):
-        run_study(load_study(tight), out, threads=1, on_chunk=stop)
+        run_study(load_study(tight), out, threads=1, on_chunk=stop_after(3))
     assert not open_study(out).complete
     assert "some cells have not met the precision rule" in write_report([out], None, "md")
     run_study(load_study(tight), out, threads=1)

@@ -12,7 +12,7 @@ import pandas as pd
 import pytest
 
 import swarmsearch as ss
-from conftest import cli
+from conftest import cli, stop_after
 from swarmsearch.atlas import load_atlas, run_atlas
 from swarmsearch.study import load_study
 from swarmsearch.study.data import open_study
@@ -84,15 +84,8 @@ def test_sampled_atlas_points_are_the_sampled_designs_crossed_with_the_candidate
 def test_sampled_atlas_runs_resumes_and_reports(tmp_path):
     path = write(tmp_path / "a.toml", ATLAS.format(method="lhs", points=5))
     out, whole = tmp_path / "out", tmp_path / "whole"
-    seen = []
-
-    def stop(cell, first, count):
-        seen.append(cell)
-        if len(seen) == 6:
-            raise KeyboardInterrupt
-
     with pytest.raises(KeyboardInterrupt):
-        run_atlas(load_atlas(path), out, threads=1, on_chunk=stop)
+        run_atlas(load_atlas(path), out, threads=1, on_chunk=stop_after(6))
     resumed = run_atlas(load_atlas(path), out, threads=1)
     assert resumed.chunks_before == 6
     fresh = run_atlas(load_atlas(path), whole, threads=2)

@@ -13,7 +13,7 @@ import pyarrow.parquet as pq
 import pytest
 
 import swarmsearch as ss
-from conftest import TESTS, cli, kill_study_midway
+from conftest import TESTS, cli, kill_study_midway, stop_after
 from swarmsearch.study import DaskMissingError, Study, StudyError, expand_axis, load_study, study_names
 from swarmsearch.study.run import plan_chunks, run_study
 from swarmsearch.study.data import open_study
@@ -279,15 +279,8 @@ def test_resume_after_kill_9_computes_only_what_is_missing(tmp_path):
 
 def test_interrupted_run_resumes_and_orphans_are_cleaned(tmp_path):
     out = tmp_path / "ctrl-c"
-    seen = []
-
-    def stop_after_three(cell, first, count):
-        seen.append((cell, first, count))
-        if len(seen) == 3:
-            raise KeyboardInterrupt
-
     with pytest.raises(KeyboardInterrupt):
-        run_study(load_study(SMALL), out, chunk=4, on_chunk=stop_after_three)
+        run_study(load_study(SMALL), out, chunk=4, on_chunk=stop_after(3))
     data = open_study(out)
     assert not data.complete and int(data.done.sum()) == 12
     assert data.manifest["runs"][-1]["complete"] is False

@@ -13,7 +13,7 @@ import pyarrow.parquet as pq
 import pytest
 
 import swarmsearch as ss
-from conftest import TESTS, cli, kill_study_midway
+from conftest import TESTS, cli, kill_study_midway, stop_after
 from swarmsearch.study.optimize import smallest_fleet
 from swarmsearch.study.report import write_report
 from swarmsearch.study import load_study
@@ -79,15 +79,8 @@ def test_land_results_do_not_depend_on_chunking_threads_or_resume_points(land_lo
     land_frames_equal(open_study(land_local), open_study(tmp_path / "big"))
 
     out = tmp_path / "resumed"
-    seen = []
-
-    def stop(cell, first, count):
-        seen.append(cell)
-        if len(seen) == 5:
-            raise KeyboardInterrupt
-
     with pytest.raises(KeyboardInterrupt):
-        run_study(load_study(LAND), out, chunk=4, threads=2, on_chunk=stop)
+        run_study(load_study(LAND), out, chunk=4, threads=2, on_chunk=stop_after(5))
     part = open_study(out)
     assert not part.complete and int(part.done.sum()) == 4 + 4 + 2 + 4 + 4
     summary = run_study(load_study(LAND), out, chunk=7, threads=1)  # resume with other chunks
