@@ -187,6 +187,15 @@ fn in_a_uniform_current() {
     same(json!({"current": {"cross_shore_mps": 0.1, "coupling": 0.7}, "obstacles": {"count": 30},
                 "avoidance": {"vehicle_distance_m": 2.0}, "mission": {"duration_s": 3600}}), 1..3, 2);
     same(json!({"current": {"longshore_mps": -0.7, "sd_mps": 0.2, "update_s": 30}, "mission": {"duration_s": 3600}}), 1..3, 2);
+    // quiet runs of vehicles the water holds at the lane's side or shore (a step of 0 on that
+    // axis), across the band of a wall the heading points away from, past targets the memory
+    // holds, and drifting transits; with edge stops in every band, and an own memory
+    same(json!({"current": {"longshore_mps": 0.2}, "mission": {"duration_s": 3600}}), 1..4, 2);
+    same(json!({"current": {"cross_shore_mps": 0.2}, "mission": {"duration_s": 3600}}), 1..4, 2);
+    same(json!({"current": {"longshore_mps": -0.15, "cross_shore_mps": 0.12}, "search": {"tbhc_s": 30},
+                "targets": {"memory": "vehicle"}, "mission": {"duration_s": 3600}}), 1..3, 2);
+    same(json!({"current": {"longshore_mps": 0.2, "sd_mps": 0.05}, "boundary": {"edge_band_stop": "always"},
+                "mission": {"duration_s": 3600}}), 1..3, 2);
 }
 
 #[test]

@@ -139,6 +139,35 @@ impl Area {
         }
     }
 
+    /// Moves j = 1, 2, ... of (dx, dy) each from (x, y) after each of which the boundary check
+    /// (`reflect`, heading `h`) neither reflects nor, by `rule`, stops. A wall's band reflects
+    /// only a heading pointing out of it (chk_bnd_area), so where only a reflection stops, the
+    /// rectangle's run may cross the band of a wall the heading points away from (a current
+    /// can hold a vehicle there); every other band stays clear, as `moves_clear_of_band`'s.
+    #[inline]
+    pub fn moves_unreflected(&self, x: f64, y: f64, (dx, dy): (f64, f64), band: f64, h: Heading, rule: EdgeBandStop) -> f64 {
+        match (self, rule) {
+            (&Area::Rect { x0, y0, x1, y1 }, EdgeBandStop::OnReflect) => {
+                // reflect's `out` for each wall: its band is to be kept clear of
+                let mut j = f64::INFINITY;
+                if h.x <= 0.0 {
+                    j = j.min(moves_between(x, dx, x0 + band, f64::INFINITY));
+                }
+                if h.x >= 0.0 {
+                    j = j.min(moves_between(x, dx, f64::NEG_INFINITY, x1 - band));
+                }
+                if h.y <= 0.0 {
+                    j = j.min(moves_between(y, dy, y0 + band, f64::INFINITY));
+                }
+                if h.y >= 0.0 {
+                    j = j.min(moves_between(y, dy, f64::NEG_INFINITY, y1 - band));
+                }
+                j
+            }
+            _ => self.moves_clear_of_band(x, y, dx, dy, band),
+        }
+    }
+
     /// Moves j = 1, 2, ... of (dx, dy) each from (x, y) whose end stays strictly clear of the
     /// edge band (infinite if none leaves it).
     #[inline]
@@ -205,6 +234,22 @@ fn mirror(component: &mut f64, outward: bool) -> bool {
 #[inline]
 fn moves_inside(x: f64, d: f64, lo: f64, hi: f64) -> f64 {
     if d > 0.0 {
+        floor((hi - BOUND_EPS - x) / d)
+    } else if d < 0.0 {
+        floor((x - lo - BOUND_EPS) / -d)
+    } else {
+        f64::INFINITY
+    }
+}
+
+/// Moves j = 1, 2, ... along `d` (per move) from `x` whose ends all lie strictly inside
+/// (lo, hi), where `x` itself may lie anywhere (0 if the first does not).
+#[inline]
+pub fn moves_between(x: f64, d: f64, lo: f64, hi: f64) -> f64 {
+    let first = x + d;
+    if first <= lo + BOUND_EPS || first >= hi - BOUND_EPS {
+        0.0
+    } else if d > 0.0 {
         floor((hi - BOUND_EPS - x) / d)
     } else if d < 0.0 {
         floor((x - lo - BOUND_EPS) / -d)

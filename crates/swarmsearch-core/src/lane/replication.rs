@@ -59,7 +59,15 @@ impl Model {
     pub fn new(scenario: Scenario) -> Model {
         let rules = Rules::new(&scenario);
         let lane = crate::lane::lane::Lane::of(&scenario);
-        let mut field = Field::new(lane, scenario.target_list.clone(), rules.sensor.r);
+        // the clearance map's cap (lane/world.rs): r + 2 m in still water; in a current, a run's
+        // reach to the next heading change at the fastest drift, plus 1 m (measured cheaper,
+        // docs/performance.md)
+        let r = rules.sensor.r;
+        let cap = match &rules.motion.force {
+            Force::Still => r + 2.0,
+            Force::Current(_) => (r + 2.0).max(r + 1.0 + rules.search.tbhc_s as f64 * rules.motion.reach(rules.motion.search_speed)),
+        };
+        let mut field = Field::with_cap(lane, scenario.target_list.clone(), r, cap);
         // uniform targets are placed per replication (`field_of`); the count is known
         field.threats = scenario.threat_count();
         Model { scenario, rules, field, stepping: Stepping::Events }
@@ -135,7 +143,7 @@ impl Model {
         let inside = |x: f64, y: f64| lane.area.contains(x, y);
         let targets = crate::lane::spec::targets::uniform(lane.width, lane.length, self.scenario.targets.count, &inside, &mut rng);
         match clutter {
-            0 => Cow::Owned(Field::new(lane.clone(), targets, self.rules.sensor.r)),
+            0 => Cow::Owned(Field::with_cap(lane.clone(), targets, self.rules.sensor.r, self.field.cap)),
             n => Cow::Owned(sensor::clutter::field_with(&self.field, targets, n, seed, rep, self.rules.sensor.r)),
         }
     }

@@ -120,6 +120,8 @@ pub struct Field {
     pub target_grid: Grid,
     /// Lower bounds on the distance to the nearest target (for quiet runs, lane/events/quiet.rs).
     pub target_clearance: Clearance,
+    /// The clearance map's cap, m (kept for the per-replication fields made from this one).
+    pub cap: f64,
     pub threats: u32,
     /// How many of `targets`, at their end, are clutter (targets.clutter; lane/sensor/clutter.rs).
     pub clutter: u32,
@@ -127,14 +129,21 @@ pub struct Field {
 
 impl Field {
     pub fn new(lane: Lane, targets: Vec<Target>, sensor_r: f64) -> Field {
+        Field::with_cap(lane, targets, sensor_r, sensor_r + 2.0)
+    }
+
+    /// The field with its clearance map capped at `cap` (at least 3 m, at most 30: a graded
+    /// law's range can be long; past 28 m it has no quiet runs, each target stamping (120
+    /// cells)^2 at most). The cap only decides how often a quiet run's planner looks further
+    /// (lane/events/quiet.rs), never what happens.
+    pub fn with_cap(lane: Lane, targets: Vec<Target>, sensor_r: f64, cap: f64) -> Field {
         let pts: Vec<(f64, f64)> = targets.iter().map(|t| (t.x, t.y)).collect();
         let target_grid = Grid::new(lane.width, lane.length, sensor_r.max(0.25), &pts);
         let threats = targets.iter().filter(|t| t.threat).count() as u32;
         let points: Vec<(f64, f64, f64)> = targets.iter().map(|t| (t.x, t.y, 0.0)).collect();
-        // capped 2 m past the sensor's reach (at least 3 m, at most 30: a graded law's range can
-        // be long; past 28 m it has no quiet runs, each target stamping (120 cells)^2 at most)
-        let target_clearance = Clearance::around(lane.width, lane.length, 0.5, (sensor_r + 2.0).clamp(3.0, 30.0), &points);
-        Field { lane, targets, target_grid, target_clearance, threats, clutter: 0 }
+        let cap = cap.clamp(3.0, 30.0);
+        let target_clearance = Clearance::around(lane.width, lane.length, 0.5, cap, &points);
+        Field { lane, targets, target_grid, target_clearance, cap, threats, clutter: 0 }
     }
 
     /// The targets without the clutter (the rocks and shapes are placed clear of these only, so

@@ -109,3 +109,4 @@ impl Model {
 fn catch_up_all(fleet: &mut [Vehicle], quiet: &mut [Quiet], t: u32) {
     fleet.iter_mut().zip(quiet.iter_mut()).for_each(|(v, q)| q.catch_up(v, t));
 }
+

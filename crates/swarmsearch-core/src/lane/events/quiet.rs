@@ -12,10 +12,16 @@
 //! (lane/vehicle) does not know it exists.
 
 use crate::common::geometry::floor;
-use crate::lane::area::BOUND_EPS as EPS;
+use crate::lane::area::{Area, BOUND_EPS as EPS};
+use crate::lane::motion::current::run_moves;
+use crate::lane::motion::MOVE_EPS;
 use crate::lane::rules::Rules;
+use crate::lane::sensor::{self, Ignore};
 use crate::lane::vehicle::{Mode, Vehicle};
 use crate::lane::world::World;
+
+/// The longest run the search for eligible targets looks for (its radius grows with it).
+const RECHECK_S: f64 = 32.0;
 
 /// A vehicle's quiet-run bookkeeping (no model state: a Plain replication never reads it).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -119,28 +125,27 @@ impl Quiet {
         if !matches!(v.mode, Mode::Search) || !rules.motion.straight_runs() || v.memory.missed.is_some() {
             return;
         }
+        let lane = &w.field.lane;
+        let zone = &lane.zone_areas[v.assignment.zone];
         // still water: the step is the commanded move; in a (uniform) current, plus its drift,
         // at its ground speed, and the run ends with the current's update window at the latest
-        let (s, (dx, dy), window) = match &w.water {
+        let (s, (mut dx, mut dy), window) = match &w.water {
             None => (v.pose.speed, (v.pose.heading.x * v.pose.speed, v.pose.heading.y * v.pose.speed), u32::MAX),
             Some(water) => {
+                // a polygon zone's band bounds below measure from inside it: a run starts there
+                if matches!(zone, Area::Poly(_)) && !zone.contains(v.pose.x, v.pose.y) {
+                    return;
+                }
                 let (step, g, end) = water.run_step(v.pose.heading.x, v.pose.heading.y, v.pose.speed, v.pose.x, v.pose.y, t + 1);
                 (g, step, end)
             }
         };
         self.step = (dx, dy);
-        let lane = &w.field.lane;
-        let zone = &lane.zone_areas[v.assignment.zone];
         let b = lane.band;
         let nearest = w.field.target_clearance.at(v.pose.x, v.pose.y);
         // the run ends with the second the heading change falls due, at the latest
         let turn = v.seconds_to_turn(rules);
         let mut j = turn as f64;
-        // a current can push a vehicle out of its zone (whose band the bounds below measure
-        // from inside): a run starts only inside it
-        if w.water.is_some() && !zone.contains(v.pose.x, v.pose.y) {
-            return;
-        }
         if window - t < turn {
             j = (window - t) as f64;
         }
@@ -156,10 +161,34 @@ impl Quiet {
             || zone.reaches_band(v.pose.x, v.pose.y, reach, b)
             || rules.sensor.may_sense_within(nearest, reach);
         if open {
-            // the post-move position after j moves stays clear of the edge band (chk_bnd_area)
-            j = j.min(zone.moves_clear_of_band(v.pose.x, v.pose.y, dx, dy, b));
+            if let Some(water) = &w.water {
+                // near the lane's edge the water may hold a vehicle there, or a move be refused
+                // (settle); clear of its zone's band (the test above) neither can happen
+                let cmd = (v.pose.heading.x * v.pose.speed, v.pose.heading.y * v.pose.speed);
+                let (x, y) = (v.pose.x, v.pose.y);
+                let (step, settled) = run_moves(&lane.area, water, (x, y), cmd, water.drift(x, y, t + 1), MOVE_EPS);
+                (dx, dy) = step;
+                self.step = step;
+                j = j.min(settled);
+            }
+            // after each of the j moves the boundary check neither reflects nor stops (chk_bnd_area)
+            j = j.min(match w.water {
+                None => zone.moves_clear_of_band(v.pose.x, v.pose.y, dx, dy, b),
+                Some(_) => zone.moves_unreflected(v.pose.x, v.pose.y, (dx, dy), b, v.pose.heading, rules.boundary.edge_band_stop),
+            });
             // the sensing position of second t + j (after j - 1 moves) is out of range of every target
+            let bound = j;
             j = j.min(rules.sensor.quiet_s(nearest, s));
+            if j < bound && w.water.is_some() {
+                // ... of every target it may detect (the memory's, and beyond the map's cap),
+                // found within the reach of a run of up to RECHECK_S seconds: in a current,
+                // where vehicles held at the lane's edge pass known targets for long (in still
+                // water this costs more than it saves, measured)
+                let radius = rules.sensor.r + (bound.min(RECHECK_S) - 1.0) * s + 2.0 * EPS;
+                let ig = Ignore { passing: None, missed: None, known: v.known_targets(w, rules) };
+                let d = sensor::eligible_clearance(w.field, &w.board, &rules.sensor, (v.pose.x, v.pose.y), ig, radius);
+                j = bound.min(rules.sensor.quiet_s(d, s));
+            }
             // ... and of every obstacle point, and no move reaches a rock's circle
             if !w.obstacles.is_empty() || !w.wrecks.is_empty() {
                 j = j.min(rules.obstacles.quiet_s(gap, s));
@@ -176,21 +205,29 @@ impl Quiet {
 
     /// After a full second in transit (II.C: straight up the lane, sensing nothing): the moves
     /// before the one that reaches the zone are quiet, in a rectangular lane without obstacles
-    /// (where transit slides round nothing) and on the straight transit (only y changes).
+    /// (where transit slides round nothing), on a transit up the lane (the step gains y). In a
+    /// current, the moves that settle alike (`run_moves`: drifting, or held at the lane's side).
     fn plan_transit(&mut self, v: &Vehicle, t: u32, w: &World, rules: &Rules) {
         let lane = &w.field.lane;
-        let ((dx, dy), window) = match &w.water {
-            None => ((v.pose.heading.x * v.pose.speed, v.pose.heading.y * v.pose.speed), u32::MAX),
+        if !rules.motion.straight_runs() || !w.obstacles.is_empty() || lane.shaped() {
+            return;
+        }
+        let h = v.pose.heading;
+        let ((dx, dy), window, settled) = match &w.water {
+            None => ((h.x * v.pose.speed, h.y * v.pose.speed), u32::MAX, f64::INFINITY),
             Some(water) => {
-                let (step, _, end) = water.run_step(v.pose.heading.x, v.pose.heading.y, v.pose.speed, v.pose.x, v.pose.y, t + 1);
-                (step, end)
+                let (x, y) = (v.pose.x, v.pose.y);
+                let cmd = (h.x * v.pose.speed, h.y * v.pose.speed);
+                let (step, settled) = run_moves(&lane.area, water, (x, y), cmd, water.drift(x, y, t + 1), MOVE_EPS);
+                (step, water.window_end(t + 1), settled)
             }
         };
-        if !rules.motion.straight_runs() || !w.obstacles.is_empty() || lane.shaped() || dx != 0.0 || dy <= 0.0 {
+        // still water: straight up the lane only (only y changes)
+        if (w.water.is_none() && dx != 0.0) || dy <= 0.0 {
             return;
         }
         // the k-th move stays short of the zone (plan.arrived: y >= its low edge) for k <= j
-        let j = floor((lane.zone(v.assignment.zone).0 - v.pose.y - EPS) / dy).min((window - t) as f64);
+        let j = floor((lane.zone(v.assignment.zone).0 - v.pose.y - EPS) / dy).min((window - t) as f64).min(settled);
         if j >= 1.0 {
             self.step = (dx, dy);
             self.moves_until = t + j.min(1e6) as u32;

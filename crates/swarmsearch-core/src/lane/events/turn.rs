@@ -6,11 +6,12 @@
 //! rule functions in the same order (`turn`, `drive`, `end_second`, vehicle/mod.rs), so results
 //! are bit-identical (`tests/stepping.rs` against `Stepping::Plain`, which never comes here).
 //!
-//! Open water is the replication's world without a current, obstacles or wrecks, moved by the
-//! ideal kinematics in one sub-step (a quiet run's); the engine asks `open` once and `serve`
-//! for each vehicle whose full second is due.
+//! Open water is the replication's world without obstacles or wrecks (still, or in a uniform
+//! current), moved by the ideal kinematics in one sub-step (a quiet run's); the engine asks
+//! `open` once and `serve` for each vehicle whose full second is due.
 
 use crate::common::rng::Stream;
+use crate::lane::area::Area;
 use crate::lane::policy::SearchPlan;
 use crate::lane::rules::Rules;
 use crate::lane::vehicle::{Mode, Vehicle};
@@ -20,7 +21,7 @@ use super::quiet::Quiet;
 /// Whether a replication's world lets the one-pass second apply (wrecks, which appear as
 /// vehicles fail, are checked at each second).
 pub fn open(w: &World, rules: &Rules) -> bool {
-    w.water.is_none() && w.obstacles.is_empty() && rules.motion.straight_runs()
+    w.obstacles.is_empty() && rules.motion.straight_runs()
 }
 
 impl Quiet {
@@ -58,22 +59,32 @@ impl Quiet {
 
     /// The quiet run after a turn second in open water: with nothing within reach of any heading
     /// (no target's sensor range, no edge band) it lasts to the next heading change, as
-    /// `Quiet::plan` finds it by the same bounds; anything else is planned by `Quiet::plan`.
+    /// `Quiet::plan` finds it by the same bounds (in a current: at its ground speed, within the
+    /// update window); anything else is planned by `Quiet::plan`.
     #[inline]
     fn plan_after_turn(&mut self, v: &Vehicle, t: u32, w: &World, rules: &Rules) {
         if !matches!(v.mode, Mode::Search) || v.memory.missed.is_some() {
             return self.plan(v, t, w, rules);
         }
-        let s = v.pose.speed;
+        let zone = &w.field.lane.zone_areas[v.assignment.zone];
+        let h = v.pose.heading;
+        let (s, step, window) = match &w.water {
+            None => (v.pose.speed, (h.x * v.pose.speed, h.y * v.pose.speed), u32::MAX),
+            // (a polygon zone's test below holds only inside it: Quiet::plan asks)
+            Some(_) if matches!(zone, Area::Poly(_)) => return self.plan(v, t, w, rules),
+            Some(water) => {
+                let (step, g, end) = water.run_step(h.x, h.y, v.pose.speed, v.pose.x, v.pose.y, t + 1);
+                (g, step, end)
+            }
+        };
         let turn = v.seconds_to_turn(rules);
         // Quiet::plan's first test, and its margin
         let reach = turn as f64 * s + 1e-6;
-        let zone = &w.field.lane.zone_areas[v.assignment.zone];
         let nearest = w.field.target_clearance.at(v.pose.x, v.pose.y);
-        if zone.reaches_band(v.pose.x, v.pose.y, reach, w.field.lane.band) || rules.sensor.may_sense_within(nearest, reach) {
+        if (window != u32::MAX && window - t < turn) || zone.reaches_band(v.pose.x, v.pose.y, reach, w.field.lane.band) || rules.sensor.may_sense_within(nearest, reach) {
             return self.plan(v, t, w, rules);
         }
-        self.step = (v.pose.heading.x * s, v.pose.heading.y * s);
+        self.step = step;
         self.moves_until = t + turn;
         self.turns = true;
         self.until = t + turn + rules.search.position_check_s;

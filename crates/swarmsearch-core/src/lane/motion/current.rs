@@ -15,7 +15,7 @@ use crate::common::math;
 use crate::common::navigation::Markov;
 use crate::common::reader::Section;
 use crate::common::rng::Stream;
-use crate::lane::area::Area;
+use crate::lane::area::{moves_between, Area};
 use serde::Serialize;
 
 /// Key of the current's stream (the fluctuation and the rip positions), forked from the
@@ -304,6 +304,45 @@ pub fn settle(area: &Area, water: &Water, still: (f64, f64), end: (f64, f64), d:
         Area::Rect { x0, y0, x1, y1 } => Ground::Move(end.0.clamp(x0, x1), end.1.clamp(y0, y1)),
         Area::Poly(_) => Ground::Move(still.0, still.1),
     }
+}
+
+/// A quiet run's moves from (x, y) in a uniform current: the command `cmd` plus the drift `d`
+/// each, settled as `drift_move` settles them (`settle`). Returns the step every such move
+/// makes and how many moves make it (0: not even the first). On an axis where the vehicle
+/// holds the rectangle's edge (the drift pushes it against it, it can return: `settle` clamps
+/// it back) the step is 0, the same clamp each move; the same where its step is too small to move it;
+/// on a free axis the move's end and its command's end stay inside the lane by the drift's size. A polygon lane's run is the first
+/// move's step with no bound of its own (its zone's edge band, inside the lane, bounds it).
+pub fn run_moves(area: &Area, water: &Water, (x, y): (f64, f64), cmd: (f64, f64), d: (f64, f64), eps: f64) -> ((f64, f64), f64) {
+    let step = (cmd.0 + d.0, cmd.1 + d.1);
+    let end = (x + step.0, y + step.1);
+    if let Area::Rect { x0, y0, x1, y1 } = *area {
+        // most runs: settle moves a vehicle to its move's end while that lies inside the lane
+        if !area.beyond(end.0, end.1, eps) {
+            let jx = if step.0 == 0.0 { f64::INFINITY } else { moves_between(x, step.0, x0, x1) };
+            let jy = if step.1 == 0.0 { f64::INFINITY } else { moves_between(y, step.1, y0, y1) };
+            return (step, jx.min(jy));
+        }
+    }
+    let Ground::Move(nx, ny) = settle(area, water, (x + cmd.0, y + cmd.1), end, d, eps) else {
+        return (step, 0.0);
+    };
+    let Area::Rect { x0, y0, x1, y1 } = *area else {
+        return (step, if (nx, ny) == end { f64::INFINITY } else { 0.0 });
+    };
+    // per axis: free (the move ends where its step takes it) or held at the edge (it stays)
+    let axis = |p: f64, s: f64, n: f64, e: f64, lo: f64, hi: f64, c: f64| {
+        if n == p {
+            (0.0, f64::INFINITY)
+        } else if n == e {
+            (s, moves_between(p, s, lo + c.abs(), hi - c.abs()))
+        } else {
+            (s, 0.0)
+        }
+    };
+    let (sx, jx) = axis(x, step.0, nx, end.0, x0, x1, d.0);
+    let (sy, jy) = axis(y, step.1, ny, end.1, y0, y1, d.1);
+    ((sx, sy), jx.min(jy))
 }
 
 #[cfg(test)]

@@ -18,7 +18,7 @@ pub fn field_with(field: &Field, mut targets: Vec<Target>, count: u32, seed: u64
     let mut rng = Stream::new(seed ^ CLUTTER, rep);
     let inside = |x: f64, y: f64| lane.area.contains(x, y);
     targets.extend(uniform(lane.width, lane.length, count, &inside, &mut rng).into_iter().map(|t| Target { threat: false, ..t }));
-    let mut out = Field::new(lane.clone(), targets, sensor_r);
+    let mut out = Field::with_cap(lane.clone(), targets, sensor_r, field.cap);
     out.clutter = count;
     out
 }

@@ -132,6 +132,18 @@ pub fn nearest(field: &Field, board: &Board, rules: &SensorRules, x: f64, y: f64
     field.target_grid.nearest(x, y, rules.r, |t| eligible(board, rules, ig, t)).map(|(t, _)| t)
 }
 
+/// The distance from (x, y) to the nearest target the vehicle may detect now, if under
+/// `radius`, else `radius`: a quiet-run bound sharper than the clearance map's (which counts
+/// every target and is capped). What the memory holds it keeps, so a target ineligible now
+/// stays so through the run.
+#[inline]
+pub fn eligible_clearance(field: &Field, board: &Board, rules: &SensorRules, (x, y): (f64, f64), ig: Ignore, radius: f64) -> f64 {
+    match field.target_grid.nearest(x, y, radius, |t| eligible(board, rules, ig, t)) {
+        Some((_, d2)) => d2.sqrt(),
+        None => radius,
+    }
+}
+
 /// Whether target `t` may be detected now: not the object passed, not one just missed, not one
 /// the memory holds.
 #[inline]

@@ -10,6 +10,7 @@ use crate::lane::sensor::{self, Call, Ignore, SensorLaw};
 use crate::lane::spec::{Memory, OnDetection};
 use crate::lane::world::World;
 use super::{Mode, Vehicle};
+use crate::lane::motion::current::{self, Ground};
 use crate::lane::motion::dynamics::believed;
 use crate::lane::policy::SearchPlan;
 
@@ -90,8 +91,9 @@ impl Vehicle {
     }
 
     /// `drive` where none of its loop's checks can fire but the boundary's: one sub-step (a
-    /// quiet run's), ideal motion, random search, no obstacle, wreck or current, no target
-    /// within sensor range, the move inside the lane. None: not this case (nothing touched).
+    /// quiet run's), ideal motion, random search, no obstacle or wreck, no target within sensor
+    /// range, the move inside the lane (in a current: the move as `drift_move` settles it, held
+    /// at the edge or not). None: not this case (nothing touched).
     /// (The one-pass turn second's, lane/events/turn.rs: drive itself stays as it was.)
     #[inline(always)]
     pub(crate) fn drive_open(&mut self, w: &World, rules: &Rules) -> Option<bool> {
@@ -99,7 +101,6 @@ impl Vehicle {
             || self.dynamics.is_some()
             || !matches!(self.mode, Mode::Search)
             || !matches!(self.assignment.plan, SearchPlan::Random)
-            || w.water.is_some()
             || !w.obstacles.is_empty()
             || !w.wrecks.is_empty()
             || w.field.target_clearance.at(self.pose.x, self.pose.y) <= rules.sensor.r + 1e-7
@@ -108,10 +109,16 @@ impl Vehicle {
         }
         // the sub-step's length, as drive's loop makes it (speed / 1)
         let len = self.pose.speed / rules.motion.substeps as f64;
-        let (nx, ny) = self.ahead(self.pose.heading, len);
-        if w.field.lane.area.beyond(nx, ny, crate::lane::motion::MOVE_EPS) {
-            return None;
-        }
+        let (nx, ny) = match &w.water {
+            None => {
+                let (nx, ny) = self.ahead(self.pose.heading, len);
+                if w.field.lane.area.beyond(nx, ny, crate::lane::motion::MOVE_EPS) {
+                    return None;
+                }
+                (nx, ny)
+            }
+            Some(water) => self.drift_open(len, water, w)?,
+        };
         // sense: nothing in range; the move (try_move); the boundary check (chk_bnd_area)
         self.memory.missed = None;
         self.pose.px = self.pose.x;
@@ -126,6 +133,20 @@ impl Vehicle {
             self.mode = Mode::EdgeStop { waited: 0 };
         }
         Some(true)
+    }
+
+    /// Where `drive_open`'s move ends in a current: `drift_move`'s sum, settled (None: refused
+    /// or swept out, for `drive`).
+    #[inline(never)]
+    fn drift_open(&self, len: f64, water: &current::Water, w: &World) -> Option<(f64, f64)> {
+        let (x, y, h) = (self.pose.x, self.pose.y, self.pose.heading);
+        let cmd = (h.x * len, h.y * len);
+        let d = water.drift(x, y, w.board.now);
+        let end = (x + (cmd.0 + d.0), y + (cmd.1 + d.1));
+        match current::settle(&w.field.lane.area, water, (x + cmd.0, y + cmd.1), end, d, crate::lane::motion::MOVE_EPS) {
+            Ground::Move(nx, ny) => Some((nx, ny)),
+            _ => None,
+        }
     }
 
     /// The zone's edge reflected the heading: a Lévy flight ends, the next begins from here
