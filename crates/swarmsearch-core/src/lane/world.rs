@@ -118,6 +118,9 @@ pub struct Field {
     pub lane: Lane,
     pub targets: Vec<Target>,
     pub target_grid: Grid,
+    /// The same targets in cells of `COARSE_CELL_M` at least: a quiet run's look for the
+    /// nearest target it may detect reaches metres, not a sensor radius (lane/events/quiet.rs).
+    pub coarse_grid: Grid,
     /// Lower bounds on the distance to the nearest target (for quiet runs, lane/events/quiet.rs).
     pub target_clearance: Clearance,
     /// The clearance map's cap, m (kept for the per-replication fields made from this one).
@@ -126,6 +129,9 @@ pub struct Field {
     /// How many of `targets`, at their end, are clutter (targets.clutter; lane/sensor/clutter.rs).
     pub clutter: u32,
 }
+
+/// The coarse target grid's cell side, m.
+const COARSE_CELL_M: f64 = 2.0;
 
 impl Field {
     pub fn new(lane: Lane, targets: Vec<Target>, sensor_r: f64) -> Field {
@@ -139,11 +145,12 @@ impl Field {
     pub fn with_cap(lane: Lane, targets: Vec<Target>, sensor_r: f64, cap: f64) -> Field {
         let pts: Vec<(f64, f64)> = targets.iter().map(|t| (t.x, t.y)).collect();
         let target_grid = Grid::new(lane.width, lane.length, sensor_r.max(0.25), &pts);
+        let coarse_grid = Grid::new(lane.width, lane.length, COARSE_CELL_M.max(sensor_r), &pts);
         let threats = targets.iter().filter(|t| t.threat).count() as u32;
         let points: Vec<(f64, f64, f64)> = targets.iter().map(|t| (t.x, t.y, 0.0)).collect();
         let cap = cap.clamp(3.0, 30.0);
         let target_clearance = Clearance::around(lane.width, lane.length, 0.5, cap, &points);
-        Field { lane, targets, target_grid, target_clearance, cap, threats, clutter: 0 }
+        Field { lane, targets, target_grid, coarse_grid, target_clearance, cap, threats, clutter: 0 }
     }
 
     /// The targets without the clutter (the rocks and shapes are placed clear of these only, so

@@ -13,7 +13,7 @@
 
 use crate::common::geometry::floor;
 use crate::lane::area::{Area, BOUND_EPS as EPS};
-use crate::lane::motion::current::run_moves;
+use crate::lane::motion::current::{run_moves, Water};
 use crate::lane::motion::MOVE_EPS;
 use crate::lane::rules::Rules;
 use crate::lane::sensor::{self, Ignore};
@@ -129,7 +129,7 @@ impl Quiet {
         let zone = &lane.zone_areas[v.assignment.zone];
         // still water: the step is the commanded move; in a (uniform) current, plus its drift,
         // at its ground speed, and the run ends with the current's update window at the latest
-        let (s, (mut dx, mut dy), window) = match &w.water {
+        let (s, (dx, dy), window) = match &w.water {
             None => (v.pose.speed, (v.pose.heading.x * v.pose.speed, v.pose.heading.y * v.pose.speed), u32::MAX),
             Some(water) => {
                 // a polygon zone's band bounds below measure from inside it: a run starts there
@@ -161,33 +161,14 @@ impl Quiet {
             || zone.reaches_band(v.pose.x, v.pose.y, reach, b)
             || rules.sensor.may_sense_within(nearest, reach);
         if open {
-            if let Some(water) = &w.water {
-                // near the lane's edge the water may hold a vehicle there, or a move be refused
-                // (settle); clear of its zone's band (the test above) neither can happen
-                let cmd = (v.pose.heading.x * v.pose.speed, v.pose.heading.y * v.pose.speed);
-                let (x, y) = (v.pose.x, v.pose.y);
-                let (step, settled) = run_moves(&lane.area, water, (x, y), cmd, water.drift(x, y, t + 1), MOVE_EPS);
-                (dx, dy) = step;
-                self.step = step;
-                j = j.min(settled);
-            }
-            // after each of the j moves the boundary check neither reflects nor stops (chk_bnd_area)
-            j = j.min(match w.water {
-                None => zone.moves_clear_of_band(v.pose.x, v.pose.y, dx, dy, b),
-                Some(_) => zone.moves_unreflected(v.pose.x, v.pose.y, (dx, dy), b, v.pose.heading, rules.boundary.edge_band_stop),
-            });
-            // the sensing position of second t + j (after j - 1 moves) is out of range of every target
-            let bound = j;
-            j = j.min(rules.sensor.quiet_s(nearest, s));
-            if j < bound && w.water.is_some() {
-                // ... of every target it may detect (the memory's, and beyond the map's cap),
-                // found within the reach of a run of up to RECHECK_S seconds: in a current,
-                // where vehicles held at the lane's edge pass known targets for long (in still
-                // water this costs more than it saves, measured)
-                let radius = rules.sensor.r + (bound.min(RECHECK_S) - 1.0) * s + 2.0 * EPS;
-                let ig = Ignore { passing: None, missed: None, known: v.known_targets(w, rules) };
-                let d = sensor::eligible_clearance(w.field, &w.board, &rules.sensor, (v.pose.x, v.pose.y), ig, radius);
-                j = bound.min(rules.sensor.quiet_s(d, s));
+            match &w.water {
+                None => {
+                    // the post-move position after j moves stays clear of the edge band (chk_bnd_area)
+                    j = j.min(zone.moves_clear_of_band(v.pose.x, v.pose.y, dx, dy, b));
+                    // the sensing position of second t + j (after j - 1 moves) is out of range of every target
+                    j = j.min(rules.sensor.quiet_s(nearest, s));
+                }
+                Some(water) => j = self.bound_in_current(v, t, w, rules, water, j, s),
             }
             // ... and of every obstacle point, and no move reaches a rock's circle
             if !w.obstacles.is_empty() || !w.wrecks.is_empty() {
@@ -201,6 +182,36 @@ impl Quiet {
             self.turns = j == turn && v.assignment.plan.turns_periodically();
             self.until = t + j + if self.turns { rules.search.position_check_s } else { 0 };
         }
+    }
+
+    /// `plan`'s bounds of the boundary and the target sensor in a (uniform) current, for a run
+    /// of at most `j` moves at ground speed at most `s`: near the lane's edge the water may hold
+    /// a vehicle there or a move be refused (`run_moves`; clear of its zone's band, which `plan`
+    /// tested first, neither can happen), and vehicles held there pass known targets for long.
+    #[inline(never)]
+    fn bound_in_current(&mut self, v: &Vehicle, t: u32, w: &World, rules: &Rules, water: &Water, mut j: f64, s: f64) -> f64 {
+        let (x, y, h) = (v.pose.x, v.pose.y, v.pose.heading);
+        let lane = &w.field.lane;
+        let cmd = (h.x * v.pose.speed, h.y * v.pose.speed);
+        let (step, settled) = run_moves(&lane.area, water, (x, y), cmd, water.drift(x, y, t + 1), MOVE_EPS);
+        self.step = step;
+        j = j.min(settled);
+        // after each of the j moves the boundary check neither reflects nor stops (chk_bnd_area)
+        let zone = &lane.zone_areas[v.assignment.zone];
+        j = j.min(zone.moves_unreflected(x, y, step, lane.band, h, rules.boundary.edge_band_stop));
+        // the sensing position of second t + j (after j - 1 moves) is out of range of every
+        // target it may detect (the memory's, and beyond the clearance map's cap), found within
+        // the reach of a run of up to RECHECK_S seconds (in still water this costs more than it
+        // saves, measured)
+        let bound = j;
+        j = j.min(rules.sensor.quiet_s(w.field.target_clearance.at(x, y), s));
+        if j < bound {
+            let radius = rules.sensor.r + (bound.min(RECHECK_S) - 1.0) * s + 2.0 * EPS;
+            let ig = Ignore { passing: None, missed: None, known: v.known_targets(w, rules) };
+            let d = sensor::eligible_clearance(w.field, &w.board, &rules.sensor, (x, y), ig, radius);
+            j = bound.min(rules.sensor.quiet_s(d, s));
+        }
+        j
     }
 
     /// After a full second in transit (II.C: straight up the lane, sensing nothing): the moves

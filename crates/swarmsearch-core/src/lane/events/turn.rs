@@ -68,6 +68,20 @@ impl Quiet {
         }
         let zone = &w.field.lane.zone_areas[v.assignment.zone];
         let h = v.pose.heading;
+        if w.water.is_none() {
+            let s = v.pose.speed;
+            let turn = v.seconds_to_turn(rules);
+            let reach = turn as f64 * s + 1e-6;
+            let nearest = w.field.target_clearance.at(v.pose.x, v.pose.y);
+            if zone.reaches_band(v.pose.x, v.pose.y, reach, w.field.lane.band) || rules.sensor.may_sense_within(nearest, reach) {
+                return self.plan(v, t, w, rules);
+            }
+            self.step = (v.pose.heading.x * s, v.pose.heading.y * s);
+            self.moves_until = t + turn;
+            self.turns = true;
+            self.until = t + turn + rules.search.position_check_s;
+            return;
+        }
         let (s, step, window) = match &w.water {
             None => (v.pose.speed, (h.x * v.pose.speed, h.y * v.pose.speed), u32::MAX),
             // (a polygon zone's test below holds only inside it: Quiet::plan asks)

@@ -138,7 +138,7 @@ pub fn nearest(field: &Field, board: &Board, rules: &SensorRules, x: f64, y: f64
 /// stays so through the run.
 #[inline]
 pub fn eligible_clearance(field: &Field, board: &Board, rules: &SensorRules, (x, y): (f64, f64), ig: Ignore, radius: f64) -> f64 {
-    match field.target_grid.nearest(x, y, radius, |t| eligible(board, rules, ig, t)) {
+    match field.coarse_grid.nearest(x, y, radius, |t| eligible(board, rules, ig, t)) {
         Some((_, d2)) => d2.sqrt(),
         None => radius,
     }
