@@ -13,7 +13,7 @@
 
 use crate::common::geometry::floor;
 use crate::lane::area::{Area, BOUND_EPS as EPS};
-use crate::lane::motion::current::{run_moves, Water};
+use crate::lane::motion::current::run_moves;
 use crate::lane::motion::MOVE_EPS;
 use crate::lane::rules::Rules;
 use crate::lane::sensor::{self, Ignore};
@@ -168,7 +168,7 @@ impl Quiet {
                     // the sensing position of second t + j (after j - 1 moves) is out of range of every target
                     j = j.min(rules.sensor.quiet_s(nearest, s));
                 }
-                Some(water) => j = self.bound_in_current(v, t, w, rules, water, j, s),
+                Some(_) => j = self.bound_in_current(v, t, w, rules, j, s),
             }
             // ... and of every obstacle point, and no move reaches a rock's circle
             if !w.obstacles.is_empty() || !w.wrecks.is_empty() {
@@ -189,7 +189,8 @@ impl Quiet {
     /// a vehicle there or a move be refused (`run_moves`; clear of its zone's band, which `plan`
     /// tested first, neither can happen), and vehicles held there pass known targets for long.
     #[inline(never)]
-    fn bound_in_current(&mut self, v: &Vehicle, t: u32, w: &World, rules: &Rules, water: &Water, mut j: f64, s: f64) -> f64 {
+    fn bound_in_current(&mut self, v: &Vehicle, t: u32, w: &World, rules: &Rules, mut j: f64, s: f64) -> f64 {
+        let Some(water) = &w.water else { return j };
         let (x, y, h) = (v.pose.x, v.pose.y, v.pose.heading);
         let lane = &w.field.lane;
         let cmd = (h.x * v.pose.speed, h.y * v.pose.speed);
