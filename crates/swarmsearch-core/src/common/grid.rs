@@ -138,7 +138,15 @@ impl Clearance {
         let ny = ((length / cell).ceil() as usize).max(1);
         let half_diag = cell * std::f64::consts::FRAC_1_SQRT_2;
         let top = cap + half_diag;
-        let mut near = vec![top; nx * ny];
+        // a cell's bound from a distance d to its centre: (d capped at top, less the half
+        // diagonal) rounded down in f32, so the stored bound never exceeds the true one; each
+        // step is monotone, so the cell's bound is the least over the circles, stamped in place
+        let lower = |d: f64| {
+            let b = (d.min(top) - half_diag).max(0.0);
+            let f = b as f32;
+            if f as f64 > b { f.next_down() } else { f }
+        };
+        let mut bound = vec![lower(top); nx * ny];
         let span = |c: f64, reach: f64, n: usize| {
             let lo = ((c - reach) / cell - 1.0).floor().max(0.0) as usize;
             let hi = (((c + reach) / cell + 1.0).ceil().max(0.0) as usize).min(n - 1);
@@ -151,20 +159,11 @@ impl Clearance {
                 for i in span(ox, reach, nx) {
                     let (cx, cy) = ((i as f64 + 0.5) * cell, (j as f64 + 0.5) * cell);
                     let (dx, dy) = (ox - cx, oy - cy);
-                    let d = &mut near[j * nx + i];
-                    *d = d.min((dx * dx + dy * dy).sqrt() - r);
+                    let b = &mut bound[j * nx + i];
+                    *b = b.min(lower((dx * dx + dy * dy).sqrt() - r));
                 }
             }
         }
-        let bound = near
-            .into_iter()
-            .map(|d| {
-                let b = (d.min(top) - half_diag).max(0.0);
-                // round down in f32, so the stored bound never exceeds the true one
-                let f = b as f32;
-                if f as f64 > b { f.next_down() } else { f }
-            })
-            .collect();
         Clearance { inv: 1.0 / cell, nx, span: (nx as f64, ny as f64), bound }
     }
 
