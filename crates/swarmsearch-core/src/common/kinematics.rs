@@ -117,16 +117,23 @@ impl Memo {
 #[inline]
 pub fn wrap(a: f64) -> f64 {
     // Branches, not selects, keep this off the heading's chain of Euler steps: [0, pi] is its own
-    // wrap; (pi, tau) and [-pi, 0), with it the heading's range and most of the rate error's
-    // (-pi, 3 pi), get what wrap_beyond computes for them; the rest goes there.
+    // wrap; (pi, tau), [tau, 2 tau) and (-tau, 0), with them the heading's range and the rate
+    // error's (-pi, 3 pi), get what wrap_beyond computes for them (its r, less tau above pi);
+    // the rest goes there.
     use std::f64::consts::{PI, TAU};
-    if (0.0..=PI).contains(&a) {
-        return a;
-    }
-    if a > PI && a < TAU {
-        return a - TAU;
-    }
-    if (-PI..0.0).contains(&a) {
+    if a >= 0.0 {
+        if a <= PI {
+            return a;
+        }
+        if a < TAU {
+            return a - TAU;
+        }
+        if a < 2.0 * TAU {
+            // (a - tau, exact, is wrap_beyond's r)
+            let w = a - TAU;
+            return if w > PI { w - TAU } else { w };
+        }
+    } else if a > -TAU {
         let w = a + TAU;
         return if w > PI { w - TAU } else { w };
     }
@@ -205,8 +212,9 @@ impl Kinematics {
     /// A rate command within the limit.
     #[inline]
     fn limited(&self, r: f64) -> f64 {
-        // within the limit (most steps): a branch, not min/max, on the heading's chain
-        if r >= -self.max_rate && r <= self.max_rate { r } else { limit(r, self.max_rate) }
+        // within the limit (most steps): a branch, not min/max, on the heading's chain (|r| <= max
+        // is -max <= r <= max, NaN failing both)
+        if r.abs() <= self.max_rate { r } else { limit(r, self.max_rate) }
     }
 
     /// Actual forward speed and heading rate for commands (u_com, r_com).
@@ -253,55 +261,210 @@ impl Kinematics {
     /// Each step is a pure function of the heading (the commands are fixed for the move): a
     /// step that leaves the heading's bits unchanged repeats to the end of the move, so its
     /// displacement is added again without recomputing it; a commanded rate equal to the last
-    /// step's (a saturated turn) reuses the last response. Operations are skipped only where
-    /// they cannot change a bit, and none is reordered: the bits of the plain loop.
+    /// step's (a saturated turn) reuses the last steered response. Operations are skipped only
+    /// where they cannot change a bit, and none is reordered on a value: the bits of the plain
+    /// loop (tests/kinematics_batch.rs). The sines and cosines, off the heading's chain, are
+    /// computed after it, together (`euler`); the transcendental functions are `libm`'s, inlined
+    /// (common/trig.rs); on a CPU with AVX the loop is compiled for it (the same IEEE operations).
+    #[inline]
     pub fn advance(&self, p: Pose, psi_com: f64, compass_err: f64, u_com: f64, dt: f64) -> Pose {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx") {
+            // SAFETY: the CPU has AVX (checked just now)
+            return unsafe { self.advance_avx(p, psi_com, compass_err, u_com, dt) };
+        }
+        self.advance_any(p, psi_com, compass_err, u_com, dt)
+    }
+
+    /// `advance` compiled for AVX: the same IEEE operations (no FMA, which Rust never uses for
+    /// a * b + c anyway), so the same bits in fewer instructions (three operands, four lanes).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    fn advance_avx(&self, p: Pose, psi_com: f64, compass_err: f64, u_com: f64, dt: f64) -> Pose {
+        self.advance_any(p, psi_com, compass_err, u_com, dt)
+    }
+
+    /// `advance` compiled for any CPU of the target (on x86-64 what a CPU without AVX runs):
+    /// for tests, which compare it with `advance` on this CPU.
+    #[doc(hidden)]
+    pub fn advance_baseline(&self, p: Pose, psi_com: f64, compass_err: f64, u_com: f64, dt: f64) -> Pose {
+        self.advance_any(p, psi_com, compass_err, u_com, dt)
+    }
+
+    /// `advance` for any CPU.
+    #[inline(always)]
+    fn advance_any(&self, p: Pose, psi_com: f64, compass_err: f64, u_com: f64, dt: f64) -> Pose {
         // With no compass error the measured heading psi + 0 is psi (but for psi = -0, and that
         // changes the heading error only when psi_com is -0 too); a gain of 1 (the default)
         // multiplies by nothing (1 e is e). Each case gets its own loop without those operations.
         let exact = compass_err.to_bits() == 0 && psi_com.to_bits() != (-0.0f64).to_bits();
+        match self.model {
+            KinModel::Tracked if self.slip == 0.0 => self.by_case(exact, p, psi_com, compass_err, dt, Tracked::<false>::new(self, u_com)),
+            KinModel::Tracked => self.by_case(exact, p, psi_com, compass_err, dt, Tracked::<true>::new(self, u_com)),
+            KinModel::Steered if u_com > 0.0 => self.by_case(exact, p, psi_com, compass_err, dt, Steered::new(self, u_com)),
+            // (a steered vehicle at no speed, or ideal: `response` as written)
+            _ => self.by_case(exact, p, psi_com, compass_err, dt, AsWritten { k: self, u_com }),
+        }
+    }
+
+    /// `advance`'s four loops (compass error or none, unit gain or not) for one response.
+    #[inline(always)]
+    fn by_case<R: Respond>(&self, exact: bool, p: Pose, psi_com: f64, compass_err: f64, dt: f64, f: R) -> Pose {
         match (exact, self.k == 1.0) {
-            (true, true) => self.euler::<true, true>(p, psi_com, compass_err, u_com, dt),
-            (true, false) => self.euler::<true, false>(p, psi_com, compass_err, u_com, dt),
-            (false, true) => self.euler::<false, true>(p, psi_com, compass_err, u_com, dt),
-            (false, false) => self.euler::<false, false>(p, psi_com, compass_err, u_com, dt),
+            (true, true) => self.euler::<true, true, R>(p, psi_com, compass_err, dt, f),
+            (true, false) => self.euler::<true, false, R>(p, psi_com, compass_err, dt, f),
+            (false, true) => self.euler::<false, true, R>(p, psi_com, compass_err, dt, f),
+            (false, false) => self.euler::<false, false, R>(p, psi_com, compass_err, dt, f),
         }
     }
 
     /// `advance`'s Euler steps; `EXACT`: the compass reads the true heading (see there).
+    ///
+    /// In two passes: the heading's chain of steps first (each step's heading and forward
+    /// speed), then the displacements, whose sines and cosines, off that chain, are computed
+    /// together (vectorised, common/trig.rs) and added in the steps' order: the same operations
+    /// on the same values as one pass.
     #[inline(always)]
-    fn euler<const EXACT: bool, const UNIT_GAIN: bool>(&self, p: Pose, psi_com: f64, compass_err: f64, u_com: f64, dt: f64) -> Pose {
+    fn euler<const EXACT: bool, const UNIT_GAIN: bool, R: Respond>(&self, p: Pose, psi_com: f64, compass_err: f64, dt: f64, mut response: R) -> Pose {
+        const N: usize = STEPS as usize;
+        // (the sines and cosines four at a time: the headings padded to a multiple of 4)
+        const PAD: usize = N.div_ceil(4) * 4;
         let h = dt / STEPS as f64;
-        let mut q = p;
-        let mut last: Option<(u64, (f64, f64))> = None;
+        let (mut psis, mut us) = ([0.0; PAD], [0.0; N]);
+        let mut psi = p.psi;
+        // steps taken; `settled`: the last left the heading's bits unchanged
         let mut n = 0;
-        while n < STEPS {
-            let measured = if EXACT { q.psi } else { q.psi + compass_err };
+        let mut settled = false;
+        while n < N {
+            let measured = if EXACT { psi } else { psi + compass_err };
             let r_com = if UNIT_GAIN { self.limited(wrap(psi_com - measured)) } else { self.rate_command(psi_com, measured) };
-            let (u, r) = match last {
-                Some((bits, ur)) if bits == r_com.to_bits() => ur,
-                _ => {
-                    let ur = self.response(u_com, r_com);
-                    last = Some((r_com.to_bits(), ur));
-                    ur
-                }
-            };
-            let (s, c) = math::sin_cos(q.psi);
-            let (dx, dy) = (u * c * h, u * s * h);
-            q.x += dx;
-            q.y += dy;
+            let (u, r) = response.at(r_com);
+            psis[n] = psi;
+            us[n] = u;
             n += 1;
-            let psi = wrap(q.psi + r * h);
-            if psi.to_bits() == q.psi.to_bits() {
-                // settled: every remaining step is this one again
-                for _ in n..STEPS {
-                    q.x += dx;
-                    q.y += dy;
-                }
+            let next = wrap(psi + r * h);
+            if next.to_bits() == psi.to_bits() {
+                settled = true;
                 break;
             }
-            q.psi = psi;
+            psi = next;
+        }
+        let mut q = Pose { x: p.x, y: p.y, psi };
+        let (mut dx, mut dy) = (0.0, 0.0);
+        if n < 4 {
+            for i in 0..n {
+                let (s, c) = math::sin_cos_inline(psis[i]);
+                (dx, dy) = (us[i] * c * h, us[i] * s * h);
+                q.x += dx;
+                q.y += dy;
+            }
+        } else {
+            for i in n..PAD {
+                psis[i] = psis[n - 1];
+            }
+            let (mut sin, mut cos) = ([0.0; PAD], [0.0; PAD]);
+            math::sin_cos_each(&psis, &mut sin, &mut cos);
+            // the displacements, vectorised too; their sums in order
+            let (mut dxs, mut dys) = ([0.0; N], [0.0; N]);
+            for i in 0..N {
+                (dxs[i], dys[i]) = (us[i] * cos[i] * h, us[i] * sin[i] * h);
+            }
+            for i in 0..n {
+                (dx, dy) = (dxs[i], dys[i]);
+                q.x += dx;
+                q.y += dy;
+            }
+        }
+        if settled {
+            // every remaining step is the last one again
+            for _ in n..N {
+                q.x += dx;
+                q.y += dy;
+            }
         }
         q
+    }
+}
+
+/// `Kinematics::response(u_com, .)` for one move, its constants taken out of the Euler loop.
+trait Respond {
+    fn at(&mut self, r_com: f64) -> (f64, f64);
+}
+
+/// `response` itself.
+struct AsWritten<'a> {
+    k: &'a Kinematics,
+    u_com: f64,
+}
+
+impl Respond for AsWritten<'_> {
+    #[inline(always)]
+    fn at(&mut self, r_com: f64) -> (f64, f64) {
+        self.k.response(self.u_com, r_com)
+    }
+}
+
+/// The tracked vehicle's `response`; `SLIP`: slip is not 0 (at 0 each track delivers all of
+/// its command, v * 1.0 is v, and is not multiplied).
+struct Tracked<const SLIP: bool> {
+    u_com: f64,
+    d: f64,
+    half_d: f64,
+    s: f64,
+}
+
+impl<const SLIP: bool> Tracked<SLIP> {
+    #[inline(always)]
+    fn new(k: &Kinematics, u_com: f64) -> Self {
+        // (0.5 * d) * r_com is `response`'s 0.5 * d * r_com
+        Tracked { u_com, d: k.track_width, half_d: 0.5 * k.track_width, s: 1.0 - k.slip }
+    }
+}
+
+impl<const SLIP: bool> Respond for Tracked<SLIP> {
+    #[inline(always)]
+    fn at(&mut self, r_com: f64) -> (f64, f64) {
+        let mut half = self.half_d * r_com;
+        // (|half| < 4.5e-308 or NaN: not normal)
+        let normal = half.abs() >= 4.5e-308;
+        if !normal {
+            half = half_slow(self.d, r_com);
+        }
+        let (vl, vr) = (self.u_com - half, self.u_com + half);
+        if SLIP { forward(vl * self.s, vr * self.s, self.d) } else { forward(vl, vr, self.d) }
+    }
+}
+
+/// The steered vehicle's `response` at u_com > 0, its atan and tan inlined; a commanded rate
+/// equal to the last one (a saturated turn) gets the last response.
+struct Steered {
+    u_com: f64,
+    l: f64,
+    two_u: f64,
+    half_l: f64,
+    max: f64,
+    last: Option<(u64, (f64, f64))>,
+}
+
+impl Steered {
+    #[inline(always)]
+    fn new(k: &Kinematics, u_com: f64) -> Self {
+        Steered { u_com, l: k.wheelbase, two_u: 2.0 * u_com, half_l: 0.5 * k.wheelbase, max: k.max_steer, last: None }
+    }
+}
+
+impl Respond for Steered {
+    #[inline(always)]
+    fn at(&mut self, r_com: f64) -> (f64, f64) {
+        if let Some((bits, ur)) = self.last {
+            if bits == r_com.to_bits() {
+                return ur;
+            }
+        }
+        let beta = math::atan_inline(self.l * r_com / self.two_u);
+        let beta = if beta.abs() <= self.max { beta } else { limit(beta, self.max) };
+        let ur = (self.u_com, self.u_com / (self.half_l / math::tan_inline(beta)));
+        self.last = Some((r_com.to_bits(), ur));
+        ur
     }
 }

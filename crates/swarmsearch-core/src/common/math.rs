@@ -21,6 +21,30 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     libm::sincos(x)
 }
 
+/// `sin_cos`, the same bits, inlined into a hot loop (common/trig.rs).
+#[inline(always)]
+pub fn sin_cos_inline(x: f64) -> (f64, f64) {
+    super::trig::sin_cos(x)
+}
+
+/// `atan`, the same bits, inlined into a hot loop (common/trig.rs).
+#[inline(always)]
+pub fn atan_inline(x: f64) -> f64 {
+    super::trig::atan(x)
+}
+
+/// `tan`, the same bits, inlined into a hot loop (common/trig.rs).
+#[inline(always)]
+pub fn tan_inline(x: f64) -> f64 {
+    super::trig::tan(x)
+}
+
+/// `sin_cos` of each of `x`, into `s` and `c`, the same bits, inlined and vectorised (common/trig.rs).
+#[inline(always)]
+pub fn sin_cos_each<const N: usize>(x: &[f64; N], s: &mut [f64; N], c: &mut [f64; N]) {
+    super::trig::sin_cos_all(x, s, c)
+}
+
 #[inline]
 pub fn tan(x: f64) -> f64 {
     libm::tan(x)

@@ -17,3 +17,4 @@ pub mod reader;
 pub mod rng;
 pub mod segment;
 pub mod table;
+pub mod trig;
