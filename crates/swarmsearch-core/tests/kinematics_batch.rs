@@ -58,10 +58,11 @@ fn advance_has_the_plain_loops_bits() {
         };
         let psi_com = g.unit() * TAU;
         // headings as the lane keeps them ((-pi, pi], [0, 2 pi) from an angle), the command
-        // itself (settled), and libm's own cases: near pi / 2 and pi, tiny
+        // itself (settled), libm's own cases (near pi / 2 and pi, tiny) and, for the loop's
+        // general path, headings beyond (-2 pi, 2 pi)
         let psi = match case % 7 {
             0 => wrap(psi_com),
-            1 => g.pick(&[FRAC_PI_2, -FRAC_PI_2, PI, -PI + 1e-12, 1e-9, -1e-9, 0.0]),
+            1 => g.pick(&[FRAC_PI_2, -FRAC_PI_2, PI, -PI + 1e-12, 1e-9, -1e-9, 0.0, 7.0, -7.5, 20.0]),
             2 => g.unit() * TAU,
             _ => PI - g.unit() * TAU,
         };

@@ -16,6 +16,7 @@
 //! `lane/motion/dynamics.rs`. The continuous model is integrated with `STEPS` fixed Euler steps per move (deterministic).
 
 use crate::common::math;
+use crate::common::trig;
 use crate::common::geometry::Heading;
 use serde::Serialize;
 
@@ -116,6 +117,15 @@ impl Memo {
 /// Wrap an angle to (-pi, pi].
 #[inline]
 pub fn wrap(a: f64) -> f64 {
+    match wrap_near(a) {
+        Some(w) => w,
+        None => wrap_beyond(a),
+    }
+}
+
+/// `wrap(a)` for a in (-2 pi, 2 tau), without a call: else None.
+#[inline(always)]
+fn wrap_near(a: f64) -> Option<f64> {
     // Branches, not selects, keep this off the heading's chain of Euler steps: [0, pi] is its own
     // wrap; (pi, tau), [tau, 2 tau) and (-tau, 0), with them the heading's range and the rate
     // error's (-pi, 3 pi), get what wrap_beyond computes for them (its r, less tau above pi);
@@ -123,21 +133,21 @@ pub fn wrap(a: f64) -> f64 {
     use std::f64::consts::{PI, TAU};
     if a >= 0.0 {
         if a <= PI {
-            return a;
+            return Some(a);
         }
         if a < TAU {
-            return a - TAU;
+            return Some(a - TAU);
         }
         if a < 2.0 * TAU {
             // (a - tau, exact, is wrap_beyond's r)
             let w = a - TAU;
-            return if w > PI { w - TAU } else { w };
+            return Some(if w > PI { w - TAU } else { w });
         }
     } else if a > -TAU {
         let w = a + TAU;
-        return if w > PI { w - TAU } else { w };
+        return Some(if w > PI { w - TAU } else { w });
     }
-    wrap_beyond(a)
+    None
 }
 
 /// `wrap` outside [0, pi] (and of NaN).
@@ -335,7 +345,27 @@ impl Kinematics {
         // steps taken; `settled`: the last left the heading's bits unchanged
         let mut n = 0;
         let mut settled = false;
+        // Without calls (so with the loop's values in registers) while every step's values are
+        // the common ones; a step that is not stops it before it is taken, and the loop below,
+        // which calls what it needs, takes it and the rest.
         while n < N {
+            let measured = if EXACT { psi } else { psi + compass_err };
+            let Some(e) = wrap_near(psi_com - measured) else { break };
+            let r_com = if UNIT_GAIN { e } else { self.k * e };
+            // (`limited`, its limit inlined)
+            let r_com = if r_com.abs() <= self.max_rate { r_com } else { r_com.clamp(-self.max_rate, self.max_rate) };
+            let Some((u, r)) = response.near(r_com) else { break };
+            let Some(next) = wrap_near(psi + r * h) else { break };
+            psis[n] = psi;
+            us[n] = u;
+            n += 1;
+            if next.to_bits() == psi.to_bits() {
+                settled = true;
+                break;
+            }
+            psi = next;
+        }
+        while n < N && !settled {
             let measured = if EXACT { psi } else { psi + compass_err };
             let r_com = if UNIT_GAIN { self.limited(wrap(psi_com - measured)) } else { self.rate_command(psi_com, measured) };
             let (u, r) = response.at(r_com);
@@ -389,6 +419,8 @@ impl Kinematics {
 /// `Kinematics::response(u_com, .)` for one move, its constants taken out of the Euler loop.
 trait Respond {
     fn at(&mut self, r_com: f64) -> (f64, f64);
+    /// `at(r_com)` without a call, or None where that needs one.
+    fn near(&mut self, r_com: f64) -> Option<(f64, f64)>;
 }
 
 /// `response` itself.
@@ -401,6 +433,11 @@ impl Respond for AsWritten<'_> {
     #[inline(always)]
     fn at(&mut self, r_com: f64) -> (f64, f64) {
         self.k.response(self.u_com, r_com)
+    }
+
+    #[inline(always)]
+    fn near(&mut self, _: f64) -> Option<(f64, f64)> {
+        None
     }
 }
 
@@ -432,6 +469,17 @@ impl<const SLIP: bool> Respond for Tracked<SLIP> {
         }
         let (vl, vr) = (self.u_com - half, self.u_com + half);
         if SLIP { forward(vl * self.s, vr * self.s, self.d) } else { forward(vl, vr, self.d) }
+    }
+
+    #[inline(always)]
+    fn near(&mut self, r_com: f64) -> Option<(f64, f64)> {
+        let half = self.half_d * r_com;
+        let normal = half.abs() >= 4.5e-308;
+        if !normal {
+            return None;
+        }
+        let (vl, vr) = (self.u_com - half, self.u_com + half);
+        Some(if SLIP { forward(vl * self.s, vr * self.s, self.d) } else { forward(vl, vr, self.d) })
     }
 }
 
@@ -466,5 +514,19 @@ impl Respond for Steered {
         let ur = (self.u_com, self.u_com / (self.half_l / math::tan_inline(beta)));
         self.last = Some((r_com.to_bits(), ur));
         ur
+    }
+
+    #[inline(always)]
+    fn near(&mut self, r_com: f64) -> Option<(f64, f64)> {
+        if let Some((bits, ur)) = self.last {
+            if bits == r_com.to_bits() {
+                return Some(ur);
+            }
+        }
+        let beta = trig::atan_near(self.l * r_com / self.two_u)?;
+        let beta = if beta.abs() <= self.max { beta } else { beta.clamp(-self.max, self.max) };
+        let ur = (self.u_com, self.u_com / (self.half_l / trig::tan_near(beta)?));
+        self.last = Some((r_com.to_bits(), ur));
+        Some(ur)
     }
 }

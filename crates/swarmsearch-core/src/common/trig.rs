@@ -216,15 +216,25 @@ fn tan_libm(x: f64) -> f64 {
     libm::tan(x)
 }
 
-/// `libm::atan(x)`, the same bits, inlined (libm-0.2.16/src/math/atan.rs).
+/// `libm::atan(x)`, the same bits, inlined.
 #[inline(always)]
 pub fn atan(x: f64) -> f64 {
+    match atan_near(x) {
+        Some(a) => a,
+        None => atan_libm(x),
+    }
+}
+
+/// `libm::atan(x)` for 2^-27 <= |x| < 2^66 (libm-0.2.16/src/math/atan.rs), without a call:
+/// else None.
+#[inline(always)]
+pub fn atan_near(x: f64) -> Option<f64> {
     let ix = (x.to_bits() >> 32) as u32;
     let sign = ix >> 31;
     let ix = ix & 0x7fff_ffff;
     // |x| >= 2^66 or NaN, and |x| < 2^-27: libm's own branches
     if !(0x3e40_0000..0x4410_0000).contains(&ix) {
-        return atan_libm(x);
+        return None;
     }
     let mut x = x;
     let id = if ix < 0x3fdc_0000 {
@@ -257,20 +267,29 @@ pub fn atan(x: f64) -> f64 {
     let s1 = z * (AT[0] + w * (AT[2] + w * (AT[4] + w * (AT[6] + w * (AT[8] + w * AT[10])))));
     let s2 = w * (AT[1] + w * (AT[3] + w * (AT[5] + w * (AT[7] + w * AT[9]))));
     if id < 0 {
-        return x - x * (s1 + s2);
+        return Some(x - x * (s1 + s2));
     }
     let id = id as usize;
     let z = ATANHI[id] - (x * (s1 + s2) - ATANLO[id] - x);
-    if sign != 0 { -z } else { z }
+    Some(if sign != 0 { -z } else { z })
 }
 
-/// `libm::tan(x)`, the same bits, inlined for 2^-27 <= |x| < 0.6744 (tan.rs, then k_tan.rs
-/// with y = 0, odd = 0 and not `big`); libm itself elsewhere.
+/// `libm::tan(x)`, the same bits, inlined.
 #[inline(always)]
 pub fn tan(x: f64) -> f64 {
+    match tan_near(x) {
+        Some(t) => t,
+        None => tan_libm(x),
+    }
+}
+
+/// `libm::tan(x)` for 2^-27 <= |x| < 0.6744 (tan.rs, then k_tan.rs with y = 0, odd = 0 and
+/// not `big`), without a call: else None.
+#[inline(always)]
+pub fn tan_near(x: f64) -> Option<f64> {
     let ix = (x.to_bits() >> 32) as u32 & 0x7fff_ffff;
     if !(0x3e40_0000..0x3fe5_9428).contains(&ix) {
-        return tan_libm(x);
+        return None;
     }
     let y = 0.0;
     let z = x * x;
@@ -279,5 +298,5 @@ pub fn tan(x: f64) -> f64 {
     let v = z * (TAN[2] + w * (TAN[4] + w * (TAN[6] + w * (TAN[8] + w * (TAN[10] + w * TAN[12])))));
     let s = z * x;
     let r = y + z * (s * (r + v) + y) + s * TAN[0];
-    x + r
+    Some(x + r)
 }
