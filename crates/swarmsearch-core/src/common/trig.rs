@@ -264,14 +264,40 @@ pub fn atan_near(x: f64) -> Option<f64> {
     };
     let z = x * x;
     let w = z * z;
-    let s1 = z * (AT[0] + w * (AT[2] + w * (AT[4] + w * (AT[6] + w * (AT[8] + w * AT[10])))));
-    let s2 = w * (AT[1] + w * (AT[3] + w * (AT[5] + w * (AT[7] + w * AT[9]))));
+    // s1 = z (AT[0] + w (AT[2] + ... w AT[10])) and s2 = w (AT[1] + w (AT[3] + ... w AT[9])),
+    // their last four steps side by side (the same operations, so that they are vectorised)
+    let (s1, s2) = atan_polys(z, w);
     if id < 0 {
         return Some(x - x * (s1 + s2));
     }
     let id = id as usize;
     let z = ATANHI[id] - (x * (s1 + s2) - ATANLO[id] - x);
     Some(if sign != 0 { -z } else { z })
+}
+
+/// atan's s1 = z (AT[0] + w (AT[2] + ... w AT[10])) and s2 = w (AT[1] + w (AT[3] + ... w AT[9])),
+/// their last four steps side by side in one register (the same operations on each lane).
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn atan_polys(z: f64, w: f64) -> (f64, f64) {
+    use std::arch::x86_64::{_mm_add_pd, _mm_cvtsd_f64, _mm_mul_pd, _mm_set1_pd, _mm_set_pd, _mm_unpackhi_pd};
+    // (_mm_set_pd takes the high lane first: lane 0 is s1's, lane 1 s2's)
+    // SAFETY: SSE2 is part of x86-64
+    unsafe {
+        let wv = _mm_set1_pd(w);
+        let mut p = _mm_set_pd(AT[9], AT[8] + w * AT[10]);
+        for (c1, c2) in [(AT[6], AT[7]), (AT[4], AT[5]), (AT[2], AT[3]), (AT[0], AT[1])] {
+            p = _mm_add_pd(_mm_set_pd(c2, c1), _mm_mul_pd(wv, p));
+        }
+        let s = _mm_mul_pd(_mm_set_pd(w, z), p);
+        (_mm_cvtsd_f64(s), _mm_cvtsd_f64(_mm_unpackhi_pd(s, s)))
+    }
+}
+
+#[cfg(not(target_arch = "x86_64"))]
+#[inline(always)]
+fn atan_polys(z: f64, w: f64) -> (f64, f64) {
+    (z * (AT[0] + w * (AT[2] + w * (AT[4] + w * (AT[6] + w * (AT[8] + w * AT[10]))))), w * (AT[1] + w * (AT[3] + w * (AT[5] + w * (AT[7] + w * AT[9])))))
 }
 
 /// `libm::tan(x)`, the same bits, inlined.
