@@ -276,7 +276,6 @@ impl Kinematics {
     /// loop (tests/kinematics_batch.rs). The sines and cosines, off the heading's chain, are
     /// computed after it, together (`euler`); the transcendental functions are `libm`'s, inlined
     /// (common/trig.rs); on a CPU with AVX the loop is compiled for it (the same IEEE operations).
-    #[inline]
     pub fn advance(&self, p: Pose, psi_com: f64, compass_err: f64, u_com: f64, dt: f64) -> Pose {
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx") {
