@@ -14,6 +14,7 @@ pub mod montecarlo;
 pub mod navigation;
 pub mod polygon;
 pub mod reader;
+pub mod respond;
 pub mod rng;
 pub mod segment;
 pub mod table;
