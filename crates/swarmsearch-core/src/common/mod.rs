@@ -9,6 +9,7 @@ pub mod geometry;
 pub mod grid;
 pub mod kind;
 pub mod kinematics;
+pub mod lanes;
 pub mod math;
 pub mod montecarlo;
 pub mod navigation;

@@ -10,6 +10,7 @@
 //! the position fixes), never from the replication's stream, so that a scenario with no error
 //! reproduces every earlier result bit for bit.
 
+use crate::common::lanes::{self, LANES};
 use crate::common::math;
 use crate::common::rng::Stream;
 use std::cell::RefCell;
@@ -70,6 +71,17 @@ pub fn bounded_gauss(rng: &mut Stream, sigma: f64, bound: f64) -> f64 {
     }
 }
 
+/// `LANES` standard normal deviates, `gauss`'s draws one after another (the same uniforms in the
+/// same order, the same bits: `common::lanes`' log and cos are libm's, each lane).
+pub fn gauss_lanes(rng: &mut Stream) -> [f64; LANES] {
+    let (mut u1, mut u2) = ([0.0; LANES], [0.0; LANES]);
+    for i in 0..LANES {
+        u1[i] = 1.0 - rng.uniform();
+        u2[i] = rng.uniform();
+    }
+    lanes::box_muller(&u1, &u2)
+}
+
 /// A first-order Gauss-Markov process sampled every `dt`: x' = a x + sigma sqrt(1 - a^2) w,
 /// a = exp(-dt / tau), started from its stationary law N(0, sigma^2).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -77,6 +89,34 @@ pub struct Markov {
     pub x: f64,
     a: f64,
     q: f64,
+}
+
+/// A `Markov` process's next deviates, drawn `LANES` at a time ahead of the steps that take them
+/// (`Markov::step_drawn`): its stream gives nothing else, so the k-th step still takes the k-th
+/// pair of uniforms.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Deviates {
+    g: [f64; LANES],
+    /// The next one to take (`LANES`: none left).
+    next: usize,
+}
+
+impl Default for Deviates {
+    fn default() -> Deviates {
+        Deviates { g: [0.0; LANES], next: LANES }
+    }
+}
+
+impl Deviates {
+    #[inline]
+    fn take(&mut self, rng: &mut Stream) -> f64 {
+        if self.next == LANES {
+            self.g = gauss_lanes(rng);
+            self.next = 0;
+        }
+        self.next += 1;
+        self.g[self.next - 1]
+    }
 }
 
 impl Markov {
@@ -91,6 +131,15 @@ impl Markov {
     pub fn step(&mut self, rng: &mut Stream) -> f64 {
         if self.q > 0.0 {
             self.x = self.a * self.x + self.q * gauss(rng);
+        }
+        self.x
+    }
+
+    /// `step` with its deviate from `ahead` (drawn from `rng`, which gives nothing else).
+    #[inline]
+    pub fn step_drawn(&mut self, ahead: &mut Deviates, rng: &mut Stream) -> f64 {
+        if self.q > 0.0 {
+            self.x = self.a * self.x + self.q * ahead.take(rng);
         }
         self.x
     }
@@ -129,6 +178,8 @@ pub struct Nav {
     pub bias: f64,
     /// Time-varying compass error, rad.
     pub noise: Markov,
+    /// Its next deviates, drawn ahead from `rng` (which gives nothing else after `new`).
+    ahead: Deviates,
     /// The controller's last results from unchanged inputs (kinematics::Memo; no model state:
     /// kept here, in the per-vehicle state the dynamics own).
     pub memo: crate::common::kinematics::Memo,
@@ -148,7 +199,7 @@ impl Nav {
         };
         let t = if spec.gps == Gps::Bounded { -1 } else { 0 };
         let fixes = RefCell::new(Fixes { rng: gps_rng, t, e: (gx.x, gy.x), gx, gy });
-        Nav { rng, gps: spec.gps, sigma: spec.gps_sigma_m, bound: spec.gps_bound_m, fixes, t: 0, bias, noise, memo: Default::default() }
+        Nav { rng, gps: spec.gps, sigma: spec.gps_sigma_m, bound: spec.gps_bound_m, fixes, t: 0, bias, noise, ahead: Deviates::default(), memo: Default::default() }
     }
 
     /// The position-fix error now, belief minus truth, m.
@@ -182,7 +233,7 @@ impl Nav {
     /// Advance the errors by one second (one compass update; the position fix moves on too, drawn
     /// when read).
     pub fn tick(&mut self) {
-        self.noise.step(&mut self.rng);
+        self.noise.step_drawn(&mut self.ahead, &mut self.rng);
         self.t += 1;
     }
 
@@ -211,6 +262,22 @@ mod tests {
             nav.tick();
         }
         out
+    }
+
+    #[test]
+    fn deviates_drawn_ahead_are_the_steps_own() {
+        // the compass noise's steps with deviates drawn LANES at a time: every value's bits,
+        // and the stream left where the plain steps leave it at each batch's end
+        let (mut rng, mut ahead_rng) = (Stream::new(5, 2), Stream::new(5, 2));
+        let mut plain = Markov::new(0.035, 60.0, 1.0, &mut rng);
+        let mut drawn = Markov::new(0.035, 60.0, 1.0, &mut ahead_rng);
+        let mut ahead = Deviates::default();
+        for k in 1..=100 * LANES {
+            assert_eq!(plain.step(&mut rng).to_bits(), drawn.step_drawn(&mut ahead, &mut ahead_rng).to_bits(), "step {k}");
+            if k % LANES == 0 {
+                assert_eq!(rng, ahead_rng);
+            }
+        }
     }
 
     #[test]
