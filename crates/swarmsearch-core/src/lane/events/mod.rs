@@ -11,6 +11,7 @@
 //! vehicles (lane/vehicle) are stepped through `Vehicle::second` as the plain loop steps them.
 
 pub mod failures;
+pub mod noisy;
 pub mod quiet;
 pub mod sweep;
 pub mod turn;
@@ -39,6 +40,7 @@ impl Model {
         let rules = &self.rules;
         let coasting = !self.needs_plain();
         let open = coasting && turn::open(w, rules);
+        let noisy = noisy::open(w, rules);
         let mut full = Wheel::new(fleet.len());
         let mut quiet = vec![Quiet::default(); fleet.len()];
         for (i, (v, q)) in fleet.iter().zip(quiet.iter_mut()).enumerate() {
@@ -66,7 +68,9 @@ impl Model {
                     q.catch_up(v, t - 1);
                     // the common full second in one pass (turn.rs), else the mode machine's
                     if !(open && q.serve_turn(v, t, w, rules, rng)) {
-                        v.second(w, rules, rng);
+                        if !(noisy && noisy::serve(v, w, rules, rng)) {
+                            v.second(w, rules, rng);
+                        }
                         q.synced = t;
                         q.until = t;
                         q.moves_until = t;

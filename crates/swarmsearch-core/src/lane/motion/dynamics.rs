@@ -2,7 +2,7 @@
 //! controlled move through the kinematic model of `common::kinematics`.
 
 use crate::common::geometry::Heading;
-use crate::common::kinematics::{wrap, KinModel, Pose};
+use crate::common::kinematics::{wrap, KinModel, Memo, Pose};
 use crate::lane::rules::Rules;
 use crate::lane::vehicle::Vehicle;
 use crate::lane::world::World;
@@ -19,6 +19,16 @@ pub(crate) fn believed(pose: &crate::lane::vehicle::Pose, dynamics: &Option<Box<
             (pose.x + ex, pose.y + ey)
         }
     }
+}
+
+/// The ideal kinematics' controlled move of `len` from `pose` toward `psi_com` with compass
+/// error `err`: the instant turn, whose true heading is the command less the error, and the
+/// move's end along it.
+#[inline(always)]
+fn ideal_move(pose: &crate::lane::vehicle::Pose, memo: &mut Memo, psi_com: f64, err: f64, len: f64) -> (f64, (f64, f64)) {
+    let psi = wrap(psi_com - err);
+    let (s, c) = memo.sin_cos(psi);
+    (psi, (pose.x + len * c, pose.y + len * s))
 }
 
 impl Vehicle {
@@ -75,10 +85,9 @@ impl Vehicle {
         let psi_com = d.nav.memo.angle(self.pose.heading);
         let (nx, ny) = match rules.motion.kinematics.model {
             KinModel::Ideal => {
-                // instant turn: the true heading is the command less the compass error
-                d.psi = wrap(psi_com - err);
-                let (s, c) = d.nav.memo.sin_cos(d.psi);
-                (self.pose.x + len * c, self.pose.y + len * s)
+                let (psi, end) = ideal_move(&self.pose, &mut d.nav.memo, psi_com, err, len);
+                d.psi = psi;
+                end
             }
             _ => {
                 let p = rules.motion.kinematics.advance(Pose { x: self.pose.x, y: self.pose.y, psi: d.psi }, psi_com, err, self.pose.speed, len / self.pose.speed);
@@ -97,6 +106,26 @@ impl Vehicle {
         self.pose.x = nx;
         self.pose.y = ny;
         Ok(())
+    }
+
+    /// `try_drive`'s move of `len` for the ideal kinematics in still water without obstacles
+    /// (events/noisy.rs), where it stays in the lane: made, and true; else false, and nothing
+    /// touched but the memo (a cache: `try_drive` then finds the same values there).
+    #[inline(always)]
+    pub(crate) fn try_drive_open(&mut self, len: f64, w: &World) -> bool {
+        let Some(d) = self.dynamics.as_mut() else { return false };
+        let err = d.nav.compass_error();
+        let psi_com = d.nav.memo.angle(self.pose.heading);
+        let (psi, (nx, ny)) = ideal_move(&self.pose, &mut d.nav.memo, psi_com, err, len);
+        if w.field.lane.area.beyond(nx, ny, MOVE_EPS) {
+            return false;
+        }
+        d.psi = psi;
+        self.pose.px = self.pose.x;
+        self.pose.py = self.pose.y;
+        self.pose.x = nx;
+        self.pose.y = ny;
+        true
     }
 
     /// The controlled move's end `still` plus the water's drift (current.rs), as `drift_move`.

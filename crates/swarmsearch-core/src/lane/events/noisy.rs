@@ -1,0 +1,86 @@
+//! The common full second with navigation error, in one pass (issue #24). With a noisy compass
+//! or position fix every second of every vehicle is a full one (its heading wanders: no quiet
+//! runs), and nine in ten are a searching second or a position check's last one in open water.
+//! `Vehicle::second` reaches them through the mode machine's dispatch and `drive`'s checks of
+//! every other case; here they are served in one pass that calls the same rule functions in the
+//! same order (the tick, `turn`, the controlled move of `try_drive`, the boundary's `reflect`,
+//! `end_second`), so results are bit-identical (`tests/stepping.rs` against `Stepping::Plain`,
+//! which never comes here; tests/dynamics.rs's digests).
+//!
+//! Open water is the replication's world without a current or obstacles, driven by the ideal
+//! kinematics in one sub-step; the engine asks `open` once and `serve` for each full second.
+
+use crate::common::kinematics::KinModel;
+use crate::common::rng::Stream;
+use crate::lane::policy::SearchPlan;
+use crate::lane::rules::Rules;
+use crate::lane::vehicle::{Mode, Vehicle};
+use crate::lane::world::World;
+
+/// Whether a replication's world lets the one-pass second apply (wrecks, which appear as
+/// vehicles fail, are checked at each second).
+pub fn open(w: &World, rules: &Rules) -> bool {
+    rules.motion.dynamic
+        && rules.motion.kinematics.model == KinModel::Ideal
+        && rules.motion.straight_runs()
+        && w.water.is_none()
+        && w.obstacles.is_empty()
+}
+
+/// Serve `v`'s full second in one pass (`open` holds) if it is random search's searching second
+/// or a position check's last one; returns whether it did (if not, nothing was touched).
+#[inline]
+pub fn serve(v: &mut Vehicle, w: &mut World, rules: &Rules, rng: &mut Stream) -> bool {
+    let now = w.board.now;
+    // turns_now: the position check's last second, not yielding, not failing now
+    let turning = v.turns_now(now, rules);
+    let searching = matches!(v.mode, Mode::Search) && !v.clock.yield_next && now < v.clock.fails_at;
+    if !(turning || searching) || v.clock.s < 0 || v.dynamics.is_none() || !w.wrecks.is_empty() || !matches!(v.assignment.plan, SearchPlan::Random) {
+        return false;
+    }
+    // Vehicle::second for this case: the clock (positive after), not failing now, the
+    // navigation's tick, not queued; serve: not yielding, then the mode's work
+    v.clock.s += 1;
+    v.tick_navigation();
+    if turning {
+        // the position check's last second: its count, the pocket check, the turn
+        if let Mode::PositionCheck { waited } = &mut v.mode {
+            *waited += 1;
+        }
+        if v.pocket_check(w, rules) {
+            let moved = v.serve(w, rules, rng);
+            v.end_second(moved, w, rules);
+            return true;
+        }
+        v.turn(rules, rng);
+    }
+    let moved = match drive(v, w, rules) {
+        Some(moved) => moved,
+        None => v.drive(w, rules, rng),
+    };
+    v.end_second(moved, w, rules);
+    true
+}
+
+/// `drive` (vehicle/search.rs) where none of its loop's checks can fire but the boundary's: one
+/// sub-step of random search in open water, no wreck, no target within sensor range, the move
+/// inside the lane. None: not this case (nothing touched but the controller's memo, a cache).
+#[inline(always)]
+fn drive(v: &mut Vehicle, w: &World, rules: &Rules) -> Option<bool> {
+    // sense: nothing in range where the clearance bound says so
+    if w.field.target_clearance.at(v.pose.x, v.pose.y) <= rules.sensor.r + 1e-7 {
+        return None;
+    }
+    // the sub-step's length as drive makes it (speed / 1; random search's move_len keeps it)
+    if !v.try_drive_open(v.pose.speed / rules.motion.substeps as f64, w) {
+        return None;
+    }
+    v.memory.missed = None;
+    // random search's after_move turns nothing; the boundary check (chk_bnd_area), whose
+    // reflection ends no flight of random search (flight_reflected)
+    let edge = w.field.lane.reflect(v.assignment.zone, v.pose.x, v.pose.y, &mut v.pose.heading);
+    if edge.stops(rules.boundary.edge_band_stop) {
+        v.mode = Mode::EdgeStop { waited: 0 };
+    }
+    Some(true)
+}
