@@ -10,6 +10,7 @@
 //! the position fixes), never from the replication's stream, so that a scenario with no error
 //! reproduces every earlier result bit for bit.
 
+use crate::common::kinematics::wrap;
 use crate::common::lanes::{self, LANES};
 use crate::common::math;
 use crate::common::rng::Stream;
@@ -93,29 +94,63 @@ pub struct Markov {
 
 /// A `Markov` process's next deviates, drawn `LANES` at a time ahead of the steps that take them
 /// (`Markov::step_drawn`): its stream gives nothing else, so the k-th step still takes the k-th
-/// pair of uniforms.
+/// pair of uniforms, however far ahead they were drawn.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Deviates {
-    g: [f64; LANES],
-    /// The next one to take (`LANES`: none left).
+    g: [f64; 2 * LANES],
+    /// The next one to take, and the end of those drawn.
     next: usize,
+    end: usize,
 }
 
 impl Default for Deviates {
     fn default() -> Deviates {
-        Deviates { g: [0.0; LANES], next: LANES }
+        Deviates { g: [0.0; 2 * LANES], next: 0, end: 0 }
     }
 }
 
 impl Deviates {
-    #[inline]
-    fn take(&mut self, rng: &mut Stream) -> f64 {
-        if self.next == LANES {
-            self.g = gauss_lanes(rng);
-            self.next = 0;
+    /// At least `n` (at most `LANES`) drawn and not yet taken.
+    #[inline(always)]
+    fn ensure(&mut self, n: usize, rng: &mut Stream) {
+        if self.end - self.next < n {
+            self.draw(rng);
         }
+    }
+
+    /// `LANES` more, after those left (fewer than `LANES`), moved to the front.
+    #[inline(never)]
+    fn draw(&mut self, rng: &mut Stream) {
+        let left = self.end - self.next;
+        for i in 0..left {
+            self.g[i] = self.g[self.next + i];
+        }
+        self.g[left..left + LANES].copy_from_slice(&gauss_lanes(rng));
+        (self.next, self.end) = (0, left + LANES);
+    }
+
+    #[inline(always)]
+    fn take(&mut self, rng: &mut Stream) -> f64 {
+        self.ensure(1, rng);
         self.next += 1;
         self.g[self.next - 1]
+    }
+}
+
+/// The sines and cosines of the true heading for `LANES` seconds from `from` under the command
+/// `com` (bits), as predicted from the compass noise's deviates drawn ahead (`Nav::heading_sin_cos`).
+#[derive(Debug, Clone, Copy)]
+struct Headings {
+    com: u64,
+    from: i64,
+    psi: [u64; LANES],
+    sin: [f64; LANES],
+    cos: [f64; LANES],
+}
+
+impl Default for Headings {
+    fn default() -> Headings {
+        Headings { com: 0, from: -(LANES as i64) - 1, psi: [0; LANES], sin: [0.0; LANES], cos: [0.0; LANES] }
     }
 }
 
@@ -136,7 +171,7 @@ impl Markov {
     }
 
     /// `step` with its deviate from `ahead` (drawn from `rng`, which gives nothing else).
-    #[inline]
+    #[inline(always)]
     pub fn step_drawn(&mut self, ahead: &mut Deviates, rng: &mut Stream) -> f64 {
         if self.q > 0.0 {
             self.x = self.a * self.x + self.q * ahead.take(rng);
@@ -180,6 +215,8 @@ pub struct Nav {
     pub noise: Markov,
     /// Its next deviates, drawn ahead from `rng` (which gives nothing else after `new`).
     ahead: Deviates,
+    /// The true heading's sine and cosine predicted for the coming seconds.
+    headings: Headings,
     /// The controller's last results from unchanged inputs (kinematics::Memo; no model state:
     /// kept here, in the per-vehicle state the dynamics own).
     pub memo: crate::common::kinematics::Memo,
@@ -199,7 +236,7 @@ impl Nav {
         };
         let t = if spec.gps == Gps::Bounded { -1 } else { 0 };
         let fixes = RefCell::new(Fixes { rng: gps_rng, t, e: (gx.x, gy.x), gx, gy });
-        Nav { rng, gps: spec.gps, sigma: spec.gps_sigma_m, bound: spec.gps_bound_m, fixes, t: 0, bias, noise, ahead: Deviates::default(), memo: Default::default() }
+        Nav { rng, gps: spec.gps, sigma: spec.gps_sigma_m, bound: spec.gps_bound_m, fixes, t: 0, bias, noise, ahead: Deviates::default(), headings: Headings::default(), memo: Default::default() }
     }
 
     /// The position-fix error now, belief minus truth, m.
@@ -232,9 +269,45 @@ impl Nav {
 
     /// Advance the errors by one second (one compass update; the position fix moves on too, drawn
     /// when read).
+    #[inline]
     pub fn tick(&mut self) {
         self.noise.step_drawn(&mut self.ahead, &mut self.rng);
         self.t += 1;
+    }
+
+    /// (sin, cos) of the true heading `psi` now, the ideal kinematics' instant turn to `psi_com`
+    /// (`wrap(psi_com - compass_error())`): `math::sin_cos(psi)`'s bits, computed `LANES` seconds
+    /// at a time (`lanes::sin_cos_heading`) for the headings the coming seconds take if the
+    /// command holds, their compass noise stepped ahead from the deviates drawn ahead with
+    /// `tick`'s operations. A second whose command or heading is not the one predicted (its bits)
+    /// predicts again from there. With no compass noise the controller's memo (one heading).
+    #[inline]
+    pub fn heading_sin_cos(&mut self, psi_com: f64, psi: f64) -> (f64, f64) {
+        if self.noise.q <= 0.0 {
+            return self.memo.sin_cos(psi);
+        }
+        let h = &self.headings;
+        let j = (self.t - h.from) as usize;
+        if j < LANES && h.com == psi_com.to_bits() && h.psi[j] == psi.to_bits() {
+            return (h.sin[j], h.cos[j]);
+        }
+        self.predict_headings(psi_com, psi)
+    }
+
+    /// `heading_sin_cos`'s prediction from now.
+    #[inline(never)]
+    fn predict_headings(&mut self, psi_com: f64, psi: f64) -> (f64, f64) {
+        self.ahead.ensure(LANES - 1, &mut self.rng);
+        let mut at = [psi; LANES];
+        let Markov { mut x, a, q } = self.noise;
+        for (j, p) in at.iter_mut().enumerate().skip(1) {
+            // tick's step, then the compass error and the instant turn (lane/motion/dynamics.rs)
+            x = a * x + q * self.ahead.g[self.ahead.next + j - 1];
+            *p = wrap(psi_com - (self.bias + x));
+        }
+        let (sin, cos) = lanes::sin_cos_heading(&at);
+        self.headings = Headings { com: psi_com.to_bits(), from: self.t, psi: at.map(f64::to_bits), sin, cos };
+        (sin[0], cos[0])
     }
 
     /// The compass error now (measured minus true heading), rad.
@@ -277,6 +350,26 @@ mod tests {
             if k % LANES == 0 {
                 assert_eq!(rng, ahead_rng);
             }
+        }
+    }
+
+    #[test]
+    fn predicted_headings_are_the_seconds_own() {
+        // an instant turn each second to a command held for a while, then changed (one held a
+        // whole batch, some shorter, one mid-batch): every (sin, cos) is math::sin_cos's of the
+        // heading as try_drive makes it, and the noise steps as plain ticks step it
+        let mut nav = Nav::new(&spec(Gps::None), Stream::new(9, 4));
+        let mut plain = Nav::new(&spec(Gps::None), Stream::new(9, 4));
+        let commands = [0.3, -2.9, 3.1, 1.0, -0.7];
+        for t in 0..400 {
+            let psi_com = commands[(t / 7 + t / 23) % commands.len()];
+            nav.tick();
+            plain.tick();
+            assert_eq!(nav.compass_error().to_bits(), plain.compass_error().to_bits(), "second {t}");
+            let psi = wrap(psi_com - nav.compass_error());
+            let (s, c) = nav.heading_sin_cos(psi_com, psi);
+            let (ms, mc) = math::sin_cos(psi);
+            assert_eq!((s.to_bits(), c.to_bits()), (ms.to_bits(), mc.to_bits()), "second {t}");
         }
     }
 

@@ -2,7 +2,7 @@
 //! controlled move through the kinematic model of `common::kinematics`.
 
 use crate::common::geometry::Heading;
-use crate::common::kinematics::{wrap, KinModel, Memo, Pose};
+use crate::common::kinematics::{wrap, KinModel, Pose};
 use crate::lane::rules::Rules;
 use crate::lane::vehicle::Vehicle;
 use crate::lane::world::World;
@@ -24,10 +24,12 @@ pub(crate) fn believed(pose: &crate::lane::vehicle::Pose, dynamics: &Option<Box<
 /// The ideal kinematics' controlled move of `len` from `pose` toward `psi_com` with compass
 /// error `err`: the instant turn, whose true heading is the command less the error, and the
 /// move's end along it.
+/// `sin_cos` gives the heading's sine and cosine (the controller's memo, or the navigation's
+/// prediction: the same bits).
 #[inline(always)]
-fn ideal_move(pose: &crate::lane::vehicle::Pose, memo: &mut Memo, psi_com: f64, err: f64, len: f64) -> (f64, (f64, f64)) {
+fn ideal_move(pose: &crate::lane::vehicle::Pose, psi_com: f64, err: f64, len: f64, sin_cos: impl FnOnce(f64) -> (f64, f64)) -> (f64, (f64, f64)) {
     let psi = wrap(psi_com - err);
-    let (s, c) = memo.sin_cos(psi);
+    let (s, c) = sin_cos(psi);
     (psi, (pose.x + len * c, pose.y + len * s))
 }
 
@@ -85,7 +87,7 @@ impl Vehicle {
         let psi_com = d.nav.memo.angle(self.pose.heading);
         let (nx, ny) = match rules.motion.kinematics.model {
             KinModel::Ideal => {
-                let (psi, end) = ideal_move(&self.pose, &mut d.nav.memo, psi_com, err, len);
+                let (psi, end) = ideal_move(&self.pose, psi_com, err, len, |psi| d.nav.memo.sin_cos(psi));
                 d.psi = psi;
                 end
             }
@@ -116,7 +118,7 @@ impl Vehicle {
         let Some(d) = self.dynamics.as_mut() else { return false };
         let err = d.nav.compass_error();
         let psi_com = d.nav.memo.angle(self.pose.heading);
-        let (psi, (nx, ny)) = ideal_move(&self.pose, &mut d.nav.memo, psi_com, err, len);
+        let (psi, (nx, ny)) = ideal_move(&self.pose, psi_com, err, len, |psi| d.nav.heading_sin_cos(psi_com, psi));
         if w.field.lane.area.beyond(nx, ny, MOVE_EPS) {
             return false;
         }
