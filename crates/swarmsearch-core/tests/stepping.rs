@@ -298,3 +298,21 @@ fn under_a_graded_sensor_with_clutter() {
     same(json!({"sensor": {"detection": "table", "lateral_range_m": [[0.0, 0.9], [0.6, 0.7], [1.5, 0.2], [2.5, 0.0]]},
                 "targets": {"memory": "vehicle"}, "mission": {"duration_s": 5400}}), 1..3, 2);
 }
+
+#[test]
+fn navigation_error_in_open_water_one_pass() {
+    // issue #24: with compass noise every second is a full one, served in one pass in open water
+    // (events/noisy.rs) where Plain goes through the mode machine: a Gauss-Markov fix and compass
+    // noise with a bias; with detection misses, edge stops, pocket checks and a short TBHC; with
+    // failures (wrecks end the one-pass second); and plans it leaves to the mode machine
+    let nav = json!({"gps": "gauss-markov", "gps_sigma_m": 1, "compass_noise_deg": 2, "compass_bias_deg": 1});
+    same(json!({"navigation": nav, "mission": {"duration_s": 3600}}), 1..4, 2);
+    same(json!({"navigation": nav, "sensor": {"detection_p": 0.7}, "boundary": {"edge_band_stop": "always"},
+                "obstacles": {"escape": "on", "escape_radius_m": 3.0, "escape_after_s": 30}, "search": {"tbhc_s": 3},
+                "fleet": {"vehicles": 30}, "mission": {"duration_s": 3600}}), 1..3, 2);
+    same(json!({"navigation": {"compass_noise_deg": 5, "compass_tau_s": 10}, "failures": {"rate_per_h": 1.5},
+                "mission": {"duration_s": 3600}}), 1..3, 2);
+    for policy in ["lawnmower", "levy"] {
+        same(json!({"navigation": nav, "search": {"policy": policy}, "mission": {"duration_s": 2400}}), 1..3, 1);
+    }
+}

@@ -1,6 +1,7 @@
 //! The common full second with navigation error, in one pass (issue #24). With a noisy compass
 //! or position fix every second of every vehicle is a full one (its heading wanders: no quiet
-//! runs), and nine in ten are a searching second or a position check's last one in open water.
+//! runs), and nearly all are a searching second, a position check's last one or a stop's waiting
+//! second, in open water.
 //! `Vehicle::second` reaches them through the mode machine's dispatch and `drive`'s checks of
 //! every other case; here they are served in one pass that calls the same rule functions in the
 //! same order (the tick, `turn`, the controlled move of `try_drive`, the boundary's `reflect`,
@@ -28,7 +29,8 @@ pub fn open(w: &World, rules: &Rules) -> bool {
 }
 
 /// Serve `v`'s full second in one pass (`open` holds) if it is random search's searching second
-/// or a position check's last one; returns whether it did (if not, nothing was touched).
+/// or a position check's last one, or a stop's waiting second; returns whether it did (if not,
+/// nothing was touched).
 #[inline]
 pub fn serve(v: &mut Vehicle, w: &mut World, rules: &Rules, rng: &mut Stream) -> bool {
     let now = w.board.now;
@@ -36,7 +38,7 @@ pub fn serve(v: &mut Vehicle, w: &mut World, rules: &Rules, rng: &mut Stream) ->
     let turning = v.turns_now(now, rules);
     let searching = matches!(v.mode, Mode::Search) && !v.clock.yield_next && now < v.clock.fails_at;
     if !(turning || searching) || v.clock.s < 0 || v.dynamics.is_none() || !w.wrecks.is_empty() || !matches!(v.assignment.plan, SearchPlan::Random) {
-        return false;
+        return wait(v, w, rules);
     }
     // Vehicle::second for this case: the clock (positive after), not failing now, the
     // navigation's tick, not queued; serve: not yielding, then the mode's work
@@ -62,9 +64,27 @@ pub fn serve(v: &mut Vehicle, w: &mut World, rules: &Rules, rng: &mut Stream) ->
     true
 }
 
+/// A stop's waiting second (a position check's, an edge stop's or a classification's, any plan),
+/// as `Vehicle::second` serves it: the clock, the navigation's tick, the wait's count, the
+/// second's end. Returns whether it was one (if not, nothing was touched).
+#[inline(never)]
+fn wait(v: &mut Vehicle, w: &World, rules: &Rules) -> bool {
+    let waiting = matches!(v.mode, Mode::PositionCheck { .. } | Mode::EdgeStop { .. } | Mode::Classify { .. }) && v.mode.waits_left(rules) > 0;
+    if !waiting || v.clock.s < 0 || v.clock.yield_next || w.board.now >= v.clock.fails_at || v.dynamics.is_none() {
+        return false;
+    }
+    v.clock.s += 1;
+    v.tick_navigation();
+    if let Mode::PositionCheck { waited } | Mode::EdgeStop { waited } | Mode::Classify { waited, .. } = &mut v.mode {
+        *waited += 1;
+    }
+    v.end_second(false, w, rules);
+    true
+}
+
 /// `drive` (vehicle/search.rs) where none of its loop's checks can fire but the boundary's: one
 /// sub-step of random search in open water, no wreck, no target within sensor range, the move
-/// inside the lane. None: not this case (nothing touched but the controller's memo, a cache).
+/// inside the lane. None: not this case (nothing touched but caches: `try_drive_open`).
 #[inline(always)]
 fn drive(v: &mut Vehicle, w: &World, rules: &Rules) -> Option<bool> {
     // sense: nothing in range where the clearance bound says so

@@ -112,7 +112,9 @@ impl Vehicle {
 
     /// `try_drive`'s move of `len` for the ideal kinematics in still water without obstacles
     /// (events/noisy.rs), where it stays in the lane: made, and true; else false, and nothing
-    /// touched but the memo (a cache: `try_drive` then finds the same values there).
+    /// touched but the caches (the memo, the predicted headings, the deviates drawn ahead, none of
+    /// them model state: `try_drive` then computes the same values). Its sine and cosine come
+    /// from `Nav::heading_sin_cos`, the same bits as the memo's.
     #[inline(always)]
     pub(crate) fn try_drive_open(&mut self, len: f64, w: &World) -> bool {
         let Some(d) = self.dynamics.as_mut() else { return false };
