@@ -215,8 +215,10 @@ pub struct Nav {
     pub noise: Markov,
     /// Its next deviates, drawn ahead from `rng` (which gives nothing else after `new`).
     ahead: Deviates,
-    /// The true heading's sine and cosine predicted for the coming seconds.
+    /// The true heading's sine and cosine predicted for the coming seconds, where it `predicts`
+    /// them (compass noise, and lanes four to an instruction: `heading_sin_cos`).
     headings: Headings,
+    predicts: bool,
     /// The controller's last results from unchanged inputs (kinematics::Memo; no model state:
     /// kept here, in the per-vehicle state the dynamics own).
     pub memo: crate::common::kinematics::Memo,
@@ -236,7 +238,7 @@ impl Nav {
         };
         let t = if spec.gps == Gps::Bounded { -1 } else { 0 };
         let fixes = RefCell::new(Fixes { rng: gps_rng, t, e: (gx.x, gy.x), gx, gy });
-        Nav { rng, gps: spec.gps, sigma: spec.gps_sigma_m, bound: spec.gps_bound_m, fixes, t: 0, bias, noise, ahead: Deviates::default(), headings: Headings::default(), memo: Default::default() }
+        Nav { rng, gps: spec.gps, sigma: spec.gps_sigma_m, bound: spec.gps_bound_m, fixes, t: 0, bias, noise, ahead: Deviates::default(), headings: Headings::default(), predicts: noise.q > 0.0 && lanes::wide(), memo: Default::default() }
     }
 
     /// The position-fix error now, belief minus truth, m.
@@ -280,10 +282,11 @@ impl Nav {
     /// at a time (`lanes::sin_cos_heading`) for the headings the coming seconds take if the
     /// command holds, their compass noise stepped ahead from the deviates drawn ahead with
     /// `tick`'s operations. A second whose command or heading is not the one predicted (its bits)
-    /// predicts again from there. With no compass noise the controller's memo (one heading).
+    /// predicts again from there. With no compass noise the controller's memo (one heading), and
+    /// so too where lanes go two to an instruction (`lanes::wide`: there libm's call is cheaper).
     #[inline]
     pub fn heading_sin_cos(&mut self, psi_com: f64, psi: f64) -> (f64, f64) {
-        if self.noise.q <= 0.0 {
+        if !self.predicts {
             return self.memo.sin_cos(psi);
         }
         let h = &self.headings;

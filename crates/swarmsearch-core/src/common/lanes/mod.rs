@@ -257,6 +257,17 @@ fn patch_pairs(xs: &[f64; LANES], sin: &mut [f64; LANES], cos: &mut [f64; LANES]
     }
 }
 
+/// Whether batches go four lanes to an instruction here (AVX2): where they go two (SSE2), a
+/// batch's sincos costs more than libm's for the values a caller would use of it (measured,
+/// docs/performance.md), so `Nav::heading_sin_cos` predicts only here.
+#[inline]
+pub fn wide() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    return four::avx2();
+    #[cfg(not(target_arch = "x86_64"))]
+    return false;
+}
+
 /// musl's `log(x)` for x in [2^-1022, 1], each lane (`ln_with`).
 pub fn ln_unit(xs: &[f64; LANES]) -> [f64; LANES] {
     #[cfg(target_arch = "x86_64")]
