@@ -21,6 +21,18 @@ pub(crate) fn believed(pose: &crate::lane::vehicle::Pose, dynamics: &Option<Box<
     }
 }
 
+/// The ideal kinematics' controlled move of `len` from `pose` toward `psi_com` with compass
+/// error `err`: the instant turn, whose true heading is the command less the error, and the
+/// move's end along it.
+/// `sin_cos` gives the heading's sine and cosine (the controller's memo, or the navigation's
+/// prediction: the same bits).
+#[inline(always)]
+fn ideal_move(pose: &crate::lane::vehicle::Pose, psi_com: f64, err: f64, len: f64, sin_cos: impl FnOnce(f64) -> (f64, f64)) -> (f64, (f64, f64)) {
+    let psi = wrap(psi_com - err);
+    let (s, c) = sin_cos(psi);
+    (psi, (pose.x + len * c, pose.y + len * s))
+}
+
 impl Vehicle {
     /// Where the vehicle believes it is: the truth plus its position-fix error.
     #[inline]
@@ -75,10 +87,9 @@ impl Vehicle {
         let psi_com = d.nav.memo.angle(self.pose.heading);
         let (nx, ny) = match rules.motion.kinematics.model {
             KinModel::Ideal => {
-                // instant turn: the true heading is the command less the compass error
-                d.psi = wrap(psi_com - err);
-                let (s, c) = d.nav.memo.sin_cos(d.psi);
-                (self.pose.x + len * c, self.pose.y + len * s)
+                let (psi, end) = ideal_move(&self.pose, psi_com, err, len, |psi| d.nav.memo.sin_cos(psi));
+                d.psi = psi;
+                end
             }
             _ => {
                 let p = rules.motion.kinematics.advance(Pose { x: self.pose.x, y: self.pose.y, psi: d.psi }, psi_com, err, self.pose.speed, len / self.pose.speed);
@@ -97,6 +108,28 @@ impl Vehicle {
         self.pose.x = nx;
         self.pose.y = ny;
         Ok(())
+    }
+
+    /// `try_drive`'s move of `len` for the ideal kinematics in still water without obstacles
+    /// (events/noisy.rs), where it stays in the lane: made, and true; else false, and nothing
+    /// touched but the caches (the memo, the predicted headings, the deviates drawn ahead, none of
+    /// them model state: `try_drive` then computes the same values). Its sine and cosine come
+    /// from `Nav::heading_sin_cos`, the same bits as the memo's.
+    #[inline(always)]
+    pub(crate) fn try_drive_open(&mut self, len: f64, w: &World) -> bool {
+        let Some(d) = self.dynamics.as_mut() else { return false };
+        let err = d.nav.compass_error();
+        let psi_com = d.nav.memo.angle(self.pose.heading);
+        let (psi, (nx, ny)) = ideal_move(&self.pose, psi_com, err, len, |psi| d.nav.heading_sin_cos(psi_com, psi));
+        if w.field.lane.area.beyond(nx, ny, MOVE_EPS) {
+            return false;
+        }
+        d.psi = psi;
+        self.pose.px = self.pose.x;
+        self.pose.py = self.pose.y;
+        self.pose.x = nx;
+        self.pose.y = ny;
+        true
     }
 
     /// The controlled move's end `still` plus the water's drift (current.rs), as `drift_move`.
