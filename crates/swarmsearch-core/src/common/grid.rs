@@ -139,31 +139,24 @@ impl Clearance {
         let half_diag = cell * std::f64::consts::FRAC_1_SQRT_2;
         let top = cap + half_diag;
         // a cell's bound from a distance d to its centre: (d capped at top, less the half
-        // diagonal) rounded down in f32, so the stored bound never exceeds the true one; each
-        // step is monotone, so the cell's bound is the least over the circles, stamped in place
+        // diagonal) rounded down in f32, so the stored bound never exceeds the true one
         let lower = |d: f64| {
             let b = (d.min(top) - half_diag).max(0.0);
             let f = b as f32;
             if f as f64 > b { f.next_down() } else { f }
         };
-        let mut bound = vec![lower(top); nx * ny];
-        let span = |c: f64, reach: f64, n: usize| {
-            let lo = ((c - reach) / cell - 1.0).floor().max(0.0) as usize;
-            let hi = (((c + reach) / cell + 1.0).ceil().max(0.0) as usize).min(n - 1);
-            lo..=hi
+        // few circles: stamped in the f32 bounds themselves; many (rocks): in f64 distances,
+        // rounded once a cell (the same bounds either way, each step being monotone)
+        let stamps: f64 = circles.iter().map(|c| (2.0 * (top + c.2) / cell + 3.0).powi(2)).sum();
+        let bound = if stamps < (nx * ny) as f64 {
+            let mut bound = vec![lower(top); nx * ny];
+            stamp(circles, cell, top, (nx, ny), |k, d| bound[k] = bound[k].min(lower(d)));
+            bound
+        } else {
+            let mut near = vec![top; nx * ny];
+            stamp(circles, cell, top, (nx, ny), |k, d| near[k] = near[k].min(d));
+            near.into_iter().map(lower).collect()
         };
-        for &(ox, oy, r) in circles {
-            // a cell centre farther than top + r from the centre cannot get below top
-            let reach = top + r;
-            for j in span(oy, reach, ny) {
-                for i in span(ox, reach, nx) {
-                    let (cx, cy) = ((i as f64 + 0.5) * cell, (j as f64 + 0.5) * cell);
-                    let (dx, dy) = (ox - cx, oy - cy);
-                    let b = &mut bound[j * nx + i];
-                    *b = b.min(lower((dx * dx + dy * dy).sqrt() - r));
-                }
-            }
-        }
         Clearance { inv: 1.0 / cell, nx, span: (nx as f64, ny as f64), bound }
     }
 
@@ -179,6 +172,27 @@ impl Clearance {
         // cast would add a saturating cast's checks to the engine's most frequent look-up).
         let (i, j): (u32, u32) = unsafe { (fx.to_int_unchecked(), fy.to_int_unchecked()) };
         self.bound[j as usize * self.nx + i as usize] as f64
+    }
+}
+
+/// `f(cell, distance from its centre to the circle)` for every cell of an `n` = (nx, ny) grid
+/// near each circle (x, y, r): a cell centre farther than top + r from a circle's centre cannot
+/// get below top.
+fn stamp(circles: &[(f64, f64, f64)], cell: f64, top: f64, (nx, ny): (usize, usize), mut f: impl FnMut(usize, f64)) {
+    let span = |c: f64, reach: f64, n: usize| {
+        let lo = ((c - reach) / cell - 1.0).floor().max(0.0) as usize;
+        let hi = (((c + reach) / cell + 1.0).ceil().max(0.0) as usize).min(n - 1);
+        lo..=hi
+    };
+    for &(ox, oy, r) in circles {
+        let reach = top + r;
+        for j in span(oy, reach, ny) {
+            for i in span(ox, reach, nx) {
+                let (cx, cy) = ((i as f64 + 0.5) * cell, (j as f64 + 0.5) * cell);
+                let (dx, dy) = (ox - cx, oy - cy);
+                f(j * nx + i, (dx * dx + dy * dy).sqrt() - r);
+            }
+        }
     }
 }
 

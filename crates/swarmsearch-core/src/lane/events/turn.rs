@@ -46,6 +46,7 @@ impl Quiet {
             v.turn(rules, rng);
             let moved = match v.drive_open(w, rules) {
                 Some(moved) => moved,
+                None if w.water.is_some() => v.drive_in_current(w, rules, rng),
                 None => v.drive(w, rules, rng),
             };
             v.end_second(moved, w, rules);

@@ -91,35 +91,56 @@ impl Vehicle {
     }
 
     /// `drive` where none of its loop's checks can fire but the boundary's: one sub-step (a
-    /// quiet run's), ideal motion, random search, no obstacle or wreck, no target within sensor
-    /// range, the move inside the lane (in a current: the move as `drift_move` settles it, held
-    /// at the edge or not). None: not this case (nothing touched).
+    /// quiet run's), ideal motion, random search, no obstacle, wreck or current, no target
+    /// within sensor range, the move inside the lane. None: not this case (nothing touched).
     /// (The one-pass turn second's, lane/events/turn.rs: drive itself stays as it was.)
     #[inline(always)]
     pub(crate) fn drive_open(&mut self, w: &World, rules: &Rules) -> Option<bool> {
-        if !rules.motion.straight_runs()
-            || self.dynamics.is_some()
-            || !matches!(self.mode, Mode::Search)
-            || !matches!(self.assignment.plan, SearchPlan::Random)
-            || !w.obstacles.is_empty()
-            || !w.wrecks.is_empty()
-            || w.field.target_clearance.at(self.pose.x, self.pose.y) <= rules.sensor.r + 1e-7
-        {
+        if w.water.is_some() || !self.open_second(w, rules) {
             return None;
         }
         // the sub-step's length, as drive's loop makes it (speed / 1)
-        let len = self.pose.speed / rules.motion.substeps as f64;
-        let (nx, ny) = match &w.water {
-            None => {
-                let (nx, ny) = self.ahead(self.pose.heading, len);
-                if w.field.lane.area.beyond(nx, ny, crate::lane::motion::MOVE_EPS) {
-                    return None;
-                }
-                (nx, ny)
+        let (nx, ny) = self.ahead(self.pose.heading, self.pose.speed / rules.motion.substeps as f64);
+        if w.field.lane.area.beyond(nx, ny, crate::lane::motion::MOVE_EPS) {
+            return None;
+        }
+        Some(self.open_move(nx, ny, w, rules))
+    }
+
+    /// `drive_open` in a uniform current: the move `drift_move`'s sum, settled (held at the
+    /// lane's edge or not); else `drive` (refused or swept out; nothing touched before).
+    /// Out of line, so that still water's one-pass second does not carry it.
+    #[inline(never)]
+    pub(crate) fn drive_in_current(&mut self, w: &mut World, rules: &Rules, rng: &mut Stream) -> bool {
+        if let Some(water) = w.water.as_ref().filter(|_| self.open_second(w, rules)) {
+            let len = self.pose.speed / rules.motion.substeps as f64;
+            let (x, y, h) = (self.pose.x, self.pose.y, self.pose.heading);
+            let cmd = (h.x * len, h.y * len);
+            let d = water.drift(x, y, w.board.now);
+            let end = (x + (cmd.0 + d.0), y + (cmd.1 + d.1));
+            if let Ground::Move(nx, ny) = current::settle(&w.field.lane.area, water, (x + cmd.0, y + cmd.1), end, d, crate::lane::motion::MOVE_EPS) {
+                return self.open_move(nx, ny, w, rules);
             }
-            Some(water) => self.drift_open(len, water, w)?,
-        };
-        // sense: nothing in range; the move (try_move); the boundary check (chk_bnd_area)
+        }
+        self.drive(w, rules, rng)
+    }
+
+    /// Whether none of drive's loop's checks can fire but the boundary's, whatever the move.
+    #[inline(always)]
+    fn open_second(&self, w: &World, rules: &Rules) -> bool {
+        rules.motion.straight_runs()
+            && self.dynamics.is_none()
+            && matches!(self.mode, Mode::Search)
+            && matches!(self.assignment.plan, SearchPlan::Random)
+            && w.obstacles.is_empty()
+            && w.wrecks.is_empty()
+            && w.field.target_clearance.at(self.pose.x, self.pose.y) > rules.sensor.r + 1e-7
+    }
+
+    /// The open second's move to (nx, ny): sensing found nothing in range; the move
+    /// (try_move); the boundary check (chk_bnd_area). Returns that it moved.
+    #[inline(always)]
+    fn open_move(&mut self, nx: f64, ny: f64, w: &World, rules: &Rules) -> bool {
         self.memory.missed = None;
         self.pose.px = self.pose.x;
         self.pose.py = self.pose.y;
@@ -132,21 +153,7 @@ impl Vehicle {
         if edge.stops(rules.boundary.edge_band_stop) {
             self.mode = Mode::EdgeStop { waited: 0 };
         }
-        Some(true)
-    }
-
-    /// Where `drive_open`'s move ends in a current: `drift_move`'s sum, settled (None: refused
-    /// or swept out, for `drive`).
-    #[inline(never)]
-    fn drift_open(&self, len: f64, water: &current::Water, w: &World) -> Option<(f64, f64)> {
-        let (x, y, h) = (self.pose.x, self.pose.y, self.pose.heading);
-        let cmd = (h.x * len, h.y * len);
-        let d = water.drift(x, y, w.board.now);
-        let end = (x + (cmd.0 + d.0), y + (cmd.1 + d.1));
-        match current::settle(&w.field.lane.area, water, (x + cmd.0, y + cmd.1), end, d, crate::lane::motion::MOVE_EPS) {
-            Ground::Move(nx, ny) => Some((nx, ny)),
-            _ => None,
-        }
+        true
     }
 
     /// The zone's edge reflected the heading: a Lévy flight ends, the next begins from here
