@@ -30,6 +30,17 @@ impl Quiet {
     /// not, nothing was touched).
     #[inline]
     pub fn serve_turn(&mut self, v: &mut Vehicle, t: u32, w: &mut World, rules: &Rules, rng: &mut Stream) -> bool {
+        self.serve_turn_with::<false>(v, t, w, rules, rng)
+    }
+
+    /// `serve_turn` in a uniform current (out of line: still water's does not carry it).
+    #[inline(never)]
+    pub fn serve_turn_in_current(&mut self, v: &mut Vehicle, t: u32, w: &mut World, rules: &Rules, rng: &mut Stream) -> bool {
+        self.serve_turn_with::<true>(v, t, w, rules, rng)
+    }
+
+    #[inline(always)]
+    fn serve_turn_with<const CURRENT: bool>(&mut self, v: &mut Vehicle, t: u32, w: &mut World, rules: &Rules, rng: &mut Stream) -> bool {
         // (random search: the Lévy walk's and the CRW's seconds go through the mode machine)
         if !v.turns_now(t, rules) || v.dynamics.is_some() || !w.wrecks.is_empty() || v.clock.s < 0 || !matches!(v.assignment.plan, SearchPlan::Random) {
             return false;
@@ -46,7 +57,7 @@ impl Quiet {
             v.turn(rules, rng);
             let moved = match v.drive_open(w, rules) {
                 Some(moved) => moved,
-                None if w.water.is_some() => v.drive_in_current(w, rules, rng),
+                None if CURRENT => v.drive_in_current(w, rules, rng),
                 None => v.drive(w, rules, rng),
             };
             v.end_second(moved, w, rules);
@@ -54,46 +65,49 @@ impl Quiet {
         self.synced = t;
         self.until = t;
         self.moves_until = t;
-        self.plan_after_turn(v, t, w, rules);
+        self.plan_after_turn::<CURRENT>(v, t, w, rules);
         true
     }
 
     /// The quiet run after a turn second in open water: with nothing within reach of any heading
     /// (no target's sensor range, no edge band) it lasts to the next heading change, as
-    /// `Quiet::plan` finds it by the same bounds (in a current: at its ground speed, within the
-    /// update window); anything else is planned by `Quiet::plan`.
+    /// `Quiet::plan` finds it by the same bounds; anything else is planned by `Quiet::plan`.
     #[inline]
-    fn plan_after_turn(&mut self, v: &Vehicle, t: u32, w: &World, rules: &Rules) {
+    fn plan_after_turn<const CURRENT: bool>(&mut self, v: &Vehicle, t: u32, w: &World, rules: &Rules) {
         if !matches!(v.mode, Mode::Search) || v.memory.missed.is_some() {
             return self.plan(v, t, w, rules);
         }
-        let zone = &w.field.lane.zone_areas[v.assignment.zone];
-        let h = v.pose.heading;
-        if w.water.is_none() {
-            let s = v.pose.speed;
-            let turn = v.seconds_to_turn(rules);
-            let reach = turn as f64 * s + 1e-6;
-            let nearest = w.field.target_clearance.at(v.pose.x, v.pose.y);
-            if zone.reaches_band(v.pose.x, v.pose.y, reach, w.field.lane.band) || rules.sensor.may_sense_within(nearest, reach) {
-                return self.plan(v, t, w, rules);
-            }
-            self.step = (v.pose.heading.x * s, v.pose.heading.y * s);
-            self.moves_until = t + turn;
-            self.turns = true;
-            self.until = t + turn + rules.search.position_check_s;
-            return;
+        if CURRENT {
+            return self.plan_after_turn_in_current(v, t, w, rules);
         }
-        let (s, step, window) = match &w.water {
-            None => (v.pose.speed, (h.x * v.pose.speed, h.y * v.pose.speed), u32::MAX),
-            // (a polygon zone's test below holds only inside it: Quiet::plan asks)
-            Some(_) if matches!(zone, Area::Poly(_)) => return self.plan(v, t, w, rules),
-            Some(water) => {
-                let (step, g, end) = water.run_step(h.x, h.y, v.pose.speed, v.pose.x, v.pose.y, t + 1);
-                (g, step, end)
-            }
-        };
+        let s = v.pose.speed;
         let turn = v.seconds_to_turn(rules);
         // Quiet::plan's first test, and its margin
+        let reach = turn as f64 * s + 1e-6;
+        let zone = &w.field.lane.zone_areas[v.assignment.zone];
+        let nearest = w.field.target_clearance.at(v.pose.x, v.pose.y);
+        if zone.reaches_band(v.pose.x, v.pose.y, reach, w.field.lane.band) || rules.sensor.may_sense_within(nearest, reach) {
+            return self.plan(v, t, w, rules);
+        }
+        self.step = (v.pose.heading.x * s, v.pose.heading.y * s);
+        self.moves_until = t + turn;
+        self.turns = true;
+        self.until = t + turn + rules.search.position_check_s;
+    }
+
+    /// `plan_after_turn` in a uniform current: the same first test at the ground speed, within
+    /// the update window (out of line: still water's one-pass second does not carry it).
+    #[inline(never)]
+    fn plan_after_turn_in_current(&mut self, v: &Vehicle, t: u32, w: &World, rules: &Rules) {
+        let zone = &w.field.lane.zone_areas[v.assignment.zone];
+        let h = v.pose.heading;
+        let Some(water) = w.water.as_ref() else { return self.plan(v, t, w, rules) };
+        // (a polygon zone's test below holds only inside it: Quiet::plan asks)
+        if matches!(zone, Area::Poly(_)) {
+            return self.plan(v, t, w, rules);
+        }
+        let (step, s, window) = water.run_step(h.x, h.y, v.pose.speed, v.pose.x, v.pose.y, t + 1);
+        let turn = v.seconds_to_turn(rules);
         let reach = turn as f64 * s + 1e-6;
         let nearest = w.field.target_clearance.at(v.pose.x, v.pose.y);
         if (window != u32::MAX && window - t < turn) || zone.reaches_band(v.pose.x, v.pose.y, reach, w.field.lane.band) || rules.sensor.may_sense_within(nearest, reach) {
