@@ -7,22 +7,22 @@
 //! compares the bits with `libm`'s on millions of arguments.
 
 // libm-0.2.16/src/math/k_sin.rs (the bits its comments give)
-const S1: f64 = f64::from_bits(0xbfc5_5555_5555_5549); // -1.66666666666666324348e-01
-const S2: f64 = f64::from_bits(0x3f81_1111_1110_f8a6); // 8.33333333332248946124e-03
-const S3: f64 = f64::from_bits(0xbf2a_01a0_19c1_61d5); // -1.98412698298579493134e-04
-const S4: f64 = f64::from_bits(0x3ec7_1de3_57b1_fe7d); // 2.75573137070700676789e-06
-const S5: f64 = f64::from_bits(0xbe5a_e5e6_8a2b_9ceb); // -2.50507602534068634195e-08
-const S6: f64 = f64::from_bits(0x3de5_d93a_5acf_d57c); // 1.58969099521155010221e-10
+pub(crate) const S1: f64 = f64::from_bits(0xbfc5_5555_5555_5549); // -1.66666666666666324348e-01
+pub(crate) const S2: f64 = f64::from_bits(0x3f81_1111_1110_f8a6); // 8.33333333332248946124e-03
+pub(crate) const S3: f64 = f64::from_bits(0xbf2a_01a0_19c1_61d5); // -1.98412698298579493134e-04
+pub(crate) const S4: f64 = f64::from_bits(0x3ec7_1de3_57b1_fe7d); // 2.75573137070700676789e-06
+pub(crate) const S5: f64 = f64::from_bits(0xbe5a_e5e6_8a2b_9ceb); // -2.50507602534068634195e-08
+pub(crate) const S6: f64 = f64::from_bits(0x3de5_d93a_5acf_d57c); // 1.58969099521155010221e-10
 // libm-0.2.16/src/math/k_cos.rs
-const C1: f64 = f64::from_bits(0x3fa5_5555_5555_554c); // 4.16666666666666019037e-02
-const C2: f64 = f64::from_bits(0xbf56_c16c_16c1_5177); // -1.38888888888741095749e-03
-const C3: f64 = f64::from_bits(0x3efa_01a0_19cb_1590); // 2.48015872894767294178e-05
-const C4: f64 = f64::from_bits(0xbe92_7e4f_809c_52ad); // -2.75573143513906633035e-07
-const C5: f64 = f64::from_bits(0x3e21_ee9e_bdb4_b1c4); // 2.08757232129817482790e-09
-const C6: f64 = f64::from_bits(0xbda8_fae9_be88_38d4); // -1.13596475577881948265e-11
+pub(crate) const C1: f64 = f64::from_bits(0x3fa5_5555_5555_554c); // 4.16666666666666019037e-02
+pub(crate) const C2: f64 = f64::from_bits(0xbf56_c16c_16c1_5177); // -1.38888888888741095749e-03
+pub(crate) const C3: f64 = f64::from_bits(0x3efa_01a0_19cb_1590); // 2.48015872894767294178e-05
+pub(crate) const C4: f64 = f64::from_bits(0xbe92_7e4f_809c_52ad); // -2.75573143513906633035e-07
+pub(crate) const C5: f64 = f64::from_bits(0x3e21_ee9e_bdb4_b1c4); // 2.08757232129817482790e-09
+pub(crate) const C6: f64 = f64::from_bits(0xbda8_fae9_be88_38d4); // -1.13596475577881948265e-11
 // libm-0.2.16/src/math/rem_pio2.rs
-const PIO2_1: f64 = f64::from_bits(0x3ff9_21fb_5440_0000); // 1.57079632673412561417e+00
-const PIO2_1T: f64 = f64::from_bits(0x3dd0_b461_1a62_6331); // 6.07710050650619224932e-11
+pub(crate) const PIO2_1: f64 = f64::from_bits(0x3ff9_21fb_5440_0000); // 1.57079632673412561417e+00
+pub(crate) const PIO2_1T: f64 = f64::from_bits(0x3dd0_b461_1a62_6331); // 6.07710050650619224932e-11
 
 /// `libm::sincos(x)`, out of line (the arguments the inlined copy leaves to it).
 #[cold]
@@ -33,12 +33,12 @@ fn sincos_libm(x: f64) -> (f64, f64) {
 
 /// `k_sin(x, y, iy)` and `k_cos(x, y)` of one reduced argument: their polynomials share x * x.
 #[inline(always)]
-fn kernels<const REDUCED: bool>(x: f64, y: f64) -> (f64, f64) {
+fn kernels(x: f64, y: f64, reduced: bool) -> (f64, f64) {
     let z = x * x;
     let w = z * z;
     let rs = S2 + z * (S3 + z * S4) + z * w * (S5 + z * S6);
     let v = z * x;
-    let s = if REDUCED { x - ((z * (0.5 * y - v * rs) - y) - v * S1) } else { x + v * (S1 + z * rs) };
+    let s = if reduced { x - ((z * (0.5 * y - v * rs) - y) - v * S1) } else { x + v * (S1 + z * rs) };
     let rc = z * (C1 + z * (C2 + z * C3)) + w * w * (C4 + z * (C5 + z * C6));
     let hz = 0.5 * z;
     let w = 1.0 - hz;
@@ -55,7 +55,7 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
         if ix < 0x3e46_a09e {
             return sincos_libm(x);
         }
-        return kernels::<false>(x, 0.0);
+        return kernels(x, 0.0, false);
     }
     // |x| ~<= 5pi/4 but ~= pi/2 or pi (rem_pio2's medium case): one subtraction of n pi/2
     if ix > 0x400f_6a7a || (ix & 0xfffff) == 0x921fb {
@@ -73,7 +73,7 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
             let y0 = z + PIO2_1T;
             (y0, (z - y0) + PIO2_1T)
         };
-        let (s, c) = kernels::<true>(y0, y1);
+        let (s, c) = kernels(y0, y1, true);
         if !neg { (c, -s) } else { (-c, s) }
     } else {
         // n = +-2
@@ -86,7 +86,7 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
             let y0 = z + 2.0 * PIO2_1T;
             (y0, (z - y0) + 2.0 * PIO2_1T)
         };
-        let (s, c) = kernels::<true>(y0, y1);
+        let (s, c) = kernels(y0, y1, true);
         (-s, -c)
     }
 }
@@ -125,16 +125,7 @@ fn sin_cos_regular(x: f64) -> (f64, f64) {
     let z0 = x - k;
     let y0 = z0 - kt;
     let y = (z0 - y0) - kt;
-    let x = y0;
-    let z = x * x;
-    let w = z * z;
-    let rs = S2 + z * (S3 + z * S4) + z * w * (S5 + z * S6);
-    let v = z * x;
-    let s = if reduced { x - ((z * (0.5 * y - v * rs) - y) - v * S1) } else { x + v * (S1 + z * rs) };
-    let rc = z * (C1 + z * (C2 + z * C3)) + w * w * (C4 + z * (C5 + z * C6));
-    let hz = 0.5 * z;
-    let w = 1.0 - hz;
-    let c = w + (((1.0 - w) - hz) + (z * rc - x * y));
+    let (s, c) = kernels(y0, y, reduced);
     // the quadrant n (0, 1, 2 or 3 = -1): sin is s, c, -s, -c and cos c, -s, -c, s
     let odd = reduced & !two;
     let (a, b) = if odd { (c, s) } else { (s, c) };

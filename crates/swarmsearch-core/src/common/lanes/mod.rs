@@ -14,6 +14,7 @@
 #![allow(clippy::excessive_precision)]
 
 use crate::common::math;
+use crate::common::trig::{C1, C2, C3, C4, C5, C6, PIO2_1, PIO2_1T, S1, S2, S3, S4, S5, S6};
 use std::ops::{Add, Div, Mul, Sub};
 
 mod two;
@@ -61,8 +62,9 @@ pub(crate) trait Mask: Copy {
 /// Values per batch.
 pub const LANES: usize = 8;
 
-// musl's constants (libm 0.2.16: log.rs, k_sin.rs, k_cos.rs, rem_pio2.rs), digit for digit (its
-// literals, kept as written there: clippy's excessive_precision is allowed for them above)
+// musl's log constants (libm 0.2.16: log.rs), digit for digit (its literals, kept as written
+// there: clippy's excessive_precision is allowed for them above); k_sin's, k_cos's and
+// rem_pio2's are the scalar copies' (common/trig.rs)
 const LN2_HI: f64 = 6.93147180369123816490e-01;
 const LN2_LO: f64 = 1.90821492927058770002e-10;
 const LG1: f64 = 6.666666666666735130e-01;
@@ -72,20 +74,6 @@ const LG4: f64 = 2.222219843214978396e-01;
 const LG5: f64 = 1.818357216161805012e-01;
 const LG6: f64 = 1.531383769920937332e-01;
 const LG7: f64 = 1.479819860511658591e-01;
-const S1: f64 = -1.66666666666666324348e-01;
-const S2: f64 = 8.33333333332248946124e-03;
-const S3: f64 = -1.98412698298579493134e-04;
-const S4: f64 = 2.75573137070700676789e-06;
-const S5: f64 = -2.50507602534068634195e-08;
-const S6: f64 = 1.58969099521155010221e-10;
-const C1: f64 = 4.16666666666666019037e-02;
-const C2: f64 = -1.38888888888741095749e-03;
-const C3: f64 = 2.48015872894767294178e-05;
-const C4: f64 = -2.75573143513906633035e-07;
-const C5: f64 = 2.08757232129817482790e-09;
-const C6: f64 = -1.13596475577881948265e-11;
-const PIO2_1: f64 = 1.57079632673412561417e+00;
-const PIO2_1T: f64 = 6.07710050650619224932e-11;
 
 #[inline(always)]
 fn k<L: Lane>(c: f64) -> L {
