@@ -80,19 +80,8 @@ impl Quiet {
         if CURRENT {
             return self.plan_after_turn_in_current(v, t, w, rules);
         }
-        let s = v.pose.speed;
-        let turn = v.seconds_to_turn(rules);
-        // Quiet::plan's first test, and its margin
-        let reach = turn as f64 * s + 1e-6;
-        let zone = &w.field.lane.zone_areas[v.assignment.zone];
-        let nearest = w.field.target_clearance.at(v.pose.x, v.pose.y);
-        if zone.reaches_band(v.pose.x, v.pose.y, reach, w.field.lane.band) || rules.sensor.may_sense_within(nearest, reach) {
-            return self.plan(v, t, w, rules);
-        }
-        self.step = (v.pose.heading.x * s, v.pose.heading.y * s);
-        self.moves_until = t + turn;
-        self.turns = true;
-        self.until = t + turn + rules.search.position_check_s;
+        let (s, h) = (v.pose.speed, v.pose.heading);
+        self.run_to_turn(v, t, w, rules, s, (h.x * s, h.y * s), u32::MAX);
     }
 
     /// `plan_after_turn` in a uniform current: the same first test at the ground speed, within
@@ -107,8 +96,18 @@ impl Quiet {
             return self.plan(v, t, w, rules);
         }
         let (step, s, window) = water.run_step(h.x, h.y, v.pose.speed, v.pose.x, v.pose.y, t + 1);
+        self.run_to_turn(v, t, w, rules, s, step, window);
+    }
+
+    /// The run to the next heading change at ground speed `s` and `step` a second, if nothing is
+    /// within its reach (Quiet::plan's first test, and its margin) and it ends within the update
+    /// window `window` (u32::MAX: still water); else `Quiet::plan`.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn run_to_turn(&mut self, v: &Vehicle, t: u32, w: &World, rules: &Rules, s: f64, step: (f64, f64), window: u32) {
         let turn = v.seconds_to_turn(rules);
         let reach = turn as f64 * s + 1e-6;
+        let zone = &w.field.lane.zone_areas[v.assignment.zone];
         let nearest = w.field.target_clearance.at(v.pose.x, v.pose.y);
         if (window != u32::MAX && window - t < turn) || zone.reaches_band(v.pose.x, v.pose.y, reach, w.field.lane.band) || rules.sensor.may_sense_within(nearest, reach) {
             return self.plan(v, t, w, rules);
