@@ -41,6 +41,23 @@ fn with_rocks_memory_and_odd_fleet() {
 }
 
 #[test]
+fn transit_among_rocks_and_shapes() {
+    // quiet transits between obstacles: rocks across both release edges' paths (pockets against
+    // the edge, detours), one just clear of the path, a hedgehog and a wire on them, 6 m
+    // clearance steps between; the straight and the random-heading transit
+    let rows = json!([{"kind": "rock", "x_m": 0.8, "y_m": 40.0, "diameter_m": 2.0},
+                      {"kind": "rock", "x_m": 1.5, "y_m": 70.0, "diameter_m": 2.0},
+                      {"kind": "rock", "x_m": 44.0, "y_m": 55.0, "diameter_m": 3.0},
+                      {"kind": "rock", "x_m": 2.0, "y_m": 100.0, "diameter_m": 0.0},
+                      {"kind": "hedgehog", "x_m": 1.0, "y_m": 130.0, "size_m": 1.6, "rotation_deg": 10.0},
+                      {"kind": "wire", "points": [[40.0, 150.0], [45.72, 152.0]]}]);
+    for transit in ["straight", "random-heading"] {
+        same(json!({"obstacles": {"count": 20, "rows": rows}, "fleet": {"vehicles": 30, "transit": transit},
+                    "mission": {"duration_s": 2400}}), 1..3, 2);
+    }
+}
+
+#[test]
 fn detection_probability_edge_stops_and_no_avoidance() {
     same(json!({"sensor": {"detection_p": 0.7}, "boundary": {"edge_band_stop": "always"},
                 "avoidance": {"vehicle_distance_m": 0.0}, "fleet": {"vehicles": 50}, "mission": {"duration_s": 3600}}), 1..3, 1);

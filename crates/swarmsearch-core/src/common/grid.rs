@@ -145,16 +145,17 @@ impl Clearance {
             let f = b as f32;
             if f as f64 > b { f.next_down() } else { f }
         };
-        // few circles: stamped in the f32 bounds themselves; many (rocks): in f64 distances,
-        // rounded once a cell (the same bounds either way, each step being monotone)
+        // few circles (stamps under half the cells: targets): stamped in the f32 bounds
+        // themselves; many (rocks): in f64 distances a row at a time, rounded once a cell (the
+        // same bounds either way, each step being monotone)
         let stamps: f64 = circles.iter().map(|c| (2.0 * (top + c.2) / cell + 3.0).powi(2)).sum();
-        let bound = if stamps < (nx * ny) as f64 {
+        let bound = if 2.0 * stamps < (nx * ny) as f64 {
             let mut bound = vec![lower(top); nx * ny];
             stamp(circles, cell, top, (nx, ny), |k, d| bound[k] = bound[k].min(lower(d)));
             bound
         } else {
             let mut near = vec![top; nx * ny];
-            stamp(circles, cell, top, (nx, ny), |k, d| near[k] = near[k].min(d));
+            stamp_rows(circles, cell, top, (nx, ny), &mut near);
             near.into_iter().map(lower).collect()
         };
         Clearance { inv: 1.0 / cell, nx, span: (nx as f64, ny as f64), bound }
@@ -175,22 +176,46 @@ impl Clearance {
     }
 }
 
+/// The cells of an `n`-cell axis near a circle's centre `c` (a cell centre farther than `reach`
+/// = top + r from a circle's centre cannot get below top).
+fn span(c: f64, reach: f64, cell: f64, n: usize) -> std::ops::RangeInclusive<usize> {
+    let lo = ((c - reach) / cell - 1.0).floor().max(0.0) as usize;
+    let hi = (((c + reach) / cell + 1.0).ceil().max(0.0) as usize).min(n - 1);
+    lo..=hi
+}
+
 /// `f(cell, distance from its centre to the circle)` for every cell of an `n` = (nx, ny) grid
-/// near each circle (x, y, r): a cell centre farther than top + r from a circle's centre cannot
-/// get below top.
+/// near each circle (x, y, r).
 fn stamp(circles: &[(f64, f64, f64)], cell: f64, top: f64, (nx, ny): (usize, usize), mut f: impl FnMut(usize, f64)) {
-    let span = |c: f64, reach: f64, n: usize| {
-        let lo = ((c - reach) / cell - 1.0).floor().max(0.0) as usize;
-        let hi = (((c + reach) / cell + 1.0).ceil().max(0.0) as usize).min(n - 1);
-        lo..=hi
-    };
     for &(ox, oy, r) in circles {
         let reach = top + r;
-        for j in span(oy, reach, ny) {
-            for i in span(ox, reach, nx) {
+        for j in span(oy, reach, cell, ny) {
+            for i in span(ox, reach, cell, nx) {
                 let (cx, cy) = ((i as f64 + 0.5) * cell, (j as f64 + 0.5) * cell);
                 let (dx, dy) = (ox - cx, oy - cy);
                 f(j * nx + i, (dx * dx + dy * dy).sqrt() - r);
+            }
+        }
+    }
+}
+
+/// `stamp` into `near` (each cell: the least distance so far), a row at a time over the cells'
+/// centres, so the compiler does it in vector lanes (the same distances, each the least).
+fn stamp_rows(circles: &[(f64, f64, f64)], cell: f64, top: f64, (nx, ny): (usize, usize), near: &mut [f64]) {
+    let centres: Vec<f64> = (0..nx).map(|i| (i as f64 + 0.5) * cell).collect();
+    for &(ox, oy, r) in circles {
+        let reach = top + r;
+        let cols = span(ox, reach, cell, nx);
+        let xs = &centres[cols.clone()];
+        for j in span(oy, reach, cell, ny) {
+            let dy = oy - (j as f64 + 0.5) * cell;
+            let dy2 = dy * dy;
+            let row = &mut near[j * nx + cols.start()..=j * nx + cols.end()];
+            for (n, &cx) in row.iter_mut().zip(xs) {
+                let dx = ox - cx;
+                let d = (dx * dx + dy2).sqrt() - r;
+                // (no distance is NaN: the plain comparison, a vector minimum)
+                *n = if d < *n { d } else { *n };
             }
         }
     }
@@ -203,8 +228,15 @@ mod clearance_tests {
 
     #[test]
     fn clearance_never_exceeds_the_true_distance() {
+        // 5 circles take the few circles' way (stamped in f32), 60 the many's (rows in f64)
+        for n in [5, 60] {
+            clearance_of(n);
+        }
+    }
+
+    fn clearance_of(n: usize) {
         let mut s = crate::common::rng::Stream::new(4, 0);
-        let pts: Vec<(f64, f64, f64)> = (0..60).map(|_| (s.range(0.0, 45.0), s.range(0.0, 380.0), s.range(0.0, 1.5))).collect();
+        let pts: Vec<(f64, f64, f64)> = (0..n).map(|_| (s.range(0.0, 45.0), s.range(0.0, 380.0), s.range(0.0, 1.5))).collect();
         let true_d = |x: f64, y: f64| pts.iter().map(|p| math::hypot(p.0 - x, p.1 - y) - p.2).fold(f64::INFINITY, f64::min);
         let c = Clearance::around(45.0, 380.0, 0.5, 6.0, &pts);
         for _ in 0..20_000 {

@@ -40,7 +40,8 @@ impl Model {
         let rules = &self.rules;
         let coasting = !self.needs_plain();
         let open = coasting && turn::open(w, rules);
-        let still = w.water.is_none();
+        // which one-pass second: still open water's (inline), among obstacles, in a current
+        let (bare, still) = (w.water.is_none() && w.obstacles.is_empty(), w.water.is_none());
         let noisy = noisy::open(w, rules);
         let mut full = Wheel::new(fleet.len());
         let mut quiet = vec![Quiet::default(); fleet.len()];
@@ -68,7 +69,14 @@ impl Model {
                     }
                     q.catch_up(v, t - 1);
                     // the common full second in one pass (turn.rs), else the mode machine's
-                    let served = open && if still { q.serve_turn(v, t, w, rules, rng) } else { q.serve_turn_in_current(v, t, w, rules, rng) };
+                    let served = open
+                        && if bare {
+                            q.serve_turn(v, t, w, rules, rng)
+                        } else if still {
+                            q.serve_turn_among(v, t, w, rules, rng)
+                        } else {
+                            q.serve_turn_in_current(v, t, w, rules, rng)
+                        };
                     if !served {
                         if !(noisy && noisy::serve(v, w, rules, rng)) {
                             v.second(w, rules, rng);

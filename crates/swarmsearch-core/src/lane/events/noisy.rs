@@ -69,7 +69,7 @@ pub fn serve(v: &mut Vehicle, w: &mut World, rules: &Rules, rng: &mut Stream) ->
 /// second's end. Returns whether it was one (if not, nothing was touched).
 #[inline(never)]
 fn wait(v: &mut Vehicle, w: &World, rules: &Rules) -> bool {
-    let waiting = matches!(v.mode, Mode::PositionCheck { .. } | Mode::EdgeStop { .. } | Mode::Classify { .. }) && v.mode.waits_left(rules) > 0;
+    let waiting = matches!(v.mode, Mode::PositionCheck { .. } | Mode::EdgeStop { .. } | Mode::Classify { .. }) && v.mode.waits_left(w.board.now, rules) > 0;
     if !waiting || v.clock.s < 0 || v.clock.yield_next || w.board.now >= v.clock.fails_at || v.dynamics.is_none() {
         return false;
     }

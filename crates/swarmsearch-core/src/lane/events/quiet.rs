@@ -42,7 +42,7 @@ pub struct Quiet {
 impl Quiet {
     /// The quiet seconds of `v` up to `t` (within the current run) replayed: for a stopped
     /// vehicle, the clock and its wait counter (all that a full second of a position check, edge
-    /// stop or classification does before its last second); for a searching or transiting one,
+    /// stop, classification or a mapping's stop does before its last second); for a searching or transiting one,
     /// the clock and the straight moves (all that a full second does when nothing is met: drive
     /// with one sub-step, then the TBHC check), in the same additions, one second at a time, as
     /// full seconds would make them; a queued vehicle only counts its clock.
@@ -58,6 +58,7 @@ impl Quiet {
         v.clock.s += k as i64;
         match &mut v.mode {
             Mode::PositionCheck { waited } | Mode::EdgeStop { waited } | Mode::Classify { waited, .. } => *waited += k,
+            Mode::Circumnavigate(m) => m.waited(k),
             Mode::Search | Mode::Transit => {
                 let last = t.min(self.moves_until);
                 if last < from {
@@ -114,7 +115,7 @@ impl Quiet {
     pub fn plan(&mut self, v: &Vehicle, t: u32, w: &World, rules: &Rules) {
         self.until = t;
         self.moves_until = t;
-        let waits = v.mode.waits_left(rules);
+        let waits = v.mode.waits_left(t, rules);
         if waits > 0 {
             self.until = t + waits;
             return;
@@ -216,12 +217,15 @@ impl Quiet {
     }
 
     /// After a full second in transit (II.C: straight up the lane, sensing nothing): the moves
-    /// before the one that reaches the zone are quiet, in a rectangular lane without obstacles
-    /// (where transit slides round nothing), on a transit up the lane (the step gains y). In a
-    /// current, the moves that settle alike (`run_moves`: drifting, or held at the lane's side).
+    /// before the one that reaches the zone are quiet, in a rectangular lane, on a transit up the
+    /// lane (the step gains y). Among obstacles (still water), those that stay clear of every
+    /// obstacle (the clearance map's bound), where the detour keeps the heading
+    /// (`Vehicle::transits_on`). In a current without obstacles, the moves that settle alike
+    /// (`run_moves`: drifting, or held at the lane's side).
     fn plan_transit(&mut self, v: &Vehicle, t: u32, w: &World, rules: &Rules) {
         let lane = &w.field.lane;
-        if !rules.motion.straight_runs() || !w.obstacles.is_empty() || lane.shaped() {
+        let among = !w.obstacles.is_empty();
+        if !rules.motion.straight_runs() || lane.shaped() || (among && (w.water.is_some() || !v.transits_on())) {
             return;
         }
         let h = v.pose.heading;
@@ -239,7 +243,16 @@ impl Quiet {
             return;
         }
         // the k-th move stays short of the zone (plan.arrived: y >= its low edge) for k <= j
-        let j = floor((lane.zone(v.assignment.zone).0 - v.pose.y - EPS) / dy).min((window - t) as f64).min(settled);
+        let mut j = floor((lane.zone(v.assignment.zone).0 - v.pose.y - EPS) / dy).min((window - t) as f64).min(settled);
+        if among {
+            // every move's end in the lane (transit_detour's `free`; x stays, y grows) and clear
+            // of every obstacle
+            let (x, y) = (v.pose.x, v.pose.y);
+            if !(lane.area.contains(x, y + dy) && lane.area.contains(x, y + j * dy)) {
+                return;
+            }
+            j = j.min(rules.obstacles.clear_moves(w.obstacles.gap(x, y), dy));
+        }
         if j >= 1.0 {
             self.step = (dx, dy);
             self.moves_until = t + j.min(1e6) as u32;

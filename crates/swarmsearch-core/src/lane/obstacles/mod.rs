@@ -55,14 +55,15 @@ impl Obstacles {
 
     /// Rocks (as rings of points) and shapes (with their own clearance map: `gap` reads both).
     pub fn with_shapes(width: f64, length: f64, rocks: Vec<Rock>, shapes: Vec<Shape>) -> Obstacles {
-        let mut points = Vec::new();
-        let mut point_rock = Vec::new();
+        let count = rocks::point_count(&rocks);
+        let (mut points, mut point_rock) = (Vec::with_capacity(count), Vec::with_capacity(count));
         for (i, r) in rocks.iter().enumerate() {
             let n = ring_points(r.diameter);
             let th = std::f64::consts::TAU / n as f64;
             for k in 0..n {
-                let a = k as f64 * th;
-                points.push((r.x + r.diameter / 2.0 * math::cos(a), r.y + r.diameter / 2.0 * math::sin(a)));
+                // (sin_cos: sin's and cos's kernels on one reduction, the same bits; tested below)
+                let (sin, cos) = math::sin_cos(k as f64 * th);
+                points.push((r.x + r.diameter / 2.0 * cos, r.y + r.diameter / 2.0 * sin));
                 point_rock.push(i as u32);
             }
         }
@@ -141,6 +142,14 @@ impl Obstacles {
     pub fn gap(&self, x: f64, y: f64) -> f64 {
         let rocks = if self.rocks.is_empty() { f64::INFINITY } else { self.clearance.at(x, y) };
         if self.shapes.is_empty() { rocks } else { rocks.min(self.shapes.clearance.at(x, y)) }
+    }
+
+    /// Whether no obstacle is within `r` of (x, y) (`gap`'s bound): the obstacle sensor finds
+    /// none within `r` there, and no straight move of length up to `r` from there is stopped by
+    /// one (`blocks`).
+    #[inline(always)]
+    pub fn clear_within(&self, x: f64, y: f64, r: f64) -> bool {
+        self.is_empty() || self.gap(x, y) > r + MARGIN
     }
 
     /// Whether a straight move from (x, y) to (nx, ny) is stopped by an obstacle: its end in a
@@ -264,7 +273,14 @@ impl ObstacleRules {
     /// out of range of every obstacle point (the sector ignored), and no move reaches a circle.
     #[inline]
     pub fn quiet_s(&self, gap: f64, speed: f64) -> f64 {
-        (1.0 + floor((gap - self.r - BOUND_EPS) / speed)).min(floor((gap - BOUND_EPS) / speed))
+        (1.0 + floor((gap - self.r - BOUND_EPS) / speed)).min(self.clear_moves(gap, speed))
+    }
+
+    /// The straight moves of `speed` from a point `gap` from every obstacle that certainly end
+    /// outside them all (at most, as a float).
+    #[inline]
+    pub fn clear_moves(&self, gap: f64, speed: f64) -> f64 {
+        floor((gap - BOUND_EPS) / speed)
     }
 }
 
@@ -273,6 +289,19 @@ mod tests {
     use super::*;
     use crate::common::reader::FT;
     use crate::common::rng::Stream;
+
+    #[test]
+    fn ring_angles_get_the_bits_of_sin_and_cos() {
+        // every ring's angles up to the widest rock a lane allows (point_count's n <= ~1000)
+        for n in 1..=2000usize {
+            let th = std::f64::consts::TAU / n as f64;
+            for k in 0..n {
+                let a = k as f64 * th;
+                let (s, c) = math::sin_cos(a);
+                assert!(s.to_bits() == math::sin(a).to_bits() && c.to_bits() == math::cos(a).to_bits(), "angle {k} of {n}");
+            }
+        }
+    }
 
     #[test]
     fn rings_have_the_programs_point_count() {

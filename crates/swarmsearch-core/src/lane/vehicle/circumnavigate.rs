@@ -256,6 +256,31 @@ impl Vehicle {
 }
 
 impl Mapping {
+    /// Seconds left only waiting after second `now` (`serve_mapping`'s rules): stopped after
+    /// clearing the obstacle, classifying a target met, or reporting; none from the second the
+    /// mapping is given up (`now - since > max_mapping_s`).
+    #[inline]
+    pub fn waits_left(&self, now: u32, rules: &Rules) -> u32 {
+        let waits = match self.phase {
+            // a stop's second waits while its count after it is <= position_check_s
+            Phase::Clear { waited } => rules.search.position_check_s.saturating_sub(waited),
+            // ... <= the classification's wait
+            Phase::Classify { waited, wait } => wait.saturating_sub(waited),
+            // ... < classify_s
+            Phase::Report { waited } => rules.sensor.classify_s.saturating_sub(waited + 1),
+            Phase::Hug => 0,
+        };
+        waits.min(self.since.saturating_add(rules.obstacles.max_mapping_s).saturating_sub(now))
+    }
+
+    /// `k` of its waiting seconds counted (as `serve_mapping` counts each).
+    #[inline]
+    pub fn waited(&mut self, k: u32) {
+        if let Phase::Clear { waited } | Phase::Classify { waited, .. } | Phase::Report { waited } = &mut self.phase {
+            *waited += k;
+        }
+    }
+
     /// Add a sensed point of this mapping's rock to the estimate.
     /// `err`: the vehicle's position-fix error, which the mapped point carries.
     fn note(&mut self, c: Contact, w: &World, err: (f64, f64)) {

@@ -94,11 +94,13 @@ impl Mode {
     /// Seconds of a stop that are only waiting (before this second's count): the full second
     /// that ends it (turn, back-up, pass, or driving on) comes after them. `serve`'s waiting rule,
     /// which the event engine reads too.
+    /// `now`: the second just served (a mapping's are bounded by its give-up second).
     #[inline]
-    pub fn waits_left(&self, rules: &Rules) -> u32 {
+    pub fn waits_left(&self, now: u32, rules: &Rules) -> u32 {
         match *self {
             Mode::PositionCheck { waited } | Mode::EdgeStop { waited } => check_waits_left(waited, rules),
             Mode::Classify { waited, wait, .. } => classify_waits_left(waited, wait),
+            Mode::Circumnavigate(ref m) => m.waits_left(now, rules),
             Mode::Failed => failure::FAILED_WAITS,
             _ => 0,
         }

@@ -91,12 +91,14 @@ impl Vehicle {
     }
 
     /// `drive` where none of its loop's checks can fire but the boundary's: one sub-step (a
-    /// quiet run's), ideal motion, random search, no obstacle, wreck or current, no target
-    /// within sensor range, the move inside the lane. None: not this case (nothing touched).
+    /// quiet run's), ideal motion, random search, no wreck or current, no obstacle within the
+    /// obstacle sensor's range or the move's, no target within sensor range, the move inside
+    /// the lane. None: not this case (nothing touched).
     /// (The one-pass turn second's, lane/events/turn.rs: drive itself stays as it was.)
+    /// `AMONG`: the replication has obstacles (still water's second, out of line).
     #[inline(always)]
-    pub(crate) fn drive_open(&mut self, w: &World, rules: &Rules) -> Option<bool> {
-        if w.water.is_some() || !self.open_second(w, rules) {
+    pub(crate) fn drive_open<const AMONG: bool>(&mut self, w: &World, rules: &Rules) -> Option<bool> {
+        if w.water.is_some() || !self.open_second::<AMONG>(w, rules) {
             return None;
         }
         // the sub-step's length, as drive's loop makes it (speed / 1)
@@ -112,7 +114,7 @@ impl Vehicle {
     /// Out of line, so that still water's one-pass second does not carry it.
     #[inline(never)]
     pub(crate) fn drive_in_current(&mut self, w: &mut World, rules: &Rules, rng: &mut Stream) -> bool {
-        if let Some(water) = w.water.as_ref().filter(|_| self.open_second(w, rules)) {
+        if let Some(water) = w.water.as_ref().filter(|_| self.open_second::<false>(w, rules)) {
             let len = self.pose.speed / rules.motion.substeps as f64;
             let (x, y, h) = (self.pose.x, self.pose.y, self.pose.heading);
             let cmd = (h.x * len, h.y * len);
@@ -125,14 +127,15 @@ impl Vehicle {
         self.drive(w, rules, rng)
     }
 
-    /// Whether none of drive's loop's checks can fire but the boundary's, whatever the move.
+    /// Whether none of drive's loop's checks can fire but the boundary's, whatever the move (a
+    /// still water move's among obstacles, `AMONG`).
     #[inline(always)]
-    fn open_second(&self, w: &World, rules: &Rules) -> bool {
+    fn open_second<const AMONG: bool>(&self, w: &World, rules: &Rules) -> bool {
         rules.motion.straight_runs()
             && self.dynamics.is_none()
             && matches!(self.mode, Mode::Search)
             && matches!(self.assignment.plan, SearchPlan::Random)
-            && w.obstacles.is_empty()
+            && if AMONG { w.obstacles.clear_within(self.pose.x, self.pose.y, rules.obstacles.r.max(self.pose.speed)) } else { w.obstacles.is_empty() }
             && w.wrecks.is_empty()
             && w.field.target_clearance.at(self.pose.x, self.pose.y) > rules.sensor.r + 1e-7
     }

@@ -66,10 +66,7 @@ impl Vehicle {
             let (nx, ny) = (x + h.x * len, y + h.y * len);
             area.contains(nx, ny) && !w.obstacles.blocks(x, y, nx, ny)
         };
-        let away = match self.assignment.corner {
-            Corner::Left => -std::f64::consts::PI / 12.0,
-            Corner::Right => std::f64::consts::PI / 12.0,
-        };
+        let away = self.detour_step();
         let t = self.assignment.transit_heading;
         let progress = x * t.x + y * t.y;
         if self.wall.backout > 0 {
@@ -107,6 +104,22 @@ impl Vehicle {
             }
         }
         self.assignment.transit_heading
+    }
+
+    /// The detour's 15 deg step, turning away from the lane's edge the vehicle was released at.
+    #[inline]
+    fn detour_step(&self) -> f64 {
+        match self.assignment.corner {
+            Corner::Left => -std::f64::consts::PI / 12.0,
+            Corner::Right => std::f64::consts::PI / 12.0,
+        }
+    }
+
+    /// Whether `transit_detour` leaves the heading as it is for as long as its step is free: no
+    /// pocket's wall being followed out, and the heading its first candidate (the transit
+    /// heading turned by 0 steps). A quiet run's question (lane/events/quiet.rs).
+    pub(crate) fn transits_on(&self) -> bool {
+        self.wall.backout == 0 && self.pose.heading == self.assignment.transit_heading.rotated(self.detour_step() * 0.0)
     }
 
     /// Zone entry: search speed, the dispersal heading, the clock restarted (chk_zone).
