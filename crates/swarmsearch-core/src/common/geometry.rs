@@ -9,6 +9,20 @@ pub struct Heading {
     pub y: f64,
 }
 
+/// A turn by an angle: its sine and cosine (`Heading::turned`), as `math::sin_cos` gives them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Turn {
+    pub sin: f64,
+    pub cos: f64,
+}
+
+impl Turn {
+    pub fn of(delta: f64) -> Turn {
+        let (sin, cos) = math::sin_cos(delta);
+        Turn { sin, cos }
+    }
+}
+
 impl Heading {
     pub fn from_angle(psi: f64) -> Heading {
         let (s, c) = math::sin_cos(psi);
@@ -23,7 +37,13 @@ impl Heading {
 
     /// Turn by `delta` radians (counter-clockwise positive), renormalised.
     pub fn rotated(self, delta: f64) -> Heading {
-        let (s, c) = math::sin_cos(delta);
+        self.turned(Turn::of(delta))
+    }
+
+    /// `rotated` by a turn whose sine and cosine are worked out already (a fixed angle's).
+    #[inline]
+    pub fn turned(self, t: Turn) -> Heading {
+        let (s, c) = (t.sin, t.cos);
         let (x, y) = (self.x * c - self.y * s, self.x * s + self.y * c);
         let n = (x * x + y * y).sqrt();
         Heading { x: x / n, y: y / n }

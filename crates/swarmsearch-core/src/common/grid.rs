@@ -64,9 +64,10 @@ impl Grid {
         for cy in cy0..=cy1 {
             let row = cy * self.nx;
             let (a, b) = (self.start[row + cx0] as usize, self.start[row + cx1 + 1] as usize);
-            for k in a..b {
-                let (dx, dy) = (self.xs[k] - x, self.ys[k] - y);
-                f(self.ids[k], dx * dx + dy * dy);
+            // (one range check a row, none a point)
+            for ((&px, &py), &id) in self.xs[a..b].iter().zip(&self.ys[a..b]).zip(&self.ids[a..b]) {
+                let (dx, dy) = (px - x, py - y);
+                f(id, dx * dx + dy * dy);
             }
         }
     }

@@ -15,7 +15,7 @@
 
 use crate::common::math;
 use crate::common::bits::set_bit;
-use crate::common::geometry::Heading;
+use crate::common::geometry::{Heading, Turn};
 use crate::common::rng::Stream;
 use crate::lane::obstacles::Contact;
 use crate::lane::rules::Rules;
@@ -24,9 +24,11 @@ use crate::lane::spec::MappingTargetStop;
 use crate::lane::vehicle::{Mode, Vehicle};
 use crate::lane::world::{RockNews, RockOutcome, World};
 
-const LEFT_50: f64 = 0.8727; // the program's 50 deg turn, rad
-const RIGHT_90: f64 = -std::f64::consts::FRAC_PI_2;
-const LEFT_90: f64 = std::f64::consts::FRAC_PI_2;
+// The program's 50 deg left turn (0.8727 rad), 90 deg right and left: their sines and cosines
+// as math::sin_cos gives them (tested below), so a mapping's second computes none.
+const LEFT_50: Turn = Turn { sin: 0.7660671806104175, cos: 0.6427605112260757 };
+const RIGHT_90: Turn = Turn { sin: -1.0, cos: 6.123233995736766e-17 };
+const LEFT_90: Turn = Turn { sin: 1.0, cos: 6.123233995736766e-17 };
 
 /// What a circumnavigating vehicle is doing.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -86,7 +88,7 @@ impl Vehicle {
             // every point sensed is marked found (srh_ob; counted with obstacles.mapped_counts = "points")
             w.mark_point(c.point);
             m.note(c, w, self.nav_error());
-            self.pose.heading = Heading { x: c.dir.0, y: c.dir.1 }.rotated(LEFT_50);
+            self.pose.heading = Heading { x: c.dir.0, y: c.dir.1 }.turned(LEFT_50);
             match w.obstacles.sense(self.pose.x, self.pose.y, (self.pose.heading.x, self.pose.heading.y), rules.obstacles.r) {
                 None => return,
                 Some(next) => c = next,
@@ -118,7 +120,7 @@ impl Vehicle {
                 m.steps += 1;
                 m.phase = Phase::Hug;
             }
-            Phase::Hug => self.pose.heading = self.pose.heading.rotated(RIGHT_90),
+            Phase::Hug => self.pose.heading = self.pose.heading.turned(RIGHT_90),
             Phase::Classify { waited, wait } => {
                 *waited += 1;
                 if *waited <= *wait {
@@ -134,7 +136,7 @@ impl Vehicle {
                     return false;
                 }
                 // turn left 90 deg and resume the search (trafic 9 -> 1)
-                self.pose.heading = self.pose.heading.rotated(LEFT_90);
+                self.pose.heading = self.pose.heading.turned(LEFT_90);
                 self.mode = Mode::PositionCheck { waited: 0 };
                 return self.step_off(w, rules);
             }
@@ -173,7 +175,7 @@ impl Vehicle {
                 let (nx, ny) = self.ahead(self.pose.heading, len);
                 if w.obstacles.blocks(self.pose.x, self.pose.y, nx, ny) {
                     // corrected: a rock the sector missed is cleared like any obstacle
-                    self.pose.heading = self.pose.heading.rotated(LEFT_50);
+                    self.pose.heading = self.pose.heading.turned(LEFT_50);
                     m.phase = Phase::Clear { waited: 0 };
                 } else {
                     // corrected: a rock against the lane's edge cannot be gone round (the program
@@ -207,7 +209,7 @@ impl Vehicle {
         let (dx, dy) = (tg.x - self.pose.x, tg.y - self.pose.y);
         let d = math::hypot(dx, dy).max(1e-12);
         let ahead = dx * self.pose.heading.x + dy * self.pose.heading.y >= d * std::f64::consts::FRAC_1_SQRT_2;
-        let turn_away = |v: &mut Vehicle| v.pose.heading = Heading { x: dx / d, y: dy / d }.rotated(LEFT_50);
+        let turn_away = |v: &mut Vehicle| v.pose.heading = Heading { x: dx / d, y: dy / d }.turned(LEFT_50);
         if Some(t) == self.memory.last_to || Some(t) == self.memory.last_nto {
             match rules.obstacles.mapping_target_stop {
                 MappingTargetStop::Ahead if !ahead => return false,
@@ -288,6 +290,19 @@ impl Mapping {
             let (px, py) = w.obstacles.points[c.point as usize];
             let (px, py) = (px + err.0, py + err.1);
             self.bbox = [self.bbox[0].min(px), self.bbox[1].max(px), self.bbox[2].min(py), self.bbox[3].max(py)];
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_fixed_turns_are_their_angles_sines_and_cosines() {
+        for (t, a) in [(LEFT_50, 0.8727), (RIGHT_90, -std::f64::consts::FRAC_PI_2), (LEFT_90, std::f64::consts::FRAC_PI_2)] {
+            let of = Turn::of(a);
+            assert!(t.sin.to_bits() == of.sin.to_bits() && t.cos.to_bits() == of.cos.to_bits(), "{a}");
         }
     }
 }
