@@ -58,6 +58,14 @@ fn transit_among_rocks_and_shapes() {
 }
 
 #[test]
+fn fast_vehicles_with_a_short_obstacle_sensor() {
+    // a move longer than the obstacle sensor's range: rocks entered between two looks (the
+    // quiet run's exact rock bound, lane/obstacles/sensor.rs quiet_run, bounds both)
+    same(json!({"fleet": {"search_speed_mps": 1.5}, "sensor": {"target_radius_ft": 6, "obstacle_radius_ft": 1},
+                "obstacles": {"count": 150}, "mission": {"duration_s": 2400}}), 1..3, 2);
+}
+
+#[test]
 fn detection_probability_edge_stops_and_no_avoidance() {
     same(json!({"sensor": {"detection_p": 0.7}, "boundary": {"edge_band_stop": "always"},
                 "avoidance": {"vehicle_distance_m": 0.0}, "fleet": {"vehicles": 50}, "mission": {"duration_s": 3600}}), 1..3, 1);

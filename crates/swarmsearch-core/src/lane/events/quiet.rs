@@ -171,9 +171,17 @@ impl Quiet {
                 }
                 Some(_) => j = self.bound_in_current(v, t, w, rules, j, s),
             }
-            // ... and of every obstacle point, and no move reaches a rock's circle
+            // ... and of every obstacle point, and no move reaches a rock's circle (where the
+            // clearance map's bound cuts the run, in still water among rocks: the exact bound)
             if !w.obstacles.is_empty() || !w.wrecks.is_empty() {
-                j = j.min(rules.obstacles.quiet_s(gap, s));
+                let mut bound = rules.obstacles.quiet_s(gap, s);
+                if bound < j && w.water.is_none() && w.wrecks.is_empty() {
+                    let h = (v.pose.heading.x, v.pose.heading.y);
+                    if let Some(exact) = w.obstacles.quiet_run((v.pose.x, v.pose.y), h, s, rules.obstacles.r, j.min(RECHECK_S)) {
+                        bound = bound.max(exact);
+                    }
+                }
+                j = j.min(bound);
             }
         }
         if j >= 1.0 {

@@ -29,6 +29,8 @@ pub struct Obstacles {
     /// Point obstacles (x, y), and the rock each belongs to.
     pub points: Vec<(f64, f64)>,
     pub point_rock: Vec<u32>,
+    /// Where each rock's points start in `points` (one more entry at the end).
+    ring_start: Vec<u32>,
     point_grid: Grid,
     centre_grid: Grid,
     max_radius: f64,
@@ -57,7 +59,9 @@ impl Obstacles {
     pub fn with_shapes(width: f64, length: f64, rocks: Vec<Rock>, shapes: Vec<Shape>) -> Obstacles {
         let count = rocks::point_count(&rocks);
         let (mut points, mut point_rock) = (Vec::with_capacity(count), Vec::with_capacity(count));
+        let mut ring_start = Vec::with_capacity(rocks.len() + 1);
         for (i, r) in rocks.iter().enumerate() {
+            ring_start.push(points.len() as u32);
             let n = ring_points(r.diameter);
             let th = std::f64::consts::TAU / n as f64;
             for k in 0..n {
@@ -67,6 +71,7 @@ impl Obstacles {
                 point_rock.push(i as u32);
             }
         }
+        ring_start.push(points.len() as u32);
         let max_radius = rocks.iter().map(|r| r.diameter / 2.0).fold(0.0, f64::max);
         // no rocks: one-cell grids (nothing to look up; a replication need not clear big ones)
         let (point_cell, centre_cell) = if rocks.is_empty() { (width.max(length), width.max(length)) } else { (1.25, (2.0 * max_radius).max(1.0)) };
@@ -74,7 +79,7 @@ impl Obstacles {
         let centres: Vec<(f64, f64)> = rocks.iter().map(|r| (r.x, r.y)).collect();
         let centre_grid = Grid::new(width, length, centre_cell, &centres);
         let shapes = ShapeSet::new(width, length, shapes);
-        let mut o = Obstacles { rocks, points, point_rock, point_grid, centre_grid, max_radius, clearance: Clearance::none(), shapes };
+        let mut o = Obstacles { rocks, points, point_rock, ring_start, point_grid, centre_grid, max_radius, clearance: Clearance::none(), shapes };
         if !o.rocks.is_empty() {
             let circles: Vec<(f64, f64, f64)> = o.rocks.iter().map(|r| (r.x, r.y, r.diameter / 2.0)).collect();
             o.clearance = Clearance::around(width, length, 1.0, 6.0, &circles);
@@ -187,9 +192,9 @@ impl Obstacles {
 
     /// Indices of a rock's points.
     pub fn points_of(&self, rock: u32) -> impl Iterator<Item = usize> + '_ {
-        let start = self.point_rock.partition_point(|&r| r < rock);
-        let end = self.point_rock.partition_point(|&r| r <= rock);
-        start..end
+        // (a shape has none)
+        let at = |i: usize| self.ring_start.get(i).map_or(self.points.len(), |&k| k as usize);
+        at(rock as usize)..at(rock as usize + 1)
     }
 
     /// Call `f` with every point obstacle strictly inside the box [x0, x1] x [y0, y1].

@@ -3,6 +3,7 @@
 
 use crate::common::math;
 use super::{Obstacles, MARGIN};
+use crate::common::geometry::floor;
 
 /// Where an obstacle was sensed: the point, its obstacle (a rock, or a shape numbered after the
 /// rocks), the unit direction to it, its distance and the point's position.
@@ -65,6 +66,52 @@ impl Obstacles {
             let dir = if dist > 0.0 { ((px - x) / dist, (py - y) / dist) } else { heading };
             Contact { point: id, rock: self.point_rock[id as usize], at: (px, py), dir, dist }
         })
+    }
+
+    /// The seconds (at most `most`, as a float) of a straight run from `at` along the unit
+    /// heading `h` at `speed` a second, in still water, that are certainly quiet for the rocks,
+    /// exactly where the clearance map's bound is not (a quiet run's, lane/events/quiet.rs): the
+    /// sector finds no point at the sensing position of each (the start, then after each move
+    /// but the last), and no move ends in a circle. None with shapes (their bound is the map's).
+    ///
+    /// Along the run a point at cross-track distance c is in the sector within `r` while its
+    /// along-track distance lies in [c, sqrt(r² - c²)] (so never if c > r cos 45°), and the
+    /// along-track distance only shrinks: each point's first sensing second bounds the run, as
+    /// each circle's first move into it does. Margins of EPS only shorten the run.
+    pub fn quiet_run(&self, at: (f64, f64), h: (f64, f64), speed: f64, r: f64, most: f64) -> Option<f64> {
+        const EPS: f64 = 1e-6;
+        if !self.shapes.is_empty() {
+            return None;
+        }
+        let (x, y) = at;
+        let half = most * speed / 2.0;
+        let (re, sector) = (r + EPS, r * COS45 + EPS);
+        let mut j = most;
+        // every rock whose circle may come within r of the run (its centre within its half
+        // length, r and the widest radius of the run's middle)
+        self.centre_grid.for_near(x + h.0 * half, y + h.1 * half, half + r + self.max_radius + EPS, |id, _| {
+            let rock = &self.rocks[id as usize];
+            let rho = rock.diameter / 2.0 + EPS;
+            let (ox, oy) = (rock.x - x, rock.y - y);
+            let (a, c) = (ox * h.0 + oy * h.1, (ox * h.1 - oy * h.0).abs());
+            if c < rho && a > 0.0 {
+                // the k-th move ends k speed along: outside the circle while k speed <= a - S
+                j = j.min(floor((a - (rho * rho - c * c).sqrt()) / speed));
+            }
+            if c > rho + re || a < -(rho + re) {
+                return;
+            }
+            for q in self.points_of(id) {
+                let (qx, qy) = (self.points[q].0 - x, self.points[q].1 - y);
+                let (aq, cq) = (qx * h.0 + qy * h.1, (qx * h.1 - qy * h.0).abs());
+                if cq > sector || aq < cq - EPS {
+                    continue; // beside or behind: never in the sector ahead
+                }
+                // sensed from the first m with aq - m speed <= sqrt(r² - cq²): seconds 1..=m sense before it
+                j = j.min((-floor(-(aq - (re * re - cq * cq).sqrt() - EPS) / speed)).max(0.0));
+            }
+        });
+        Some(j.max(0.0))
     }
 
     /// A contact from (x, y) with the nearest point of `rock`.
