@@ -336,7 +336,7 @@ fn under_a_graded_sensor_with_clutter() {
 #[test]
 fn navigation_error_in_open_water_one_pass() {
     // issue #24: with compass noise every second is a full one, served in one pass in open water
-    // (events/noisy.rs) where Plain goes through the mode machine: a Gauss-Markov fix and compass
+    // (events/dynamic.rs) where Plain goes through the mode machine: a Gauss-Markov fix and compass
     // noise with a bias; with detection misses, edge stops, pocket checks and a short TBHC; with
     // failures (wrecks end the one-pass second); and plans it leaves to the mode machine
     let nav = json!({"gps": "gauss-markov", "gps_sigma_m": 1, "compass_noise_deg": 2, "compass_bias_deg": 1});
@@ -348,5 +348,13 @@ fn navigation_error_in_open_water_one_pass() {
                 "mission": {"duration_s": 3600}}), 1..3, 2);
     for policy in ["lawnmower", "levy"] {
         same(json!({"navigation": nav, "search": {"policy": policy}, "mission": {"duration_s": 2400}}), 1..3, 1);
+    }
+    // tracked and steered vehicles (every second full, the same one pass; edge stops, a short
+    // TBHC, failures, the move out of the lane left to the mode machine), exact and with noise
+    for model in ["tracked", "steered"] {
+        same(json!({"kinematics": {"model": model}, "boundary": {"edge_band_stop": "always"}, "search": {"tbhc_s": 4},
+                    "fleet": {"vehicles": 30}, "mission": {"duration_s": 3600}}), 1..3, 2);
+        same(json!({"kinematics": {"model": model}, "navigation": nav, "failures": {"rate_per_h": 1.5},
+                    "mission": {"duration_s": 2400}}), 1..3, 1);
     }
 }

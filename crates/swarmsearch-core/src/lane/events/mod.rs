@@ -11,12 +11,13 @@
 //! vehicles (lane/vehicle) are stepped through `Vehicle::second` as the plain loop steps them.
 
 pub mod failures;
-pub mod noisy;
+pub mod dynamic;
 pub mod quiet;
 pub mod sweep;
 pub mod turn;
 pub mod wheel;
 
+use crate::common::kinematics::KinModel;
 use crate::common::rng::Stream;
 use crate::lane::replication::{Model, Tally};
 use crate::lane::vehicle::{Mode, Vehicle};
@@ -42,7 +43,7 @@ impl Model {
         let open = coasting && turn::open(w, rules);
         // which one-pass second: still open water's (inline), among obstacles, in a current
         let (bare, still) = (w.water.is_none() && w.obstacles.is_empty(), w.water.is_none());
-        let noisy = noisy::open(w, rules);
+        let (dynamic, ideal) = (dynamic::open(w, rules), rules.motion.kinematics.model == KinModel::Ideal);
         let mut full = Wheel::new(fleet.len());
         let mut quiet = vec![Quiet::default(); fleet.len()];
         for (i, (v, q)) in fleet.iter().zip(quiet.iter_mut()).enumerate() {
@@ -78,7 +79,7 @@ impl Model {
                             q.serve_turn_in_current(v, t, w, rules, rng)
                         };
                     if !served {
-                        if !(noisy && noisy::serve(v, w, rules, rng)) {
+                        if !(dynamic && if ideal { dynamic::serve::<true>(v, w, rules, rng) } else { dynamic::serve::<false>(v, w, rules, rng) }) {
                             v.second(w, rules, rng);
                         }
                         q.synced = t;

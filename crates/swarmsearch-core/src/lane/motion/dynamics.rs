@@ -2,7 +2,7 @@
 //! controlled move through the kinematic model of `common::kinematics`.
 
 use crate::common::geometry::Heading;
-use crate::common::kinematics::{wrap, KinModel, Pose};
+use crate::common::kinematics::{wrap, KinModel, Kinematics, Pose};
 use crate::lane::rules::Rules;
 use crate::lane::vehicle::Vehicle;
 use crate::lane::world::World;
@@ -31,6 +31,14 @@ fn ideal_move(pose: &crate::lane::vehicle::Pose, psi_com: f64, err: f64, len: f6
     let psi = wrap(psi_com - err);
     let (s, c) = sin_cos(psi);
     (psi, (pose.x + len * c, pose.y + len * s))
+}
+
+/// A tracked or steered vehicle's controlled move of `len` from `pose`, its true heading `psi`,
+/// toward `psi_com` with compass error `err`: the model's Euler steps (chapter IV).
+#[inline(always)]
+fn kinematic_move(pose: &crate::lane::vehicle::Pose, psi: f64, psi_com: f64, err: f64, len: f64, kin: &Kinematics) -> (f64, (f64, f64)) {
+    let p = kin.advance(Pose { x: pose.x, y: pose.y, psi }, psi_com, err, pose.speed, len / pose.speed);
+    (p.psi, (p.x, p.y))
 }
 
 impl Vehicle {
@@ -92,9 +100,9 @@ impl Vehicle {
                 end
             }
             _ => {
-                let p = rules.motion.kinematics.advance(Pose { x: self.pose.x, y: self.pose.y, psi: d.psi }, psi_com, err, self.pose.speed, len / self.pose.speed);
-                d.psi = p.psi;
-                (p.x, p.y)
+                let (psi, end) = kinematic_move(&self.pose, d.psi, psi_com, err, len, &rules.motion.kinematics);
+                d.psi = psi;
+                end
             }
         };
         if let Some(water) = &w.water {
@@ -110,17 +118,22 @@ impl Vehicle {
         Ok(())
     }
 
-    /// `try_drive`'s move of `len` for the ideal kinematics in still water without obstacles
-    /// (events/noisy.rs), where it stays in the lane: made, and true; else false, and nothing
-    /// touched but the caches (the memo, the predicted headings, the deviates drawn ahead, none of
-    /// them model state: `try_drive` then computes the same values). Its sine and cosine come
-    /// from `Nav::heading_sin_cos`, the same bits as the memo's.
+    /// `try_drive`'s move of `len` in still water without obstacles (events/dynamic.rs), where it
+    /// stays in the lane: made, and true; else false, and nothing touched but the caches (the
+    /// memo, the predicted headings, the deviates drawn ahead, none of them model state:
+    /// `try_drive` then computes the same values). The ideal kinematics' sine and cosine come
+    /// from `Nav::heading_sin_cos`, the same bits as the memo's. `IDEAL`: the kinematics are
+    /// the ideal ones (`KinModel::Ideal`).
     #[inline(always)]
-    pub(crate) fn try_drive_open(&mut self, len: f64, w: &World) -> bool {
+    pub(crate) fn try_drive_open<const IDEAL: bool>(&mut self, len: f64, w: &World, kin: &Kinematics) -> bool {
         let Some(d) = self.dynamics.as_mut() else { return false };
         let err = d.nav.compass_error();
         let psi_com = d.nav.memo.angle(self.pose.heading);
-        let (psi, (nx, ny)) = ideal_move(&self.pose, psi_com, err, len, |psi| d.nav.heading_sin_cos(psi_com, psi));
+        let (psi, (nx, ny)) = if IDEAL {
+            ideal_move(&self.pose, psi_com, err, len, |psi| d.nav.heading_sin_cos(psi_com, psi))
+        } else {
+            kinematic_move(&self.pose, d.psi, psi_com, err, len, kin)
+        };
         if w.field.lane.area.beyond(nx, ny, MOVE_EPS) {
             return false;
         }

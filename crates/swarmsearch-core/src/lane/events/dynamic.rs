@@ -1,17 +1,17 @@
-//! The common full second with navigation error, in one pass (issue #24). With a noisy compass
-//! or position fix every second of every vehicle is a full one (its heading wanders: no quiet
-//! runs), and nearly all are a searching second, a position check's last one or a stop's waiting
-//! second, in open water.
+//! The common full second of a vehicle with dynamics (navigation error, or the tracked or
+//! steered kinematics), in one pass (issue #24). Its every second is a full one (a noisy
+//! compass moves its heading, a kinematic model curves its move: no quiet runs), and nearly all
+//! are a searching second, a position check's last one or a stop's waiting second, in open
+//! water.
 //! `Vehicle::second` reaches them through the mode machine's dispatch and `drive`'s checks of
 //! every other case; here they are served in one pass that calls the same rule functions in the
 //! same order (the tick, `turn`, the controlled move of `try_drive`, the boundary's `reflect`,
 //! `end_second`), so results are bit-identical (`tests/stepping.rs` against `Stepping::Plain`,
 //! which never comes here; tests/dynamics.rs's digests).
 //!
-//! Open water is the replication's world without a current or obstacles, driven by the ideal
-//! kinematics in one sub-step; the engine asks `open` once and `serve` for each full second.
+//! Open water is the replication's world without a current or obstacles, in one sub-step; the
+//! engine asks `open` once and `serve` for each full second.
 
-use crate::common::kinematics::KinModel;
 use crate::common::rng::Stream;
 use crate::lane::policy::SearchPlan;
 use crate::lane::rules::Rules;
@@ -22,7 +22,6 @@ use crate::lane::world::World;
 /// vehicles fail, are checked at each second).
 pub fn open(w: &World, rules: &Rules) -> bool {
     rules.motion.dynamic
-        && rules.motion.kinematics.model == KinModel::Ideal
         && rules.motion.straight_runs()
         && w.water.is_none()
         && w.obstacles.is_empty()
@@ -32,7 +31,7 @@ pub fn open(w: &World, rules: &Rules) -> bool {
 /// or a position check's last one, or a stop's waiting second; returns whether it did (if not,
 /// nothing was touched).
 #[inline]
-pub fn serve(v: &mut Vehicle, w: &mut World, rules: &Rules, rng: &mut Stream) -> bool {
+pub fn serve<const IDEAL: bool>(v: &mut Vehicle, w: &mut World, rules: &Rules, rng: &mut Stream) -> bool {
     let now = w.board.now;
     // turns_now: the position check's last second, not yielding, not failing now
     let turning = v.turns_now(now, rules);
@@ -56,7 +55,7 @@ pub fn serve(v: &mut Vehicle, w: &mut World, rules: &Rules, rng: &mut Stream) ->
         }
         v.turn(rules, rng);
     }
-    let moved = match drive(v, w, rules) {
+    let moved = match drive::<IDEAL>(v, w, rules) {
         Some(moved) => moved,
         None => v.drive(w, rules, rng),
     };
@@ -86,13 +85,13 @@ fn wait(v: &mut Vehicle, w: &World, rules: &Rules) -> bool {
 /// sub-step of random search in open water, no wreck, no target within sensor range, the move
 /// inside the lane. None: not this case (nothing touched but caches: `try_drive_open`).
 #[inline(always)]
-fn drive(v: &mut Vehicle, w: &World, rules: &Rules) -> Option<bool> {
+fn drive<const IDEAL: bool>(v: &mut Vehicle, w: &World, rules: &Rules) -> Option<bool> {
     // sense: nothing in range where the clearance bound says so
     if w.field.target_clearance.at(v.pose.x, v.pose.y) <= rules.sensor.r + 1e-7 {
         return None;
     }
     // the sub-step's length as drive makes it (speed / 1; random search's move_len keeps it)
-    if !v.try_drive_open(v.pose.speed / rules.motion.substeps as f64, w) {
+    if !v.try_drive_open::<IDEAL>(v.pose.speed / rules.motion.substeps as f64, w, &rules.motion.kinematics) {
         return None;
     }
     v.memory.missed = None;
