@@ -131,8 +131,12 @@ def test_unknown_scenario_name_exits_2():
 def test_progress_on_a_terminal_and_ctrl_c_exits_130_without_traceback():
     """On a terminal the bar is drawn (on stderr); Ctrl-C during the first chunk exits 130 cleanly."""
     leader, follower = pty.openpty()
+    # as from a terminal, Ctrl-C at its default in the child, also where this test runs in a job
+    # that ignores SIGINT (a shell's background job does, and a child inherits that)
+    launch = ("import runpy, signal; signal.signal(signal.SIGINT, signal.default_int_handler); "
+              "runpy.run_module('swarmsearch', run_name='__main__', alter_sys=True)")
     proc = subprocess.Popen(
-        [sys.executable, "-m", "swarmsearch", "run", "-n", "1000000", *SHORT],
+        [sys.executable, "-c", launch, "run", "-n", "1000000", *SHORT],
         stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=follower,
     )
     os.close(follower)
