@@ -10,15 +10,22 @@
 use crate::lane::vehicle::Vehicle;
 
 /// Sort `o` by insertion, `after(a, b)` saying a belongs after b: a fleet sorted along the lane a
-/// second ago is nearly sorted now, and costs about one comparison a vehicle.
+/// second ago is nearly sorted now, and costs about one comparison a vehicle. An element out of
+/// place is lifted out and the ones before it that belong after it moved up one each (a stable
+/// sort: equal elements keep their order).
 #[inline]
-pub(crate) fn settle<T>(o: &mut [T], after: impl Fn(&T, &T) -> bool) {
+pub(crate) fn settle<T: Copy>(o: &mut [T], after: impl Fn(&T, &T) -> bool) {
     for i in 1..o.len() {
+        if !after(&o[i - 1], &o[i]) {
+            continue;
+        }
+        let x = o[i];
         let mut k = i;
-        while k > 0 && after(&o[k - 1], &o[k]) {
-            o.swap(k - 1, k);
+        while k > 0 && after(&o[k - 1], &x) {
+            o[k] = o[k - 1];
             k -= 1;
         }
+        o[k] = x;
     }
 }
 
@@ -61,6 +68,27 @@ impl Crowd {
                     vehicles[i.max(j)].clock.yield_next = true;
                 }
             }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::settle;
+    use crate::common::rng::Stream;
+
+    #[test]
+    fn settle_is_a_stable_sort() {
+        // nearly sorted keys (a fleet a second later), ties included, against the library's
+        // stable sort
+        let mut rng = Stream::new(7, 0);
+        for n in [0, 1, 2, 5, 64, 1000] {
+            let mut o: Vec<(f64, u32)> = (0..n).map(|i| ((i / 3) as f64 + (rng.uniform() * 4.0).floor() - 2.0, i)).collect();
+            o[..n as usize / 2].reverse();
+            let mut want = o.clone();
+            want.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap());
+            settle(&mut o, |a, b| a.0 > b.0);
+            assert_eq!(o, want, "{n} elements");
         }
     }
 }

@@ -129,11 +129,12 @@ impl Sweep {
                 }
                 let dx = xj - xi;
                 let r2 = dx * dx + dy * dy;
-                if r2 <= near2 {
-                    exact(d2, i as usize, j as usize, t, fleet, quiet, full);
-                }
                 if r2 <= radius2 {
+                    // (near <= radius: a pair within the avoidance distance is listed too)
                     self.near_pairs.push((i, j));
+                    if r2 <= near2 {
+                        exact(d2, i as usize, j as usize, t, fleet, quiet, full);
+                    }
                 }
             }
         }
