@@ -103,7 +103,7 @@ impl Area {
     /// Reflect at the angle of incidence when (x, y) is in the edge band `band` wide (V.A;
     /// chk_bnd_area): the side walls are checked first, then the seaward and beachward bounds;
     /// one wall a step.
-    #[inline]
+    #[inline(always)]
     pub fn reflect(&self, x: f64, y: f64, band: f64, h: &mut Heading) -> Edge {
         match *self {
             Area::Rect { x0, y0, x1, y1 } => {
