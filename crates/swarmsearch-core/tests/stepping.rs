@@ -114,6 +114,15 @@ fn avoidance_in_a_large_fleet() {
 }
 
 #[test]
+fn avoidance_in_a_dense_fleet() {
+    // 400 vehicles: the sweep splits the lane into columns (events/columns.rs); in a current
+    // that carries some out of the lane, into its edge columns
+    same(json!({"fleet": {"vehicles": 400, "release_interval_s": 1}, "mission": {"duration_s": 1500}}), 1..3, 1);
+    same(json!({"fleet": {"vehicles": 400, "release_interval_s": 1}, "avoidance": {"vehicle_distance_m": 1.0},
+                "current": {"longshore_mps": 0.5, "sd_mps": 0.2, "update_s": 60}, "mission": {"duration_s": 1500}}), 1..2, 1);
+}
+
+#[test]
 fn avoidance_with_dynamics_and_the_lawnmower() {
     // no quiet runs (every second full), avoidance swept over the same planned positions
     same(json!({"kinematics": {"model": "tracked"}, "fleet": {"vehicles": 20}, "avoidance": {"vehicle_distance_m": 2.0},

@@ -11,6 +11,7 @@
 //! vehicles (lane/vehicle) are stepped through `Vehicle::second` as the plain loop steps them.
 
 pub mod failures;
+mod columns;
 pub mod dynamic;
 pub mod quiet;
 pub mod sweep;
@@ -48,10 +49,11 @@ impl Model {
         let mut quiet = vec![Quiet::default(); fleet.len()];
         for (i, (v, q)) in fleet.iter().zip(quiet.iter_mut()).enumerate() {
             // a queued vehicle's seconds until its release only count its clock (clock <= 0)
+            q.start(v, 0);
             q.until = if matches!(v.mode, Mode::Queued) { (-v.clock.s) as u32 } else { 0 };
             full.insert(i, q.until + 1, 0);
         }
-        let mut sweep = Sweep::new(rules.avoidance.distance, &rules.motion, fleet);
+        let mut sweep = Sweep::new(rules, (w.field.lane.width, w.field.lane.length), fleet);
         let failures = failures::Failures::new(fleet, rules);
         let duration = self.scenario.mission.duration_s;
         let mut end = duration;
@@ -82,9 +84,7 @@ impl Model {
                         if !(dynamic && if ideal { dynamic::serve::<true>(v, w, rules, rng) } else { dynamic::serve::<false>(v, w, rules, rng) }) {
                             v.second(w, rules, rng);
                         }
-                        q.synced = t;
-                        q.until = t;
-                        q.moves_until = t;
+                        q.start(v, t);
                         if coasting {
                             q.plan(v, t, w, rules);
                         }

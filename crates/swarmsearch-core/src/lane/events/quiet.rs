@@ -37,9 +37,23 @@ pub struct Quiet {
     pub step: (f64, f64),
     /// The last second whose effect the vehicle's state holds (quiet seconds are replayed lazily).
     pub synced: u32,
+    /// The vehicle's full second before the run, and where that second left it: the run's
+    /// positions without reading the vehicle (`approx_at`).
+    pub full: u32,
+    pub from: (f64, f64),
 }
 
 impl Quiet {
+    /// After full second `t` of `v` (its state synced to it): no quiet run yet (`plan` follows).
+    #[inline]
+    pub fn start(&mut self, v: &Vehicle, t: u32) {
+        self.synced = t;
+        self.until = t;
+        self.moves_until = t;
+        self.full = t;
+        self.from = (v.pose.x, v.pose.y);
+    }
+
     /// The quiet seconds of `v` up to `t` (within the current run) replayed: for a stopped
     /// vehicle, the clock and its wait counter (all that a full second of a position check, edge
     /// stop, classification or a mapping's stop does before its last second); for a searching or transiting one,
@@ -87,14 +101,16 @@ impl Quiet {
         }
     }
 
-    /// Where `v` is at second `t` of its quiet run, to within rounding (a bound's reading:
-    /// `catch_up` gives the exact position). Only a searching or transiting vehicle's run has
-    /// moves left (`moves_until` > `synced`): anyone else stays where it is until its next full
-    /// second.
+    /// Where its vehicle is at second `t` of its quiet run, to within rounding (a bound's
+    /// reading: `catch_up` gives the exact position): the run's moves from where its full second
+    /// left it. Only a searching or transiting vehicle's run has moves (`moves_until` > `full`):
+    /// anyone else stays where it is until its next full second.
     #[inline]
-    pub fn approx_at(&self, v: &Vehicle, t: u32) -> (f64, f64) {
-        let m = t.min(self.moves_until).saturating_sub(self.synced) as f64;
-        (v.pose.x + m * self.step.0, v.pose.y + m * self.step.1)
+    pub fn approx_at(&self, t: u32) -> (f64, f64) {
+        // (a run's moves and any reading come after its full second)
+        debug_assert!(t >= self.full && self.moves_until >= self.full);
+        let m = (t.min(self.moves_until) - self.full) as f64;
+        (self.from.0 + m * self.step.0, self.from.1 + m * self.step.1)
     }
 
     /// Cut the run to end by second `last` (not before the second it was planned at): a

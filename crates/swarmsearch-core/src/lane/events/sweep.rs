@@ -15,10 +15,11 @@
 //! Per-pair bounds (each pair's next check in a timing wheel of pairs) were built and measured
 //! against this: they cost more at every fleet size (docs/performance.md).
 
+use super::columns::{Across, Columns, Spot};
 use super::quiet::Quiet;
 use super::wheel::Wheel;
 use crate::lane::avoidance::settle;
-use crate::lane::motion::MotionRules;
+use crate::lane::rules::Rules;
 use crate::lane::vehicle::Vehicle;
 
 /// The planned position of a quiet vehicle differs from its replayed one by rounding only: a
@@ -26,11 +27,12 @@ use crate::lane::vehicle::Vehicle;
 /// the avoidance distance plus this are replayed and tested exactly.
 const MARGIN: f64 = 1e-4;
 
+/// The vehicles within the radius ahead of each, on average, from which a sweep splits the fleet
+/// into columns (measured: events/columns.rs).
+const DENSE: f64 = 2.0;
+
 /// The most seconds between sweeps (in between only the listed pairs are tested).
 const HORIZON: u32 = 16;
-
-/// A vehicle where its plan puts it: (y, x, rank); a vehicle not yet present at y = infinity.
-type Spot = (f64, f64, u32);
 
 pub struct Sweep {
     d2: f64,
@@ -44,12 +46,25 @@ pub struct Sweep {
     fast: f64,
     /// The most any vehicle moves in a second from now on (no vehicle speeds up in its zone).
     reach: f64,
-    /// The second from which each vehicle takes part (bug_avoid: clock >= 0).
+    /// The second from which each vehicle takes part (bug_avoid: clock >= 0), and whether any
+    /// may fail (a failed vehicle takes no part).
     present: Vec<u32>,
+    failures: bool,
+    /// The seconds vehicles still to come take part at, in order, from the next.
+    arrivals: Vec<u32>,
+    arrived: usize,
     /// The fleet sorted by y as of the last sweep (kept so by `settle`).
     spots: Vec<Spot>,
     /// The pairs that may come within the avoidance distance before the next sweep.
     near_pairs: Vec<(u32, u32)>,
+    /// Those of a sweep's pairs within the avoidance distance or nearly.
+    close: Vec<(u32, u32)>,
+    /// The present vehicles in columns across the lane (its bounding box), for the sweep's scan
+    /// of a dense fleet; and how many took part in the last sweep.
+    columns: Columns,
+    width: f64,
+    length: f64,
+    took_part: usize,
     /// The second of the next sweep, and the seconds between sweeps.
     next_sweep: u32,
     horizon: u32,
@@ -57,7 +72,8 @@ pub struct Sweep {
 
 impl Sweep {
     /// Off (`None`) when the avoidance distance is 0.
-    pub fn new(dist: f64, motion: &MotionRules, fleet: &[Vehicle]) -> Option<Sweep> {
+    pub fn new(rules: &Rules, (width, length): (f64, f64), fleet: &[Vehicle]) -> Option<Sweep> {
+        let (dist, motion) = (rules.avoidance.distance, &rules.motion);
         if dist <= 0.0 {
             return None;
         }
@@ -71,8 +87,21 @@ impl Sweep {
             fast: motion.reach(motion.search_speed.max(motion.transit_speed)),
             reach: f64::INFINITY,
             present: fleet.iter().map(|v| (-v.clock.s).max(0) as u32).collect(),
-            spots: (0..fleet.len() as u32).map(|i| (f64::INFINITY, 0.0, i)).collect(),
+            failures: rules.failures.on,
+            arrivals: {
+                let mut a: Vec<u32> = fleet.iter().map(|v| (-v.clock.s).max(0) as u32).collect();
+                a.sort_unstable();
+                a.dedup();
+                a
+            },
+            arrived: 0,
+            spots: (0..fleet.len() as u32).map(|id| Spot { y: f64::INFINITY, x: 0.0, id, column: 0 }).collect(),
             near_pairs: Vec::new(),
+            close: Vec::new(),
+            columns: Columns::default(),
+            width,
+            length,
+            took_part: 0,
             next_sweep: 0,
             horizon: 4,
         })
@@ -84,7 +113,7 @@ impl Sweep {
         if t < self.next_sweep {
             for &(i, j) in &self.near_pairs {
                 let (i, j) = (i as usize, j as usize);
-                let ((xi, yi), (xj, yj)) = (quiet[i].approx_at(&fleet[i], t), quiet[j].approx_at(&fleet[j], t));
+                let ((xi, yi), (xj, yj)) = (quiet[i].approx_at(t), quiet[j].approx_at(t));
                 if (xj - xi) * (xj - xi) + (yj - yi) * (yj - yi) <= self.near2 {
                     exact(self.d2, i, j, t, fleet, quiet, full);
                 }
@@ -92,51 +121,41 @@ impl Sweep {
             return;
         }
         // the next second a vehicle still to come takes part: a sweep is due then
-        let mut arrival = u32::MAX;
-        for s in self.spots.iter_mut() {
-            let i = s.2 as usize;
-            if self.present[i] > t {
-                arrival = arrival.min(self.present[i]);
-                s.0 = f64::INFINITY;
-            } else if fleet[i].failed() {
-                // a failed vehicle takes no part (issue #25)
-                s.0 = f64::INFINITY;
-            } else {
-                (s.1, s.0) = quiet[i].approx_at(&fleet[i], t);
-            }
+        while self.arrived < self.arrivals.len() && self.arrivals[self.arrived] <= t {
+            self.arrived += 1;
         }
+        let arrival = self.arrivals.get(self.arrived).copied().unwrap_or(u32::MAX);
         if self.reach > self.slow {
             // a vehicle's speed, or the search speed it takes at zone entry if that is faster
             self.reach = fleet.iter().map(|v| if v.pose.speed > self.search { self.fast } else { self.slow }).fold(self.slow, f64::max);
         }
-        settle(&mut self.spots, |a, b| a.0 > b.0);
         let horizon = self.horizon.min(arrival.saturating_sub(t + 1));
         // a pair farther apart than this cannot come within the avoidance distance before the
         // next sweep
         let radius = self.near + 2.0 * self.reach * horizon as f64;
-        let (near2, radius2, d2) = (self.near2, radius * radius, self.d2);
-        self.near_pairs.clear();
-        let spots = &self.spots;
-        for a in 0..spots.len() {
-            let (yi, xi, i) = spots[a];
-            if yi == f64::INFINITY {
-                break;
-            }
-            for &(yj, xj, j) in &spots[a + 1..] {
-                let dy = yj - yi;
-                if dy > radius {
-                    break;
-                }
-                let dx = xj - xi;
-                let r2 = dx * dx + dy * dy;
-                if r2 <= radius2 {
-                    // (near <= radius: a pair within the avoidance distance is listed too)
-                    self.near_pairs.push((i, j));
-                    if r2 <= near2 {
-                        exact(d2, i as usize, j as usize, t, fleet, quiet, full);
-                    }
+        // columns pay where a sweep along y alone would meet several vehicles within the radius
+        // ahead of each (the fleet spread along the lane)
+        let dense = self.took_part as f64 * radius >= DENSE * self.length;
+        let across = if dense { self.columns.across(self.width, radius) } else { Across::one() };
+        for s in self.spots.iter_mut() {
+            let i = s.id as usize;
+            if self.present[i] > t || (self.failures && fleet[i].failed()) {
+                // (a failed vehicle takes no part: issue #25)
+                s.y = f64::INFINITY;
+            } else {
+                (s.x, s.y) = quiet[i].approx_at(t);
+                if across.n > 1 {
+                    s.column = self.columns.count(s.x, &across);
                 }
             }
+        }
+        settle(&mut self.spots, |a, b| a.y > b.y);
+        let present = self.spots.partition_point(|s| s.y < f64::INFINITY);
+        self.took_part = present;
+        let columns = self.columns.sort(&self.spots[..present], &across);
+        columns.pairs(radius, self.near2, &mut self.near_pairs, &mut self.close);
+        for &(i, j) in &self.close {
+            exact(self.d2, i as usize, j as usize, t, fleet, quiet, full);
         }
         self.next_sweep = t + horizon + 1;
         // a list checked every second should cost about what the sweep costs a second (each

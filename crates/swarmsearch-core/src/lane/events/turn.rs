@@ -70,9 +70,7 @@ impl Quiet {
             };
             v.end_second(moved, w, rules);
         }
-        self.synced = t;
-        self.until = t;
-        self.moves_until = t;
+        self.start(v, t);
         self.plan_after_turn::<CURRENT, AMONG>(v, t, w, rules);
         true
     }
