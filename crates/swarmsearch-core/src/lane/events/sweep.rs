@@ -2,9 +2,11 @@
 //! (lane/avoidance.rs) found without replaying the quiet vehicles. Each vehicle's quiet run
 //! until its next full second (where its straight run, or its wait, puts it: `Quiet::approx_at`)
 //! gives its position at any second to within rounding. The fleet, sorted along the lane by
-//! planned position, is swept as the plain loop sweeps it (`Crowd`), and only a pair whose
-//! planned distance is within the avoidance distance or nearly is replayed (`Quiet::catch_up`)
-//! and tested exactly as the plain loop tests it, so the marks are the same.
+//! planned position, is swept as the plain loop sweeps it (`Crowd`; a dense fleet split into
+//! columns across the lane first, events/columns.rs), and only a pair whose planned distance is
+//! within the avoidance distance or nearly is replayed (`Quiet::catch_up`) and tested exactly as
+//! the plain loop tests it, so the marks are the same (a mark does not depend on the order the
+//! pairs are met in).
 //!
 //! A sweep also lists the pairs that could close in within the next `horizon` seconds (a
 //! vehicle moves at most its reach a second, so a pair farther apart than the avoidance
@@ -28,7 +30,7 @@ use crate::lane::vehicle::Vehicle;
 const MARGIN: f64 = 1e-4;
 
 /// The vehicles within the radius ahead of each, on average, from which a sweep splits the fleet
-/// into columns (measured: events/columns.rs).
+/// into columns (measured: 1 to 8 tried, docs/performance.md).
 const DENSE: f64 = 2.0;
 
 /// The most seconds between sweeps (in between only the listed pairs are tested).
