@@ -279,10 +279,17 @@ pub enum Ground {
 /// fastest speed beats the water's outward component there, and then holds the edge (the
 /// rectangle: the move's outward part is cancelled; a polygon: the drift is); else it is
 /// swept out.
+#[inline]
 pub fn settle(area: &Area, water: &Water, still: (f64, f64), end: (f64, f64), d: (f64, f64), eps: f64) -> Ground {
     if !area.beyond(end.0, end.1, eps) {
         return Ground::Move(end.0, end.1);
     }
+    settle_beyond(area, water, still, end, d, eps)
+}
+
+/// `settle` for a move whose end is beyond the lane (out of line: most moves end inside).
+#[inline(never)]
+fn settle_beyond(area: &Area, water: &Water, still: (f64, f64), end: (f64, f64), d: (f64, f64), eps: f64) -> Ground {
     let outward = match *area {
         Area::Rect { x0, y0, x1, y1 } => {
             let mut o: f64 = 0.0;
@@ -313,6 +320,7 @@ pub fn settle(area: &Area, water: &Water, still: (f64, f64), end: (f64, f64), d:
 /// it back) the step is 0, the same clamp each move; the same where its step is too small to move it;
 /// on a free axis the move's end and its command's end stay inside the lane by the drift's size. A polygon lane's run is the first
 /// move's step with no bound of its own (its zone's edge band, inside the lane, bounds it).
+#[inline]
 pub fn run_moves(area: &Area, water: &Water, (x, y): (f64, f64), cmd: (f64, f64), d: (f64, f64), eps: f64) -> ((f64, f64), f64) {
     let step = (cmd.0 + d.0, cmd.1 + d.1);
     let end = (x + step.0, y + step.1);
