@@ -120,6 +120,9 @@ fn avoidance_in_a_dense_fleet() {
     same(json!({"fleet": {"vehicles": 400, "release_interval_s": 1}, "mission": {"duration_s": 1500}}), 1..3, 1);
     same(json!({"fleet": {"vehicles": 400, "release_interval_s": 1}, "avoidance": {"vehicle_distance_m": 1.0},
                 "current": {"longshore_mps": 0.5, "sd_mps": 0.2, "update_s": 60}, "mission": {"duration_s": 1500}}), 1..2, 1);
+    // a slanted lane: its bounding box wider than the lane at most heights
+    same(json!({"lane": {"polygon_m": [[0, 0], [45.72, 8], [60, 384.048], [14, 384.048]], "zones": 1},
+                "fleet": {"vehicles": 300, "release_interval_s": 1}, "mission": {"duration_s": 1200}}), 1..2, 1);
 }
 
 #[test]
