@@ -19,10 +19,8 @@ pub struct Spot {
 /// The most columns a sweep splits the fleet into.
 const MAX_COLUMNS: usize = 1024;
 
-/// The present vehicles split across the lane into columns at least a sweep's radius wide, each
-/// sorted by y (a stable counting sort of the fleet sorted by y): a pair within the radius is in
-/// one column or two neighbouring ones, so each vehicle is scanned against its own column ahead
-/// of it and the next column's window around its y, not against the lane's whole width.
+/// The present vehicles split into columns (the module's doc), kept between sweeps for their
+/// buffers only.
 #[derive(Default)]
 pub struct Columns {
     /// The spots by column; column c is `spots[start[c]..start[c + 1]]`.
@@ -140,7 +138,6 @@ impl ColumnsOf<'_> {
     }
 }
 
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -174,16 +171,16 @@ mod tests {
             }
             let (mut listed, mut close) = (Vec::new(), Vec::new());
             columns.sort(&spots, &across).pairs(radius, near2, &mut listed, &mut close);
-            let key = |v: &mut Vec<(u32, u32)>| {
+            let key = |v: &[(u32, u32)]| {
                 let mut v: Vec<(u32, u32)> = v.iter().map(|&(i, j)| (i.min(j), i.max(j))).collect();
                 v.sort();
                 v
             };
             want.sort();
-            assert_eq!(key(&mut listed), want, "{n} vehicles, radius {radius}, {} columns", across.n);
+            assert_eq!(key(&listed), want, "{n} vehicles, radius {radius}, {} columns", across.n);
             let by_id = |id: u32| spots.iter().find(|s| s.id == id).unwrap();
             let near: Vec<(u32, u32)> = want.iter().copied().filter(|&(i, j)| (by_id(i).x - by_id(j).x).powi(2) + (by_id(i).y - by_id(j).y).powi(2) <= near2).collect();
-            assert_eq!(key(&mut close), near, "{n} vehicles, radius {radius}: the close pairs");
+            assert_eq!(key(&close), near, "{n} vehicles, radius {radius}: the close pairs");
         }
     }
 }

@@ -80,6 +80,7 @@ impl Sweep {
             return None;
         }
         let near = dist + MARGIN;
+        let present: Vec<u32> = fleet.iter().map(|v| (-v.clock.s).max(0) as u32).collect();
         Some(Sweep {
             d2: dist * dist,
             near,
@@ -88,14 +89,14 @@ impl Sweep {
             slow: motion.reach(motion.search_speed),
             fast: motion.reach(motion.search_speed.max(motion.transit_speed)),
             reach: f64::INFINITY,
-            present: fleet.iter().map(|v| (-v.clock.s).max(0) as u32).collect(),
-            failures: rules.failures.on,
             arrivals: {
-                let mut a: Vec<u32> = fleet.iter().map(|v| (-v.clock.s).max(0) as u32).collect();
+                let mut a = present.clone();
                 a.sort_unstable();
                 a.dedup();
                 a
             },
+            present,
+            failures: rules.failures.on,
             arrived: 0,
             spots: (0..fleet.len() as u32).map(|id| Spot { y: f64::INFINITY, x: 0.0, id, column: 0 }).collect(),
             near_pairs: Vec::new(),
