@@ -273,6 +273,23 @@ fn the_one_pass_turn_second_at_its_limits() {
 }
 
 #[test]
+fn the_one_pass_second_after_an_edge_stop_and_while_searching() {
+    // issue #24/#25 (lane/events/turn.rs also serves an edge stop's last second and a searching
+    // second): edge stops on every band entry with pocket checks on (an escape toward the
+    // zone's middle, or along a rock), in still water, among rocks, and in a current that holds
+    // vehicles against the lane's side and changes every 20 s (runs cut at each update)
+    let stops = json!({"boundary": {"edge_band_stop": "always"}, "obstacles": {"escape": "on", "escape_radius_m": 3.0, "escape_after_s": 20},
+                       "search": {"tbhc_s": 5}, "mission": {"duration_s": 2400}});
+    same(stops.clone(), 1..3, 2);
+    let mut among = stops.clone();
+    among["obstacles"]["count"] = json!(40);
+    same(among, 1..3, 2);
+    let mut current = stops;
+    current["current"] = json!({"longshore_mps": 0.25, "sd_mps": 0.1, "update_s": 20});
+    same(current, 1..3, 2);
+}
+
+#[test]
 fn the_lawnmower_in_polygon_lanes() {
     // issue #27: a slanted lane (its step-overs run along the edges) and a notched one (its
     // notched zones swept from both sides), with rocks and a position-fix error

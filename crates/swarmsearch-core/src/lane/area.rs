@@ -139,6 +139,21 @@ impl Area {
         }
     }
 
+    /// Whether a move's end among `j` moves of (dx, dy) each from (x, y) may lie in the edge band
+    /// (a conservative test): a rectangle's run stays clear where its start and its end do, by
+    /// twice the bounds' margin (its moves end on the segment between); a polygon's, where
+    /// nothing within `reach` (at least the run's length) does, as `reaches_band` tests first.
+    #[inline]
+    pub fn run_reaches_band(&self, x: f64, y: f64, (dx, dy): (f64, f64), j: f64, reach: f64, band: f64) -> bool {
+        if !self.reaches_band(x, y, reach, band) {
+            return false;
+        }
+        let Area::Rect { x0, y0, x1, y1 } = *self else { return true };
+        let (ex, ey) = (x + j * dx, y + j * dy);
+        let m = band + 2.0 * BOUND_EPS;
+        !(x.min(ex) > x0 + m && x.max(ex) < x1 - m && y.min(ey) > y0 + m && y.max(ey) < y1 - m)
+    }
+
     /// Moves j = 1, 2, ... of (dx, dy) each from (x, y) after each of which the boundary check
     /// (`reflect`, heading `h`) neither reflects nor, by `rule`, stops. A wall's band reflects
     /// only a heading pointing out of it (chk_bnd_area), so where only a reflection stops, the

@@ -53,7 +53,7 @@ impl Model {
             q.until = if matches!(v.mode, Mode::Queued) { (-v.clock.s) as u32 } else { 0 };
             full.insert(i, q.until + 1, 0);
         }
-        let mut sweep = Sweep::new(rules, (w.field.lane.width, w.field.lane.length), fleet);
+        let mut sweep = Sweep::new(rules, (w.field.lane.width, w.field.lane.length), w.water.as_ref(), fleet);
         let failures = failures::Failures::new(fleet, rules);
         let duration = self.scenario.mission.duration_s;
         let mut end = duration;

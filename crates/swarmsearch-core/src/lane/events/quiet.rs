@@ -178,15 +178,12 @@ impl Quiet {
             || zone.reaches_band(v.pose.x, v.pose.y, reach, b)
             || rules.sensor.may_sense_within(nearest, reach);
         if open {
-            match &w.water {
-                None => {
-                    // the post-move position after j moves stays clear of the edge band (chk_bnd_area)
-                    j = j.min(zone.moves_clear_of_band(v.pose.x, v.pose.y, dx, dy, b));
-                    // the sensing position of second t + j (after j - 1 moves) is out of range of every target
-                    j = j.min(rules.sensor.quiet_s(nearest, s));
-                }
-                Some(_) => j = self.bound_in_current(v, t, w, rules, j, s),
-            }
+            j = self.edge_bound(v, t, w, rules, j);
+            // the sensing position of second t + j (after j - 1 moves) is out of range of every target
+            j = match &w.water {
+                None => j.min(rules.sensor.quiet_s(nearest, s)),
+                Some(_) => self.sensor_bound_in_current(v, w, rules, j, s),
+            };
             // ... and of every obstacle point, and no move reaches a rock's circle (where the
             // clearance map's bound cuts the run, in still water among rocks: the exact bound)
             if !w.obstacles.is_empty() || !w.wrecks.is_empty() {
@@ -209,35 +206,51 @@ impl Quiet {
         }
     }
 
-    /// `plan`'s bounds of the boundary and the target sensor in a (uniform) current, for a run
-    /// of at most `j` moves at ground speed at most `s`: near the lane's edge the water may hold
-    /// a vehicle there or a move be refused (`run_moves`; clear of its zone's band, which `plan`
-    /// tested first, neither can happen), and vehicles held there pass known targets for long.
+    /// The boundary's bound of a run of at most `j` moves of `self.step` from `v`'s position after
+    /// full second `t`: after each move the boundary check neither reflects nor stops
+    /// (chk_bnd_area). Still water: each move's end stays clear of its zone's edge band. In a
+    /// (uniform) current, `edge_bound_in_current`.
+    #[inline]
+    pub(super) fn edge_bound(&mut self, v: &Vehicle, t: u32, w: &World, rules: &Rules, j: f64) -> f64 {
+        if w.water.is_some() {
+            return self.edge_bound_in_current(v, t, w, rules, j);
+        }
+        let lane = &w.field.lane;
+        j.min(lane.zone_areas[v.assignment.zone].moves_clear_of_band(v.pose.x, v.pose.y, self.step.0, self.step.1, lane.band))
+    }
+
+    /// `edge_bound` in a (uniform) current: near the lane's edge the water may hold a vehicle
+    /// there or a move be refused (`run_moves`, which gives the run's step; clear of its zone's
+    /// band neither can happen), and a wall's band reflects only a heading pointing out of it.
     #[inline(never)]
-    fn bound_in_current(&mut self, v: &Vehicle, t: u32, w: &World, rules: &Rules, mut j: f64, s: f64) -> f64 {
+    fn edge_bound_in_current(&mut self, v: &Vehicle, t: u32, w: &World, rules: &Rules, j: f64) -> f64 {
         let Some(water) = &w.water else { return j };
         let (x, y, h) = (v.pose.x, v.pose.y, v.pose.heading);
         let lane = &w.field.lane;
         let cmd = (h.x * v.pose.speed, h.y * v.pose.speed);
         let (step, settled) = run_moves(&lane.area, water, (x, y), cmd, water.drift(x, y, t + 1), MOVE_EPS);
         self.step = step;
-        j = j.min(settled);
-        // after each of the j moves the boundary check neither reflects nor stops (chk_bnd_area)
         let zone = &lane.zone_areas[v.assignment.zone];
-        j = j.min(zone.moves_unreflected(x, y, step, lane.band, h, rules.boundary.edge_band_stop));
-        // the sensing position of second t + j (after j - 1 moves) is out of range of every
-        // target it may detect (the memory's, and beyond the clearance map's cap), found within
-        // the reach of a run of up to RECHECK_S seconds (in still water this costs more than it
-        // saves, measured)
-        let bound = j;
-        j = j.min(rules.sensor.quiet_s(w.field.target_clearance.at(x, y), s));
-        if j < bound {
-            let radius = rules.sensor.r + (bound.min(RECHECK_S) - 1.0) * s + 2.0 * EPS;
-            let ig = Ignore { passing: None, missed: None, known: v.known_targets(w, rules) };
-            let d = sensor::eligible_clearance(w.field, &w.board, &rules.sensor, (x, y), ig, radius);
-            j = bound.min(rules.sensor.quiet_s(d, s));
+        j.min(settled).min(zone.moves_unreflected(x, y, step, lane.band, h, rules.boundary.edge_band_stop))
+    }
+
+    /// `plan`'s bound of the target sensor in a (uniform) current, for a run of at most `bound` moves
+    /// at ground speed at most `s`: the sensing position of second t + j (after j - 1 moves) is
+    /// out of range of every target it may detect (the memory's, and beyond the clearance map's
+    /// cap), found within the reach of a run of up to RECHECK_S seconds (vehicles held at the
+    /// lane's edge pass known targets for long; in still water this costs more than it saves,
+    /// measured).
+    #[inline(never)]
+    fn sensor_bound_in_current(&self, v: &Vehicle, w: &World, rules: &Rules, bound: f64, s: f64) -> f64 {
+        let (x, y) = (v.pose.x, v.pose.y);
+        let j = bound.min(rules.sensor.quiet_s(w.field.target_clearance.at(x, y), s));
+        if j >= bound {
+            return j;
         }
-        j
+        let radius = rules.sensor.r + (bound.min(RECHECK_S) - 1.0) * s + 2.0 * EPS;
+        let ig = Ignore { passing: None, missed: None, known: v.known_targets(w, rules) };
+        let d = sensor::eligible_clearance(w.field, &w.board, &rules.sensor, (x, y), ig, radius);
+        bound.min(rules.sensor.quiet_s(d, s))
     }
 
     /// After a full second in transit (II.C: straight up the lane, sensing nothing): the moves

@@ -21,6 +21,7 @@ use super::columns::{Across, Columns, Spot};
 use super::quiet::Quiet;
 use super::wheel::Wheel;
 use crate::lane::avoidance::settle;
+use crate::lane::motion::current::Water;
 use crate::lane::rules::Rules;
 use crate::lane::vehicle::Vehicle;
 
@@ -41,13 +42,15 @@ pub struct Sweep {
     /// (dist + MARGIN) and its square: the pairs tested exactly.
     near: f64,
     near2: f64,
-    /// The search speed; the most a vehicle moves in a second at it, and before it enters its
-    /// zone (at its transit speed, if faster), as motion says (`MotionRules::reach`).
+    /// The search speed, and the fastest before a vehicle enters its zone (its transit speed,
+    /// if faster).
     search: f64,
-    slow: f64,
     fast: f64,
-    /// The most any vehicle moves in a second from now on (no vehicle speeds up in its zone).
-    reach: f64,
+    /// The fastest any vehicle goes from now on through the water (no vehicle speeds up in its
+    /// zone); a second's move is at most this plus the water's (`Water::max_speed_within`).
+    speed: f64,
+    /// The replication's current, if any.
+    water: Option<Water>,
     /// The second from which each vehicle takes part (bug_avoid: clock >= 0), and whether any
     /// may fail (a failed vehicle takes no part).
     present: Vec<u32>,
@@ -74,7 +77,7 @@ pub struct Sweep {
 
 impl Sweep {
     /// Off (`None`) when the avoidance distance is 0.
-    pub fn new(rules: &Rules, (width, length): (f64, f64), fleet: &[Vehicle]) -> Option<Sweep> {
+    pub fn new(rules: &Rules, (width, length): (f64, f64), water: Option<&Water>, fleet: &[Vehicle]) -> Option<Sweep> {
         let (dist, motion) = (rules.avoidance.distance, &rules.motion);
         if dist <= 0.0 {
             return None;
@@ -86,9 +89,9 @@ impl Sweep {
             near,
             near2: near * near,
             search: motion.search_speed,
-            slow: motion.reach(motion.search_speed),
-            fast: motion.reach(motion.search_speed.max(motion.transit_speed)),
-            reach: f64::INFINITY,
+            fast: motion.search_speed.max(motion.transit_speed),
+            speed: f64::INFINITY,
+            water: water.cloned(),
             arrivals: {
                 let mut a = present.clone();
                 a.sort_unstable();
@@ -128,14 +131,15 @@ impl Sweep {
             self.arrived += 1;
         }
         let arrival = self.arrivals.get(self.arrived).copied().unwrap_or(u32::MAX);
-        if self.reach > self.slow {
+        if self.speed > self.search {
             // a vehicle's speed, or the search speed it takes at zone entry if that is faster
-            self.reach = fleet.iter().map(|v| if v.pose.speed > self.search { self.fast } else { self.slow }).fold(self.slow, f64::max);
+            self.speed = if fleet.iter().any(|v| v.pose.speed > self.search) { self.fast } else { self.search };
         }
         let horizon = self.horizon.min(arrival.saturating_sub(t + 1));
-        // a pair farther apart than this cannot come within the avoidance distance before the
-        // next sweep
-        let radius = self.near + 2.0 * self.reach * horizon as f64;
+        // the most a vehicle moves in a second before the next sweep, and a pair farther apart
+        // than this radius cannot come within the avoidance distance before it
+        let reach = self.speed + self.water.as_ref().map_or(0.0, |w| w.max_speed_within(t + 1, t + 1 + horizon));
+        let radius = self.near + 2.0 * reach * horizon as f64;
         // columns pay where a sweep along y alone would meet several vehicles within the radius
         // ahead of each (the fleet spread along the lane)
         let dense = self.took_part as f64 * radius >= DENSE * self.length;

@@ -158,6 +158,8 @@ impl Current {
         let mut rng = rng.fork(CURRENT);
         let k = s.coupling * self.dt;
         let mut windows = Vec::new();
+        // each window's water speed, m/s
+        let mut speeds = Vec::new();
         if s.sd_mps > 0.0 {
             // an Ornstein-Uhlenbeck process sampled every update_s: a first-order Gauss-Markov
             // sequence, started from its stationary law (common/navigation.rs)
@@ -171,13 +173,18 @@ impl Current {
                     ou.step(&mut rng);
                     ov.step(&mut rng);
                 }
-                windows.push((k * (s.longshore_mps + clip(ou.x)), k * (s.cross_shore_mps + clip(ov.x))));
+                let (u, v) = (s.longshore_mps + clip(ou.x), s.cross_shore_mps + clip(ov.x));
+                speeds.push(math::hypot(u, v));
+                windows.push((k * u, k * v));
             }
         } else {
+            speeds.push(math::hypot(s.longshore_mps, s.cross_shore_mps));
             windows.push((k * s.longshore_mps, k * s.cross_shore_mps));
         }
-        let rips = if s.rip_speed_mps > 0.0 { (0..s.rips).map(|_| rng.range(0.0, width_m)).collect() } else { Vec::new() };
+        let rips: Vec<f64> = if s.rip_speed_mps > 0.0 { (0..s.rips).map(|_| rng.range(0.0, width_m)).collect() } else { Vec::new() };
+        let rip = if rips.is_empty() { 0.0 } else { s.rip_speed_mps };
         Water {
+            speeds: speeds.into_iter().map(|c| s.coupling * (c + rip) * (1.0 + 1e-12)).collect(),
             windows,
             update_s: s.update_s,
             band: self.band,
@@ -207,6 +214,9 @@ pub struct Water {
     return_move: f64,
     /// A move's drift per m/s of water: coupling x sub-step, s.
     k: f64,
+    /// Per update window: the most the water moves a vehicle in a second, m (at most
+    /// `Current::max_speed`).
+    speeds: Vec<f64>,
 }
 
 impl Water {
@@ -221,6 +231,21 @@ impl Water {
     pub fn flow(&self, t: u32) -> (f64, f64) {
         let (dx, dy) = self.window(t);
         (dx / self.k, dy / self.k)
+    }
+
+    /// The most this replication's water moves a vehicle in a second, m: its fastest window's
+    /// velocity and a rip's, times the coupling.
+    pub fn max_speed(&self) -> f64 {
+        self.speeds.iter().copied().fold(0.0, f64::max)
+    }
+
+    /// The most the water moves a vehicle in any of seconds `t0..=t1`, m (the avoidance
+    /// sweep's bound, lane/events/sweep.rs).
+    #[inline]
+    pub fn max_speed_within(&self, t0: u32, t1: u32) -> f64 {
+        let last = self.speeds.len() - 1;
+        let index = |t: u32| ((t.saturating_sub(1) / self.update_s) as usize).min(last);
+        self.speeds[index(t0)..=index(t1)].iter().copied().fold(0.0, f64::max)
     }
 
     /// The rips' along-shore centres, m.
@@ -253,13 +278,13 @@ impl Water {
     }
 
     /// The step of a quiet second (one move of `speed` along `h` plus the drift), a bound on
-    /// the ground speed it makes (speed + |cx| + |cy| >= its length: no square root; a longer
-    /// bound only shortens a run), and the last second it holds for.
+    /// the ground speed it makes (its length, widened by more than its rounding, and positive:
+    /// a longer bound only shortens a run), and the last second it holds for.
     #[inline]
     pub fn run_step(&self, hx: f64, hy: f64, speed: f64, x: f64, y: f64, t: u32) -> ((f64, f64), f64, u32) {
         let (cx, cy) = self.drift(x, y, t);
         let (dx, dy) = (hx * speed + cx, hy * speed + cy);
-        ((dx, dy), (speed + cx.abs() + cy.abs()) * (1.0 + 1e-12), self.window_end(t))
+        ((dx, dy), (dx * dx + dy * dy).sqrt() * (1.0 + 1e-12) + 1e-12, self.window_end(t))
     }
 }
 
@@ -395,6 +420,26 @@ mod tests {
         let var_se = 0.01 * (2.0 * (1.0 + a * a) / (n * (1.0 - a * a))).sqrt();
         assert!(mean.abs() < 3.0 * mean_se, "mean {mean}");
         assert!((var - 0.01).abs() < 3.0 * var_se + 1e-4, "var {var}");
+    }
+
+    #[test]
+    fn the_replications_fastest_water_bounds_every_second_and_the_scenarios() {
+        // the avoidance sweep's reach (lane/events/sweep.rs): a second's drift (one sub-step's
+        // move here) never exceeds the water's max_speed, which never exceeds the clipped bound
+        let c = current(CurrentSpec { longshore_mps: 0.1, cross_shore_mps: -0.05, sd_mps: 0.05, update_s: 10, coupling: 0.8, ..Default::default() });
+        let w = c.water(&Stream::new(5, 0), 45.72, 36_000);
+        let fastest = (1..=36_000).map(|t| { let (dx, dy) = w.drift(1.0, 1.0, t); crate::common::math::hypot(dx, dy) }).fold(0.0, f64::max);
+        assert!(fastest <= w.max_speed() && w.max_speed() <= fastest * (1.0 + 1e-9), "{fastest} {}", w.max_speed());
+        assert!(w.max_speed() < c.max_speed());
+        // over a few seconds: the windows they fall in (10 s each)
+        let within = |t0: u32, t1: u32| (t0..=t1).map(|t| { let (dx, dy) = w.drift(1.0, 1.0, t); crate::common::math::hypot(dx, dy) }).fold(0.0, f64::max);
+        for (t0, t1) in [(1, 1), (1, 10), (5, 25), (9, 11), (35_990, 36_000)] {
+            let m = w.max_speed_within(t0, t1);
+            assert!(within(t0, t1) <= m && m <= within(t0, t1) * (1.0 + 1e-9), "{t0}..={t1}");
+        }
+        assert_eq!(w.max_speed_within(35_990, 99_999), w.max_speed_within(35_990, 36_000));
+        let rip = current(CurrentSpec { longshore_mps: 0.2, rips: 2, rip_speed_mps: 0.5, ..Default::default() });
+        assert_eq!(rip.water(&Stream::new(5, 0), 45.72, 3600).max_speed(), rip.max_speed());
     }
 
     #[test]
