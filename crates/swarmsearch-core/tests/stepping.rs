@@ -286,6 +286,9 @@ fn the_one_pass_second_after_an_edge_stop_and_while_searching() {
     same(among, 1..3, 2);
     let mut current = stops;
     current["current"] = json!({"longshore_mps": 0.25, "sd_mps": 0.1, "update_s": 20});
+    same(current.clone(), 1..3, 2);
+    // the same current in a slanted polygon lane (its runs planned by Quiet::plan)
+    current["lane"] = json!({"polygon_m": [[0, 0], [45.72, 8], [60, 384.048], [14, 384.048]], "zones": 1});
     same(current, 1..3, 2);
 }
 
