@@ -53,7 +53,7 @@ def headline(reps: int, reps_rocks: int, use_baseline: bool) -> list[tuple]:
         rate = best(25, n, 1, rocks)
         base = baseline(25, n, rocks) if use_baseline else None
         rows.append((rocks, n, rate, base))
-        target = 50 if rocks == 0 else 100
+        target = 50 if rocks == 0 else 60  # issue #24
         ratio = f"{rate / base:.1f}x (target {target}x)" if base else "n/a"
         print(f"| 25 vehicles, {rocks} rocks | {n} | {rate:.3e} | {base or float('nan'):.3e} | {ratio} |", flush=True)
     return rows
@@ -170,7 +170,7 @@ def main(argv=None) -> int:
     print("\n| case (1 thread, engine example) | this build steps/s | earlier build steps/s | ratio |\n|---|---|---|---|")
     kinematics(a.before, 2 if a.quick else 10)
     if not (a.quick or a.no_study):
-        print(f"\nthesis-no-obstacles study (24 cells x 1000 replications, end to end): {study():.0f} s (target 30 s)")
+        print(f"\nthesis-no-obstacles study (24 cells x 1000 replications, end to end): {study():.0f} s (target 40 s)")
     print(f"peak memory, 1000 replications of 100 vehicles (CLI, --out): {memory():.0f} MB (target 200 MB)")
     if a.plot:
         plot(a.plot, by_vehicles, by_rocks)

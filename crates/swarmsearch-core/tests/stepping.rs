@@ -287,6 +287,12 @@ fn the_one_pass_second_after_an_edge_stop_and_while_searching() {
     let mut current = stops;
     current["current"] = json!({"longshore_mps": 0.25, "sd_mps": 0.1, "update_s": 20});
     same(current.clone(), 1..3, 2);
+    // with views merged every 10 s over 20 m links (a run that goes on at an update is planned
+    // after that second's exchange: what a vehicle knows only grows)
+    let mut linked = current.clone();
+    linked["comms"] = json!({"range_m": 20.0, "period_s": 10, "loss_p": 0.2});
+    linked["targets"] = json!({"memory": "fleet"});
+    same(linked, 1..3, 2);
     // the same current in a slanted polygon lane (its runs planned by Quiet::plan)
     current["lane"] = json!({"polygon_m": [[0, 0], [45.72, 8], [60, 384.048], [14, 384.048]], "zones": 1});
     same(current, 1..3, 2);
