@@ -49,7 +49,8 @@ pub struct Sweep {
     /// The fastest any vehicle goes from now on through the water (no vehicle speeds up in its
     /// zone); a second's move is at most this plus the water's (`Water::max_speed_within`).
     speed: f64,
-    /// The replication's current, if any.
+    /// The replication's current, if any (a copy of the world's: passing that into `check`
+    /// cost still water's loop 0.3 %, measured).
     water: Option<Water>,
     /// The second from which each vehicle takes part (bug_avoid: clock >= 0), and whether any
     /// may fail (a failed vehicle takes no part).

@@ -223,8 +223,14 @@ impl Water {
     /// The update window of mission second `t` (second 1 is the first window's).
     #[inline]
     fn window(&self, t: u32) -> (f64, f64) {
-        let i = (t.saturating_sub(1) / self.update_s) as usize;
-        self.windows[i.min(self.windows.len() - 1)]
+        self.windows[self.index(t)]
+    }
+
+    /// The index of second `t`'s update window (second 1 is the first window's; past the last,
+    /// the last).
+    #[inline]
+    fn index(&self, t: u32) -> usize {
+        ((t.saturating_sub(1) / self.update_s) as usize).min(self.windows.len() - 1)
     }
 
     /// The water's velocity outside the rips in second `t` (inside the band), m/s: for traces.
@@ -233,19 +239,12 @@ impl Water {
         (dx / self.k, dy / self.k)
     }
 
-    /// The most this replication's water moves a vehicle in a second, m: its fastest window's
-    /// velocity and a rip's, times the coupling.
-    pub fn max_speed(&self) -> f64 {
-        self.speeds.iter().copied().fold(0.0, f64::max)
-    }
-
-    /// The most the water moves a vehicle in any of seconds `t0..=t1`, m (the avoidance
-    /// sweep's bound, lane/events/sweep.rs).
+    /// The most the water moves a vehicle in any of seconds `t0..=t1`, m: the fastest of their
+    /// windows' velocities and a rip's, times the coupling (the avoidance sweep's bound,
+    /// lane/events/sweep.rs).
     #[inline]
     pub fn max_speed_within(&self, t0: u32, t1: u32) -> f64 {
-        let last = self.speeds.len() - 1;
-        let index = |t: u32| ((t.saturating_sub(1) / self.update_s) as usize).min(last);
-        self.speeds[index(t0)..=index(t1)].iter().copied().fold(0.0, f64::max)
+        self.speeds[self.index(t0)..=self.index(t1)].iter().copied().fold(0.0, f64::max)
     }
 
     /// The rips' along-shore centres, m.
@@ -425,21 +424,20 @@ mod tests {
     #[test]
     fn the_replications_fastest_water_bounds_every_second_and_the_scenarios() {
         // the avoidance sweep's reach (lane/events/sweep.rs): a second's drift (one sub-step's
-        // move here) never exceeds the water's max_speed, which never exceeds the clipped bound
+        // move here) never exceeds its windows' max_speed_within, which never exceeds the
+        // clipped bound
         let c = current(CurrentSpec { longshore_mps: 0.1, cross_shore_mps: -0.05, sd_mps: 0.05, update_s: 10, coupling: 0.8, ..Default::default() });
         let w = c.water(&Stream::new(5, 0), 45.72, 36_000);
-        let fastest = (1..=36_000).map(|t| { let (dx, dy) = w.drift(1.0, 1.0, t); crate::common::math::hypot(dx, dy) }).fold(0.0, f64::max);
-        assert!(fastest <= w.max_speed() && w.max_speed() <= fastest * (1.0 + 1e-9), "{fastest} {}", w.max_speed());
-        assert!(w.max_speed() < c.max_speed());
-        // over a few seconds: the windows they fall in (10 s each)
         let within = |t0: u32, t1: u32| (t0..=t1).map(|t| { let (dx, dy) = w.drift(1.0, 1.0, t); crate::common::math::hypot(dx, dy) }).fold(0.0, f64::max);
-        for (t0, t1) in [(1, 1), (1, 10), (5, 25), (9, 11), (35_990, 36_000)] {
+        // the whole mission, then a few seconds: the windows they fall in (10 s each)
+        assert!(w.max_speed_within(1, 36_000) < c.max_speed());
+        for (t0, t1) in [(1, 36_000), (1, 1), (1, 10), (5, 25), (9, 11), (35_990, 36_000)] {
             let m = w.max_speed_within(t0, t1);
             assert!(within(t0, t1) <= m && m <= within(t0, t1) * (1.0 + 1e-9), "{t0}..={t1}");
         }
         assert_eq!(w.max_speed_within(35_990, 99_999), w.max_speed_within(35_990, 36_000));
         let rip = current(CurrentSpec { longshore_mps: 0.2, rips: 2, rip_speed_mps: 0.5, ..Default::default() });
-        assert_eq!(rip.water(&Stream::new(5, 0), 45.72, 3600).max_speed(), rip.max_speed());
+        assert_eq!(rip.water(&Stream::new(5, 0), 45.72, 3600).max_speed_within(1, 3600), rip.max_speed());
     }
 
     #[test]
