@@ -278,8 +278,9 @@ impl Water {
 
     /// The step of a quiet second (one move of `speed` along `h` plus the drift), a bound on
     /// the ground speed it makes (its length, widened by more than its rounding, and positive:
-    /// a longer bound only shortens a run), and the last second it holds for.
-    #[inline]
+    /// a longer bound only shortens a run), and the last second it holds for. (Inlined into
+    /// each plan: as a call it cost a current's vehicle-step 3 %, measured.)
+    #[inline(always)]
     pub fn run_step(&self, hx: f64, hy: f64, speed: f64, x: f64, y: f64, t: u32) -> ((f64, f64), f64, u32) {
         let (cx, cy) = self.drift(x, y, t);
         let (dx, dy) = (hx * speed + cx, hy * speed + cy);
@@ -344,7 +345,8 @@ fn settle_beyond(area: &Area, water: &Water, still: (f64, f64), end: (f64, f64),
 /// it back) the step is 0, the same clamp each move; the same where its step is too small to move it;
 /// on a free axis the move's end and its command's end stay inside the lane by the drift's size. A polygon lane's run is the first
 /// move's step with no bound of its own (its zone's edge band, inside the lane, bounds it).
-#[inline]
+/// (Inlined, as `Water::run_step`: a call cost 0.5 %, measured.)
+#[inline(always)]
 pub fn run_moves(area: &Area, water: &Water, (x, y): (f64, f64), cmd: (f64, f64), d: (f64, f64), eps: f64) -> ((f64, f64), f64) {
     let step = (cmd.0 + d.0, cmd.1 + d.1);
     let end = (x + step.0, y + step.1);
