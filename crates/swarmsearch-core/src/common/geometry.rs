@@ -17,8 +17,9 @@ pub struct Turn {
 }
 
 impl Turn {
+    /// (`math::sin_cos`'s bits, inlined: a random search's every heading change is one.)
     pub fn of(delta: f64) -> Turn {
-        let (sin, cos) = math::sin_cos(delta);
+        let (sin, cos) = math::sin_cos_inline(delta);
         Turn { sin, cos }
     }
 }

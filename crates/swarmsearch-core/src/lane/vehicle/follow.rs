@@ -61,10 +61,13 @@ impl Vehicle {
 
     /// The pocket check, at the end of each stop while searching (a position check or an edge
     /// stop): returns whether an escape began.
+    #[inline]
     pub(crate) fn pocket_check(&mut self, w: &World, rules: &Rules) -> bool {
-        if !rules.obstacles.escape {
-            return false;
-        }
+        rules.obstacles.escape && self.pocket_escape(w, rules)
+    }
+
+    /// `pocket_check` where escapes are on (out of line: most scenarios have them off).
+    fn pocket_escape(&mut self, w: &World, rules: &Rules) -> bool {
         let now = w.board.now;
         let (ax, ay, at) = self.wall.anchor;
         if at == NO_ANCHOR || d2((self.pose.x, self.pose.y), (ax, ay)) > rules.obstacles.escape_r * rules.obstacles.escape_r {

@@ -111,8 +111,8 @@ impl Vehicle {
 
     /// `drive_open` in a uniform current: the move `drift_move`'s sum, settled (held at the
     /// lane's edge or not); else `drive` (refused or swept out; nothing touched before).
-    /// Out of line, so that still water's one-pass second does not carry it.
-    #[inline(never)]
+    /// (Inlined into the current's one-pass second, which still water's does not carry.)
+    #[inline(always)]
     pub(crate) fn drive_in_current(&mut self, w: &mut World, rules: &Rules, rng: &mut Stream) -> bool {
         if let Some(water) = w.water.as_ref().filter(|_| self.open_second::<false>(w, rules)) {
             let len = self.pose.speed / rules.motion.substeps as f64;
