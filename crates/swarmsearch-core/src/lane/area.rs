@@ -143,7 +143,7 @@ impl Area {
     /// (a conservative test): a rectangle's run stays clear where its start and its end do, by
     /// twice the bounds' margin (its moves end on the segment between); a polygon's, where
     /// nothing within `reach` (at least the run's length) does, as `reaches_band` tests first.
-    #[inline]
+    #[inline(always)]
     pub fn run_reaches_band(&self, x: f64, y: f64, (dx, dy): (f64, f64), j: f64, reach: f64, band: f64) -> bool {
         if !self.reaches_band(x, y, reach, band) {
             return false;

@@ -39,11 +39,29 @@ impl Model {
         watching: bool,
         watch: &mut impl FnMut(u32, &[Vehicle], &Board),
     ) -> u32 {
+        // which one-pass second (turn.rs), if any: each its own copy of the loop below, the
+        // pass inlined into it
+        let open = !self.needs_plain() && turn::open(w, &self.rules);
+        match (open, w.water.is_some(), w.obstacles.is_empty()) {
+            (false, _, _) => self.run_seconds::<NONE>(w, fleet, rng, tally, watching, watch),
+            (true, false, true) => self.run_seconds::<BARE>(w, fleet, rng, tally, watching, watch),
+            (true, false, false) => self.run_seconds::<AMONG>(w, fleet, rng, tally, watching, watch),
+            (true, true, _) => self.run_seconds::<CURRENT>(w, fleet, rng, tally, watching, watch),
+        }
+    }
+
+    /// `run_events` with one-pass second `PASS`.
+    fn run_seconds<const PASS: u8>(
+        &self,
+        w: &mut World,
+        fleet: &mut [Vehicle],
+        rng: &mut Stream,
+        tally: &mut Tally,
+        watching: bool,
+        watch: &mut impl FnMut(u32, &[Vehicle], &Board),
+    ) -> u32 {
         let rules = &self.rules;
         let coasting = !self.needs_plain();
-        let open = coasting && turn::open(w, rules);
-        // which one-pass second: still open water's (inline), among obstacles, in a current
-        let (bare, still) = (w.water.is_none() && w.obstacles.is_empty(), w.water.is_none());
         let (dynamic, ideal) = (dynamic::open(w, rules), rules.motion.kinematics.model == KinModel::Ideal);
         let mut full = Wheel::new(fleet.len());
         let mut quiet = vec![Quiet::default(); fleet.len()];
@@ -72,14 +90,12 @@ impl Model {
                     }
                     q.catch_up(v, t - 1);
                     // the common full second in one pass (turn.rs), else the mode machine's
-                    let served = open
-                        && if bare {
-                            q.serve_turn(v, t, w, rules, rng)
-                        } else if still {
-                            q.serve_turn_among(v, t, w, rules, rng)
-                        } else {
-                            q.serve_turn_in_current(v, t, w, rules, rng)
-                        };
+                    let served = match PASS {
+                        BARE => q.serve_turn::<false, false>(v, t, w, rules, rng),
+                        AMONG => q.serve_turn::<false, true>(v, t, w, rules, rng),
+                        CURRENT => q.serve_turn::<true, false>(v, t, w, rules, rng),
+                        _ => false,
+                    };
                     if !served {
                         if !(dynamic && if ideal { dynamic::serve::<true>(v, w, rules, rng) } else { dynamic::serve::<false>(v, w, rules, rng) }) {
                             v.second(w, rules, rng);
@@ -119,6 +135,12 @@ impl Model {
         end
     }
 }
+
+/// The one-pass seconds (turn.rs): none, still open water's, among obstacles, in a current.
+const NONE: u8 = 0;
+const BARE: u8 = 1;
+const AMONG: u8 = 2;
+const CURRENT: u8 = 3;
 
 /// Every vehicle's quiet seconds up to `t` replayed.
 fn catch_up_all(fleet: &mut [Vehicle], quiet: &mut [Quiet], t: u32) {

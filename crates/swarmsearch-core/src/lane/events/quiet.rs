@@ -223,7 +223,7 @@ impl Quiet {
     /// there or a move be refused (`run_moves`, which gives the run's step; clear of its zone's
     /// band neither can happen), and a wall's band reflects only a heading pointing out of it.
     #[inline(never)]
-    fn edge_bound_in_current(&mut self, v: &Vehicle, t: u32, w: &World, rules: &Rules, j: f64) -> f64 {
+    pub(super) fn edge_bound_in_current(&mut self, v: &Vehicle, t: u32, w: &World, rules: &Rules, j: f64) -> f64 {
         let Some(water) = &w.water else { return j };
         let (x, y, h) = (v.pose.x, v.pose.y, v.pose.heading);
         let lane = &w.field.lane;

@@ -34,26 +34,10 @@ impl Quiet {
     /// Serve `v`'s full second `t` in one pass if it is the last second of a position check in
     /// open water (`open` holds), or, outside obstacles, an edge stop's last or a searching
     /// second, and plan the quiet run after it; returns whether it did (if not, nothing was
-    /// touched).
-    #[inline]
-    pub fn serve_turn(&mut self, v: &mut Vehicle, t: u32, w: &mut World, rules: &Rules, rng: &mut Stream) -> bool {
-        self.serve_turn_with::<false, false>(v, t, w, rules, rng)
-    }
-
-    /// `serve_turn` in a uniform current (out of line: still water's does not carry it).
-    #[inline(never)]
-    pub fn serve_turn_in_current(&mut self, v: &mut Vehicle, t: u32, w: &mut World, rules: &Rules, rng: &mut Stream) -> bool {
-        self.serve_turn_with::<true, false>(v, t, w, rules, rng)
-    }
-
-    /// `serve_turn` in still water among obstacles (out of line, as the current's).
-    #[inline(never)]
-    pub fn serve_turn_among(&mut self, v: &mut Vehicle, t: u32, w: &mut World, rules: &Rules, rng: &mut Stream) -> bool {
-        self.serve_turn_with::<false, true>(v, t, w, rules, rng)
-    }
-
+    /// touched). `CURRENT`: in a uniform current; `AMONG`: in still water among obstacles. Each
+    /// is inlined into its own copy of the engine's loop (events/mod.rs).
     #[inline(always)]
-    fn serve_turn_with<const CURRENT: bool, const AMONG: bool>(&mut self, v: &mut Vehicle, t: u32, w: &mut World, rules: &Rules, rng: &mut Stream) -> bool {
+    pub fn serve_turn<const CURRENT: bool, const AMONG: bool>(&mut self, v: &mut Vehicle, t: u32, w: &mut World, rules: &Rules, rng: &mut Stream) -> bool {
         // turns_now: the position check's last second, not yielding, not failing now; or, as
         // free to serve and outside obstacles, an edge stop's last second or a searching second
         let turning = v.turns_now(t, rules);
@@ -107,7 +91,7 @@ impl Quiet {
     /// heading it lasts to the next heading change (or the current's update), or the boundary's
     /// bound, as `Quiet::plan` finds it by the same bounds; anything else is planned by
     /// `Quiet::plan`.
-    #[inline]
+    #[inline(always)]
     fn plan_after_turn<const CURRENT: bool, const AMONG: bool>(&mut self, v: &Vehicle, t: u32, w: &World, rules: &Rules) {
         if !matches!(v.mode, Mode::Search) || v.memory.missed.is_some() {
             return self.plan(v, t, w, rules);
@@ -121,7 +105,7 @@ impl Quiet {
 
     /// `plan_after_turn` in a uniform current: the same first test at the ground speed, within
     /// the update window (out of line: still water's one-pass second does not carry it).
-    #[inline(never)]
+    #[inline(always)]
     fn plan_after_turn_in_current(&mut self, v: &Vehicle, t: u32, w: &World, rules: &Rules) {
         let zone = &w.field.lane.zone_areas[v.assignment.zone];
         let h = v.pose.heading;
@@ -158,7 +142,7 @@ impl Quiet {
         let band = w.field.lane.band;
         let near = if CURRENT { zone.run_reaches_band(v.pose.x, v.pose.y, step, j, reach, band) } else { zone.reaches_band(v.pose.x, v.pose.y, reach, band) };
         if near {
-            j = self.edge_bound(v, t, w, rules, j);
+            j = if CURRENT { self.edge_bound_in_current(v, t, w, rules, j) } else { self.edge_bound(v, t, w, rules, j) };
         }
         self.until = t;
         self.moves_until = t;
