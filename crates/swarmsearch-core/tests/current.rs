@@ -38,6 +38,18 @@ fn still_water_stated_explicitly_gives_the_defaults_bits() {
 }
 
 #[test]
+fn the_three_sections_stated_at_their_defaults_give_the_defaults_bits() {
+    // issue #25's first done-means: still water, no failures and unlimited communication stated
+    // together (with rocks and the fleet's memory, so the shared map and board are in play)
+    let base = json!({"mission": {"duration_s": 3600}, "obstacles": {"count": 10}, "targets": {"memory": "fleet"}});
+    let mut stated = base.clone();
+    stated["current"] = json!({"longshore_mps": 0.0});
+    stated["failures"] = json!({"rate_per_h": 0.0});
+    stated["comms"] = json!({"range_m": "unlimited"});
+    assert_eq!(reps(stated, 11, 3), reps(base, 11, 3));
+}
+
+#[test]
 fn a_current_changes_the_results_and_its_own_stream_keeps_the_rocks() {
     let still = Model::new(scenario(json!({"mission": {"duration_s": 1800}, "obstacles": {"count": 10}})));
     let water = Model::new(scenario(json!({"mission": {"duration_s": 1800}, "obstacles": {"count": 10},
