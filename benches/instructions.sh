@@ -7,7 +7,8 @@
 #
 # Needs valgrind. Rocks and fleets of 1000 run 1-hour missions (callgrind is ~50x slower).
 # Then the currents (issue #25), this build only: each current's cost per vehicle-step against
-# still water's (CURRENTS=0 skips them; an earlier build may not know the [current] section).
+# still water's and whether it meets issue #25's goal of 1.5x (a ratio: a saving in still water
+# alone raises it; CURRENTS=0 skips them; an earlier build may not know the [current] section).
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 NEW=${NEW:-$here/target/release/examples/run}
@@ -36,14 +37,14 @@ gauss-markov-gps-1m,compass-2deg,1h 2 {"mission":{"end_when_all_identified":fals
 CASES
 [ "${CURRENTS:-1}" = 0 ] && exit 0
 echo
-echo "| current (25 vehicles, 4 h, 2 replications) | still water | with the current | ratio |"
-echo "|---|---|---|---|"
+echo "| current (25 vehicles, 4 h, 2 replications) | still water | with the current | ratio | goal 1.5x (issue #25) |"
+echo "|---|---|---|---|---|"
 base='"mission":{"end_when_all_identified":false},"sensor":{"obstacle_radius_m":0.6096}'
 per_step() { local s n; s=$("$NEW" "{$base$1}" 2 1 1 | sed 's/.*vehicle-steps \([0-9]*\).*/\1/'); n=$(count "$NEW" "{$base$1}" 2); python3 -c "print($n / $s)"; }
 still=$(per_step "")
 while read -r name json; do
     c=$(per_step ",$json")
-    python3 -c "a, b = $still, $c; print(f'| $name | {a:.1f} | {b:.1f} | {b / a:.2f}x |')"
+    python3 -c "a, b = $still, $c; print(f'| $name | {a:.1f} | {b:.1f} | {b / a:.3f}x | {\"met\" if b <= 1.5 * a else \"MISSED\"} |')"
 done <<'CURRENTS'
 the-machinery-only:cross-shore-1e-6 "current":{"cross_shore_mps":1e-6}
 the-machinery-only:longshore-1e-6,sd-1e-6,update-60s "current":{"longshore_mps":1e-6,"sd_mps":1e-6,"update_s":60}
