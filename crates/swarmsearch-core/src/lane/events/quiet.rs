@@ -153,7 +153,7 @@ impl Quiet {
                 if matches!(zone, Area::Poly(_)) && !zone.contains(v.pose.x, v.pose.y) {
                     return;
                 }
-                let (step, g, end) = water.run_step(v.pose.heading.x, v.pose.heading.y, v.pose.speed, v.pose.x, v.pose.y, t + 1);
+                let (step, g, end) = water.run_step(v.pose.heading.x, v.pose.heading.y, v.pose.speed, t + 1);
                 (g, step, end)
             }
         };
@@ -228,7 +228,7 @@ impl Quiet {
         let (x, y, h) = (v.pose.x, v.pose.y, v.pose.heading);
         let lane = &w.field.lane;
         let cmd = (h.x * v.pose.speed, h.y * v.pose.speed);
-        let (step, settled) = run_moves(&lane.area, water, (x, y), cmd, water.drift(x, y, t + 1), MOVE_EPS);
+        let (step, settled) = run_moves(&lane.area, water, (x, y), cmd, water.uniform_drift(t + 1), MOVE_EPS);
         self.step = step;
         let zone = &lane.zone_areas[v.assignment.zone];
         j.min(settled).min(zone.moves_unreflected(x, y, step, lane.band, h, rules.boundary.edge_band_stop))
@@ -271,7 +271,7 @@ impl Quiet {
             Some(water) => {
                 let (x, y) = (v.pose.x, v.pose.y);
                 let cmd = (h.x * v.pose.speed, h.y * v.pose.speed);
-                let (step, settled) = run_moves(&lane.area, water, (x, y), cmd, water.drift(x, y, t + 1), MOVE_EPS);
+                let (step, settled) = run_moves(&lane.area, water, (x, y), cmd, water.uniform_drift(t + 1), MOVE_EPS);
                 (step, water.window_end(t + 1), settled)
             }
         };

@@ -114,7 +114,7 @@ impl Quiet {
         if matches!(zone, Area::Poly(_)) {
             return self.plan(v, t, w, rules);
         }
-        let (step, s, window) = water.run_step(h.x, h.y, v.pose.speed, v.pose.x, v.pose.y, t + 1);
+        let (step, s, window) = water.run_step(h.x, h.y, v.pose.speed, t + 1);
         self.run_to_turn::<true, false>(v, t, w, rules, s, step, window);
     }
 

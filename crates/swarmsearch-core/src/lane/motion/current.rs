@@ -276,13 +276,22 @@ impl Water {
         (dx, dy)
     }
 
-    /// The step of a quiet second (one move of `speed` along `h` plus the drift), a bound on
+    /// `drift` where the water is uniform (no band, no rips: `Current::uniform`, the only water
+    /// the event engine's quiet runs and one-pass seconds meet, `MotionRules::coasts`): the
+    /// update window's alone, the same bits.
+    #[inline(always)]
+    pub fn uniform_drift(&self, t: u32) -> (f64, f64) {
+        debug_assert!(self.band == (f64::NEG_INFINITY, f64::INFINITY) && self.rips.is_empty(), "not uniform water");
+        self.window(t)
+    }
+
+    /// The step of a quiet second (one move of `speed` along `h` plus the uniform water's drift), a bound on
     /// the ground speed it makes (its length, widened by more than its rounding, and positive:
     /// a longer bound only shortens a run), and the last second it holds for. (Inlined into
     /// each plan: as a call it cost a current's vehicle-step 3 %, measured.)
     #[inline(always)]
-    pub fn run_step(&self, hx: f64, hy: f64, speed: f64, x: f64, y: f64, t: u32) -> ((f64, f64), f64, u32) {
-        let (cx, cy) = self.drift(x, y, t);
+    pub fn run_step(&self, hx: f64, hy: f64, speed: f64, t: u32) -> ((f64, f64), f64, u32) {
+        let (cx, cy) = self.uniform_drift(t);
         let (dx, dy) = (hx * speed + cx, hy * speed + cy);
         ((dx, dy), (dx * dx + dy * dy).sqrt() * (1.0 + 1e-12) + 1e-12, self.window_end(t))
     }
@@ -421,6 +430,19 @@ mod tests {
         let var_se = 0.01 * (2.0 * (1.0 + a * a) / (n * (1.0 - a * a))).sqrt();
         assert!(mean.abs() < 3.0 * mean_se, "mean {mean}");
         assert!((var - 0.01).abs() < 3.0 * var_se + 1e-4, "var {var}");
+    }
+
+    #[test]
+    fn uniform_water_drifts_alike_everywhere() {
+        // the engine's `uniform_drift` gives `drift`'s bits wherever the vehicle is, every second
+        let c = current(CurrentSpec { longshore_mps: 0.15, cross_shore_mps: -0.05, sd_mps: 0.1, update_s: 7, coupling: 0.7, rips: 2, rip_speed_mps: 0.0, ..Default::default() });
+        assert!(c.uniform());
+        let w = c.water(&Stream::new(5, 1), 45.72, 700);
+        for t in 1..=710 {
+            for (x, y) in [(0.0, 0.0), (12.5, 300.0), (-3.0, 1e4)] {
+                assert_eq!(w.uniform_drift(t), w.drift(x, y, t), "second {t} at ({x}, {y})");
+            }
+        }
     }
 
     #[test]

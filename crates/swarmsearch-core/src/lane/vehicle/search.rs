@@ -118,7 +118,7 @@ impl Vehicle {
             let len = self.pose.speed / rules.motion.substeps as f64;
             let (x, y, h) = (self.pose.x, self.pose.y, self.pose.heading);
             let cmd = (h.x * len, h.y * len);
-            let d = water.drift(x, y, w.board.now);
+            let d = water.uniform_drift(w.board.now);
             let end = (x + (cmd.0 + d.0), y + (cmd.1 + d.1));
             if let Ground::Move(nx, ny) = current::settle(&w.field.lane.area, water, (x + cmd.0, y + cmd.1), end, d, crate::lane::motion::MOVE_EPS) {
                 return self.open_move(nx, ny, w, rules);
