@@ -1,10 +1,14 @@
 //! `Kinematics::advance` (issue #24: the heading's chain of Euler steps first, the sines and
 //! cosines after it, vectorised and inlined, AVX where the CPU has it) gives the bits of the plain
 //! Euler loop as chapter IV prints it, step by step with `libm`'s sincos, on random moves of
-//! every model and setting: on this CPU's path and on the baseline one (a CPU without AVX).
+//! every model and setting: on this CPU's path and on the baseline one (a CPU without AVX). The
+//! tracked model's moves in lanes (`Kinematics::advance_each`, eight moves at once) give
+//! `advance`'s bits, four lanes to an instruction and two.
 
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
+use swarmsearch_core::common::moves::Move;
 use swarmsearch_core::common::kinematics::{wrap, KinModel, Kinematics, Pose, STEPS};
+use swarmsearch_core::common::lanes::{euler::Steps, LANES};
 use swarmsearch_core::common::math;
 
 /// The loop as written: measured heading, rate command, response, then X += u cos(psi) h,
@@ -81,4 +85,66 @@ fn advance_has_the_plain_loops_bits() {
         }
     }
     assert!(settled > 1000, "the settled path was tried {settled} times");
+}
+
+#[test]
+fn moves_in_lanes_are_advances() {
+    let mut g = Rng(0x9e37_79b9_7f4a_7c15);
+    let (mut moves_in_lanes, mut left, mut settled) = (0, 0, 0);
+    let mut steps = Steps::default();
+    for case in 0..40_000 {
+        // one model's constants for a batch, as for a replication's fleet
+        let k = Kinematics {
+            model: KinModel::Tracked,
+            k: g.pick(&[1.0, 1.0, 0.5, 4.0, 8.0]),
+            max_rate: g.pick(&[45.0f64, 5.0, 90.0, 360.0]).to_radians(),
+            track_width: g.pick(&[0.3, 0.5, 1.0, 1e-3]),
+            slip: g.pick(&[0.0, 0.0, 0.2]),
+            wheelbase: 0.5,
+            max_steer: 0.5,
+        };
+        let mut moves = [Move::default(); LANES];
+        let mut poses = [Pose { x: 0.0, y: 0.0, psi: 0.0 }; LANES];
+        for (lane, (m, p)) in moves.iter_mut().zip(poses.iter_mut()).enumerate() {
+            let psi_com = match case % 5 {
+                0 => g.pick(&[0.0, -0.0, PI, FRAC_PI_2]),
+                _ => g.unit() * TAU,
+            };
+            // headings as the lane keeps them, the command itself (settled), zero and both
+            // signs of it, beyond (-2 pi, 2 pi), and near the command by an ulp or so
+            let psi = match (case + lane) % 9 {
+                0 => wrap(psi_com),
+                1 => g.pick(&[FRAC_PI_2, -FRAC_PI_2, PI, -PI + 1e-12, 1e-9, -1e-9, 0.0, -0.0, 7.0, -7.5, 20.0]),
+                2 => g.unit() * TAU,
+                3 => wrap(psi_com) + g.pick(&[1e-15, -1e-15, 4e-16, 1e-12, -3e-10]),
+                _ => PI - g.unit() * TAU,
+            };
+            let any = (g.unit() - 0.5) * 0.2;
+            let err = g.pick(&[0.0, 0.0, -0.0, any]);
+            let any = g.unit() * 2.0;
+            let u_com = g.pick(&[0.3048, 0.5, 1.5, any, 0.0]);
+            let any = g.unit() * 2.0;
+            let dt = g.pick(&[1.0, 1.0, 0.5, any]);
+            *p = Pose { x: (g.unit() - 0.5) * 2e3, y: g.unit() * 50.0, psi };
+            *m = Move { x: p.x, y: p.y, psi, psi_com, err, u_com, dt };
+        }
+        let wide = k.advance_each(&moves, &mut steps);
+        for (path, ends) in [("four lanes", wide), ("two lanes", Some(k.advance_each_in_pairs(&moves)))] {
+            let Some(ends) = ends else { continue };
+            for ((m, p), end) in moves.iter().zip(&poses).zip(&ends) {
+                let want = k.advance(*p, m.psi_com, m.err, m.u_com, m.dt);
+                let Some(got) = *end else {
+                    left += 1;
+                    continue;
+                };
+                moves_in_lanes += 1;
+                if want.psi == m.psi {
+                    settled += 1;
+                }
+                assert_eq!(bits(got), bits(want), "{path}: {m:?} from {p:?} with {k:?}: {got:?}, advance {want:?}");
+            }
+        }
+    }
+    // most moves are on the lanes' path; the rest (zero headings, wraps beyond) are left to advance
+    assert!(moves_in_lanes > 300_000 && left > 10_000 && settled > 5_000, "{moves_in_lanes} in lanes, {left} left, {settled} settled");
 }

@@ -15,7 +15,10 @@
 //! Pure functions on plain state (`Pose`); the lane's vehicles drive through them in
 //! `lane/motion/dynamics.rs`. The continuous model is integrated with `STEPS` fixed Euler steps per move (deterministic).
 
+use crate::common::lanes::euler::{Steps, TrackedLaw};
+use crate::common::lanes::{self, LANES};
 use crate::common::math;
+use crate::common::moves::Move;
 use crate::common::respond::{AsWritten, Respond, Steered, Tracked};
 use crate::common::geometry::Heading;
 use serde::Serialize;
@@ -283,6 +286,35 @@ impl Kinematics {
             return unsafe { self.advance_avx(p, psi_com, compass_err, u_com, dt) };
         }
         self.advance_any(p, psi_com, compass_err, u_com, dt)
+    }
+
+    /// `advance` of `LANES` moves at once, one a lane (common/lanes/euler.rs): each the pose
+    /// `advance` computes for it, or None where it leaves the lanes' common path. For the
+    /// tracked model where lanes go four to an instruction (`advances_each`), else None.
+    /// `steps`: the batch's working arrays.
+    pub fn advance_each(&self, moves: &[Move; LANES], steps: &mut Steps) -> Option<[Option<Pose>; LANES]> {
+        if self.model != KinModel::Tracked {
+            return None;
+        }
+        lanes::tracked_ends(&self.tracked_law(), moves, steps)
+    }
+
+    /// `advance_each` two lanes to an instruction, on any CPU (the tracked model): for tests.
+    #[doc(hidden)]
+    pub fn advance_each_in_pairs(&self, moves: &[Move; LANES]) -> [Option<Pose>; LANES] {
+        lanes::tracked_ends_in_pairs(&self.tracked_law(), moves)
+    }
+
+    /// Whether `advance_each` computes moves here (the tracked model, lanes four to an
+    /// instruction).
+    pub fn advances_each(&self) -> bool {
+        self.model == KinModel::Tracked && lanes::wide()
+    }
+
+    /// The tracked model's constants as its lanes take them.
+    fn tracked_law(&self) -> TrackedLaw {
+        // (`respond::Tracked`'s half of D and share delivered)
+        TrackedLaw { k: self.k, max_rate: self.max_rate, d: self.track_width, half_d: 0.5 * self.track_width, s: 1.0 - self.slip }
     }
 
     /// `advance` compiled for AVX: the same IEEE operations (no FMA, which Rust never uses for

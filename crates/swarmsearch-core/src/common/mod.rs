@@ -3,6 +3,7 @@
 //! the Monte Carlo chunk runner and the output table type. Nothing here knows a model.
 
 pub mod bits;
+pub mod moves;
 pub mod csv;
 pub mod error;
 pub mod geometry;

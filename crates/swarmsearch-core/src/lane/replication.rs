@@ -323,7 +323,7 @@ impl Model {
         if self.rules.motion.dynamic {
             for v in fleet.iter_mut() {
                 let nav = crate::common::navigation::Nav::new(&self.scenario.navigation, rng.fork(NAV ^ v.id as u64));
-                v.dynamics = Some(Box::new(crate::lane::motion::model::Dynamics { psi: v.pose.heading.angle(), nav }));
+                v.dynamics = Some(Box::new(crate::lane::motion::model::Dynamics { psi: v.pose.heading.angle(), nav, ahead: Default::default() }));
             }
         }
         if self.rules.failures.on {

@@ -3,6 +3,8 @@
 //! `avx2` holds.
 
 use super::{Lane, Mask, LANES};
+use crate::common::kinematics::Pose;
+use crate::common::moves::Move;
 use std::arch::x86_64::*;
 
 /// Whether this CPU has AVX2 (std caches the answer).
@@ -29,6 +31,11 @@ pub fn box_muller(one_less: &[f64; LANES], u2: &[f64; LANES]) -> [f64; LANES] {
 #[target_feature(enable = "avx2")]
 pub fn sin_cos_heading(xs: &[f64; LANES]) -> ([f64; LANES], [f64; LANES]) {
     super::sin_cos_with::<V>(xs)
+}
+
+#[target_feature(enable = "avx2")]
+pub fn tracked_ends(law: &super::euler::TrackedLaw, moves: &[Move; LANES], steps: &mut super::euler::Steps) -> [Option<Pose>; LANES] {
+    super::euler::tracked_with::<V>(law, moves, steps)
 }
 
 #[derive(Clone, Copy)]
@@ -118,6 +125,10 @@ impl Mask for M {
     #[inline(always)]
     fn or(self, b: M) -> M {
         unsafe { M(_mm256_or_pd(self.0, b.0)) }
+    }
+    #[inline(always)]
+    fn and(self, b: M) -> M {
+        unsafe { M(_mm256_and_pd(self.0, b.0)) }
     }
     #[inline(always)]
     fn any(self) -> bool {

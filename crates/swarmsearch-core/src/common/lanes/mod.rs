@@ -13,10 +13,13 @@
 // musl's constants below keep all the digits musl writes
 #![allow(clippy::excessive_precision)]
 
+use crate::common::kinematics::Pose;
 use crate::common::math;
+use crate::common::moves::Move;
 use crate::common::trig::{C1, C2, C3, C4, C5, C6, PIO2_1, PIO2_1T, S1, S2, S3, S4, S5, S6};
 use std::ops::{Add, Div, Mul, Sub};
 
+pub mod euler;
 mod two;
 #[cfg(target_arch = "x86_64")]
 mod four;
@@ -54,6 +57,7 @@ pub(crate) trait Lane: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Outp
 /// A lane mask (all ones or all zeros per lane).
 pub(crate) trait Mask: Copy {
     fn or(self, b: Self) -> Self;
+    fn and(self, b: Self) -> Self;
     fn any(self) -> bool;
     /// `a` where `self`, else `b`.
     fn pick(self, a: Self, b: Self) -> Self;
@@ -294,6 +298,23 @@ pub fn sin_cos_heading(xs: &[f64; LANES]) -> ([f64; LANES], [f64; LANES]) {
         return unsafe { four::sin_cos_heading(xs) };
     }
     sin_cos_with::<two::V>(xs)
+}
+
+/// The tracked model's move ends of `moves`, one a lane (`euler::tracked_with`), four to an
+/// instruction: None where the CPU has no AVX2.
+pub(crate) fn tracked_ends(law: &euler::TrackedLaw, moves: &[Move; LANES], steps: &mut euler::Steps) -> Option<[Option<Pose>; LANES]> {
+    #[cfg(target_arch = "x86_64")]
+    if four::avx2() {
+        // SAFETY: the CPU has AVX2
+        return Some(unsafe { four::tracked_ends(law, moves, steps) });
+    }
+    let _ = (law, moves, steps);
+    None
+}
+
+/// `tracked_ends` two lanes to an instruction (SSE2 on x86-64, pairs elsewhere): for tests.
+pub(crate) fn tracked_ends_in_pairs(law: &euler::TrackedLaw, moves: &[Move; LANES]) -> [Option<Pose>; LANES] {
+    euler::tracked_with::<two::V>(law, moves, &mut euler::Steps::default())
 }
 
 #[cfg(test)]

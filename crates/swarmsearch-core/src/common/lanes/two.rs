@@ -151,6 +151,13 @@ mod sse2 {
             }
         }
         #[inline(always)]
+        fn and(self, b: M) -> M {
+            // SAFETY: SSE2 is in x86-64's baseline (every x86-64 CPU has it)
+            unsafe {
+                M(_mm_and_pd(self.0, b.0))
+            }
+        }
+        #[inline(always)]
         fn any(self) -> bool {
             // SAFETY: SSE2 is in x86-64's baseline (every x86-64 CPU has it)
             unsafe {
@@ -265,6 +272,9 @@ mod pair {
     impl Mask for M {
         fn or(self, b: M) -> M {
             M([self.0[0] || b.0[0], self.0[1] || b.0[1]])
+        }
+        fn and(self, b: M) -> M {
+            M([self.0[0] && b.0[0], self.0[1] && b.0[1]])
         }
         fn any(self) -> bool {
             self.0[0] || self.0[1]

@@ -10,6 +10,7 @@
 //! The engine owns its state: one `Quiet` per vehicle, beside the fleet, and the wheel; the
 //! vehicles (lane/vehicle) are stepped through `Vehicle::second` as the plain loop steps them.
 
+pub mod ahead;
 pub mod failures;
 mod columns;
 pub mod dynamic;
@@ -19,6 +20,7 @@ pub mod turn;
 pub mod wheel;
 
 use crate::common::kinematics::KinModel;
+use crate::common::lanes::euler::Steps;
 use crate::common::rng::Stream;
 use crate::lane::replication::{Model, Tally};
 use crate::lane::vehicle::{Mode, Vehicle};
@@ -63,6 +65,7 @@ impl Model {
         let rules = &self.rules;
         let coasting = !self.needs_plain();
         let (dynamic, ideal) = (dynamic::open(w, rules), rules.motion.kinematics.model == KinModel::Ideal);
+        let mut steps_ahead = ahead::on(rules, self.scenario.navigation.compass_noise_deg > 0.0).then(Box::<Steps>::default);
         let mut full = Wheel::new(fleet.len());
         let mut quiet = vec![Quiet::default(); fleet.len()];
         for (i, (v, q)) in fleet.iter().zip(quiet.iter_mut()).enumerate() {
@@ -77,6 +80,9 @@ impl Model {
         let mut end = duration;
         for t in 1..=duration {
             w.board.now = t;
+            if let Some(steps) = steps_ahead.as_mut() {
+                ahead::predict(fleet, rules, steps);
+            }
             for k in 0..full.words() {
                 let mut word = full.take(t, k);
                 while let Some(i) = pop(&mut word, k) {

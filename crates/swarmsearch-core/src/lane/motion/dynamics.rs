@@ -1,6 +1,7 @@
 //! A vehicle that is not ideal (chapter IV): its true heading and navigation errors, and the
 //! controlled move through the kinematic model of `common::kinematics`.
 
+use crate::common::moves::{Ahead, Move};
 use crate::common::geometry::Heading;
 use crate::common::kinematics::{wrap, KinModel, Kinematics, Pose};
 use crate::lane::rules::Rules;
@@ -34,10 +35,15 @@ fn ideal_move(pose: &crate::lane::vehicle::Pose, psi_com: f64, err: f64, len: f6
 }
 
 /// A tracked or steered vehicle's controlled move of `len` from `pose`, its true heading `psi`,
-/// toward `psi_com` with compass error `err`: the model's Euler steps (chapter IV).
+/// toward `psi_com` with compass error `err`: the model's Euler steps (chapter IV), their
+/// end the one computed `ahead` where it is this move's.
 #[inline(always)]
-fn kinematic_move(pose: &crate::lane::vehicle::Pose, psi: f64, psi_com: f64, err: f64, len: f64, kin: &Kinematics) -> (f64, (f64, f64)) {
-    let p = kin.advance(Pose { x: pose.x, y: pose.y, psi }, psi_com, err, pose.speed, len / pose.speed);
+fn kinematic_move(pose: &crate::lane::vehicle::Pose, psi: f64, psi_com: f64, err: f64, len: f64, kin: &Kinematics, ahead: &Ahead) -> (f64, (f64, f64)) {
+    let m = Move { x: pose.x, y: pose.y, psi, psi_com, err, u_com: pose.speed, dt: len / pose.speed };
+    let p = match ahead.of(&m) {
+        Some(p) => p,
+        None => kin.advance(Pose { x: pose.x, y: pose.y, psi }, psi_com, err, pose.speed, m.dt),
+    };
     (p.psi, (p.x, p.y))
 }
 
@@ -100,7 +106,7 @@ impl Vehicle {
                 end
             }
             _ => {
-                let (psi, end) = kinematic_move(&self.pose, d.psi, psi_com, err, len, &rules.motion.kinematics);
+                let (psi, end) = kinematic_move(&self.pose, d.psi, psi_com, err, len, &rules.motion.kinematics, &d.ahead);
                 d.psi = psi;
                 end
             }
@@ -118,6 +124,19 @@ impl Vehicle {
         Ok(())
     }
 
+    /// The controlled move this second makes if the vehicle goes on searching (`try_drive`'s
+    /// inputs for one sub-step), for its end computed ahead (lane/events/ahead.rs);
+    /// None when it does not search or has no dynamics.
+    #[inline]
+    pub(crate) fn coming_move(&mut self, rules: &Rules) -> Option<Move> {
+        if !matches!(self.mode, crate::lane::vehicle::Mode::Search) {
+            return None;
+        }
+        let d = self.dynamics.as_mut()?;
+        let len = self.pose.speed / rules.motion.substeps as f64;
+        Some(Move { x: self.pose.x, y: self.pose.y, psi: d.psi, psi_com: d.nav.memo.angle(self.pose.heading), err: d.nav.compass_error(), u_com: self.pose.speed, dt: len / self.pose.speed })
+    }
+
     /// `try_drive`'s move of `len` in still water without obstacles (events/dynamic.rs), where it
     /// stays in the lane: made, and true; else false, and nothing touched but the caches (the
     /// memo, the predicted headings, the deviates drawn ahead, none of them model state:
@@ -132,7 +151,7 @@ impl Vehicle {
         let (psi, (nx, ny)) = if IDEAL {
             ideal_move(&self.pose, psi_com, err, len, |psi| d.nav.heading_sin_cos(psi_com, psi))
         } else {
-            kinematic_move(&self.pose, d.psi, psi_com, err, len, kin)
+            kinematic_move(&self.pose, d.psi, psi_com, err, len, kin, &d.ahead)
         };
         if w.field.lane.area.beyond(nx, ny, MOVE_EPS) {
             return false;

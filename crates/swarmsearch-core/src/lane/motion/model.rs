@@ -15,6 +15,9 @@ pub struct Dynamics {
     /// True heading, rad (the vehicle's `heading` is the commanded one).
     pub psi: f64,
     pub nav: crate::common::navigation::Nav,
+    /// The end of the move this second, computed ahead with other vehicles' (the engine's
+    /// lane/events/ahead.rs), keyed on the move's inputs: no model state.
+    pub ahead: crate::common::moves::Ahead,
 }
 
 /// How vehicles move: their speeds, sub-steps and kinematic model.
