@@ -2,8 +2,8 @@
 //! cosines after it, vectorised and inlined, AVX where the CPU has it) gives the bits of the plain
 //! Euler loop as chapter IV prints it, step by step with `libm`'s sincos, on random moves of
 //! every model and setting: on this CPU's path and on the baseline one (a CPU without AVX). The
-//! tracked model's moves in lanes (`Kinematics::advance_each`, eight moves at once) give
-//! `advance`'s bits, four lanes to an instruction and two.
+//! tracked and steered models' moves in lanes (`Kinematics::advance_each`, eight moves at once)
+//! give `advance`'s bits, four lanes to an instruction and two.
 
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 use swarmsearch_core::common::moves::Move;
@@ -90,18 +90,18 @@ fn advance_has_the_plain_loops_bits() {
 #[test]
 fn moves_in_lanes_are_advances() {
     let mut g = Rng(0x9e37_79b9_7f4a_7c15);
-    let (mut moves_in_lanes, mut left, mut settled) = (0, 0, 0);
+    let (mut moves_in_lanes, mut left, mut settled, mut steered) = (0, 0, 0, 0);
     let mut steps = Steps::default();
     for case in 0..40_000 {
         // one model's constants for a batch, as for a replication's fleet
         let k = Kinematics {
-            model: KinModel::Tracked,
+            model: if case % 2 == 0 { KinModel::Tracked } else { KinModel::Steered },
             k: g.pick(&[1.0, 1.0, 0.5, 4.0, 8.0]),
             max_rate: g.pick(&[45.0f64, 5.0, 90.0, 360.0]).to_radians(),
             track_width: g.pick(&[0.3, 0.5, 1.0, 1e-3]),
             slip: g.pick(&[0.0, 0.0, 0.2]),
-            wheelbase: 0.5,
-            max_steer: 0.5,
+            wheelbase: g.pick(&[0.3, 0.4, 0.6, 5.0]),
+            max_steer: g.pick(&[30.0f64, 5.0, 45.0, 38.6]).to_radians(),
         };
         let mut moves = [Move::default(); LANES];
         let mut poses = [Pose { x: 0.0, y: 0.0, psi: 0.0 }; LANES];
@@ -129,7 +129,7 @@ fn moves_in_lanes_are_advances() {
             *m = Move { x: p.x, y: p.y, psi, psi_com, err, u_com, dt };
         }
         let wide = k.advance_each(&moves, &mut steps);
-        for (path, ends) in [("four lanes", wide), ("two lanes", Some(k.advance_each_in_pairs(&moves)))] {
+        for (path, ends) in [("four lanes", wide), ("two lanes", k.advance_each_in_pairs(&moves))] {
             let Some(ends) = ends else { continue };
             for ((m, p), end) in moves.iter().zip(&poses).zip(&ends) {
                 let want = k.advance(*p, m.psi_com, m.err, m.u_com, m.dt);
@@ -138,6 +138,7 @@ fn moves_in_lanes_are_advances() {
                     continue;
                 };
                 moves_in_lanes += 1;
+                steered += usize::from(k.model == KinModel::Steered);
                 if want.psi == m.psi {
                     settled += 1;
                 }
@@ -146,5 +147,5 @@ fn moves_in_lanes_are_advances() {
         }
     }
     // most moves are on the lanes' path; the rest (zero headings, wraps beyond) are left to advance
-    assert!(moves_in_lanes > 300_000 && left > 10_000 && settled > 5_000, "{moves_in_lanes} in lanes, {left} left, {settled} settled");
+    assert!(moves_in_lanes > 300_000 && steered > 100_000 && left > 10_000 && settled > 3_000, "{moves_in_lanes} in lanes ({steered} steered), {left} left, {settled} settled");
 }

@@ -394,5 +394,9 @@ fn navigation_error_in_open_water_one_pass() {
                     "fleet": {"vehicles": 30}, "mission": {"duration_s": 3600}}), 1..3, 2);
         same(json!({"kinematics": {"model": model}, "navigation": nav, "failures": {"rate_per_h": 1.5},
                     "mission": {"duration_s": 2400}}), 1..3, 1);
+        // moves computed ahead in lanes (lane/events/ahead.rs): a compass bias (an error that
+        // holds), and a high gain and long legs (headings that settle within a move)
+        same(json!({"kinematics": {"model": model, "heading_gain_per_s": 8}, "navigation": {"compass_bias_deg": 3},
+                    "search": {"tbhc_s": 30}, "mission": {"duration_s": 2400}}), 1..3, 1);
     }
 }

@@ -15,7 +15,7 @@
 //! Pure functions on plain state (`Pose`); the lane's vehicles drive through them in
 //! `lane/motion/dynamics.rs`. The continuous model is integrated with `STEPS` fixed Euler steps per move (deterministic).
 
-use crate::common::lanes::euler::{Steps, TrackedLaw};
+use crate::common::lanes::euler::{SteeredLaw, Steps, TrackedLaw};
 use crate::common::lanes::{self, LANES};
 use crate::common::math;
 use crate::common::moves::Move;
@@ -290,31 +290,42 @@ impl Kinematics {
 
     /// `advance` of `LANES` moves at once, one a lane (common/lanes/euler.rs): each the pose
     /// `advance` computes for it, or None where it leaves the lanes' common path. For the
-    /// tracked model where lanes go four to an instruction (`advances_each`), else None.
-    /// `steps`: the batch's working arrays.
+    /// tracked and steered models where lanes go four to an instruction (`advances_each`), else
+    /// None. `steps`: the batch's working arrays.
     pub fn advance_each(&self, moves: &[Move; LANES], steps: &mut Steps) -> Option<[Option<Pose>; LANES]> {
-        if self.model != KinModel::Tracked {
-            return None;
+        match self.model {
+            KinModel::Tracked => lanes::ends(&self.tracked_law(), moves, steps),
+            KinModel::Steered => lanes::ends(&self.steered_law(), moves, steps),
+            KinModel::Ideal => None,
         }
-        lanes::tracked_ends(&self.tracked_law(), moves, steps)
     }
 
-    /// `advance_each` two lanes to an instruction, on any CPU (the tracked model): for tests.
+    /// `advance_each` two lanes to an instruction, on any CPU: for tests.
     #[doc(hidden)]
-    pub fn advance_each_in_pairs(&self, moves: &[Move; LANES]) -> [Option<Pose>; LANES] {
-        lanes::tracked_ends_in_pairs(&self.tracked_law(), moves)
+    pub fn advance_each_in_pairs(&self, moves: &[Move; LANES]) -> Option<[Option<Pose>; LANES]> {
+        match self.model {
+            KinModel::Tracked => Some(lanes::ends_in_pairs(&self.tracked_law(), moves)),
+            KinModel::Steered => Some(lanes::ends_in_pairs(&self.steered_law(), moves)),
+            KinModel::Ideal => None,
+        }
     }
 
-    /// Whether `advance_each` computes moves here (the tracked model, lanes four to an
-    /// instruction).
+    /// Whether `advance_each` computes moves here (the tracked and steered models, lanes four to
+    /// an instruction).
     pub fn advances_each(&self) -> bool {
-        self.model == KinModel::Tracked && lanes::wide()
+        self.model != KinModel::Ideal && lanes::wide()
     }
 
     /// The tracked model's constants as its lanes take them.
     fn tracked_law(&self) -> TrackedLaw {
         // (`respond::Tracked`'s half of D and share delivered)
         TrackedLaw { k: self.k, max_rate: self.max_rate, d: self.track_width, half_d: 0.5 * self.track_width, s: 1.0 - self.slip }
+    }
+
+    /// The steered model's constants as its lanes take them.
+    fn steered_law(&self) -> SteeredLaw {
+        // (`respond::Steered`'s half of L)
+        SteeredLaw { k: self.k, max_rate: self.max_rate, l: self.wheelbase, half_l: 0.5 * self.wheelbase, max_steer: self.max_steer }
     }
 
     /// `advance` compiled for AVX: the same IEEE operations (no FMA, which Rust never uses for

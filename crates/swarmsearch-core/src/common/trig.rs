@@ -151,21 +151,21 @@ pub fn sin_cos_all<const N: usize>(x: &[f64; N], s: &mut [f64; N], c: &mut [f64;
 }
 
 // libm-0.2.16/src/math/atan.rs, ATANHI
-const ATANHI: [f64; 4] = [
+pub(crate) const ATANHI: [f64; 4] = [
     f64::from_bits(0x3fdd_ac67_0561_bb4f), // 4.63647609000806093515e-01
     f64::from_bits(0x3fe9_21fb_5444_2d18), // 7.85398163397448278999e-01
     f64::from_bits(0x3fef_730b_d281_f69b), // 9.82793723247329054082e-01
     f64::from_bits(0x3ff9_21fb_5444_2d18), // 1.57079632679489655800e+00
 ];
 // libm-0.2.16/src/math/atan.rs, ATANLO
-const ATANLO: [f64; 4] = [
+pub(crate) const ATANLO: [f64; 4] = [
     f64::from_bits(0x3c7a_2b7f_222f_65e2), // 2.26987774529616870924e-17
     f64::from_bits(0x3c81_a626_3314_5c07), // 3.06161699786838301793e-17
     f64::from_bits(0x3c70_0788_7af0_cbbd), // 1.39033110312309984516e-17
     f64::from_bits(0x3c91_a626_3314_5c07), // 6.12323399573676603587e-17
 ];
 // libm-0.2.16/src/math/atan.rs, AT
-const AT: [f64; 11] = [
+pub(crate) const AT: [f64; 11] = [
     f64::from_bits(0x3fd5_5555_5555_550d), // 3.33333333333329318027e-01
     f64::from_bits(0xbfc9_9999_9998_ebc4), // -1.99999999998764832476e-01
     f64::from_bits(0x3fc2_4924_9200_83ff), // 1.42857142725034663711e-01
@@ -179,7 +179,7 @@ const AT: [f64; 11] = [
     f64::from_bits(0x3f90_ad3a_e322_da11), // 1.62858201153657823623e-02
 ];
 // libm-0.2.16/src/math/k_tan.rs, T
-const TAN: [f64; 13] = [
+pub(crate) const TAN: [f64; 13] = [
     f64::from_bits(0x3fd5_5555_5555_5563), // 3.33333333333334091986e-01
     f64::from_bits(0x3fc1_1111_1110_fe7a), // 1.33333333333201242699e-01
     f64::from_bits(0x3fab_a1ba_1bb3_41fe), // 5.39682539762260521377e-02

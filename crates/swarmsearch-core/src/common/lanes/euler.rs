@@ -1,17 +1,19 @@
-//! The tracked vehicle's moves (`Kinematics::advance`) of `LANES` vehicles at once, one move a
-//! lane (`Kinematics::advance_each`): the operations of `advance`'s loop without calls on each
-//! lane's values, its branches made selects, and the sines and cosines of every step together
-//! as `advance` computes them (`math::sin_cos_each`), so the same bits. A lane whose values
-//! leave that loop's common path (a heading or command beyond what keeps every wrap in
-//! `wrap_near`'s range, a half track-speed difference that is not normal) gives None: its move
-//! is left to `advance`.
+//! The tracked and steered vehicles' moves (`Kinematics::advance`) of `LANES` vehicles at once,
+//! one move a lane (`Kinematics::advance_each`): the operations of `advance`'s loop without calls
+//! on each lane's values (the steered model's atan and tan: arctan.rs), its branches made
+//! selects, and the sines and cosines of every step together as `advance` computes them
+//! (`math::sin_cos_each`), so the same bits. A lane whose values leave that loop's common path
+//! (a heading or command beyond what keeps every wrap in `wrap_near`'s range; the tracked
+//! model's half track-speed difference not normal; the steered one's atan or tan argument out of
+//! its inlined copy's range, or no speed) gives None: its move is left to `advance`.
 //!
 //! Where `advance` leaves out an operation that changes no bit, the lanes make it: the gain's
 //! `k e` (1 e is e), the slip's `v (1 - slip)` (v 1 is v), the compass's `psi + err` (psi + 0
 //! is psi but for psi = -0, and psi_com - 0 is psi_com + 0 but for psi_com = -0, which `advance`
-//! gives the addition too).
+//! gives the addition too). The steered response's memo of its last rate command (`Steered`)
+//! returns what it would compute again, so the lanes compute it each step.
 
-use super::{Lane, Mask, LANES};
+use super::{arctan, Lane, Mask, LANES};
 use crate::common::kinematics::{Pose, STEPS};
 use crate::common::math;
 use crate::common::moves::Move;
@@ -20,7 +22,20 @@ use std::f64::consts::{PI, TAU};
 /// Euler steps of a move.
 const N: usize = STEPS as usize;
 
-/// The tracked model's constants for `tracked_with` (`Kinematics`' and `respond::Tracked`'s).
+/// A kinematic model's response in lanes: `respond.rs`'s `near` each lane.
+pub(crate) trait Law: Copy {
+    /// The heading gain, 1/s, and the rate limit, rad/s.
+    fn gain_and_limit(&self) -> (f64, f64);
+    /// The lanes where every step's turn r h is within 3 rad (so that `psi + r h` is in
+    /// `wrap_near`'s range) and the response is the model's at speed `u` (`Kinematics::advance`'s
+    /// choice of `Respond`).
+    fn turns_near<L: Lane>(&self, u: L, h: L) -> L::Mask;
+    /// The forward speed and heading rate at speed `u` for rate command `r_com`, and the lanes
+    /// where `near` is Some.
+    fn respond<L: Lane>(&self, u: L, r_com: L) -> (L, L, L::Mask);
+}
+
+/// The tracked model's constants (`Kinematics`' and `respond::Tracked`'s).
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct TrackedLaw {
     /// The heading gain, 1/s.
@@ -32,6 +47,68 @@ pub(crate) struct TrackedLaw {
     pub half_d: f64,
     /// The share of its command a track delivers (1 - slip).
     pub s: f64,
+}
+
+impl Law for TrackedLaw {
+    #[inline(always)]
+    fn gain_and_limit(&self) -> (f64, f64) {
+        (self.k, self.max_rate)
+    }
+
+    #[inline(always)]
+    fn turns_near<L: Lane>(&self, _: L, h: L) -> L::Mask {
+        // (|r| is the limit at most)
+        (L::splat(self.max_rate) * h).lt(L::splat(3.0))
+    }
+
+    #[inline(always)]
+    fn respond<L: Lane>(&self, u: L, r_com: L) -> (L, L, L::Mask) {
+        // `Tracked::near`: the tracks' speeds (d r / 2 normal), the forward solution
+        let half = L::splat(self.half_d) * r_com;
+        let normal = half.abs().ge(L::splat(4.5e-308));
+        let s = L::splat(self.s);
+        let (vl, vr) = ((u - half) * s, (u + half) * s);
+        ((vl + vr) / L::splat(2.0), (vr - vl) / L::splat(self.d), normal)
+    }
+}
+
+/// The steered model's constants (`Kinematics`' and `respond::Steered`'s).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct SteeredLaw {
+    /// The heading gain, 1/s.
+    pub k: f64,
+    /// The rate limit, rad/s.
+    pub max_rate: f64,
+    /// The wheelbase L, m, and half of it (`0.5 * L`, as `Steered` computes it).
+    pub l: f64,
+    pub half_l: f64,
+    /// The steering limit, rad.
+    pub max_steer: f64,
+}
+
+impl Law for SteeredLaw {
+    #[inline(always)]
+    fn gain_and_limit(&self) -> (f64, f64) {
+        (self.k, self.max_rate)
+    }
+
+    #[inline(always)]
+    fn turns_near<L: Lane>(&self, u: L, h: L) -> L::Mask {
+        // |r| = u tan(beta) / (L / 2) at most, tan beta below 0.8 where `tan_near` is Some;
+        // `Steered` is the response at u > 0 only
+        let zero = L::splat(0.0);
+        zero.lt(u).and((u * h * L::splat(0.8) / L::splat(self.half_l)).lt(L::splat(3.0)))
+    }
+
+    #[inline(always)]
+    fn respond<L: Lane>(&self, u: L, r_com: L) -> (L, L, L::Mask) {
+        // `Steered::near`: the steering angle within its limit, the rate U / R
+        let (beta, atan_ok) = arctan::atan_near(L::splat(self.l) * r_com / (L::splat(2.0) * u));
+        let max = L::splat(self.max_steer);
+        let beta = L::select(max.ge(beta.abs()), beta, L::select(beta.lt(L::splat(0.0)), L::splat(0.0) - max, max));
+        let (tan, tan_ok) = arctan::tan_near(beta);
+        (u, u / (L::splat(self.half_l) / tan), atan_ok.and(tan_ok))
+    }
 }
 
 /// `kinematics::wrap_near` each lane for a in (-2 pi, 4 pi) (where it is Some), its branches
@@ -62,41 +139,40 @@ impl Default for Steps {
     }
 }
 
-/// The ends of the tracked model's `moves`, one a lane: each the pose `Kinematics::advance`
-/// computes for it, or None where it leaves the common path. Each lane steps the heading's
+/// The ends of model `law`'s `moves`, one a lane: each the pose `Kinematics::advance` computes
+/// for it, or None where it leaves the common path. Each lane steps the heading's
 /// recurrence through all `N` steps: where `advance` finds the heading settled (a step leaves its
 /// bits unchanged) and repeats the last step's displacement, the lane's later steps repeat that
 /// step's operations on the same values, so the same bits.
 #[inline(always)]
-pub(crate) fn tracked_with<L: Lane>(law: &TrackedLaw, moves: &[Move; LANES], steps: &mut Steps) -> [Option<Pose>; LANES] {
+pub(crate) fn ends_with<L: Lane, R: Law>(law: &R, moves: &[Move; LANES], steps: &mut Steps) -> [Option<Pose>; LANES] {
     let column = |f: fn(&Move) -> f64| -> [f64; LANES] { std::array::from_fn(|i| f(&moves[i])) };
     let (psi_com, err, u_com) = (column(|m| m.psi_com), column(|m| m.err), column(|m| m.u_com));
     let h = column(|m| m.dt / STEPS as f64);
     let Steps { psis, us, sin, cos } = steps;
     let (mut psi_end, mut fine) = (column(|m| m.psi), [0.0; LANES]);
-    let (k, max, d, half_d, s) = (L::splat(law.k), L::splat(law.max_rate), L::splat(law.d), L::splat(law.half_d), L::splat(law.s));
-    let (zero, two, pi) = (L::splat(0.0), L::splat(2.0), L::splat(PI));
+    let (k, max) = law.gain_and_limit();
+    let (k, max) = (L::splat(k), L::splat(max));
+    let (zero, pi) = (L::splat(0.0), L::splat(PI));
     for i in (0..LANES).step_by(L::WIDTH) {
         let (psi_com, err, u, h) = (L::load(&psi_com, i), L::load(&err, i), L::load(&u_com, i), L::load(&h, i));
         let mut psi = L::load(&psi_end, i);
         // Every wrap below is of an angle in (-2 pi, 4 pi) (`wrap_near`'s Some): a heading
         // within [-pi, pi] (the first, then wraps); psi_com - psi - err, a command less the
         // compass error's size above -pi and plus it below 3 pi (by 1e-3, for rounding);
-        // psi + r h, a step's turn r h within 3 (|r| is the limit at most).
+        // psi + r h, a step's turn r h within 3 (`turns_near`).
         let wrong = err.abs();
         let ok_com = L::splat(1e-3 - PI).lt(psi_com - wrong).and((psi_com + wrong).lt(L::splat(3.0 * PI - 1e-3)));
-        let mut ok = pi.ge(psi.abs()).and(ok_com).and((max * h).lt(L::splat(3.0)));
+        let mut ok = pi.ge(psi.abs()).and(ok_com).and(law.turns_near(u, h));
         for j in 0..N {
             psi.store(psis, j * LANES + i);
             let r_com = k * wrap_near(psi_com - (psi + err));
             // `limited`: within the limit, else the limit of its sign
             let r_com = L::select(max.ge(r_com.abs()), r_com, L::select(r_com.lt(zero), zero - max, max));
-            // `Tracked::near`: the tracks' speeds (d r / 2 normal), the forward solution
-            let half = half_d * r_com;
-            ok = ok.and(half.abs().ge(L::splat(4.5e-308)));
-            let (vl, vr) = ((u - half) * s, (u + half) * s);
-            ((vl + vr) / two).store(us, j * LANES + i);
-            psi = wrap_near(psi + (vr - vl) / d * h);
+            let (fwd, r, near) = law.respond(u, r_com);
+            ok = ok.and(near);
+            fwd.store(us, j * LANES + i);
+            psi = wrap_near(psi + r * h);
         }
         psi.store(&mut psi_end, i);
         L::one_where(ok).store(&mut fine, i);

@@ -34,8 +34,8 @@ pub fn sin_cos_heading(xs: &[f64; LANES]) -> ([f64; LANES], [f64; LANES]) {
 }
 
 #[target_feature(enable = "avx2")]
-pub fn tracked_ends(law: &super::euler::TrackedLaw, moves: &[Move; LANES], steps: &mut super::euler::Steps) -> [Option<Pose>; LANES] {
-    super::euler::tracked_with::<V>(law, moves, steps)
+pub fn ends<R: super::euler::Law>(law: &R, moves: &[Move; LANES], steps: &mut super::euler::Steps) -> [Option<Pose>; LANES] {
+    super::euler::ends_with::<V, R>(law, moves, steps)
 }
 
 #[derive(Clone, Copy)]

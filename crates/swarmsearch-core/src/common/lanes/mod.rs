@@ -19,6 +19,7 @@ use crate::common::moves::Move;
 use crate::common::trig::{C1, C2, C3, C4, C5, C6, PIO2_1, PIO2_1T, S1, S2, S3, S4, S5, S6};
 use std::ops::{Add, Div, Mul, Sub};
 
+mod arctan;
 pub mod euler;
 mod two;
 #[cfg(target_arch = "x86_64")]
@@ -300,21 +301,21 @@ pub fn sin_cos_heading(xs: &[f64; LANES]) -> ([f64; LANES], [f64; LANES]) {
     sin_cos_with::<two::V>(xs)
 }
 
-/// The tracked model's move ends of `moves`, one a lane (`euler::tracked_with`), four to an
+/// The move ends of `moves` under model `law`, one a lane (`euler::ends_with`), four to an
 /// instruction: None where the CPU has no AVX2.
-pub(crate) fn tracked_ends(law: &euler::TrackedLaw, moves: &[Move; LANES], steps: &mut euler::Steps) -> Option<[Option<Pose>; LANES]> {
+pub(crate) fn ends<R: euler::Law>(law: &R, moves: &[Move; LANES], steps: &mut euler::Steps) -> Option<[Option<Pose>; LANES]> {
     #[cfg(target_arch = "x86_64")]
     if four::avx2() {
         // SAFETY: the CPU has AVX2
-        return Some(unsafe { four::tracked_ends(law, moves, steps) });
+        return Some(unsafe { four::ends(law, moves, steps) });
     }
     let _ = (law, moves, steps);
     None
 }
 
-/// `tracked_ends` two lanes to an instruction (SSE2 on x86-64, pairs elsewhere): for tests.
-pub(crate) fn tracked_ends_in_pairs(law: &euler::TrackedLaw, moves: &[Move; LANES]) -> [Option<Pose>; LANES] {
-    euler::tracked_with::<two::V>(law, moves, &mut euler::Steps::default())
+/// `ends` two lanes to an instruction (SSE2 on x86-64, pairs elsewhere): for tests.
+pub(crate) fn ends_in_pairs<R: euler::Law>(law: &R, moves: &[Move; LANES]) -> [Option<Pose>; LANES] {
+    euler::ends_with::<two::V, R>(law, moves, &mut euler::Steps::default())
 }
 
 #[cfg(test)]

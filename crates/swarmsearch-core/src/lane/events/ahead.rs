@@ -1,4 +1,4 @@
-//! The tracked vehicles' moves of the coming second, computed together (issue #24): at the start
+//! The tracked and steered vehicles' moves of the coming second, computed together (issue #24): at the start
 //! of each second, before any vehicle is served, the move each searching vehicle would make if
 //! it goes on as it is (`Vehicle::coming_move`) is computed in lanes, eight vehicles at once
 //! (`Kinematics::advance_each`), and its end kept by the vehicle. Its move then takes that end
@@ -13,8 +13,8 @@ use crate::common::moves::Move;
 use crate::lane::rules::Rules;
 use crate::lane::vehicle::Vehicle;
 
-/// Whether a replication's moves are computed ahead: the tracked model where lanes go four to an
-/// instruction, and a compass whose error holds from second to second (a noisy one changes
+/// Whether a replication's moves are computed ahead: the tracked or steered model where lanes go
+/// four to an instruction, and a compass whose error holds from second to second (a noisy one changes
 /// every move's inputs at its tick).
 pub fn on(rules: &Rules, compass_noise: bool) -> bool {
     rules.motion.dynamic && !compass_noise && rules.motion.kinematics.advances_each()

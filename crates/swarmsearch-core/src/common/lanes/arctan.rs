@@ -1,0 +1,52 @@
+//! libm's `atan` and `tan` (common/trig.rs's inlined copies, `atan_near` and `tan_near`) each lane,
+//! for the steered model's moves in lanes (euler.rs): the same operations on each lane's value,
+//! the branches on the argument's size made selects, so the same bits; with the lanes where the
+//! copy is Some (the argument within its range).
+
+use super::{Lane, Mask};
+use crate::common::trig::{AT, ATANHI, ATANLO, TAN};
+
+/// A positive float whose high word is `hi` and low word 0 (libm's thresholds on the high word:
+/// |x|'s high word below `hi` is |x| below this).
+#[inline(always)]
+fn word<L: Lane>(hi: u32) -> L {
+    L::splat(f64::from_bits((hi as u64) << 32))
+}
+
+/// `trig::atan_near(x)` each lane: (atan x, the lanes where it is Some: 2^-27 <= |x| < 2^66).
+#[inline(always)]
+pub(crate) fn atan_near<L: Lane>(x: L) -> (L, L::Mask) {
+    let c = L::splat;
+    let a = x.abs();
+    let ok = a.ge(word(0x3e40_0000)).and(a.lt(word(0x4410_0000)));
+    // the argument's reduction by its size: below 7/16 none (id -1), then (2a - 1) / (2 + a),
+    // (a - 1) / (a + 1), (a - 1.5) / (1 + 1.5 a) and -1 / a (ids 0 to 3), one division
+    let (small, id0, id1, id2) = (a.lt(word(0x3fdc_0000)), a.lt(word(0x3fe6_0000)), a.lt(word(0x3ff3_0000)), a.lt(word(0x4003_8000)));
+    let num = L::select(id0, c(2.0) * a - c(1.0), L::select(id1, a - c(1.0), L::select(id2, a - c(1.5), c(-1.0))));
+    let den = L::select(id0, c(2.0) + a, L::select(id1, a + c(1.0), L::select(id2, c(1.0) + c(1.5) * a, a)));
+    let x1 = L::select(small, x, num / den);
+    let z = x1 * x1;
+    let w = z * z;
+    let s1 = z * (c(AT[0]) + w * (c(AT[2]) + w * (c(AT[4]) + w * (c(AT[6]) + w * (c(AT[8]) + w * c(AT[10]))))));
+    let s2 = w * (c(AT[1]) + w * (c(AT[3]) + w * (c(AT[5]) + w * (c(AT[7]) + w * c(AT[9])))));
+    let xs = x1 * (s1 + s2);
+    let pick = |t: &[f64; 4]| L::select(id0, c(t[0]), L::select(id1, c(t[1]), L::select(id2, c(t[2]), c(t[3]))));
+    let reduced = (pick(&ATANHI) - (xs - pick(&ATANLO) - x1)).neg_where(x.lt(c(0.0)));
+    (L::select(small, x1 - xs, reduced), ok)
+}
+
+/// `trig::tan_near(x)` each lane: (tan x, the lanes where it is Some: 2^-27 <= |x| < 0.6744).
+#[inline(always)]
+pub(crate) fn tan_near<L: Lane>(x: L) -> (L, L::Mask) {
+    let c = L::splat;
+    let a = x.abs();
+    let ok = a.ge(word(0x3e40_0000)).and(a.lt(word(0x3fe5_9428)));
+    let y = c(0.0);
+    let z = x * x;
+    let w = z * z;
+    let r = c(TAN[1]) + w * (c(TAN[3]) + w * (c(TAN[5]) + w * (c(TAN[7]) + w * (c(TAN[9]) + w * c(TAN[11])))));
+    let v = z * (c(TAN[2]) + w * (c(TAN[4]) + w * (c(TAN[6]) + w * (c(TAN[8]) + w * (c(TAN[10]) + w * c(TAN[12]))))));
+    let s = z * x;
+    let r = y + z * (s * (r + v) + y) + s * c(TAN[0]);
+    (x + r, ok)
+}
