@@ -317,6 +317,18 @@ impl Nav {
     pub fn compass_error(&self) -> f64 {
         self.bias + self.noise.x
     }
+
+    /// The compass error the next `tick` will give (its step, with the deviate drawn ahead),
+    /// without ticking: for a move computed before its second (lane/events/ahead.rs).
+    #[inline]
+    pub fn compass_error_next(&mut self) -> f64 {
+        let Markov { x, a, q } = self.noise;
+        if q > 0.0 {
+            self.ahead.ensure(1, &mut self.rng);
+            return self.bias + (a * x + q * self.ahead.g[self.ahead.next]);
+        }
+        self.bias + x
+    }
 }
 
 #[cfg(test)]
@@ -325,6 +337,24 @@ mod tests {
 
     fn spec(gps: Gps) -> NavigationSpec {
         NavigationSpec { gps, gps_sigma_m: 1.0, gps_bound_m: 2.5, gps_tau_s: 30.0, compass_bias_deg: 0.0, compass_noise_deg: 2.0, compass_tau_s: 60.0 }
+    }
+
+    #[test]
+    fn the_next_compass_error_is_the_next_ticks() {
+        // what `compass_error_next` says is what the tick gives, bit for bit, and peeking (which
+        // may draw deviates ahead) leaves the sequence as a navigation that never peeks has it
+        for noise in [0.0, 2.0] {
+            let s = NavigationSpec { compass_noise_deg: noise, compass_bias_deg: 1.5, ..spec(Gps::GaussMarkov) };
+            let (mut peeking, mut plain) = (Nav::new(&s, Stream::new(5, 2)), Nav::new(&s, Stream::new(5, 2)));
+            for t in 0..200 {
+                let next = peeking.compass_error_next();
+                assert_eq!(peeking.compass_error_next().to_bits(), next.to_bits());
+                peeking.tick();
+                plain.tick();
+                assert_eq!(peeking.compass_error().to_bits(), next.to_bits(), "second {t}, noise {noise}");
+                assert_eq!(plain.compass_error().to_bits(), next.to_bits(), "second {t}, noise {noise}");
+            }
+        }
     }
 
     /// The fix at second t, read after ticking to t; `reads` are the seconds read on the way.

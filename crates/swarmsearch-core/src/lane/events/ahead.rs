@@ -14,10 +14,9 @@ use crate::lane::rules::Rules;
 use crate::lane::vehicle::Vehicle;
 
 /// Whether a replication's moves are computed ahead: the tracked or steered model where lanes go
-/// four to an instruction, and a compass whose error holds from second to second (a noisy one changes
-/// every move's inputs at its tick).
-pub fn on(rules: &Rules, compass_noise: bool) -> bool {
-    rules.motion.dynamic && !compass_noise && rules.motion.kinematics.advances_each()
+/// four to an instruction.
+pub fn on(rules: &Rules) -> bool {
+    rules.motion.dynamic && rules.motion.kinematics.advances_each()
 }
 
 /// Compute and keep the ends of the fleet's coming moves (`steps`: the batches' working arrays).

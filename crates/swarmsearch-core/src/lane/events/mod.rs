@@ -65,7 +65,7 @@ impl Model {
         let rules = &self.rules;
         let coasting = !self.needs_plain();
         let (dynamic, ideal) = (dynamic::open(w, rules), rules.motion.kinematics.model == KinModel::Ideal);
-        let mut steps_ahead = ahead::on(rules, self.scenario.navigation.compass_noise_deg > 0.0).then(Box::<Steps>::default);
+        let mut steps_ahead = ahead::on(rules).then(Box::<Steps>::default);
         let mut full = Wheel::new(fleet.len());
         let mut quiet = vec![Quiet::default(); fleet.len()];
         for (i, (v, q)) in fleet.iter().zip(quiet.iter_mut()).enumerate() {

@@ -125,8 +125,8 @@ impl Vehicle {
     }
 
     /// The controlled move this second makes if the vehicle goes on searching (`try_drive`'s
-    /// inputs for one sub-step), for its end computed ahead (lane/events/ahead.rs);
-    /// None when it does not search or has no dynamics.
+    /// inputs for one sub-step, the compass error after the second's tick), for its end computed
+    /// ahead (lane/events/ahead.rs); None when it does not search or has no dynamics.
     #[inline]
     pub(crate) fn coming_move(&mut self, rules: &Rules) -> Option<Move> {
         if !matches!(self.mode, crate::lane::vehicle::Mode::Search) {
@@ -134,7 +134,7 @@ impl Vehicle {
         }
         let d = self.dynamics.as_mut()?;
         let len = self.pose.speed / rules.motion.substeps as f64;
-        Some(Move { x: self.pose.x, y: self.pose.y, psi: d.psi, psi_com: d.nav.memo.angle(self.pose.heading), err: d.nav.compass_error(), u_com: self.pose.speed, dt: len / self.pose.speed })
+        Some(Move { x: self.pose.x, y: self.pose.y, psi: d.psi, psi_com: d.nav.memo.angle(self.pose.heading), err: d.nav.compass_error_next(), u_com: self.pose.speed, dt: len / self.pose.speed })
     }
 
     /// `try_drive`'s move of `len` in still water without obstacles (events/dynamic.rs), where it
