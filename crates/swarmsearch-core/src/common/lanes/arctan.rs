@@ -13,6 +13,23 @@ fn word<L: Lane>(hi: u32) -> L {
     L::splat(f64::from_bits((hi as u64) << 32))
 }
 
+/// Each of `k`'s values four times (a register's worth of lanes). The polynomials' coefficients
+/// are loaded from these through an opaque reference (`black_box`): as constants LLVM
+/// broadcast each afresh at every step (AVX2 has no broadcast operand, and the step's values
+/// fill the registers), 46 of the steered step's 207 instructions; loaded, they are the
+/// arithmetic's operands (steered 1320.1 -> 1274.3 instructions per vehicle-step).
+const fn splats<const N: usize>(k: [f64; N]) -> [[f64; 4]; N] {
+    let mut out = [[0.0; 4]; N];
+    let mut i = 0;
+    while i < N {
+        out[i] = [k[i]; 4];
+        i += 1;
+    }
+    out
+}
+static AT4: [[f64; 4]; 11] = splats(AT);
+static TAN4: [[f64; 4]; 13] = splats(TAN);
+
 /// `trig::atan_near(x)` each lane: (atan x, the lanes where it is Some: 2^-27 <= |x| < 2^66).
 #[inline(always)]
 pub(crate) fn atan_near<L: Lane>(x: L) -> (L, L::Mask) {
@@ -27,8 +44,10 @@ pub(crate) fn atan_near<L: Lane>(x: L) -> (L, L::Mask) {
     let x1 = L::select(small, x, num / den);
     let z = x1 * x1;
     let w = z * z;
-    let s1 = z * (c(AT[0]) + w * (c(AT[2]) + w * (c(AT[4]) + w * (c(AT[6]) + w * (c(AT[8]) + w * c(AT[10]))))));
-    let s2 = w * (c(AT[1]) + w * (c(AT[3]) + w * (c(AT[5]) + w * (c(AT[7]) + w * c(AT[9])))));
+    let t = std::hint::black_box(&AT4);
+    let at = |i: usize| L::load(&t[i], 0);
+    let s1 = z * (at(0) + w * (at(2) + w * (at(4) + w * (at(6) + w * (at(8) + w * at(10))))));
+    let s2 = w * (at(1) + w * (at(3) + w * (at(5) + w * (at(7) + w * at(9)))));
     let xs = x1 * (s1 + s2);
     let pick = |t: &[f64; 4]| L::select(id0, c(t[0]), L::select(id1, c(t[1]), L::select(id2, c(t[2]), c(t[3]))));
     let reduced = (pick(&ATANHI) - (xs - pick(&ATANLO) - x1)).neg_where(x.lt(c(0.0)));
@@ -44,9 +63,11 @@ pub(crate) fn tan_near<L: Lane>(x: L) -> (L, L::Mask) {
     let y = c(0.0);
     let z = x * x;
     let w = z * z;
-    let r = c(TAN[1]) + w * (c(TAN[3]) + w * (c(TAN[5]) + w * (c(TAN[7]) + w * (c(TAN[9]) + w * c(TAN[11])))));
-    let v = z * (c(TAN[2]) + w * (c(TAN[4]) + w * (c(TAN[6]) + w * (c(TAN[8]) + w * (c(TAN[10]) + w * c(TAN[12]))))));
+    let tt = std::hint::black_box(&TAN4);
+    let tn = |i: usize| L::load(&tt[i], 0);
+    let r = tn(1) + w * (tn(3) + w * (tn(5) + w * (tn(7) + w * (tn(9) + w * tn(11)))));
+    let v = z * (tn(2) + w * (tn(4) + w * (tn(6) + w * (tn(8) + w * (tn(10) + w * tn(12))))));
     let s = z * x;
-    let r = y + z * (s * (r + v) + y) + s * c(TAN[0]);
+    let r = y + z * (s * (r + v) + y) + s * tn(0);
     (x + r, ok)
 }
