@@ -1,7 +1,7 @@
-//! The tracked and steered vehicles' moves of the coming second, computed together (issue #24): at the start
-//! of each second, before any vehicle is served, the move each searching vehicle would make if
-//! it goes on as it is (`Vehicle::coming_move`) is computed in lanes, eight vehicles at once
-//! (`Kinematics::advance_each`), and its end kept by the vehicle. Its move then takes that end
+//! The tracked and steered vehicles' moves of the coming second, computed together (issue #24):
+//! at the start of each second, before any vehicle is served, the move each searching vehicle
+//! would make if it goes on as it is (`Vehicle::coming_move`) is computed in lanes, eight
+//! vehicles at once (`Kinematics::advance_each`), and its end kept by the vehicle. Its move then takes that end
 //! where the move's inputs are the ones predicted, bit for bit (lane/motion/dynamics.rs), else
 //! computes its own (a turn, a stop, a yield change them). A move's end is a pure function of its
 //! inputs, so results are bit-identical (`tests/stepping.rs` against `Stepping::Plain`, which
