@@ -294,8 +294,8 @@ impl Kinematics {
     /// None. `steps`: the batch's working arrays.
     pub fn advance_each(&self, moves: &[Move; LANES], steps: &mut Steps) -> Option<[Option<Pose>; LANES]> {
         match self.model {
-            KinModel::Tracked => lanes::ends(&self.tracked_law(), moves, steps),
-            KinModel::Steered => lanes::ends(&self.steered_law(), moves, steps),
+            KinModel::Tracked => lanes::ends(self, &TrackedLaw::of(self), moves, steps),
+            KinModel::Steered => lanes::ends(self, &SteeredLaw::of(self), moves, steps),
             KinModel::Ideal => None,
         }
     }
@@ -304,8 +304,8 @@ impl Kinematics {
     #[doc(hidden)]
     pub fn advance_each_in_pairs(&self, moves: &[Move; LANES]) -> Option<[Option<Pose>; LANES]> {
         match self.model {
-            KinModel::Tracked => Some(lanes::ends_in_pairs(&self.tracked_law(), moves)),
-            KinModel::Steered => Some(lanes::ends_in_pairs(&self.steered_law(), moves)),
+            KinModel::Tracked => Some(lanes::ends_in_pairs(self, &TrackedLaw::of(self), moves)),
+            KinModel::Steered => Some(lanes::ends_in_pairs(self, &SteeredLaw::of(self), moves)),
             KinModel::Ideal => None,
         }
     }
@@ -314,18 +314,6 @@ impl Kinematics {
     /// an instruction).
     pub fn advances_each(&self) -> bool {
         self.model != KinModel::Ideal && lanes::wide()
-    }
-
-    /// The tracked model's constants as its lanes take them.
-    fn tracked_law(&self) -> TrackedLaw {
-        // (`respond::Tracked`'s half of D and share delivered)
-        TrackedLaw { k: self.k, max_rate: self.max_rate, d: self.track_width, half_d: 0.5 * self.track_width, s: 1.0 - self.slip }
-    }
-
-    /// The steered model's constants as its lanes take them.
-    fn steered_law(&self) -> SteeredLaw {
-        // (`respond::Steered`'s half of L)
-        SteeredLaw { k: self.k, max_rate: self.max_rate, l: self.wheelbase, half_l: 0.5 * self.wheelbase, max_steer: self.max_steer }
     }
 
     /// `advance` compiled for AVX: the same IEEE operations (no FMA, which Rust never uses for

@@ -3,15 +3,8 @@
 //! the branches on the argument's size made selects, so the same bits; with the lanes where the
 //! copy is Some (the argument within its range).
 
-use super::{Lane, Mask};
+use super::{word, Lane, Mask};
 use crate::common::trig::{AT, ATANHI, ATANLO, TAN};
-
-/// A positive float whose high word is `hi` and low word 0 (libm's thresholds on the high word:
-/// |x|'s high word below `hi` is |x| below this).
-#[inline(always)]
-fn word<L: Lane>(hi: u32) -> L {
-    L::splat(f64::from_bits((hi as u64) << 32))
-}
 
 /// Each of `k`'s values four times (a register's worth of lanes). The polynomials' coefficients
 /// are loaded from these through an opaque reference (`black_box`): as constants LLVM

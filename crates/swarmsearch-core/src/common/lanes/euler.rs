@@ -14,7 +14,7 @@
 //! returns what it would compute again, so the lanes compute it each step.
 
 use super::{arctan, Lane, Mask, LANES};
-use crate::common::kinematics::{Pose, STEPS};
+use crate::common::kinematics::{Kinematics, Pose, STEPS};
 use crate::common::math;
 use crate::common::moves::Move;
 use std::f64::consts::{PI, TAU};
@@ -24,8 +24,6 @@ const N: usize = STEPS as usize;
 
 /// A kinematic model's response in lanes: `respond.rs`'s `near` each lane.
 pub(crate) trait Law: Copy {
-    /// The heading gain, 1/s, and the rate limit, rad/s.
-    fn gain_and_limit(&self) -> (f64, f64);
     /// The lanes where every step's turn r h is within 3 rad (so that `psi + r h` is in
     /// `wrap_near`'s range) and the response is the model's at speed `u` (`Kinematics::advance`'s
     /// choice of `Respond`).
@@ -35,26 +33,25 @@ pub(crate) trait Law: Copy {
     fn respond<L: Lane>(&self, u: L, r_com: L) -> (L, L, L::Mask);
 }
 
-/// The tracked model's constants (`Kinematics`' and `respond::Tracked`'s).
+/// The tracked model's constants, as `respond::Tracked` hoists them.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct TrackedLaw {
-    /// The heading gain, 1/s.
-    pub k: f64,
     /// The rate limit, rad/s.
-    pub max_rate: f64,
-    /// The track width D, m, and half of it (`0.5 * D`, as `Tracked` computes it).
-    pub d: f64,
-    pub half_d: f64,
+    max_rate: f64,
+    /// The track width D, m, and half of it (`0.5 * D`).
+    d: f64,
+    half_d: f64,
     /// The share of its command a track delivers (1 - slip).
-    pub s: f64,
+    s: f64,
+}
+
+impl TrackedLaw {
+    pub(crate) fn of(k: &Kinematics) -> TrackedLaw {
+        TrackedLaw { max_rate: k.max_rate, d: k.track_width, half_d: 0.5 * k.track_width, s: 1.0 - k.slip }
+    }
 }
 
 impl Law for TrackedLaw {
-    #[inline(always)]
-    fn gain_and_limit(&self) -> (f64, f64) {
-        (self.k, self.max_rate)
-    }
-
     #[inline(always)]
     fn turns_near<L: Lane>(&self, _: L, h: L) -> L::Mask {
         // (|r| is the limit at most)
@@ -72,26 +69,23 @@ impl Law for TrackedLaw {
     }
 }
 
-/// The steered model's constants (`Kinematics`' and `respond::Steered`'s).
+/// The steered model's constants, as `respond::Steered` hoists them.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct SteeredLaw {
-    /// The heading gain, 1/s.
-    pub k: f64,
-    /// The rate limit, rad/s.
-    pub max_rate: f64,
-    /// The wheelbase L, m, and half of it (`0.5 * L`, as `Steered` computes it).
-    pub l: f64,
-    pub half_l: f64,
+    /// The wheelbase L, m, and half of it (`0.5 * L`).
+    l: f64,
+    half_l: f64,
     /// The steering limit, rad.
-    pub max_steer: f64,
+    max_steer: f64,
+}
+
+impl SteeredLaw {
+    pub(crate) fn of(k: &Kinematics) -> SteeredLaw {
+        SteeredLaw { l: k.wheelbase, half_l: 0.5 * k.wheelbase, max_steer: k.max_steer }
+    }
 }
 
 impl Law for SteeredLaw {
-    #[inline(always)]
-    fn gain_and_limit(&self) -> (f64, f64) {
-        (self.k, self.max_rate)
-    }
-
     #[inline(always)]
     fn turns_near<L: Lane>(&self, u: L, h: L) -> L::Mask {
         // |r| = u tan(beta) / (L / 2) at most, tan beta below 0.8 where `tan_near` is Some;
@@ -104,11 +98,17 @@ impl Law for SteeredLaw {
     fn respond<L: Lane>(&self, u: L, r_com: L) -> (L, L, L::Mask) {
         // `Steered::near`: the steering angle within its limit, the rate U / R
         let (beta, atan_ok) = arctan::atan_near(L::splat(self.l) * r_com / (L::splat(2.0) * u));
-        let max = L::splat(self.max_steer);
-        let beta = L::select(max.ge(beta.abs()), beta, L::select(beta.lt(L::splat(0.0)), L::splat(0.0) - max, max));
-        let (tan, tan_ok) = arctan::tan_near(beta);
+        let (tan, tan_ok) = arctan::tan_near(within(beta, L::splat(self.max_steer)));
         (u, u / (L::splat(self.half_l) / tan), atan_ok.and(tan_ok))
     }
+}
+
+/// `x` within +-`max` as `advance`'s limits take it (`if |x| <= max { x } else { x.clamp(-max,
+/// max) }`), each lane: x, else the limit of its sign.
+#[inline(always)]
+fn within<L: Lane>(x: L, max: L) -> L {
+    let zero = L::splat(0.0);
+    L::select(max.ge(x.abs()), x, L::select(x.lt(zero), zero - max, max))
 }
 
 /// `kinematics::wrap_near` each lane for a in (-2 pi, 4 pi) (where it is Some), its branches
@@ -139,21 +139,19 @@ impl Default for Steps {
     }
 }
 
-/// The ends of model `law`'s `moves`, one a lane: each the pose `Kinematics::advance` computes
+/// The ends of the `moves` of `kin`, its response `law`, one a lane: each the pose `Kinematics::advance` computes
 /// for it, or None where it leaves the common path. Each lane steps the heading's
 /// recurrence through all `N` steps: where `advance` finds the heading settled (a step leaves its
 /// bits unchanged) and repeats the last step's displacement, the lane's later steps repeat that
 /// step's operations on the same values, so the same bits.
 #[inline(always)]
-pub(crate) fn ends_with<L: Lane, R: Law>(law: &R, moves: &[Move; LANES], steps: &mut Steps) -> [Option<Pose>; LANES] {
+pub(crate) fn ends_with<L: Lane, R: Law>(kin: &Kinematics, law: &R, moves: &[Move; LANES], steps: &mut Steps) -> [Option<Pose>; LANES] {
     let column = |f: fn(&Move) -> f64| -> [f64; LANES] { std::array::from_fn(|i| f(&moves[i])) };
     let (psi_com, err, u_com) = (column(|m| m.psi_com), column(|m| m.err), column(|m| m.u_com));
     let h = column(|m| m.dt / STEPS as f64);
     let Steps { psis, us, sin, cos } = steps;
     let (mut psi_end, mut fine) = (column(|m| m.psi), [0.0; LANES]);
-    let (k, max) = law.gain_and_limit();
-    let (k, max) = (L::splat(k), L::splat(max));
-    let (zero, pi) = (L::splat(0.0), L::splat(PI));
+    let (k, max, pi) = (L::splat(kin.k), L::splat(kin.max_rate), L::splat(PI));
     for i in (0..LANES).step_by(L::WIDTH) {
         let (psi_com, err, u, h) = (L::load(&psi_com, i), L::load(&err, i), L::load(&u_com, i), L::load(&h, i));
         let mut psi = L::load(&psi_end, i);
@@ -166,9 +164,8 @@ pub(crate) fn ends_with<L: Lane, R: Law>(law: &R, moves: &[Move; LANES], steps: 
         let mut ok = pi.ge(psi.abs()).and(ok_com).and(law.turns_near(u, h));
         for j in 0..N {
             psi.store(psis, j * LANES + i);
-            let r_com = k * wrap_near(psi_com - (psi + err));
-            // `limited`: within the limit, else the limit of its sign
-            let r_com = L::select(max.ge(r_com.abs()), r_com, L::select(r_com.lt(zero), zero - max, max));
+            // the rate command (`limited`)
+            let r_com = within(k * wrap_near(psi_com - (psi + err)), max);
             let (fwd, r, near) = law.respond(u, r_com);
             ok = ok.and(near);
             fwd.store(us, j * LANES + i);

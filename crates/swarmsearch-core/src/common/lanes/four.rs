@@ -3,7 +3,7 @@
 //! `avx2` holds.
 
 use super::{Lane, Mask, LANES};
-use crate::common::kinematics::Pose;
+use crate::common::kinematics::{Kinematics, Pose};
 use crate::common::moves::Move;
 use std::arch::x86_64::*;
 
@@ -34,8 +34,8 @@ pub fn sin_cos_heading(xs: &[f64; LANES]) -> ([f64; LANES], [f64; LANES]) {
 }
 
 #[target_feature(enable = "avx2")]
-pub fn ends<R: super::euler::Law>(law: &R, moves: &[Move; LANES], steps: &mut super::euler::Steps) -> [Option<Pose>; LANES] {
-    super::euler::ends_with::<V, R>(law, moves, steps)
+pub fn ends<R: super::euler::Law>(kin: &Kinematics, law: &R, moves: &[Move; LANES], steps: &mut super::euler::Steps) -> [Option<Pose>; LANES] {
+    super::euler::ends_with::<V, R>(kin, law, moves, steps)
 }
 
 #[derive(Clone, Copy)]

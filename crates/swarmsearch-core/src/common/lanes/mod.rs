@@ -13,7 +13,7 @@
 // musl's constants below keep all the digits musl writes
 #![allow(clippy::excessive_precision)]
 
-use crate::common::kinematics::Pose;
+use crate::common::kinematics::{Kinematics, Pose};
 use crate::common::math;
 use crate::common::moves::Move;
 use crate::common::trig::{C1, C2, C3, C4, C5, C6, PIO2_1, PIO2_1T, S1, S2, S3, S4, S5, S6};
@@ -301,21 +301,21 @@ pub fn sin_cos_heading(xs: &[f64; LANES]) -> ([f64; LANES], [f64; LANES]) {
     sin_cos_with::<two::V>(xs)
 }
 
-/// The move ends of `moves` under model `law`, one a lane (`euler::ends_with`), four to an
+/// The move ends of `kin`'s `moves` (its response `law`), one a lane (`euler::ends_with`), four to an
 /// instruction: None where the CPU has no AVX2.
-pub(crate) fn ends<R: euler::Law>(law: &R, moves: &[Move; LANES], steps: &mut euler::Steps) -> Option<[Option<Pose>; LANES]> {
+pub(crate) fn ends<R: euler::Law>(kin: &Kinematics, law: &R, moves: &[Move; LANES], steps: &mut euler::Steps) -> Option<[Option<Pose>; LANES]> {
     #[cfg(target_arch = "x86_64")]
     if four::avx2() {
         // SAFETY: the CPU has AVX2
-        return Some(unsafe { four::ends(law, moves, steps) });
+        return Some(unsafe { four::ends(kin, law, moves, steps) });
     }
-    let _ = (law, moves, steps);
+    let _ = (kin, law, moves, steps);
     None
 }
 
 /// `ends` two lanes to an instruction (SSE2 on x86-64, pairs elsewhere): for tests.
-pub(crate) fn ends_in_pairs<R: euler::Law>(law: &R, moves: &[Move; LANES]) -> [Option<Pose>; LANES] {
-    euler::ends_with::<two::V, R>(law, moves, &mut euler::Steps::default())
+pub(crate) fn ends_in_pairs<R: euler::Law>(kin: &Kinematics, law: &R, moves: &[Move; LANES]) -> [Option<Pose>; LANES] {
+    euler::ends_with::<two::V, R>(kin, law, moves, &mut euler::Steps::default())
 }
 
 #[cfg(test)]
